@@ -1,0 +1,89 @@
+"""Filter backends behind one interface: the fixed-point golden model and the float reference.
+
+A backend takes a run's start pose and then one `Measurement` per step and
+answers with a `Report`.  The RTL and the board (over the serial protocol)
+will be further backends of the same shape.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from . import fixed as fx
+from .model import FilterBank, Measurement, Settings, StepOutput
+from .reference import FloatSIR
+from .world import Scenario
+
+
+@dataclass
+class Report:
+    """What every backend answers for a step."""
+
+    est_x: int | None        # Q8.7, None for a float backend
+    est_y: int | None
+    est: tuple[float, float]  # arena units
+    max_sector: int
+    counts: list[int]
+
+
+class Backend(Protocol):
+    name: str
+
+    def start(self, xq: int, yq: int) -> None: ...
+
+    def step(self, meas: Measurement) -> Report: ...
+
+
+def settings_for(sc: Scenario, seed: int) -> Settings:
+    """The run-time settings a scenario and seed give the design (the host computes W0, W1)."""
+    return Settings.from_physical(sc.alpha, sc.beta, sc.noise_units, sc.init_units, seed)
+
+
+class ModelBackend:
+    """The bit-exact fixed-point golden model (pfhost.model)."""
+
+    name = "model"
+
+    def __init__(self, sc: Scenario, seed: int) -> None:
+        self.settings = settings_for(sc, seed)
+        self.bank = FilterBank(sc.n, sc.k, self.settings)
+        self.last: StepOutput | None = None
+
+    def start(self, xq: int, yq: int) -> None:
+        self.bank.start(xq, yq)
+
+    def step(self, meas: Measurement) -> Report:
+        out = self.bank.step(meas)
+        self.last = out
+        return Report(out.est_x, out.est_y, (fx.q_to_pos(out.est_x), fx.q_to_pos(out.est_y)),
+                      out.max_sector, [int(c) for c in out.counts])
+
+
+class ReferenceBackend:
+    """The float modified SIR (K > 1) or standard SIR (K = 1) of pfhost.reference."""
+
+    name = "reference"
+
+    def __init__(self, sc: Scenario, seed: int, k: int | None = None) -> None:
+        self.f = FloatSIR(sc.n, sc.k if k is None else k, sc.alpha, sc.beta, sc.noise_units, sc.init_units, seed)
+
+    def start(self, xq: int, yq: int) -> None:
+        self.f.start(fx.q_to_pos(xq), fx.q_to_pos(yq))
+
+    def step(self, meas: Measurement) -> Report:
+        ex, ey, ms, counts = self.f.step(meas.z, fx.q_to_pos(meas.ugv_x), fx.q_to_pos(meas.ugv_y),
+                                         float(fx.bau_to_rad(meas.heading)))
+        return Report(None, None, (ex, ey), ms, [int(c) for c in np.asarray(counts)])
+
+
+BACKENDS = ("model", "reference")
+
+
+def make_backend(name: str, sc: Scenario, seed: int) -> Backend:
+    if name == "model":
+        return ModelBackend(sc, seed)
+    if name == "reference":
+        return ReferenceBackend(sc, seed)
+    raise ValueError(f"unknown backend '{name}' (known: {', '.join(BACKENDS)})")

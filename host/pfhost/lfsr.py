@@ -1,0 +1,127 @@
+"""The parallel multiple-output LFSR of docs/spec.md section 4.
+
+One Fibonacci LFSR of L = 32 bits, characteristic polynomial
+x^32 + x^22 + x^2 + x + 1 (taps 32, 22, 2, 1 from Xilinx XAPP052, Alfke), is
+advanced by S = 16*K bits per *draw*.  Draw d gives sub-filter k the 16-bit
+word made of sequence bits [16k, 16k + 16) of that draw, first bit in the LSB.
+
+The bit sequence b[n] obeys b[n] = b[n-32] ^ b[n-31] ^ b[n-30] ^ b[n-10];
+b[0..31] are the seed's bits 0..31.  The first draw uses b[32..32+S).
+
+The model computes every output bit as the parity of (mask & state), where
+mask is that bit's linear dependence on the 32-bit state window: the same
+XOR network the RTL unrolls, evaluated with numpy.
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+LFSR_W = 32
+# Exponents of the characteristic polynomial below x^32 (x^32 + x^22 + x^2 + x + 1).
+LFSR_POLY_TAPS = (22, 2, 1, 0)
+WORD_W = 16
+SEED_ZERO_REPLACEMENT = 1
+
+
+def seed_state(seed: int) -> int:
+    """The 32-bit state a seed loads: its low 32 bits, with 0 (the lock-up state) replaced by 1."""
+    s = int(seed) & 0xFFFFFFFF
+    return s if s else SEED_ZERO_REPLACEMENT
+
+
+def poly_int() -> int:
+    """The characteristic polynomial as an integer, bit e set for x^e."""
+    p = 1 << LFSR_W
+    for e in LFSR_POLY_TAPS:
+        p |= 1 << e
+    return p
+
+
+@lru_cache(maxsize=None)
+def _masks(nbits: int) -> np.ndarray:
+    """masks[j]: 32-bit dependence of sequence bit (32 + j) on the state window b[0..31]."""
+    m = [1 << i for i in range(LFSR_W)]
+    # b[n] = b[n-32] ^ b[n-32+e] for each e in LFSR_POLY_TAPS except 0.
+    offs = [LFSR_W - e for e in LFSR_POLY_TAPS if e != 0]  # 10, 30, 31
+    for n in range(LFSR_W, LFSR_W + nbits):
+        v = m[n - LFSR_W]
+        for o in offs:
+            v ^= m[n - o]
+        m.append(v)
+    return np.array(m[LFSR_W:], dtype=np.uint64)
+
+
+def advance_bits(state: int, nbits: int) -> tuple[np.ndarray, int]:
+    """The next nbits sequence bits after the window `state`, and the window after them."""
+    if nbits < LFSR_W:
+        raise ValueError("draw blocks must be at least 32 bits")
+    masks = _masks(nbits)
+    bits = (np.bitwise_count(masks & np.uint64(state)) & 1).astype(np.uint8)
+    tail = bits[-LFSR_W:]
+    new_state = int(np.dot(tail.astype(np.uint64), (np.uint64(1) << np.arange(LFSR_W, dtype=np.uint64))))
+    return bits, new_state
+
+
+def bits_to_words(bits: np.ndarray, k: int) -> np.ndarray:
+    """Pack a (draws * 16k) bit vector into words[draw, k], first bit in the LSB."""
+    b = bits.reshape(-1, k, WORD_W).astype(np.int64)
+    return (b << np.arange(WORD_W, dtype=np.int64)).sum(axis=2)
+
+
+class ParallelLFSR:
+    """K 16-bit words per draw, from one 32-bit LFSR (spec 4)."""
+
+    def __init__(self, k: int, seed: int) -> None:
+        self.k = k
+        self.state = seed_state(seed)
+
+    def draws(self, count: int) -> np.ndarray:
+        """The next `count` draws as an int64 array [count, K] of 16-bit words."""
+        bits, self.state = advance_bits(self.state, count * WORD_W * self.k)
+        return bits_to_words(bits, self.k)
+
+
+def reference_bits(state: int, nbits: int) -> list[int]:
+    """Bit-serial reference of the same sequence (for tests): the plain shift register."""
+    b = [(state >> i) & 1 for i in range(LFSR_W)]
+    for n in range(LFSR_W, LFSR_W + nbits):
+        b.append(b[n - 32] ^ b[n - 31] ^ b[n - 30] ^ b[n - 10])
+    return b[LFSR_W:]
+
+
+def _polymulmod(a: int, b: int, p: int, deg: int) -> int:
+    r = 0
+    while b:
+        if b & 1:
+            r ^= a
+        b >>= 1
+        a <<= 1
+        if a >> deg & 1:
+            a ^= p
+    return r
+
+
+def _polypowmod(e: int, p: int, deg: int) -> int:
+    """x^e mod p over GF(2)."""
+    result, base = 1, 2
+    while e:
+        if e & 1:
+            result = _polymulmod(result, base, p, deg)
+        base = _polymulmod(base, base, p, deg)
+        e >>= 1
+    return result
+
+
+def is_primitive(p: int, deg: int, factors: tuple[int, ...]) -> bool:
+    """True when x has order 2^deg - 1 modulo p, the prime factors of 2^deg - 1 given."""
+    order = (1 << deg) - 1
+    if _polypowmod(order, p, deg) != 1:
+        return False
+    return all(_polypowmod(order // q, p, deg) != 1 for q in factors)
+
+
+# 2^32 - 1 = 3 * 5 * 17 * 257 * 65537
+PERIOD_FACTORS = (3, 5, 17, 257, 65537)
+PERIOD = (1 << LFSR_W) - 1
