@@ -1,0 +1,61 @@
+"""Benchmarks (`pfhost bench ...`).  Figures go to docs/perf.md with the command that made them.
+
+The machine is shared and noisy, so every figure is shown beside a baseline
+measured in the same run, and the ratio is what to compare.
+"""
+from __future__ import annotations
+
+import time
+from typing import Any
+
+from . import fixed as fx
+from .backends import ModelBackend
+from .model import FilterBank, Measurement
+from .reference import FloatSIR
+from .run import run_closed_loop
+from .world import Scenario
+
+
+def _stream(sc: Scenario, seed: int) -> list[Measurement]:
+    """The measurements of one closed-loop model run: the same work for every filter timed."""
+    res = run_closed_loop(ModelBackend(sc, seed), sc, seed)
+    return [r.meas for r in res.records]
+
+
+def _time_bank(sc: Scenario, seed: int, stream: list[Measurement], repeat: int) -> float:
+    best = float("inf")
+    for _ in range(repeat):
+        be = ModelBackend(sc, seed)
+        bank: FilterBank = be.bank
+        bank.start(stream[0].ugv_x, stream[0].ugv_y)
+        t0 = time.perf_counter()
+        for m in stream:
+            bank.step(m)
+        best = min(best, (time.perf_counter() - t0) / len(stream))
+    return best
+
+
+def _time_plain(sc: Scenario, seed: int, stream: list[Measurement], repeat: int) -> float:
+    best = float("inf")
+    for _ in range(repeat):
+        f = FloatSIR(sc.n, 1, sc.alpha, sc.beta, sc.noise_units, sc.init_units, seed)
+        f.start(fx.q_to_pos(stream[0].ugv_x), fx.q_to_pos(stream[0].ugv_y))
+        args = [(m.z, fx.q_to_pos(m.ugv_x), fx.q_to_pos(m.ugv_y), float(fx.bau_to_rad(m.heading))) for m in stream]
+        t0 = time.perf_counter()
+        for a in args:
+            f.step(*a)
+        best = min(best, (time.perf_counter() - t0) / len(stream))
+    return best
+
+
+def bench_model(sc: Scenario, ns: list[int], k: int, seed: int = 1, repeat: int = 3) -> list[dict[str, Any]]:
+    """Time per SIR iteration of the fixed-point bank and of a plain numpy SIR (float, K = 1, same N)."""
+    rows = []
+    for n in ns:
+        s = sc.replace(n=n, k=k)
+        stream = _stream(s, seed)
+        t_bank = _time_bank(s, seed, stream, repeat)
+        t_plain = _time_plain(s, seed, stream, repeat)
+        rows.append({"n": n, "k": k, "steps": len(stream), "model_us": round(t_bank * 1e6, 1),
+                     "plain_numpy_us": round(t_plain * 1e6, 1), "ratio": round(t_bank / t_plain, 2)})
+    return rows

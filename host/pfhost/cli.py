@@ -1,0 +1,158 @@
+"""The `pfhost` command line."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any, Sequence
+
+from .backends import BACKENDS, Report, make_backend, settings_for
+from .model import ParamError, check_shape
+from .progress import Progress
+from .run import RunResult, StepRecord, run_closed_loop
+from .trace import TraceWriter, header
+from .world import SCENARIOS, Scenario, get_scenario
+
+
+class UserError(Exception):
+    """A mistake the user can fix; printed as one sentence, exit status 2."""
+
+
+def _scenario_from_args(a: argparse.Namespace) -> Scenario:
+    try:
+        sc = get_scenario(a.scenario)
+    except ValueError as e:
+        raise UserError(str(e)) from None
+    sc = sc.replace(n=a.n, k=a.k, steps=a.steps, alpha=a.alpha, beta=a.beta)
+    try:
+        check_shape(sc.n, sc.k)
+    except ParamError as e:
+        raise UserError(str(e)) from None
+    if not 0.0 < sc.alpha < 1.0:
+        raise UserError(f"--alpha must lie strictly between 0 and 1, got {sc.alpha}")
+    if not 0.0 < sc.beta < 1.0:
+        raise UserError(f"--beta must lie strictly between 0 and 1, got {sc.beta}")
+    if sc.steps < 1:
+        raise UserError(f"--steps must be at least 1, got {sc.steps}")
+    return sc
+
+
+def _out_fields(rep: Report) -> dict[str, Any]:
+    if rep.est_x is not None:
+        est: dict[str, Any] = {"est_x": rep.est_x, "est_y": rep.est_y}
+    else:
+        est = {"est_x_units": round(rep.est[0], 6), "est_y_units": round(rep.est[1], 6)}
+    return {**est, "max_sector": rep.max_sector, "counts": rep.counts}
+
+
+def print_summary(res: RunResult, as_json: bool) -> None:
+    s = res.summary()
+    loc = s["localized_step"]
+    print(f"{s['scenario']} on {s['backend']}: N={s['n']} K={s['k']} seed={s['seed']} steps={s['steps']}")
+    print(f"  final error      {res.final_error:.3f}  ({'localized' if s['localized'] else 'NOT localized'}, "
+          f"threshold {res.scenario.localized_below:g})")
+    print(f"  first localized  {'step ' + str(loc) if loc else 'never'}")
+    print(f"  speed            {s['steps_per_s']} steps/s")
+    if as_json:
+        print(json.dumps(s))
+
+
+def cmd_run(a: argparse.Namespace) -> int:
+    sc = _scenario_from_args(a)
+    backend = make_backend(a.backend, sc, a.seed)
+    writer = None
+    if a.trace:
+        try:
+            from . import fixed as fx
+            start = (fx.pos_to_q(sc.start[0]), fx.pos_to_q(sc.start[1]))
+            writer = TraceWriter(a.trace, header(sc.name, a.backend, sc.n, sc.k, a.seed, settings_for(sc, a.seed), start))
+        except OSError as e:
+            raise UserError(f"cannot write the trace file {a.trace}: {e.strerror}") from None
+    bar = Progress(sc.steps, f"{sc.name} {a.backend}", enabled=not a.quiet)
+
+    def on_step(r: StepRecord) -> None:
+        if writer is not None:
+            writer.write(r.t, r.meas, _out_fields(r.report))
+        bar.update(r.t + 1, f"error {r.error:7.2f}")
+
+    res = run_closed_loop(backend, sc, a.seed, on_step)
+    bar.close()
+    if writer is not None:
+        writer.close()
+    if a.plot:
+        from .plot import plot_run
+        try:
+            plot_run(res, a.plot)
+        except OSError as e:
+            raise UserError(f"cannot write the plot {a.plot}: {e.strerror}") from None
+        print(f"plot written to {a.plot}", file=sys.stderr)
+    print_summary(res, a.json)
+    return 0
+
+
+def cmd_bench(a: argparse.Namespace) -> int:
+    from .bench import bench_model
+    sc = get_scenario("paper-2d")
+    ns = a.n or [256, 1024]
+    for n in ns:
+        try:
+            check_shape(n, a.k)
+        except ParamError as e:
+            raise UserError(str(e)) from None
+    rows = bench_model(sc, ns, a.k, repeat=a.repeat)
+    print("time per SIR iteration, paper-2d measurements, one run (ratio = model / plain numpy SIR)")
+    print(f"{'N':>6} {'K':>3} {'model (us)':>11} {'plain numpy (us)':>17} {'ratio':>6}")
+    for r in rows:
+        print(f"{r['n']:>6} {r['k']:>3} {r['model_us']:>11} {r['plain_numpy_us']:>17} {r['ratio']:>6}")
+    if a.json:
+        print(json.dumps({"bench": "model", "rows": rows}))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="pfhost", description="Particle-filter source-localization bench: "
+                                "golden model, float reference, world and (later) the RTL and the board.")
+    sub = p.add_subparsers(dest="cmd", required=True)
+
+    r = sub.add_parser("run", help="run a scenario closed-loop on a backend")
+    r.add_argument("--backend", choices=BACKENDS, default="model",
+                   help="model: the bit-exact fixed-point golden model; reference: the float SIR")
+    r.add_argument("--scenario", default="paper-2d", help=f"one of: {', '.join(sorted(SCENARIOS))}")
+    r.add_argument("--seed", type=int, default=1)
+    r.add_argument("--steps", type=int, help="time-steps (default: the scenario's)")
+    r.add_argument("--n", type=int, help="particles N, a power of two")
+    r.add_argument("--k", type=int, help="sub-filters K, a power of two dividing N")
+    r.add_argument("--alpha", type=float)
+    r.add_argument("--beta", type=float)
+    r.add_argument("--plot", metavar="FILE.png", help="draw the run (UGV path, source, estimates)")
+    r.add_argument("--trace", metavar="FILE", help="write every step's inputs and outputs (docs/trace-format.md)")
+    r.add_argument("--json", action="store_true", help="end standard output with one JSON summary line")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.set_defaults(func=cmd_run)
+
+    b = sub.add_parser("bench", help="benchmarks")
+    bsub = b.add_subparsers(dest="what", required=True)
+    bm = bsub.add_parser("model", help="model time per iteration beside a plain numpy SIR")
+    bm.add_argument("--n", type=int, action="append", help="N to time (repeatable; default 256 and 1024)")
+    bm.add_argument("--k", type=int, default=8)
+    bm.add_argument("--repeat", type=int, default=3, help="runs per figure; the best is kept")
+    bm.add_argument("--json", action="store_true")
+    bm.set_defaults(func=cmd_bench)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    p = build_parser()
+    a = p.parse_args(argv)
+    try:
+        return int(a.func(a))
+    except UserError as e:
+        print(f"pfhost: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("pfhost: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,43 @@
+"""Plots of a run, drawn the way the paper's 2D figure is: the UGV's path, the source, the estimates."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from .run import RunResult  # noqa: E402
+
+
+def plot_run(res: RunResult, path: str | Path) -> None:
+    sc = res.scenario
+    xs = [r.pose[0] for r in res.records]
+    ys = [r.pose[1] for r in res.records]
+    ex = [r.report.est[0] for r in res.records]
+    ey = [r.report.est[1] for r in res.records]
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 5.2), gridspec_kw={"width_ratios": [1.3, 1]})
+    ax.plot(ex, ey, ".", color="0.65", ms=3, label="estimate pos_t, every step")
+    ax.plot(xs, ys, "-", color="tab:blue", lw=1.6, label="UGV path")
+    ax.plot(xs[0], ys[0], "s", color="tab:blue", ms=8, label=f"UGV start ({sc.start[0]:g}, {sc.start[1]:g})")
+    ax.plot(*sc.source, "o", color="red", ms=10, label=f"source ({sc.source[0]:g}, {sc.source[1]:g})")
+    ax.plot(ex[-1], ey[-1], "o", color="gold", mec="k", ms=9,
+            label=f"final estimate, error {res.final_error:.2f}")
+    ax.set_xlabel("X")
+    ax.set_ylabel("Y")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    ax.set_title(f"{sc.name}, backend {res.backend}, N={sc.n}, K={sc.k}, seed {res.seed}")
+    ax2.plot([r.t + 1 for r in res.records], [r.error for r in res.records], color="tab:purple")
+    ax2.axhline(sc.localized_below, color="k", ls="--", lw=0.8, label=f"localized below {sc.localized_below:g}")
+    ax2.set_yscale("log")
+    ax2.set_xlabel("time-step")
+    ax2.set_ylabel("estimation error")
+    ax2.grid(alpha=0.3, which="both")
+    ax2.legend(fontsize=8)
+    ax2.set_title(f"alpha={sc.alpha:g}, beta={sc.beta:g}")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,119 @@
+"""The trace format (docs/trace-format.md): every step's inputs and outputs, as JSON Lines.
+
+Line 1 is a header object; each further line is one step.  A trace written by
+the golden model is a golden trace: replaying its inputs into any backend must
+give its outputs, field for field.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Iterator
+
+from .fixed import SPEC_VERSION
+from .model import Measurement, Settings
+
+TRACE_FORMAT = "pfhost-trace"
+TRACE_VERSION = 1
+
+
+class TraceError(ValueError):
+    """A trace file that cannot be used; the message names the file and the reason."""
+
+
+@dataclass
+class TraceStep:
+    t: int
+    meas: Measurement
+    out: dict[str, Any]
+
+
+@dataclass
+class Trace:
+    header: dict[str, Any]
+    steps: list[TraceStep]
+
+    @property
+    def settings(self) -> Settings:
+        return Settings(**self.header["settings"])
+
+    @property
+    def start(self) -> tuple[int, int]:
+        x, y = self.header["start"]
+        return int(x), int(y)
+
+
+def header(scenario: str, backend: str, n: int, k: int, seed: int, settings: Settings,
+           start: tuple[int, int], extra: dict[str, Any] | None = None) -> dict[str, Any]:
+    h: dict[str, Any] = {
+        "format": TRACE_FORMAT, "version": TRACE_VERSION, "spec_version": SPEC_VERSION,
+        "scenario": scenario, "backend": backend, "n": n, "k": k, "seed": seed,
+        "settings": {"w0": settings.w0, "w1": settings.w1, "noise": settings.noise,
+                     "init_spread": settings.init_spread, "seed": settings.seed},
+        "start": [int(start[0]), int(start[1])],
+    }
+    if extra:
+        h.update(extra)
+    return h
+
+
+def step_line(t: int, meas: Measurement, out: dict[str, Any]) -> dict[str, Any]:
+    return {"t": t, "in": {"z": meas.z, "x": meas.ugv_x, "y": meas.ugv_y, "heading": meas.heading}, "out": out}
+
+
+class TraceWriter:
+    def __init__(self, path: str | Path, head: dict[str, Any]) -> None:
+        self.f = open(path, "w", encoding="utf-8")
+        self.f.write(json.dumps(head, separators=(",", ":")) + "\n")
+
+    def write(self, t: int, meas: Measurement, out: dict[str, Any]) -> None:
+        self.f.write(json.dumps(step_line(t, meas, out), separators=(",", ":")) + "\n")
+
+    def close(self) -> None:
+        self.f.close()
+
+
+def _lines(path: Path) -> Iterator[tuple[int, dict[str, Any]]]:
+    with open(path, encoding="utf-8") as f:
+        for no, line in enumerate(f, 1):
+            if not line.strip():
+                continue
+            try:
+                obj = json.loads(line)
+            except json.JSONDecodeError as e:
+                raise TraceError(f"{path}: line {no} is not JSON ({e.msg})") from None
+            if not isinstance(obj, dict):
+                raise TraceError(f"{path}: line {no} is not a JSON object")
+            yield no, obj
+
+
+def read_trace(path: str | Path) -> Trace:
+    """Read and check a trace; an unreadable, foreign or out-of-date file raises TraceError."""
+    p = Path(path)
+    if not p.is_file():
+        raise TraceError(f"{p}: no such trace file")
+    it = _lines(p)
+    try:
+        _, head = next(it)
+    except StopIteration:
+        raise TraceError(f"{p}: the file is empty") from None
+    if head.get("format") != TRACE_FORMAT:
+        raise TraceError(f"{p}: not a pfhost trace (no '\"format\": \"{TRACE_FORMAT}\"' header)")
+    if head.get("version") != TRACE_VERSION:
+        raise TraceError(f"{p}: trace format version {head.get('version')}, this pfhost reads version {TRACE_VERSION}")
+    if head.get("spec_version") != SPEC_VERSION:
+        raise TraceError(f"{p}: recorded against spec version {head.get('spec_version')}, "
+                         f"the model implements version {SPEC_VERSION}; record it again")
+    for key in ("n", "k", "seed", "settings", "start"):
+        if key not in head:
+            raise TraceError(f"{p}: header lacks '{key}'")
+    steps: list[TraceStep] = []
+    for no, obj in it:
+        try:
+            i = obj["in"]
+            steps.append(TraceStep(int(obj["t"]), Measurement(int(i["z"]), int(i["x"]), int(i["y"]), int(i["heading"])),
+                                   dict(obj["out"])))
+        except (KeyError, TypeError, ValueError) as e:
+            raise TraceError(f"{p}: line {no} is not a trace step ({e})") from None
+    return Trace(head, steps)

@@ -1,0 +1,110 @@
+"""The pfhost command line, run as a user runs it."""
+from __future__ import annotations
+
+import json
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from conftest import pfhost_cmd
+from pfhost.backends import ModelBackend
+from pfhost.model import FilterBank
+from pfhost.trace import TraceError, read_trace
+from pfhost.world import get_scenario
+
+
+def run(*args: str, check: bool = True) -> subprocess.CompletedProcess[str]:
+    p = subprocess.run(pfhost_cmd() + list(args), capture_output=True, text=True, timeout=300)
+    if check:
+        assert p.returncode == 0, p.stderr
+    return p
+
+
+def test_paper_2d_seed1_localizes_with_json_plot_and_trace(tmp_path: Path) -> None:
+    png, tr = tmp_path / "run.png", tmp_path / "run.jsonl"
+    p = run("run", "--backend", "model", "--scenario", "paper-2d", "--seed", "1", "--json",
+            "--plot", str(png), "--trace", str(tr))
+    last = json.loads(p.stdout.strip().splitlines()[-1])
+    for key in ("backend", "scenario", "n", "k", "steps", "seed", "final_error", "localized_step"):
+        assert key in last
+    assert last["backend"] == "model" and last["scenario"] == "paper-2d"
+    assert (last["n"], last["k"], last["steps"], last["seed"]) == (256, 8, 250, 1)
+    assert last["final_error"] < 2.5 and last["localized_step"] is not None
+    assert "final error" in p.stdout and "first localized" in p.stdout and "steps/s" in p.stdout
+    assert png.stat().st_size > 10_000 and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # The trace replays through a fresh golden model to the same outputs.
+    t = read_trace(tr)
+    assert len(t.steps) == 250 and t.header["n"] == 256
+    bank = FilterBank(t.header["n"], t.header["k"], t.settings)
+    bank.start(*t.start)
+    for s in t.steps:
+        o = bank.step(s.meas)
+        assert [o.est_x, o.est_y, o.max_sector, o.counts.tolist()] == \
+            [s.out["est_x"], s.out["est_y"], s.out["max_sector"], s.out["counts"]], s.t
+
+
+def test_reference_backend_runs() -> None:
+    p = run("run", "--backend", "reference", "--steps", "60", "--json", "--quiet")
+    last = json.loads(p.stdout.strip().splitlines()[-1])
+    assert last["backend"] == "reference" and last["steps"] == 60
+
+
+def test_run_is_deterministic() -> None:
+    a = run("run", "--seed", "5", "--steps", "40", "--json", "--quiet").stdout.splitlines()[-1]
+    b = run("run", "--seed", "5", "--steps", "40", "--json", "--quiet").stdout.splitlines()[-1]
+    strip = lambda s: {k: v for k, v in json.loads(s).items() if k != "steps_per_s"}  # noqa: E731
+    assert strip(a) == strip(b)
+
+
+@pytest.mark.parametrize("args,words", [
+    (["--n", "100"], "power of two"),
+    (["--n", "256", "--k", "3"], "power of two"),
+    (["--n", "64", "--k", "16"], "8..256"),
+    (["--alpha", "1.5"], "alpha"),
+    (["--beta", "0"], "beta"),
+    (["--scenario", "paper-9d"], "unknown scenario"),
+    (["--steps", "0"], "steps"),
+])
+def test_bad_arguments_end_in_one_sentence(args: list[str], words: str) -> None:
+    p = run("run", *args, check=False)
+    assert p.returncode == 2
+    err = p.stderr.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("pfhost: error:") and words in err[0], p.stderr
+    assert "Traceback" not in p.stderr
+
+
+def test_unwritable_trace_is_a_clear_error(tmp_path: Path) -> None:
+    p = run("run", "--steps", "2", "--trace", str(tmp_path / "no" / "such" / "dir.jsonl"), check=False)
+    assert p.returncode == 2 and "cannot write the trace file" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_trace_reader_refuses_foreign_and_old_files(tmp_path: Path) -> None:
+    f = tmp_path / "x.jsonl"
+    f.write_text('{"format": "something-else"}\n')
+    with pytest.raises(TraceError, match="not a pfhost trace"):
+        read_trace(f)
+    f.write_text('{"format": "pfhost-trace", "version": 1, "spec_version": 0}\n')
+    with pytest.raises(TraceError, match="spec version 0"):
+        read_trace(f)
+    f.write_text("not json\n")
+    with pytest.raises(TraceError, match="not JSON"):
+        read_trace(f)
+    with pytest.raises(TraceError, match="no such trace file"):
+        read_trace(tmp_path / "missing.jsonl")
+
+
+def test_bench_model_prints_both_figures() -> None:
+    p = run("bench", "model", "--n", "256", "--repeat", "1", "--json")
+    row = json.loads(p.stdout.strip().splitlines()[-1])["rows"][0]
+    assert row["n"] == 256 and row["k"] == 8 and row["model_us"] > 0 and row["plain_numpy_us"] > 0
+
+
+def test_model_backend_counts_sum_to_n() -> None:
+    sc = get_scenario("paper-2d").replace(steps=5)
+    be = ModelBackend(sc, 3)
+    be.start(0, 0)
+    from pfhost.model import Measurement
+    for _ in range(5):
+        r = be.step(Measurement(0b1001, 0, 0, 100))
+        assert sum(r.counts) == 256

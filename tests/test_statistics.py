@@ -1,0 +1,51 @@
+"""Statistical tests over 50 fixed seeds of paper-2d (deterministic: every RNG is seeded)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pfhost.backends import ModelBackend, ReferenceBackend
+from pfhost.run import run_closed_loop
+from pfhost.stats import mann_whitney_p
+from pfhost.world import get_scenario
+
+SEEDS = range(1, 51)
+SC = get_scenario("paper-2d")
+
+
+@pytest.fixture(scope="module")
+def finals() -> dict[str, np.ndarray]:
+    out: dict[str, list[float]] = {"model": [], "modified": [], "standard": []}
+    for s in SEEDS:
+        out["model"].append(run_closed_loop(ModelBackend(SC, s), SC, s).final_error)
+        out["modified"].append(run_closed_loop(ReferenceBackend(SC, s), SC, s).final_error)
+        out["standard"].append(run_closed_loop(ReferenceBackend(SC, s, k=1), SC, s).final_error)
+    return {k: np.array(v) for k, v in out.items()}
+
+
+def test_float_reference_localizes_in_90_percent(finals: dict[str, np.ndarray]) -> None:
+    rate = (finals["modified"] < SC.localized_below).mean()
+    assert rate >= 0.9, f"float modified SIR localized {rate:.0%} of 50 runs"
+
+
+def test_fixed_point_model_localizes_in_90_percent(finals: dict[str, np.ndarray]) -> None:
+    rate = (finals["model"] < SC.localized_below).mean()
+    assert rate >= 0.9, f"fixed-point model localized {rate:.0%} of 50 runs"
+
+
+def test_fixed_point_median_error_within_125_percent_of_float(finals: dict[str, np.ndarray]) -> None:
+    fixed, flt = np.median(finals["model"]), np.median(finals["modified"])
+    assert fixed <= 1.25 * flt, f"median final error: fixed {fixed:.3f}, float {flt:.3f}"
+
+
+def test_standard_and_modified_sir_do_not_differ(finals: dict[str, np.ndarray]) -> None:
+    p = mann_whitney_p(finals["standard"], finals["modified"])
+    assert p > 0.05, (f"standard vs modified SIR final errors differ (Mann-Whitney p = {p:.3f}; medians "
+                      f"{np.median(finals['standard']):.3f}, {np.median(finals['modified']):.3f})")
+
+
+def test_mann_whitney_detects_a_real_difference() -> None:
+    rng = np.random.default_rng(0)
+    a = rng.normal(0.0, 1.0, 50)
+    assert mann_whitney_p(a, a + 1.5) < 1e-6
+    assert mann_whitney_p(a, rng.permutation(a)) > 0.9
