@@ -246,7 +246,9 @@ def test_lfsr_words_match_the_bit_serial_register() -> None:
 
 
 def test_lfsr_seed_zero_does_not_lock_up() -> None:
-    assert lfsr.seed_state(0) == 1
+    assert lfsr.seed_state(0) == 0x9E3779B9
+    assert lfsr.seed_state(0x9E3779B9) == 1                # the one seed that would load 0
+    assert lfsr.ParallelLFSR(8, 0x9E3779B9).draws(4).any()
     assert lfsr.ParallelLFSR(8, 0).draws(4).any()
 
 

@@ -6,7 +6,7 @@ advanced by S = 16*K bits per *draw*.  Draw d gives sub-filter k the 16-bit
 word made of sequence bits [16k, 16k + 16) of that draw, first bit in the LSB.
 
 The bit sequence b[n] obeys b[n] = b[n-32] ^ b[n-31] ^ b[n-30] ^ b[n-10];
-b[0..31] are the seed's bits 0..31.  The first draw uses b[32..32+S).
+b[0..31] are the bits 0..31 of the loaded state (spec 4.3).  The first draw uses b[32..32+S).
 
 The model computes every output bit as the parity of (mask & state), where
 mask is that bit's linear dependence on the 32-bit state window: the same
@@ -22,12 +22,13 @@ LFSR_W = 32
 # Exponents of the characteristic polynomial below x^32 (x^32 + x^22 + x^2 + x + 1).
 LFSR_POLY_TAPS = (22, 2, 1, 0)
 WORD_W = 16
+SEED_XOR = 0x9E3779B9          # spreads small seeds (1, 2, 3 ...) over the register
 SEED_ZERO_REPLACEMENT = 1
 
 
 def seed_state(seed: int) -> int:
-    """The 32-bit state a seed loads: its low 32 bits, with 0 (the lock-up state) replaced by 1."""
-    s = int(seed) & 0xFFFFFFFF
+    """The 32-bit state a seed loads: (seed XOR 0x9E3779B9), with 0 (the lock-up state) replaced by 1."""
+    s = (int(seed) ^ SEED_XOR) & 0xFFFFFFFF
     return s if s else SEED_ZERO_REPLACEMENT
 
 
