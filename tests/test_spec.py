@@ -295,3 +295,48 @@ def test_first_iteration_spreads_around_the_pose() -> None:
     assert int(out.counts.sum()) == 256
     for j in range(8):
         assert sorted(out.wseq[j].tolist()) == list(range(32))
+
+
+# ------------------------------------------- docs/spec.md worked examples ---
+# These pin the numbers printed in docs/spec.md so that the document and the
+# model cannot drift apart; each is also cross-checked by an independent route.
+
+def test_spec_lfsr_worked_example() -> None:
+    g = lfsr.ParallelLFSR(1, 1)
+    assert lfsr.seed_state(1) == 0x9E3779B8
+    words = [int(v) for v in g.draws(4)[:, 0]]
+    assert words == [0xD172, 0xE5E4, 0x8E00, 0xF057] and g.state == 0xF0578E00
+    bits = lfsr.reference_bits(0x9E3779B8, 64)              # bit-serial register
+    assert words == [sum(bits[16 * d + i] << i for i in range(16)) for d in range(4)]
+
+
+def test_spec_iteration_worked_example() -> None:
+    st = md.Settings(15123, 65535, 128, 12288, 1)
+    bank = md.FilterBank(16, 2, st)
+    bank.start(4864, -512)
+    o = bank.step(md.Measurement(0x14, 4864, -512, 0))
+    assert o.particles[0].tolist() == [[10336, -2768], [4864, -5984], [7984, -4496], [736, 5248],
+                                       [1120, -2720], [10576, 400], [7360, -3008], [2608, -2240]]
+    assert o.particles[1].tolist() == [[3520, -1808], [9040, -1280], [3136, -224], [3664, 688],
+                                       [6736, 64], [10240, -6224], [448, 5440], [832, 1696]]
+    assert o.sectors.tolist() == [[7, 6, 6, 2, 4, 0, 7, 4], [4, 7, 3, 3, 0, 6, 2, 3]]
+    # z = 0x14: photodiodes 2 and 4 read 1, so exactly the particles in sectors 2 and 4 get W1.
+    assert (o.weights == np.where((o.sectors == 2) | (o.sectors == 4), 65535, 15123)).all()
+    assert o.ind_r.tolist() == [[0, 3, 3, 4, 4, 5, 7, 7], [0, 0, 1, 3, 5, 6, 6, 7]]
+    for j in range(2):   # resampling cross-checked against the literal Algorithm 4
+        u0 = int(lfsr.ParallelLFSR(2, 1).draws(9)[8, j])
+        r4, d4 = md.systematic_resample_alg4(o.weights[j].tolist(), u0)
+        assert o.ind_r[j].tolist() == r4 and [v for v in o.ind_d[j].tolist() if v >= 0] == d4
+    assert o.wseq.tolist() == [[0, 3, 1, 4, 2, 5, 7, 6], [0, 2, 1, 3, 5, 6, 4, 7]]
+    assert (o.est_x, o.est_y, o.max_sector) == (5200, -1076, 3)
+    assert o.est_x == int(o.particles[..., 0].sum()) >> 4
+    assert o.counts.tolist() == [2, 0, 2, 3, 3, 0, 3, 3]
+    o2 = bank.step(md.Measurement(0x04, 4901, -423, 768))
+    assert (o2.est_x, o2.est_y, o2.max_sector, o2.counts.tolist()) == (3857, 36, 1, [0, 6, 0, 6, 0, 2, 2, 0])
+
+
+def test_spec_sector_and_cordic_examples() -> None:
+    assert int(md.sector_index(np.array(700), np.array(-2100), 1000, -2000, 1024)) == 2
+    assert [int(atan2_bau(dy, dx)) for dx, dy in [(128, 128), (-300, -100), (5, -2000), (-1, 0), (0, 0)]] == \
+        [512, 2258, 3074, 2048, 0]
+    assert fx.weight_values(0.8, 0.8) == (29127, 65535) and fx.weight_values(0.8, 0.4) == (7710, 65535)
