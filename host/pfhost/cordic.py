@@ -43,13 +43,13 @@ def atan2_bau(dy: np.ndarray | int, dx: np.ndarray | int) -> np.ndarray:
     x = np.where(left, -x, x)
     y = np.where(left, -y, y)
     z = np.where(left, HALF_TURN16, 0).astype(np.int64)
-    # Stages 1..14: drive y to zero; arithmetic (floor) shifts.
+    # Stages 1..14: drive y to zero; arithmetic (floor) shifts.  d = +1 where y >= 0, else -1.
     for i in range(CORDIC_ITER):
-        up = y >= 0
+        d = 1 - ((y < 0).astype(np.int64) << 1)
         xs = x >> i
-        ys = y >> i
-        x, y = np.where(up, x + ys, x - ys), np.where(up, y - xs, y + xs)
-        z = np.where(up, z + ATAN_TABLE[i], z - ATAN_TABLE[i])
+        x = x + d * (y >> i)
+        y = y - d * xs
+        z = z + d * ATAN_TABLE[i]
     z &= (1 << Z_W) - 1
     theta = ((z + (1 << 3)) >> 4) & ANGLE_MASK
     return np.where((dx == 0) & (dy == 0), 0, theta)

@@ -253,6 +253,7 @@ class FilterBank:
         self.init_pose = (0, 0)
         self.started = False
         self.iteration = 0
+        self.rows = np.arange(k, dtype=np.int64)[:, None]
 
     def configure(self, settings: Settings) -> None:
         self.settings = settings
@@ -279,7 +280,7 @@ class FilterBank:
             scale = st.init_spread
             wseq = np.tile(np.arange(m, dtype=np.int64), (k, 1))
         else:                                    # read at IndR (Rep register = same value), route
-            src = np.take_along_axis(self.mem, self.ind_r[:, :, None], axis=1)
+            src = self.mem[self.rows, self.ind_r]
             src = route(src)
             in_x, in_y = src[:, :, 0], src[:, :, 1]
             scale = st.noise
@@ -287,13 +288,14 @@ class FilterBank:
         x, y = sample(in_x, in_y, words, scale)
         sec = sector_index(x, y, meas.ugv_x, meas.ugv_y, meas.heading)
         w = weight(sec, meas.z, st.w0, st.w1)
-        mem = np.zeros_like(self.mem)
-        wmem = np.zeros((k, m), dtype=np.int64)
-        smem = np.zeros((k, m), dtype=np.int64)
-        np.put_along_axis(mem[:, :, 0], wseq, x, axis=1)
-        np.put_along_axis(mem[:, :, 1], wseq, y, axis=1)
-        np.put_along_axis(wmem, wseq, w, axis=1)
-        np.put_along_axis(smem, wseq, sec, axis=1)
+        rows = self.rows
+        mem = np.empty_like(self.mem)
+        wmem = np.empty((k, m), dtype=np.int64)
+        smem = np.empty((k, m), dtype=np.int64)
+        mem[rows, wseq, 0] = x                   # every address written once: wseq is a permutation
+        mem[rows, wseq, 1] = y
+        wmem[rows, wseq] = w
+        smem[rows, wseq] = sec
         sub_counts = population(sec)
         counts, max_sec = sector_check(sub_counts)
         ex, ey = mean_estimate(x, y)
