@@ -1,0 +1,37 @@
+// Simple dual-port RAM: one write port, one registered read port.
+// Written in the pattern synthesis maps to block RAM (or LUT RAM when small).
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module pf_ram_dp #(
+    parameter W  = 16,          // data width
+    parameter D  = 32,          // depth
+    parameter AW = $clog2(D)    // address width
+) (
+    input  wire          clk,
+    input  wire          we,
+    input  wire [AW-1:0] waddr,
+    input  wire [W-1:0]  wdata,
+    input  wire          re,
+    input  wire [AW-1:0] raddr,
+    output reg  [W-1:0]  rdata
+);
+
+    reg [W-1:0] mem [0:D-1];
+
+    always @(posedge clk) begin
+        if (we) begin
+            mem[waddr] <= wdata;
+        end
+    end
+
+    always @(posedge clk) begin
+        if (re) begin
+            rdata <= mem[raddr];
+        end
+    end
+
+endmodule
+
+`resetall

@@ -1,0 +1,24 @@
+"""Helpers shared by the cocotb testbenches."""
+from __future__ import annotations
+
+import cocotb
+from cocotb.clock import Clock
+from cocotb.triggers import RisingEdge
+
+
+async def start_clock_and_reset(dut, inputs: dict[str, int] | None = None, rst_cycles: int = 3) -> None:
+    """Drive `inputs` (name: value; every other input the caller uses must be in it), start a
+    10 ns clock on dut.clk and hold the synchronous active-high reset dut.rst for rst_cycles."""
+    for name, v in (inputs or {}).items():
+        getattr(dut, name).value = v
+    cocotb.start_soon(Clock(dut.clk, 10, unit="ns").start())
+    dut.rst.value = 1
+    for _ in range(rst_cycles):
+        await RisingEdge(dut.clk)
+    dut.rst.value = 0
+    await RisingEdge(dut.clk)
+
+
+def to_signed(v: int, width: int) -> int:
+    v &= (1 << width) - 1
+    return v - (1 << width) if v >> (width - 1) else v

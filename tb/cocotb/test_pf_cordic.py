@@ -1,0 +1,92 @@
+"""pf_cordic against pfhost.cordic.atan2_bau, bit for bit, one sample per clock."""
+from __future__ import annotations
+
+import math
+
+import cocotb
+import numpy as np
+from cocotb.triggers import RisingEdge, ReadOnly
+
+from pfhost.cordic import atan2_bau
+from tbutil import start_clock_and_reset
+
+LATENCY = 16   # cycles from in_valid high to out_valid high
+IDLE = {"in_valid": 0, "in_dx": 0, "in_dy": 0, "in_tag": 0}
+
+
+def corner_vectors() -> list[tuple[int, int]]:
+    v = [(0, 0), (1, 0), (-1, 0), (0, 1), (0, -1), (65535, 65535), (-65535, -65535), (65535, -65535),
+         (-65535, 65535), (65535, 0), (-65535, 0), (0, 65535), (0, -65535), (-65535, -1), (-65535, 1)]
+    for mag in (1, 2, 3, 7, 128, 1000, 65535):
+        for octant in range(8):
+            a = octant * math.pi / 4
+            v.append((round(mag * math.cos(a)), round(mag * math.sin(a))))
+            for eps in (-1, 1):
+                v.append((round(mag * math.cos(a)) + eps, round(mag * math.sin(a)) - eps))
+    return [(max(-65535, min(65535, x)), max(-65535, min(65535, y))) for x, y in v]
+
+
+async def stream(dut, vecs: list[tuple[int, int]]) -> None:
+    """Feed one vector per clock, collect the outputs, compare with the model."""
+    dx = np.array([a for a, _ in vecs])
+    dy = np.array([b for _, b in vecs])
+    want = atan2_bau(dy, dx)
+    got: list[tuple[int, int]] = []
+
+    async def collect() -> None:
+        while len(got) < len(vecs):
+            await RisingEdge(dut.clk)
+            await ReadOnly()
+            if int(dut.out_valid.value):
+                got.append((int(dut.out_tag.value), int(dut.out_theta.value)))
+
+    task = cocotb.start_soon(collect())
+    for i, (a, b) in enumerate(vecs):
+        dut.in_valid.value = 1
+        dut.in_dx.value = a & 0x1FFFF
+        dut.in_dy.value = b & 0x1FFFF
+        dut.in_tag.value = i & 0xFFFF
+        await RisingEdge(dut.clk)
+    dut.in_valid.value = 0
+    await task
+    for i, (tag, th) in enumerate(got):
+        assert tag == i & 0xFFFF, f"sample {i}: tag {tag} out of order"
+        assert th == int(want[i]), f"first divergence at sample {i}: dx={vecs[i][0]} dy={vecs[i][1]} expected {int(want[i])} got {th}"
+
+
+@cocotb.test()
+async def corners(dut) -> None:
+    """Every octant boundary at several magnitudes, the origin, the extremes."""
+    await start_clock_and_reset(dut, IDLE)
+    await stream(dut, corner_vectors())
+
+
+@cocotb.test()
+async def random_vectors(dut) -> None:
+    """4000 random vectors: full range, and near the UGV."""
+    await start_clock_and_reset(dut, IDLE)
+    rng = np.random.default_rng(11)
+    big = rng.integers(-65535, 65536, size=(2000, 2))
+    small = rng.integers(-300, 301, size=(2000, 2))
+    await stream(dut, [(int(a), int(b)) for a, b in np.concatenate([big, small])])
+
+
+@cocotb.test()
+async def latency_is_16(dut) -> None:
+    await start_clock_and_reset(dut, IDLE)
+    dut.in_valid.value = 1
+    dut.in_dx.value = 128
+    dut.in_dy.value = 128
+    dut.in_tag.value = 0
+    await RisingEdge(dut.clk)          # in_valid sampled: the end of cycle 0
+    dut.in_valid.value = 0
+    n = 1
+    while True:
+        await RisingEdge(dut.clk)
+        await ReadOnly()
+        n += 1
+        if int(dut.out_valid.value):
+            break
+        assert n < 40
+    assert n == LATENCY, f"latency {n}"
+    assert int(dut.out_theta.value) == 512
