@@ -8,3 +8,8 @@ from rtl import run_cocotb
 
 def test_pf_cordic() -> None:
     run_cocotb("pf_cordic", "test_pf_cordic", {"TAG_W": 16})
+
+
+@pytest.mark.parametrize("k", [1, 8, 64])
+def test_pf_lfsr(k: int) -> None:
+    run_cocotb("pf_lfsr", "test_pf_lfsr", {"K": k})

@@ -340,3 +340,11 @@ def test_spec_sector_and_cordic_examples() -> None:
     assert [int(atan2_bau(dy, dx)) for dx, dy in [(128, 128), (-300, -100), (5, -2000), (-1, 0), (0, 0)]] == \
         [512, 2258, 3074, 2048, 0]
     assert fx.weight_values(0.8, 0.8) == (29127, 65535) and fx.weight_values(0.8, 0.4) == (7710, 65535)
+
+
+def test_lfsr_jump_matches_stepping_and_the_period() -> None:
+    s = lfsr.seed_state(3)
+    bits = lfsr.reference_bits(s, 1000)
+    assert lfsr.jump(s, 1000) == sum(b << i for i, b in enumerate(bits[-32:]))
+    assert lfsr.jump(s, lfsr.PERIOD) == s                  # the full period returns to the start
+    assert lfsr.jump(s, lfsr.PERIOD // 3) != s             # and no proper divisor does

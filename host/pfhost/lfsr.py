@@ -56,12 +56,12 @@ def _masks(nbits: int) -> np.ndarray:
 
 def advance_bits(state: int, nbits: int) -> tuple[np.ndarray, int]:
     """The next nbits sequence bits after the window `state`, and the window after them."""
-    if nbits < LFSR_W:
-        raise ValueError("draw blocks must be at least 32 bits")
     masks = _masks(nbits)
     bits = (np.bitwise_count(masks & np.uint64(state)) & 1).astype(np.uint8)
-    tail = bits[-LFSR_W:]
-    new_state = int(np.dot(tail.astype(np.uint64), (np.uint64(1) << np.arange(LFSR_W, dtype=np.uint64))))
+    # The new window is the last 32 bits of (old window, new bits).
+    tail = np.concatenate([(np.uint64(state) >> np.arange(LFSR_W, dtype=np.uint64)) & np.uint64(1),
+                           bits.astype(np.uint64)])[-LFSR_W:]
+    new_state = int(np.dot(tail, (np.uint64(1) << np.arange(LFSR_W, dtype=np.uint64))))
     return bits, new_state
 
 
@@ -126,3 +126,35 @@ def is_primitive(p: int, deg: int, factors: tuple[int, ...]) -> bool:
 # 2^32 - 1 = 3 * 5 * 17 * 257 * 65537
 PERIOD_FACTORS = (3, 5, 17, 257, 65537)
 PERIOD = (1 << LFSR_W) - 1
+
+
+_TAP_MASK = (1 << 0) | (1 << 1) | (1 << 2) | (1 << 22)   # b[n-32], b[n-31], b[n-30], b[n-10]
+
+
+def _step1(w: int) -> int:
+    """The 32-bit window after one more bit: shift right, the new bit into bit 31."""
+    return (w >> 1) | ((bin(w & _TAP_MASK).count("1") & 1) << 31)
+
+
+def _apply(cols: list[int], v: int) -> int:
+    r = 0
+    i = 0
+    while v:
+        if v & 1:
+            r ^= cols[i]
+        v >>= 1
+        i += 1
+    return r
+
+
+def jump(state: int, nbits: int) -> int:
+    """The window after `nbits` more sequence bits (nbits may be huge: GF(2) matrix power)."""
+    nbits %= PERIOD
+    cols = [_step1(1 << i) for i in range(LFSR_W)]       # the one-bit step as matrix columns
+    result = state
+    while nbits:
+        if nbits & 1:
+            result = _apply(cols, result)
+        cols = [_apply(cols, c) for c in cols]           # square
+        nbits >>= 1
+    return result
