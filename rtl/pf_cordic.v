@@ -51,82 +51,82 @@ module pf_cordic #(
         end
     endfunction
 
-    // Stage s holds the values after s steps (stage 0: after the quadrant step),
-    // packed into one vector per quantity: slice s is x_p[s*W +: W].
-    reg [W*(NIT+1)-1:0]     x_p;
-    reg [W*(NIT+1)-1:0]     y_p;
-    reg [16*(NIT+1)-1:0]    z_p;
-    reg [NIT:0]             v_p;
-    reg [NIT:0]             zero_p;
-    reg [TAG_W*(NIT+1)-1:0] tag_p;
+    // Stage s holds the values after s steps (stage 0: after the quadrant step).
+    wire [W-1:0]     x_w    [0:NIT];
+    wire [W-1:0]     y_w    [0:NIT];
+    wire [15:0]      z_w    [0:NIT];
+    wire             v_w    [0:NIT];
+    wire             zero_w [0:NIT];
+    wire [TAG_W-1:0] tag_w  [0:NIT];
 
     wire signed [W-1:0] dx_w = {{(W-17-GUARD){in_dx[16]}}, in_dx, {GUARD{1'b0}}};
     wire signed [W-1:0] dy_w = {{(W-17-GUARD){in_dy[16]}}, in_dy, {GUARD{1'b0}}};
     wire                left = in_dx[16];
 
-    // Next-stage values, combinational.
-    reg [W*(NIT+1)-1:0]     x_n;
-    reg [W*(NIT+1)-1:0]     y_n;
-    reg [16*(NIT+1)-1:0]    z_n;
-    reg signed [W-1:0]      xc;
-    reg signed [W-1:0]      yc;
-    reg signed [W-1:0]      xs;
-    reg signed [W-1:0]      ys;
-    reg                     up;
-    integer                 s;
-
-    always @* begin
-        // Stage 0: rotate the left half-plane by a half turn so that x >= 0.
-        x_n = {W*(NIT+1){1'b0}};
-        y_n = {W*(NIT+1){1'b0}};
-        z_n = {16*(NIT+1){1'b0}};
-        xc  = {W{1'b0}};
-        yc  = {W{1'b0}};
-        xs  = {W{1'b0}};
-        ys  = {W{1'b0}};
-        up  = 1'b0;
-        x_n[0 +: W]  = left ? -dx_w : dx_w;
-        y_n[0 +: W]  = left ? -dy_w : dy_w;
-        z_n[0 +: 16] = left ? 16'h8000 : 16'h0000;
-        // Stages 1..NIT: drive y to zero, arithmetic shifts.
-        for (s = 0; s < NIT; s = s + 1) begin
-            xc = x_p[s*W +: W];
-            yc = y_p[s*W +: W];
-            up = ~yc[W-1];                                  // y >= 0: rotate clockwise
-            xs = xc >>> s;
-            ys = yc >>> s;
-            x_n[(s+1)*W +: W]   = up ? xc + ys : xc - ys;
-            y_n[(s+1)*W +: W]   = up ? yc - xs : yc + xs;
-            z_n[(s+1)*16 +: 16] = up ? z_p[s*16 +: 16] + atan_bau(s) : z_p[s*16 +: 16] - atan_bau(s);
-        end
-    end
-
+    // Stage 0: rotate the left half-plane by a half turn so that x >= 0.
+    reg [W-1:0]     x0_q, y0_q;
+    reg [15:0]      z0_q;
+    reg             v0_q, zero0_q;
+    reg [TAG_W-1:0] tag0_q;
     always @(posedge clk) begin
-        x_p    <= x_n;
-        y_p    <= y_n;
-        z_p    <= z_n;
-        zero_p <= {zero_p[NIT-1:0], (in_dx == 17'd0) && (in_dy == 17'd0)};
-        tag_p  <= {tag_p[TAG_W*NIT-1:0], in_tag};
-        if (rst) begin
-            v_p <= {(NIT+1){1'b0}};
-        end else begin
-            v_p <= {v_p[NIT-1:0], in_valid};
-        end
+        x0_q    <= left ? -dx_w : dx_w;
+        y0_q    <= left ? -dy_w : dy_w;
+        z0_q    <= left ? 16'h8000 : 16'h0000;
+        zero0_q <= (in_dx == 17'd0) && (in_dy == 17'd0);
+        tag0_q  <= in_tag;
+        v0_q    <= rst ? 1'b0 : in_valid;
     end
+    assign x_w[0]    = x0_q;
+    assign y_w[0]    = y0_q;
+    assign z_w[0]    = z0_q;
+    assign v_w[0]    = v0_q;
+    assign zero_w[0] = zero0_q;
+    assign tag_w[0]  = tag0_q;
+
+    // Stages 1..NIT: drive y to zero; arithmetic shifts by the stage number.
+    genvar s;
+    generate
+        for (s = 0; s < NIT; s = s + 1) begin : g_stage
+            wire signed [W-1:0] xc = x_w[s];
+            wire signed [W-1:0] yc = y_w[s];
+            wire                up = ~yc[W-1];              // y >= 0: rotate clockwise
+            wire signed [W-1:0] xs = xc >>> s;
+            wire signed [W-1:0] ys = yc >>> s;
+            wire [15:0]         a  = atan_bau(s);
+            reg  [W-1:0]        x_q, y_q;
+            reg  [15:0]         z_q;
+            reg                 v_q, zero_q;
+            reg  [TAG_W-1:0]    tag_q;
+            always @(posedge clk) begin
+                x_q    <= up ? xc + ys : xc - ys;
+                y_q    <= up ? yc - xs : yc + xs;
+                z_q    <= up ? z_w[s] + a : z_w[s] - a;
+                zero_q <= zero_w[s];
+                tag_q  <= tag_w[s];
+                v_q    <= rst ? 1'b0 : v_w[s];
+            end
+            assign x_w[s+1]    = x_q;
+            assign y_w[s+1]    = y_q;
+            assign z_w[s+1]    = z_q;
+            assign v_w[s+1]    = v_q;
+            assign zero_w[s+1] = zero_q;
+            assign tag_w[s+1]  = tag_q;
+        end
+    endgenerate
 
     // Round to nearest 12-bit BAU: the 4 fraction bits are dropped on purpose.
     /* verilator lint_off UNUSEDSIGNAL */
-    wire [15:0] z_round = z_p[NIT*16 +: 16] + 16'd8;
+    wire [15:0] z_round = z_w[NIT] + 16'd8;
     /* verilator lint_on UNUSEDSIGNAL */
 
     always @(posedge clk) begin
         if (rst) begin
             out_valid <= 1'b0;
         end else begin
-            out_valid <= v_p[NIT];
+            out_valid <= v_w[NIT];
         end
-        out_theta <= zero_p[NIT] ? 12'd0 : z_round[15:4];
-        out_tag   <= tag_p[NIT*TAG_W +: TAG_W];
+        out_theta <= zero_w[NIT] ? 12'd0 : z_round[15:4];
+        out_tag   <= tag_w[NIT];
     end
 
 endmodule

@@ -29,22 +29,26 @@ module pf_lfsr #(
         end
     endgenerate
 
-    reg  [31:0]    state;
-    reg  [31:0]    win;      // window b[n-32..n-1], bit 0 the oldest
-    reg  [S-1:0]   bits;
-    reg            fb;
-    wire [31:0]    seeded = seed ^ SEED_XOR;
-    integer        i;
+    // The XOR network: the shift register unrolled S times.  seq[0..31] is the
+    // state window (bit 0 the oldest), seq[32 + m] the m-th new bit.  The
+    // nearest tap is 10 bits back, so 10 new bits depend only on bits already
+    // known and are computed together (fewer, wider steps for the simulator;
+    // the same XOR network for synthesis).
+    localparam SEQ_W = S + 32 + 10;
+
+    reg  [31:0]      state;
+    reg  [SEQ_W-1:0] seq;
+    wire [S-1:0]     bits = seq[32 +: S];
+    wire [31:0]      win  = seq[S +: 32];          // the window after this draw
+    wire [31:0]      seeded = seed ^ SEED_XOR;
+    integer          n;
 
     always @* begin
-        win  = state;
-        bits = {S{1'b0}};
-        fb   = 1'b0;
-        for (i = 0; i < S; i = i + 1) begin
-            // b[n] = b[n-32] ^ b[n-31] ^ b[n-30] ^ b[n-10]
-            fb      = win[0] ^ win[1] ^ win[2] ^ win[22];
-            bits[i] = fb;
-            win     = {fb, win[31:1]};
+        seq = {SEQ_W{1'b0}};
+        seq[31:0] = state;
+        for (n = 0; n < S; n = n + 10) begin
+            // b[n] = b[n-32] ^ b[n-31] ^ b[n-30] ^ b[n-10], ten at a time
+            seq[32 + n +: 10] = seq[n +: 10] ^ seq[n + 1 +: 10] ^ seq[n + 2 +: 10] ^ seq[n + 22 +: 10];
         end
     end
 

@@ -24,8 +24,9 @@ def rtl_sources() -> list[Path]:
 
 def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object] | None = None,
                tag: str = "", extra_env: Mapping[str, str] | None = None, testcase: str | None = None,
-               waves: bool = False) -> None:
-    """Build `toplevel` from rtl/*.v in its own folder and run tb/cocotb/<test_module>.py; fail on any failure."""
+               waves: bool = False, wrapper: str | None = None) -> None:
+    """Build `toplevel` from rtl/*.v (plus tb/cocotb/hdl/<wrapper>.v) in its own folder and run
+    tb/cocotb/<test_module>.py; fail on any failure."""
     if shutil.which("iverilog") is None:
         pytest.fail("iverilog is not installed: run 'make tools' (or apt-get install iverilog)")
     from cocotb_tools.runner import get_results, get_runner
@@ -34,7 +35,8 @@ def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object]
     name = tag or "_".join([toplevel] + [f"{k}{v}" for k, v in sorted(params.items())])
     build_dir = BUILD / name
     runner = get_runner("icarus")
-    runner.build(sources=rtl_sources(), hdl_toplevel=toplevel, parameters=params, build_dir=build_dir,
+    sources = rtl_sources() + ([TB / "hdl" / f"{wrapper}.v"] if wrapper else [])
+    runner.build(sources=sources, hdl_toplevel=toplevel, parameters=params, build_dir=build_dir,
                  timescale=("1ns", "1ps"), waves=waves, always=True,
                  build_args=["-g2005"])   # the RTL is Verilog-2005; the later flag wins over cocotb's -g2012
     env = dict(extra_env or {})

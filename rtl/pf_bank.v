@@ -1,0 +1,239 @@
+// The filter bank: K sub-filters of M = N/K particles in a ring, the parallel
+// LFSR, the sector check, the mean estimation block and the controller
+// (docs/spec.md, docs/architecture.md).
+//
+// Interface:
+//   settings  cfg_*: held stable by the owner while the bank runs
+//   start     pulse in IDLE: reload the LFSR from cfg_seed, arm initialisation at (start_x, start_y)
+//   step in   s_valid/s_ready: photodiode byte, UGV X, Y (Q8.7), heading (12-bit BAU)
+//   result    m_valid/m_ready: estimate, max sector, the 8 counts, cycles of the iteration
+//   debug     while idle: particle X, Y and weight of sub-filter dbg_k at dbg_addr, 2 cycles later
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module pf_bank #(
+    parameter N  = 256,
+    parameter K  = 8,
+    parameter M  = N / K,
+    parameter AW = $clog2(M),
+    parameter KW = (K > 1) ? $clog2(K) : 1
+) (
+    input  wire            clk,
+    input  wire            rst,
+    // run-time settings
+    input  wire [15:0]     cfg_w0,
+    input  wire [15:0]     cfg_w1,
+    input  wire [15:0]     cfg_noise,
+    input  wire [15:0]     cfg_init,
+    input  wire [31:0]     cfg_seed,
+    // start a run
+    input  wire            start,
+    input  wire [15:0]     start_x,
+    input  wire [15:0]     start_y,
+    output wire            start_ready,
+    output reg             started,
+    // step
+    input  wire            s_valid,
+    output wire            s_ready,
+    input  wire [7:0]      s_z,
+    input  wire [15:0]     s_x,
+    input  wire [15:0]     s_y,
+    input  wire [11:0]     s_heading,
+    // result
+    output reg             m_valid,
+    input  wire            m_ready,
+    output reg  [15:0]     m_est_x,
+    output reg  [15:0]     m_est_y,
+    output reg  [2:0]      m_max_sector,
+    output reg  [8*16-1:0] m_counts,
+    output reg  [15:0]     m_cycles,
+    // debug read of the memories while idle
+    input  wire [KW-1:0]   dbg_k,
+    input  wire [AW-1:0]   dbg_addr,
+    output reg  [15:0]     dbg_x,
+    output reg  [15:0]     dbg_y,
+    output reg  [15:0]     dbg_w
+);
+
+    // ------------------------------------------------------------ checks
+    generate
+        if (N < 8 || (N & (N - 1)) != 0) begin : g_bad_n
+            pf_bank_parameter_error_N_must_be_a_power_of_two u_err ();
+        end
+        if (K < 1 || K > 64 || (K & (K - 1)) != 0) begin : g_bad_k
+            pf_bank_parameter_error_K_must_be_a_power_of_two_1_to_64 u_err ();
+        end
+        if (M * K != N) begin : g_bad_nk
+            pf_bank_parameter_error_N_must_be_a_multiple_of_K u_err ();
+        end
+        if (M < 8 || M > 256) begin : g_bad_m
+            pf_bank_parameter_error_M_must_be_8_to_256 u_err ();
+        end
+    endgenerate
+
+    localparam CW = AW + 1;
+    localparam [AW:0] M_SLOTS = M[AW:0];
+
+    localparam [2:0] S_IDLE   = 3'd0,
+                     S_ISSUE  = 3'd1,
+                     S_WAIT_A = 3'd2,
+                     S_RESAMP = 3'd3,
+                     S_RESULT = 3'd4;
+
+    reg  [2:0]  state;
+    reg  [AW:0] slot;                       // 0..M: M slots, then the U0 draw
+    reg         init_flag;
+    reg  [15:0] init_x, init_y;
+    reg  [7:0]  z_q;
+    reg  [15:0] ugv_x_q, ugv_y_q;
+    reg  [11:0] heading_q;
+    reg  [15:0] cycles;
+    reg         u0_load;
+    reg         rs_start;
+    reg         have_mean, have_sect;
+
+    assign start_ready = (state == S_IDLE);
+    assign s_ready     = (state == S_IDLE) && started && !start;
+
+    wire        issue   = (state == S_ISSUE) && (slot < M_SLOTS);
+    wire        draw    = (state == S_ISSUE);           // M noise draws, then the U0 draw
+    wire        dbg_sel = (state == S_IDLE) || (state == S_RESULT);
+
+    // ------------------------------------------------------------ LFSR
+    wire [16*K-1:0] words;
+    pf_lfsr #(.K(K)) u_lfsr (
+        .clk(clk), .rst(rst), .load(start && state == S_IDLE), .seed(cfg_seed),
+        .draw(draw), .words(words));
+
+    // ------------------------------------------------------------ sub-filters
+    wire [K*16-1:0]     route_x, route_y;
+    wire [K*(AW+16)-1:0] sum_x, sum_y;
+    wire [K*8*CW-1:0]   counts;
+    wire [K-1:0]        imp_done, rs_done;
+    wire [K*16-1:0]     dx, dy, dw;
+
+    genvar k;
+    generate
+        for (k = 0; k < K; k = k + 1) begin : g_sf
+            localparam PREV = (k + K - 1) % K;
+            subfilter #(.M(M), .AW(AW)) u_sf (
+                .clk(clk), .rst(rst),
+                .a_valid(issue), .a_slot(slot[AW-1:0]), .a_last(slot == M_SLOTS - 1'b1),
+                .init(init_flag), .init_x(init_x), .init_y(init_y),
+                .scale(init_flag ? cfg_init : cfg_noise),
+                .word(words[16*k +: 16]), .u0_load(u0_load), .rs_start(rs_start),
+                .ugv_x(ugv_x_q), .ugv_y(ugv_y_q), .heading(heading_q), .z(z_q),
+                .w0(cfg_w0), .w1(cfg_w1),
+                .route_out_x(route_x[16*k +: 16]), .route_out_y(route_y[16*k +: 16]),
+                .route_in_x(route_x[16*PREV +: 16]), .route_in_y(route_y[16*PREV +: 16]),
+                .sum_x(sum_x[(AW+16)*k +: AW+16]), .sum_y(sum_y[(AW+16)*k +: AW+16]),
+                .counts(counts[8*CW*k +: 8*CW]),
+                .imp_done(imp_done[k]), .rs_done(rs_done[k]),
+                .dbg_sel(dbg_sel), .dbg_addr(dbg_addr),
+                .dbg_x(dx[16*k +: 16]), .dbg_y(dy[16*k +: 16]), .dbg_w(dw[16*k +: 16])
+            );
+        end
+    endgenerate
+
+    // ------------------------------------------------------------ mean and sector check
+    wire        mean_valid, sect_valid;
+    wire [15:0] mean_x, mean_y;
+    wire [127:0] sect_counts;
+    wire [2:0]  sect_max;
+    wire        a_done = &imp_done;             // the sub-filters run in lockstep
+
+    pf_mean #(.K(K), .M(M), .AW(AW)) u_mean (
+        .clk(clk), .rst(rst), .in_valid(a_done), .in_sum_x(sum_x), .in_sum_y(sum_y),
+        .out_valid(mean_valid), .out_x(mean_x), .out_y(mean_y));
+
+    pf_sector_check #(.K(K), .CW(CW)) u_sector (
+        .clk(clk), .rst(rst), .in_valid(a_done), .in_counts(counts),
+        .out_valid(sect_valid), .out_counts(sect_counts), .out_max(sect_max));
+
+    // ------------------------------------------------------------ controller
+    always @(posedge clk) begin
+        u0_load  <= (state == S_ISSUE) && (slot == M_SLOTS);   // the U0 word is out next cycle
+        rs_start <= 1'b0;
+        if (rst) begin
+            state     <= S_IDLE;
+            started   <= 1'b0;
+            init_flag <= 1'b0;
+            m_valid   <= 1'b0;
+            slot      <= {(AW+1){1'b0}};
+        end else begin
+            case (state)
+                S_IDLE: begin
+                    if (start) begin
+                        started   <= 1'b1;
+                        init_flag <= 1'b1;
+                        init_x    <= start_x;
+                        init_y    <= start_y;
+                    end else if (s_valid && s_ready) begin
+                        z_q       <= s_z;
+                        ugv_x_q   <= s_x;
+                        ugv_y_q   <= s_y;
+                        heading_q <= s_heading;
+                        slot      <= {(AW+1){1'b0}};
+                        cycles    <= 16'd1;
+                        have_mean <= 1'b0;
+                        have_sect <= 1'b0;
+                        state     <= S_ISSUE;
+                    end
+                end
+                S_ISSUE: begin
+                    cycles <= cycles + 1'b1;
+                    slot   <= slot + 1'b1;
+                    if (slot == M_SLOTS) begin
+                        state <= S_WAIT_A;
+                    end
+                end
+                S_WAIT_A: begin
+                    cycles <= cycles + 1'b1;
+                    if (a_done) begin
+                        rs_start <= 1'b1;
+                        state    <= S_RESAMP;
+                    end
+                end
+                S_RESAMP: begin
+                    cycles <= cycles + 1'b1;
+                    if (mean_valid) begin
+                        have_mean <= 1'b1;
+                        m_est_x   <= mean_x;
+                        m_est_y   <= mean_y;
+                    end
+                    if (sect_valid) begin
+                        have_sect    <= 1'b1;
+                        m_counts     <= sect_counts;
+                        m_max_sector <= sect_max;
+                    end
+                    if (&rs_done && !rs_start && have_mean && have_sect) begin
+                        m_valid   <= 1'b1;
+                        m_cycles  <= cycles;
+                        init_flag <= 1'b0;
+                        state     <= S_RESULT;
+                    end
+                end
+                S_RESULT: begin
+                    if (m_ready) begin
+                        m_valid <= 1'b0;
+                        state   <= S_IDLE;
+                    end
+                end
+                default: state <= S_IDLE;
+            endcase
+        end
+    end
+
+    // ------------------------------------------------------------ debug read
+    reg [KW-1:0] dbg_k_q;
+    always @(posedge clk) begin
+        dbg_k_q <= dbg_k;
+        dbg_x   <= dx[16*dbg_k_q +: 16];
+        dbg_y   <= dy[16*dbg_k_q +: 16];
+        dbg_w   <= dw[16*dbg_k_q +: 16];
+    end
+
+endmodule
+
+`resetall

@@ -1,0 +1,100 @@
+// Importance unit of one sub-filter (docs/spec.md sections 6, 7).
+//
+// Index generator: the particle's bearing from the UGV by the CORDIC, its
+// angle relative to the heading and its sector.  Weight computation: W1 if
+// the sector's photodiode reads 1, else W0 (0 becomes 1).  The weight is
+// written to the weight memory at the particle's address; an accumulator
+// sums the weights and the population block counts the particles per sector.
+//
+// Latency: in_valid in cycle A5 -> the weight is written at the end of A22.
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module pf_importance #(
+    parameter M  = 32,
+    parameter AW = $clog2(M)
+) (
+    input  wire               clk,
+    input  wire               rst,
+    input  wire               clear,        // start of an iteration: counts and sum to 0
+    // sampled particle
+    input  wire               in_valid,
+    input  wire               in_last,
+    input  wire [15:0]        in_x,
+    input  wire [15:0]        in_y,
+    input  wire [AW-1:0]      in_waddr,
+    // the step's measurement and the weight values
+    input  wire [15:0]        ugv_x,
+    input  wire [15:0]        ugv_y,
+    input  wire [11:0]        heading,
+    input  wire [7:0]         z,
+    input  wire [15:0]        w0,
+    input  wire [15:0]        w1,
+    // weight memory write port
+    output reg                w_we,
+    output reg  [AW-1:0]      w_waddr,
+    output reg  [15:0]        w_wdata,
+    // results of the iteration
+    output reg  [AW+15:0]     sum_w,
+    output reg  [8*(AW+1)-1:0] counts,      // sector j in counts[j*(AW+1) +: AW+1]
+    output reg                done          // one-cycle pulse after the last particle
+);
+
+    localparam CW = AW + 1;
+
+    // Index generator: bearing of the particle from the UGV.
+    wire [16:0] dx = {in_x[15], in_x} - {ugv_x[15], ugv_x};
+    wire [16:0] dy = {in_y[15], in_y} - {ugv_y[15], ugv_y};
+
+    wire          c_valid;
+    wire [11:0]   c_theta;
+    wire [AW:0]   c_tag;
+    pf_cordic #(.TAG_W(AW + 1)) u_cordic (
+        .clk       (clk),
+        .rst       (rst),
+        .in_valid  (in_valid),
+        .in_dx     (dx),
+        .in_dy     (dy),
+        .in_tag    ({in_last, in_waddr}),
+        .out_valid (c_valid),
+        .out_theta (c_theta),
+        .out_tag   (c_tag)
+    );
+
+    // Sector relative to the heading, counter-clockwise: the top 3 bits.
+    // Only the top 3 bits of the relative angle select the sector.
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [11:0] rel    = c_theta - heading;
+    /* verilator lint_on UNUSEDSIGNAL */
+    wire [2:0]  sector = rel[11:9];
+    wire [15:0] w_raw  = z[sector] ? w1 : w0;
+    wire [15:0] w      = (w_raw == 16'd0) ? 16'd1 : w_raw;
+
+    integer j;
+    always @(posedge clk) begin
+        if (rst) begin
+            w_we <= 1'b0;
+            done <= 1'b0;
+        end else begin
+            w_we <= c_valid;
+            done <= c_valid && c_tag[AW];
+        end
+        w_waddr <= c_tag[AW-1:0];
+        w_wdata <= w;
+        if (rst || clear) begin
+            sum_w  <= {(AW+16){1'b0}};
+            counts <= {(8*CW){1'b0}};
+        end else if (c_valid) begin
+            sum_w <= sum_w + {{AW{1'b0}}, w};
+            for (j = 0; j < 8; j = j + 1) begin
+                if (sector == j[2:0]) begin
+                    counts[j*CW +: CW] <= counts[j*CW +: CW] + 1'b1;
+                end
+            end
+        end
+    end
+
+endmodule
+
+`resetall

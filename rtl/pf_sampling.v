@@ -1,0 +1,249 @@
+// Sampling and routing unit of one sub-filter (docs/spec.md sections 5, 9, 10, 11).
+//
+// One dual-port particle RAM of depth M holds X and Y.  Slot i of an iteration
+// reads IndR[i] (the Rep register serves repeated addresses), takes the first
+// Q = M/2 particles from the previous sub-filter in the ring (Sel Route) or the
+// start pose on the first iteration (Sel Int), adds the process noise, saturates
+// and writes the result at the write sequence: IndR[i], or the next IndD entry
+// when Rep is high.  It also accumulates the positions for the mean.
+//
+// Pipeline, one slot per clock (A0 = the cycle a_valid is high):
+//   A0  IndR RAM read at the slot
+//   A1  particle RAM read at IndR[i], IndD RAM read at the discard pointer, Rep
+//   A2  source = RAM or Rep register; routing and initialisation muxes; write address
+//   A3  noise products
+//   A4  sum and saturation
+//   A5  particle written, out_valid, position sums
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module pf_sampling #(
+    parameter M  = 32,
+    parameter AW = $clog2(M)
+) (
+    input  wire              clk,
+    input  wire              rst,
+    // slot issue (A0)
+    input  wire              a_valid,
+    input  wire [AW-1:0]     a_slot,
+    input  wire              a_last,
+    input  wire              init,          // Sel Int: this iteration starts from the pose
+    input  wire [15:0]       init_x,
+    input  wire [15:0]       init_y,
+    input  wire [15:0]       scale,         // noise scale of this iteration
+    input  wire [15:0]       word,          // this sub-filter's LFSR word, drawn at A0, valid at A1
+    // IndR / IndD memories of the resampling unit
+    output wire [AW-1:0]     ir_raddr,
+    input  wire [AW-1:0]     ir_rdata,
+    output wire [AW-1:0]     id_raddr,
+    input  wire [AW-1:0]     id_rdata,
+    // ring routing: this sub-filter's source particle out, the previous one's in (A2)
+    output wire [15:0]       route_out_x,
+    output wire [15:0]       route_out_y,
+    input  wire [15:0]       route_in_x,
+    input  wire [15:0]       route_in_y,
+    // sampled particle (A5)
+    output reg               out_valid,
+    output reg               out_last,
+    output reg  [15:0]       out_x,
+    output reg  [15:0]       out_y,
+    output reg  [AW-1:0]     out_waddr,
+    // position sums of this iteration, cleared at slot 0
+    output reg  [AW+15:0]    sum_x,
+    output reg  [AW+15:0]    sum_y,
+    // debug read of the particle memory while the bank is idle
+    input  wire              dbg_sel,
+    input  wire [AW-1:0]     dbg_addr,
+    output wire [15:0]       dbg_x,
+    output wire [15:0]       dbg_y
+);
+
+    generate
+        if (M < 8 || M > 256 || (M & (M - 1)) != 0) begin : g_bad_m
+            pf_sampling_parameter_error_M_must_be_a_power_of_two_8_to_256 u_err ();
+        end
+    endgenerate
+
+    // ------------------------------------------------------------- A0 -> A1
+    assign ir_raddr = a_slot;
+
+    reg          v1, last1;
+    reg [AW-1:0] slot1;
+    always @(posedge clk) begin
+        if (rst) begin
+            v1 <= 1'b0;
+        end else begin
+            v1 <= a_valid;
+        end
+        slot1 <= a_slot;
+        last1 <= a_last;
+    end
+
+    // ------------------------------------------------------------- A1 -> A2
+    reg  [AW-1:0] ir_prev;
+    reg  [AW-1:0] dptr;
+    wire          rep1 = !init && (slot1 != {AW{1'b0}}) && (ir_rdata == ir_prev);
+    assign id_raddr = dptr;
+
+    always @(posedge clk) begin
+        if (rst) begin
+            dptr <= {AW{1'b0}};
+        end else if (a_valid && a_slot == {AW{1'b0}}) begin
+            dptr <= {AW{1'b0}};
+        end else if (v1 && rep1) begin
+            dptr <= dptr + 1'b1;
+        end
+        if (v1) begin
+            ir_prev <= ir_rdata;
+        end
+    end
+
+    reg          v2, last2, rep2;
+    reg [AW-1:0] slot2, ir2;
+    reg [15:0]   word2;
+    always @(posedge clk) begin
+        if (rst) begin
+            v2 <= 1'b0;
+        end else begin
+            v2 <= v1;
+        end
+        last2 <= last1;
+        rep2  <= rep1;
+        slot2 <= slot1;
+        ir2   <= ir_rdata;
+        word2 <= word;
+    end
+
+    // Particle RAM: X in the high half, Y in the low half.
+    wire [31:0] pram_rdata;
+    wire        pram_we;
+    wire [AW-1:0] pram_waddr;
+    wire [31:0] pram_wdata;
+    pf_ram_dp #(.W(32), .D(M), .AW(AW)) u_pram (
+        .clk   (clk),
+        .we    (pram_we),
+        .waddr (pram_waddr),
+        .wdata (pram_wdata),
+        .re    (1'b1),
+        .raddr (dbg_sel ? dbg_addr : ir_rdata),
+        .rdata (pram_rdata)
+    );
+    assign dbg_x = pram_rdata[31:16];
+    assign dbg_y = pram_rdata[15:0];
+
+    // ------------------------------------------------------------- A2 -> A3
+    reg  [31:0]   rep_reg;
+    wire [31:0]   src = rep2 ? rep_reg : pram_rdata;
+    wire [AW-1:0] wa2 = init ? slot2 : (rep2 ? id_rdata : ir2);
+    wire          routed = ~slot2[AW-1];         // slot < Q = M/2
+    assign route_out_x = src[31:16];
+    assign route_out_y = src[15:0];
+
+    always @(posedge clk) begin
+        if (v2 && !rep2) begin
+            rep_reg <= pram_rdata;
+        end
+    end
+
+    reg          v3, last3;
+    reg [AW-1:0] wa3;
+    reg [15:0]   in3_x, in3_y;
+    reg [15:0]   word3;
+    always @(posedge clk) begin
+        if (rst) begin
+            v3 <= 1'b0;
+        end else begin
+            v3 <= v2;
+        end
+        last3 <= last2;
+        wa3   <= wa2;
+        word3 <= word2;
+        if (init) begin
+            in3_x <= init_x;
+            in3_y <= init_y;
+        end else if (routed) begin
+            in3_x <= route_in_x;
+            in3_y <= route_in_y;
+        end else begin
+            in3_x <= src[31:16];
+            in3_y <= src[15:0];
+        end
+    end
+
+    // ------------------------------------------------------------- A3 -> A4
+    // n = (PRN * scale) >> 8: signed 8-bit times unsigned 16-bit, floor.
+    wire signed [8:0]  prn_x = {word3[7], word3[7:0]};
+    wire signed [8:0]  prn_y = {word3[15], word3[15:8]};
+    wire signed [16:0] scl   = {1'b0, scale};
+    // The low 8 bits of the products are the fraction that the >> 8 drops.
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire signed [25:0] prod_x = prn_x * scl;
+    wire signed [25:0] prod_y = prn_y * scl;
+    /* verilator lint_on UNUSEDSIGNAL */
+
+    reg               v4, last4;
+    reg [AW-1:0]      wa4;
+    reg signed [15:0] in4_x, in4_y;
+    reg signed [17:0] n4_x, n4_y;
+    always @(posedge clk) begin
+        if (rst) begin
+            v4 <= 1'b0;
+        end else begin
+            v4 <= v3;
+        end
+        last4 <= last3;
+        wa4   <= wa3;
+        in4_x <= in3_x;
+        in4_y <= in3_y;
+        n4_x  <= prod_x[25:8];
+        n4_y  <= prod_y[25:8];
+    end
+
+    // ------------------------------------------------------------- A4 -> A5
+    wire signed [18:0] sum4_x = {{3{in4_x[15]}}, in4_x} + {n4_x[17], n4_x};
+    wire signed [18:0] sum4_y = {{3{in4_y[15]}}, in4_y} + {n4_y[17], n4_y};
+
+    function [15:0] sat16;
+        input signed [18:0] v;
+        begin
+            if (v > 19'sd32767) begin
+                sat16 = 16'h7FFF;
+            end else if (v < -19'sd32768) begin
+                sat16 = 16'h8000;
+            end else begin
+                sat16 = v[15:0];
+            end
+        end
+    endfunction
+
+    always @(posedge clk) begin
+        if (rst) begin
+            out_valid <= 1'b0;
+        end else begin
+            out_valid <= v4;
+        end
+        out_last  <= last4;
+        out_waddr <= wa4;
+        out_x     <= sat16(sum4_x);
+        out_y     <= sat16(sum4_y);
+    end
+
+    assign pram_we    = out_valid;
+    assign pram_waddr = out_waddr;
+    assign pram_wdata = {out_x, out_y};
+
+    // Position sums for the mean: cleared when slot 0 is issued.
+    always @(posedge clk) begin
+        if (rst || (a_valid && a_slot == {AW{1'b0}})) begin
+            sum_x <= {(AW+16){1'b0}};
+            sum_y <= {(AW+16){1'b0}};
+        end else if (out_valid) begin
+            sum_x <= sum_x + {{AW{out_x[15]}}, out_x};
+            sum_y <= sum_y + {{AW{out_y[15]}}, out_y};
+        end
+    end
+
+endmodule
+
+`resetall

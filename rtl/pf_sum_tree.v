@@ -1,0 +1,78 @@
+// Pipelined adder tree: the sum of K inputs in log2(K) register levels.
+// Used by the mean estimation block (signed positions) and the sector check
+// (unsigned counts).  Level l holds K >> l partial sums of OW bits.
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module pf_sum_tree #(
+    parameter K      = 8,              // inputs, a power of two
+    parameter IW     = 16,             // input width
+    parameter OW     = 19,             // output width, at least IW + log2(K)
+    parameter SIGNED = 1,
+    parameter LK     = $clog2(K)
+) (
+    input  wire          clk,
+    input  wire          rst,
+    input  wire          in_valid,
+    input  wire [K*IW-1:0] in_data,    // input j in in_data[j*IW +: IW]
+    output wire          out_valid,     // LK + 1 cycles after in_valid
+    output wire [OW-1:0] out_sum
+);
+
+    generate
+        if ((K & (K - 1)) != 0 || K < 1) begin : g_bad_k
+            pf_sum_tree_parameter_error_K_must_be_a_power_of_two u_err ();
+        end
+        if (OW < IW + LK) begin : g_bad_ow
+            pf_sum_tree_parameter_error_OW_too_narrow u_err ();
+        end
+    endgenerate
+
+    // Node e of the tree: leaves 0..K-1 (the registered inputs), then level 1,
+    // level 2, ...; level l starts at node 2K - 2(K >> l).  The root is node 2K - 2.
+    localparam NODES = 2 * K - 1;
+    wire [OW-1:0] node [0:NODES-1];
+    reg  [LK:0]   v_q;
+
+    genvar j, l;
+    generate
+        for (j = 0; j < K; j = j + 1) begin : g_leaf
+            reg [OW-1:0] q;
+            always @(posedge clk) begin
+                if (SIGNED != 0) begin
+                    q <= {{(OW-IW){in_data[j*IW+IW-1]}}, in_data[j*IW +: IW]};
+                end else begin
+                    q <= {{(OW-IW){1'b0}}, in_data[j*IW +: IW]};
+                end
+            end
+            assign node[j] = q;
+        end
+        for (l = 1; l <= LK; l = l + 1) begin : g_level
+            for (j = 0; j < (K >> l); j = j + 1) begin : g_node
+                localparam SRC = 2 * K - 2 * (K >> (l - 1)) + 2 * j;
+                localparam DST = 2 * K - 2 * (K >> l) + j;
+                reg [OW-1:0] q;
+                always @(posedge clk) begin
+                    q <= node[SRC] + node[SRC + 1];
+                end
+                assign node[DST] = q;
+            end
+        end
+        if (LK == 0) begin : g_v1
+            always @(posedge clk) begin
+                v_q <= rst ? 1'b0 : in_valid;
+            end
+        end else begin : g_vn
+            always @(posedge clk) begin
+                v_q <= rst ? {(LK+1){1'b0}} : {v_q[LK-1:0], in_valid};
+            end
+        end
+    endgenerate
+
+    assign out_sum   = node[NODES-1];
+    assign out_valid = v_q[LK];
+
+endmodule
+
+`resetall

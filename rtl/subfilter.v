@@ -1,0 +1,109 @@
+// One sub-filter: sampling and routing, importance, resampling, and the
+// weight memory between them (docs/spec.md section 13).  K of these sit in a
+// ring inside pf_bank, all driven by the bank's controller in lockstep.
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module subfilter #(
+    parameter M  = 32,
+    parameter AW = $clog2(M)
+) (
+    input  wire                clk,
+    input  wire                rst,
+    // controller (shared by all sub-filters)
+    input  wire                a_valid,
+    input  wire [AW-1:0]       a_slot,
+    input  wire                a_last,
+    input  wire                init,
+    input  wire [15:0]         init_x,
+    input  wire [15:0]         init_y,
+    input  wire [15:0]         scale,
+    input  wire [15:0]         word,        // LFSR word, valid the cycle after the draw
+    input  wire                u0_load,     // latch `word` as U0 (the draw after the last slot)
+    input  wire                rs_start,
+    // measurement and weight values
+    input  wire [15:0]         ugv_x,
+    input  wire [15:0]         ugv_y,
+    input  wire [11:0]         heading,
+    input  wire [7:0]          z,
+    input  wire [15:0]         w0,
+    input  wire [15:0]         w1,
+    // ring
+    output wire [15:0]         route_out_x,
+    output wire [15:0]         route_out_y,
+    input  wire [15:0]         route_in_x,
+    input  wire [15:0]         route_in_y,
+    // results
+    output wire [AW+15:0]      sum_x,
+    output wire [AW+15:0]      sum_y,
+    output wire [8*(AW+1)-1:0] counts,
+    output wire                imp_done,    // pulse: the last weight is written
+    output wire                rs_done,     // level: resampling finished
+    // debug read while idle: particle and weight at dbg_addr, one cycle later
+    input  wire                dbg_sel,
+    input  wire [AW-1:0]       dbg_addr,
+    output wire [15:0]         dbg_x,
+    output wire [15:0]         dbg_y,
+    output wire [15:0]         dbg_w
+);
+
+    wire [AW-1:0] ir_raddr, ir_rdata, id_raddr, id_rdata;
+    wire          s_valid, s_last;
+    wire [15:0]   s_x, s_y;
+    wire [AW-1:0] s_waddr;
+
+    pf_sampling #(.M(M), .AW(AW)) u_sampling (
+        .clk(clk), .rst(rst),
+        .a_valid(a_valid), .a_slot(a_slot), .a_last(a_last),
+        .init(init), .init_x(init_x), .init_y(init_y), .scale(scale), .word(word),
+        .ir_raddr(ir_raddr), .ir_rdata(ir_rdata), .id_raddr(id_raddr), .id_rdata(id_rdata),
+        .route_out_x(route_out_x), .route_out_y(route_out_y),
+        .route_in_x(route_in_x), .route_in_y(route_in_y),
+        .out_valid(s_valid), .out_last(s_last), .out_x(s_x), .out_y(s_y), .out_waddr(s_waddr),
+        .sum_x(sum_x), .sum_y(sum_y),
+        .dbg_sel(dbg_sel), .dbg_addr(dbg_addr), .dbg_x(dbg_x), .dbg_y(dbg_y)
+    );
+
+    wire          w_we;
+    wire [AW-1:0] w_waddr;
+    wire [15:0]   w_wdata;
+    wire [AW+15:0] sum_w;
+
+    pf_importance #(.M(M), .AW(AW)) u_importance (
+        .clk(clk), .rst(rst),
+        .clear(a_valid && a_slot == {AW{1'b0}}),
+        .in_valid(s_valid), .in_last(s_last), .in_x(s_x), .in_y(s_y), .in_waddr(s_waddr),
+        .ugv_x(ugv_x), .ugv_y(ugv_y), .heading(heading), .z(z), .w0(w0), .w1(w1),
+        .w_we(w_we), .w_waddr(w_waddr), .w_wdata(w_wdata),
+        .sum_w(sum_w), .counts(counts), .done(imp_done)
+    );
+
+    // Weight memory: written by the importance unit, read by the resampler.
+    wire [AW-1:0] rs_raddr;
+    wire [15:0]   w_rdata;
+    pf_ram_dp #(.W(16), .D(M), .AW(AW)) u_wram (
+        .clk(clk), .we(w_we), .waddr(w_waddr), .wdata(w_wdata),
+        .re(1'b1), .raddr(dbg_sel ? dbg_addr : rs_raddr), .rdata(w_rdata)
+    );
+    assign dbg_w = w_rdata;
+
+    reg [15:0] u0;
+    always @(posedge clk) begin
+        if (u0_load) begin
+            u0 <= word;
+        end
+    end
+
+    pf_resample #(.M(M), .AW(AW)) u_resample (
+        .clk(clk), .rst(rst),
+        .start(rs_start), .sum_w(sum_w), .u0(u0),
+        .w_raddr(rs_raddr), .w_rdata(w_rdata),
+        .ir_raddr(ir_raddr), .ir_rdata(ir_rdata),
+        .id_raddr(id_raddr), .id_rdata(id_rdata),
+        .done(rs_done)
+    );
+
+endmodule
+
+`resetall

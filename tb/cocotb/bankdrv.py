@@ -1,0 +1,107 @@
+"""A driver for pf_bank: settings, start, step, result and the debug read port."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from cocotb.triggers import ReadOnly, RisingEdge
+
+from pfhost.model import Measurement, Settings
+from tbutil import start_clock_and_reset, to_signed
+
+IDLE_INPUTS = {"cfg_w0": 0, "cfg_w1": 0, "cfg_noise": 0, "cfg_init": 0, "cfg_seed": 0, "start": 0,
+               "start_x": 0, "start_y": 0, "s_valid": 0, "s_z": 0, "s_x": 0, "s_y": 0, "s_heading": 0,
+               "m_ready": 1, "dbg_k": 0, "dbg_addr": 0}
+
+
+@dataclass
+class BankResult:
+    est_x: int
+    est_y: int
+    max_sector: int
+    counts: list[int]
+    cycles: int
+
+
+class BankDriver:
+    def __init__(self, dut, n: int, k: int) -> None:
+        self.dut, self.n, self.k, self.m = dut, n, k, n // k
+
+    async def reset(self) -> None:
+        await start_clock_and_reset(self.dut, IDLE_INPUTS)
+
+    async def configure_and_start(self, st: Settings, x0: int, y0: int) -> None:
+        d = self.dut
+        d.cfg_w0.value = st.w0
+        d.cfg_w1.value = st.w1
+        d.cfg_noise.value = st.noise
+        d.cfg_init.value = st.init_spread
+        d.cfg_seed.value = st.seed & 0xFFFFFFFF
+        d.start_x.value = x0 & 0xFFFF
+        d.start_y.value = y0 & 0xFFFF
+        await self._wait_high("start_ready")
+        d.start.value = 1
+        await RisingEdge(d.clk)
+        d.start.value = 0
+
+    async def _wait_high(self, name: str) -> None:
+        sig = getattr(self.dut, name)
+        while True:
+            await ReadOnly()
+            if int(sig.value):
+                break
+            await RisingEdge(self.dut.clk)
+        await RisingEdge(self.dut.clk)        # leave the read-only phase; still idle
+
+    async def step(self, meas: Measurement) -> BankResult:
+        d = self.dut
+        await RisingEdge(d.clk)
+        d.s_z.value = meas.z
+        d.s_x.value = meas.ugv_x & 0xFFFF
+        d.s_y.value = meas.ugv_y & 0xFFFF
+        d.s_heading.value = meas.heading
+        d.s_valid.value = 1
+        while True:                       # hold valid until the handshake
+            await ReadOnly()
+            ready = int(d.s_ready.value)
+            await RisingEdge(d.clk)
+            if ready:
+                break
+        d.s_valid.value = 0
+        await RisingEdge(d.m_valid)
+        await ReadOnly()
+        c = int(d.m_counts.value)
+        return BankResult(to_signed(int(d.m_est_x.value), 16), to_signed(int(d.m_est_y.value), 16),
+                          int(d.m_max_sector.value), [(c >> (16 * j)) & 0xFFFF for j in range(8)],
+                          int(d.m_cycles.value))
+
+    def peek_memories(self) -> tuple[np.ndarray, np.ndarray]:
+        """Particles [K, M, 2] and weights [K, M] read from the RAM arrays through the hierarchy
+        (no clock cycles spent; a test-only view, the debug port is what a user has)."""
+        p = np.zeros((self.k, self.m, 2), dtype=np.int64)
+        w = np.zeros((self.k, self.m), dtype=np.int64)
+        for j in range(self.k):
+            sf = self.dut.g_sf[j].u_sf
+            pm, wm = sf.u_sampling.u_pram.mem, sf.u_wram.mem
+            for a in range(self.m):
+                v = int(pm[a].value)
+                p[j, a, 0], p[j, a, 1] = to_signed(v >> 16, 16), to_signed(v & 0xFFFF, 16)
+                w[j, a] = int(wm[a].value)
+        return p, w
+
+    async def read_memories(self) -> tuple[np.ndarray, np.ndarray]:
+        """Particles [K, M, 2] and weights [K, M] through the debug port (2-cycle latency)."""
+        d = self.dut
+        total = self.k * self.m
+        vals: list[tuple[int, int, int]] = []
+        for idx in range(total + 2):
+            await RisingEdge(d.clk)
+            if idx < total:
+                d.dbg_k.value = idx // self.m
+                d.dbg_addr.value = idx % self.m
+            await ReadOnly()
+            if idx >= 2:
+                vals.append((int(d.dbg_x.value), int(d.dbg_y.value), int(d.dbg_w.value)))
+        a = np.array(vals, dtype=np.int64).reshape(self.k, self.m, 3)
+        p = np.where(a[..., :2] >= 32768, a[..., :2] - 65536, a[..., :2])
+        return p, a[..., 2]
