@@ -15,11 +15,28 @@ def test_pf_lfsr(k: int) -> None:
     run_cocotb("pf_lfsr", "test_pf_lfsr", {"K": k})
 
 
-def test_pf_bank_smoke() -> None:
-    run_cocotb("pf_bank", "test_pf_bank", {"N": 64, "K": 2}, tag="bank_smoke",
-               extra_env={"PF_N": "64", "PF_K": "2", "PF_STEPS": "5", "PF_PORT": "1"})
-
 
 @pytest.mark.parametrize("m", [8, 32, 256])
 def test_pf_resample(m: int) -> None:
     run_cocotb("tb_pf_resample", "test_pf_resample", {"M": m}, wrapper="tb_pf_resample")
+
+
+@pytest.mark.parametrize("m", [8, 32, 256])
+def test_pf_sampling(m: int) -> None:
+    run_cocotb("tb_pf_sampling", "test_pf_sampling", {"M": m}, wrapper="tb_pf_sampling")
+
+
+@pytest.mark.parametrize("m", [8, 256])
+def test_pf_importance(m: int) -> None:
+    run_cocotb("pf_importance", "test_pf_importance", {"M": m})
+
+
+@pytest.mark.parametrize("k", [1, 8, 64])
+def test_pf_sector_check(k: int) -> None:
+    run_cocotb("pf_sector_check", "test_pf_reduce", {"K": k, "CW": 6}, testcase="sector_check")
+
+
+@pytest.mark.parametrize("k,m", [(1, 256), (8, 32), (64, 8)])
+def test_pf_mean(k: int, m: int) -> None:
+    run_cocotb("pf_mean", "test_pf_reduce", {"K": k, "M": m}, testcase="mean",
+               extra_env={"PF_K": str(k), "PF_M": str(m)})

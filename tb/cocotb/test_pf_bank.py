@@ -5,10 +5,11 @@ compares the estimate, the max sector and the 8 counts and every particle and
 weight of every sub-filter (read from the RAMs; with PF_PORT=1 through the
 bank's debug read port instead, which costs N cycles per iteration); the
 cycle count must stay within 4M + 50.
-Environment: PF_N, PF_K, PF_STEPS, PF_SEED, PF_PORT.
+Environment: PF_N, PF_K, PF_STEPS, PF_SEED, PF_PORT; PF_RESULT names a JSON file for the figures.
 """
 from __future__ import annotations
 
+import json
 import os
 
 import cocotb
@@ -52,6 +53,7 @@ async def closed_loop_paper_2d(dut) -> None:
     await drv.configure_and_start(st, world.xq, world.yq)
     model.start(world.xq, world.yq)
     worst = 0
+    cycles: list[int] = []
     for it in range(steps):
         meas = Measurement(world.measure(), world.xq, world.yq, world.heading)
         want = model.step(meas)
@@ -64,11 +66,15 @@ async def closed_loop_paper_2d(dut) -> None:
                 f"iteration {it}: first divergence in count of sector {j}: expected {int(want.counts[j])} got {got.counts[j]}"
         assert got.cycles <= budget, f"iteration {it}: {got.cycles} cycles, budget 4M + 50 = {budget}"
         worst = max(worst, got.cycles)
+        cycles.append(got.cycles)
         gp, gw = (await drv.read_memories()) if via_port else drv.peek_memories()
         msg = first_particle_divergence(it, want.particles, gp, want.weights, gw)
         assert msg is None, msg
         # Closed loop: the bank's own outputs steer the UGV.
         world.navigate(got.max_sector, (fx.q_to_pos(got.est_x), fx.q_to_pos(got.est_y)))
     err = world.error((fx.q_to_pos(got.est_x), fx.q_to_pos(got.est_y)))
+    if os.environ.get("PF_RESULT"):
+        with open(os.environ["PF_RESULT"], "w") as f:
+            json.dump({"n": n, "k": k, "iterations": steps, "cycles": cycles, "final_error": err}, f)
     dut._log.info(f"N={n} K={k}: {steps} iterations bit-exact, final error {err:.3f}, "
                   f"cycles per iteration at most {worst} (budget {budget})")

@@ -1,0 +1,48 @@
+// Test wrapper: pf_sampling with IndR and IndD memories the test fills, and
+// its ring routing looped back to itself (a ring of one sub-filter, K = 1).
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module tb_pf_sampling #(
+    parameter M  = 32,
+    parameter AW = $clog2(M)
+) (
+    input  wire           clk,
+    input  wire           rst,
+    input  wire           ir_we,
+    input  wire           id_we,
+    input  wire [AW-1:0]  ind_waddr,
+    input  wire [AW-1:0]  ind_wdata,
+    input  wire           a_valid,
+    input  wire [AW-1:0]  a_slot,
+    input  wire           a_last,
+    input  wire           init,
+    input  wire [15:0]    init_x,
+    input  wire [15:0]    init_y,
+    input  wire [15:0]    scale,
+    input  wire [15:0]    word,
+    output wire           out_valid,
+    output wire           out_last,
+    output wire [15:0]    out_x,
+    output wire [15:0]    out_y,
+    output wire [AW-1:0]  out_waddr,
+    output wire [AW+15:0] sum_x,
+    output wire [AW+15:0] sum_y
+);
+    wire [AW-1:0] ir_raddr, ir_rdata, id_raddr, id_rdata;
+    wire [15:0]   rx, ry, dbg_x, dbg_y;
+    pf_ram_dp #(.W(AW), .D(M), .AW(AW)) u_indr (
+        .clk(clk), .we(ir_we), .waddr(ind_waddr), .wdata(ind_wdata), .re(1'b1), .raddr(ir_raddr), .rdata(ir_rdata));
+    pf_ram_dp #(.W(AW), .D(M), .AW(AW)) u_indd (
+        .clk(clk), .we(id_we), .waddr(ind_waddr), .wdata(ind_wdata), .re(1'b1), .raddr(id_raddr), .rdata(id_rdata));
+    pf_sampling #(.M(M), .AW(AW)) u_dut (
+        .clk(clk), .rst(rst), .a_valid(a_valid), .a_slot(a_slot), .a_last(a_last),
+        .init(init), .init_x(init_x), .init_y(init_y), .scale(scale), .word(word),
+        .ir_raddr(ir_raddr), .ir_rdata(ir_rdata), .id_raddr(id_raddr), .id_rdata(id_rdata),
+        .route_out_x(rx), .route_out_y(ry), .route_in_x(rx), .route_in_y(ry),
+        .out_valid(out_valid), .out_last(out_last), .out_x(out_x), .out_y(out_y), .out_waddr(out_waddr),
+        .sum_x(sum_x), .sum_y(sum_y), .dbg_sel(1'b0), .dbg_addr({AW{1'b0}}), .dbg_x(dbg_x), .dbg_y(dbg_y));
+endmodule
+
+`resetall

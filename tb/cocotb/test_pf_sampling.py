@@ -1,0 +1,127 @@
+"""pf_sampling against the model's sampling, routing and address blocks.
+
+A ring of one sub-filter (K = 1): the read sequence IndR with the Rep register,
+the write sequence from IndD, the noise, saturation at the arena's edges, the
+initialisation, and the position sums.  Includes the paper's six-particle
+example (IndR = 2,2,2,2,5,5, IndD = 1,3,4,6 in its 1-based numbering), here
+with two more kept particles because M is at least 8.
+"""
+from __future__ import annotations
+
+import cocotb
+import numpy as np
+from cocotb.triggers import ReadOnly, RisingEdge
+
+from pfhost import fixed as fx
+from pfhost import model as md
+from tbutil import start_clock_and_reset, to_signed
+
+IDLE = {"ir_we": 0, "id_we": 0, "ind_waddr": 0, "ind_wdata": 0, "a_valid": 0, "a_slot": 0, "a_last": 0,
+        "init": 0, "init_x": 0, "init_y": 0, "scale": 0, "word": 0}
+
+
+class Harness:
+    def __init__(self, dut) -> None:
+        self.dut = dut
+        self.m = 1 << len(dut.a_slot)
+        self.mem = np.zeros((1, self.m, 2), dtype=np.int64)   # the model's view of the particle RAM
+
+    async def load_indices(self, ind_r: list[int], ind_d: list[int]) -> None:
+        d = self.dut
+        for a in range(self.m):
+            await RisingEdge(d.clk)
+            d.ir_we.value, d.id_we.value = 1, 1 if a < len(ind_d) else 0
+            d.ind_waddr.value = a
+            d.ind_wdata.value = ind_r[a]
+            if a < len(ind_d):
+                await RisingEdge(d.clk)
+                d.ir_we.value = 0
+                d.ind_wdata.value = ind_d[a]
+        await RisingEdge(d.clk)
+        d.ir_we.value, d.id_we.value = 0, 0
+
+    async def iteration(self, words: np.ndarray, scale: int, what: str, init: tuple[int, int] | None = None,
+                        ind_r: list[int] | None = None, ind_d: list[int] | None = None) -> None:
+        d, m = self.dut, self.m
+        if init is not None:
+            in_x = np.full((1, m), init[0]); in_y = np.full((1, m), init[1])
+            wseq = np.arange(m)[None, :]
+        else:
+            assert ind_r is not None and ind_d is not None
+            await self.load_indices(ind_r, ind_d)
+            r = np.array([ind_r]); dd = np.array([ind_d + [-1] * (m - len(ind_d))])
+            src = md.route(self.mem[np.zeros((1, m), dtype=np.int64), r])
+            in_x, in_y = src[..., 0], src[..., 1]
+            wseq = md.write_sequence(r, dd)
+        x, y = md.sample(in_x, in_y, words[None, :], scale)
+        got: list[tuple[int, int, int, int]] = []
+
+        async def monitor() -> None:
+            while len(got) < m:
+                await RisingEdge(d.clk)
+                await ReadOnly()
+                if int(d.out_valid.value):
+                    got.append((to_signed(int(d.out_x.value), 16), to_signed(int(d.out_y.value), 16),
+                                int(d.out_waddr.value), int(d.out_last.value)))
+
+        mon = cocotb.start_soon(monitor())
+        d.init.value = 1 if init is not None else 0
+        if init is not None:
+            d.init_x.value, d.init_y.value = init[0] & 0xFFFF, init[1] & 0xFFFF
+        d.scale.value = scale
+        for i in range(m + 1):
+            await RisingEdge(d.clk)
+            d.a_valid.value = 1 if i < m else 0
+            d.a_slot.value = i % m
+            d.a_last.value = 1 if i == m - 1 else 0
+            if i > 0:
+                d.word.value = int(words[i - 1])     # the LFSR word is valid the cycle after the draw
+        await mon
+        for i, (gx, gy, ga, gl) in enumerate(got):
+            exp = (int(x[0, i]), int(y[0, i]), int(wseq[0, i]))
+            assert (gx, gy, ga) == exp, (f"{what}: first divergence at slot {i}: expected (x, y, write address) "
+                                         f"{exp} got {(gx, gy, ga)}")
+            assert gl == (i == m - 1), f"{what}: last flag at slot {i}"
+        await RisingEdge(d.clk)                    # the sums take the last particle at this edge
+        await ReadOnly()
+        sx, sy = to_signed(int(d.sum_x.value), len(d.sum_x)), to_signed(int(d.sum_y.value), len(d.sum_y))
+        assert (sx, sy) == (int(x.sum()), int(y.sum())), \
+            f"{what}: position sums expected {(int(x.sum()), int(y.sum()))} got {(sx, sy)}"
+        self.mem[0, wseq[0], 0] = x[0]
+        self.mem[0, wseq[0], 1] = y[0]
+        await RisingEdge(d.clk)
+        d.init.value = 0
+
+
+@cocotb.test()
+async def paper_example_and_random(dut) -> None:
+    await start_clock_and_reset(dut, IDLE)
+    h = Harness(dut)
+    rng = np.random.default_rng(h.m)
+    w = lambda: rng.integers(0, 1 << 16, size=h.m)          # noqa: E731
+    await h.iteration(w(), 12288, "initialisation", init=(4864, -512))
+    if h.m == 8:
+        # The paper's six particles (1-based IndR 2,2,2,2,5,5; IndD 1,3,4,6) plus particles 7 and 8 kept.
+        ind_r, ind_d = [1, 1, 1, 1, 4, 4, 6, 7], [0, 2, 3, 5]
+        assert md.write_sequence(np.array([ind_r]), np.array([ind_d + [-1] * 4]))[0].tolist() == \
+            [1, 0, 2, 3, 4, 5, 6, 7]
+        await h.iteration(w(), 128, "paper example", ind_r=ind_r, ind_d=ind_d)
+    for t in range(12):
+        wts = np.where(rng.random(h.m) < 0.3, 65535, 15123) if t % 2 else rng.integers(1, 65536, size=h.m)
+        r, dd = md.systematic_resample(wts[None, :], np.array([int(rng.integers(0, 65536))]))
+        await h.iteration(w(), int(rng.integers(0, 65536)), f"random iteration {t}",
+                          ind_r=r[0].tolist(), ind_d=[v for v in dd[0].tolist() if v >= 0])
+
+
+@cocotb.test()
+async def saturation_at_the_arena_edges(dut) -> None:
+    await start_clock_and_reset(dut, IDLE)
+    h = Harness(dut)
+    rng = np.random.default_rng(3)
+    for corner in [(fx.POS_MAX, fx.POS_MAX), (fx.POS_MIN, fx.POS_MIN), (fx.POS_MAX, fx.POS_MIN), (fx.POS_MIN, 0)]:
+        words = rng.integers(0, 1 << 16, size=h.m)
+        words[:4] = [0x7F7F, 0x8080, 0x7F80, 0x807F]          # the extreme noise values
+        await h.iteration(words, 65535, f"saturation at {corner}", init=corner)
+        r = np.arange(h.m)[None, :]
+        await h.iteration(rng.integers(0, 1 << 16, size=h.m), 65535, f"saturation after {corner}",
+                          ind_r=r[0].tolist(), ind_d=[])

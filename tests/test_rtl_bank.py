@@ -1,0 +1,35 @@
+"""The whole bank, closed-loop paper-2d for 250 iterations, bit for bit against the golden model."""
+from __future__ import annotations
+
+import subprocess
+
+import pytest
+
+from rtl import ROOT, run_cocotb
+
+
+@pytest.mark.parametrize("n,k", [(256, 8), (64, 1), (256, 2), (1024, 8)])
+def test_bank_closed_loop_250_iterations(n: int, k: int) -> None:
+    run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k},
+               extra_env={"PF_N": str(n), "PF_K": str(k), "PF_STEPS": "250", "PF_SEED": "1"})
+
+
+def test_bank_debug_port() -> None:
+    """A few iterations with every particle and weight read through the bank's own debug port."""
+    run_cocotb("pf_bank", "test_pf_bank", {"N": 64, "K": 2}, tag="bank_debug_port",
+               extra_env={"PF_N": "64", "PF_K": "2", "PF_STEPS": "8", "PF_PORT": "1", "PF_SEED": "3"})
+
+
+@pytest.mark.parametrize("n,k,words", [
+    (100, 4, "N_must_be_a_power_of_two"),
+    (256, 3, "K_must_be_a_power_of_two"),
+    (256, 64, "M_must_be_8_to_256"),
+    (8192, 16, "M_must_be_8_to_256"),
+    (16384, 128, "K_must_be_a_power_of_two_1_to_64"),
+])
+def test_impossible_parameters_stop_elaboration(n: int, k: int, words: str, tmp_path) -> None:
+    srcs = sorted(str(p) for p in (ROOT / "rtl").glob("*.v"))
+    p = subprocess.run(["iverilog", "-g2005", "-o", str(tmp_path / "x.vvp"), "-s", "pf_bank",
+                        f"-Ppf_bank.N={n}", f"-Ppf_bank.K={k}", *srcs], capture_output=True, text=True)
+    assert p.returncode != 0, "elaboration accepted impossible parameters"
+    assert words in p.stdout + p.stderr, p.stdout + p.stderr
