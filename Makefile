@@ -12,12 +12,14 @@ STAMP       := $(VENV)/.installed
 LOCK        := host/requirements.lock
 PYTEST_ARGS ?=
 
-.PHONY: help venv tools test lock clean bench-model
+.PHONY: help venv tools tools-lint test lock clean bench-model
 
 help:
 	@echo "make venv         create .venv/ from pinned versions (done by every target on first use)"
 	@echo "make test         run the whole test suite (what CI runs)"
 	@echo "make bench-model  time the golden model beside a plain numpy SIR (docs/perf.md)"
+	@echo "make lint         verilator --lint-only -Wall over rtl/"
+	@echo "make bench-cycles the RTL bank's cycles per iteration (pfhost bench cycles)"
 	@echo "make tools        check (and as root on Debian, install) iverilog"
 	@echo "make clean        remove build outputs (keeps .venv/)"
 
@@ -48,7 +50,7 @@ tools:
 	  fi; \
 	fi
 
-test: $(STAMP) tools
+test: $(STAMP) tools lint
 	$(VENV)/bin/pytest -q tests $(PYTEST_ARGS)
 
 bench-model: $(STAMP)
@@ -64,3 +66,32 @@ lock:
 
 clean:
 	rm -rf build sim_build .pytest_cache
+
+# ---------------------------------------------------------------- RTL ---
+LINT_SHAPES := 256:8 64:1 256:2 1024:8 16384:64 64:8
+VERILATOR   ?= verilator
+
+.PHONY: lint bench-cycles
+lint: tools-lint
+	@for s in $(LINT_SHAPES); do n=$${s%%:*}; k=$${s##*:}; \
+	  echo "verilator --lint-only -Wall pf_bank N=$$n K=$$k"; \
+	  $(VERILATOR) --lint-only -Wall -Irtl --top-module pf_bank -GN=$$n -GK=$$k rtl/*.v || exit 1; \
+	done
+	@for m in $$(ls rtl/*.v | xargs -n1 basename | sed 's/\.v$$//'); do \
+	  $(VERILATOR) --lint-only -Wall -Irtl --top-module $$m rtl/*.v || exit 1; \
+	done
+	@echo "lint clean: every module of rtl/ and pf_bank at $(LINT_SHAPES)"
+
+tools-lint:
+	@if ! command -v $(VERILATOR) >/dev/null 2>&1; then \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	    echo "installing verilator with apt-get ..."; \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq verilator; \
+	  else \
+	    echo "error: verilator is missing (for lint). Install it with:"; \
+	    echo "       sudo apt-get install -y verilator"; exit 1; \
+	  fi; \
+	fi
+
+bench-cycles: $(STAMP) tools
+	$(VENV)/bin/pfhost bench cycles --n 256 --k 8

@@ -59,3 +59,30 @@ def bench_model(sc: Scenario, ns: list[int], k: int, seed: int = 1, repeat: int 
         rows.append({"n": n, "k": k, "steps": len(stream), "model_us": round(t_bank * 1e6, 1),
                      "plain_numpy_us": round(t_plain * 1e6, 1), "ratio": round(t_bank / t_plain, 2)})
     return rows
+
+
+def bench_cycles(n: int, k: int, iterations: int = 20, seed: int = 1) -> dict[str, Any]:
+    """Run the bank in Icarus (closed-loop paper-2d, bit-exact against the model) and report its cycles."""
+    import json
+    import os
+    import tempfile
+
+    from .rtlsim import SimError, run_cocotb
+
+    m = n // k
+    with tempfile.TemporaryDirectory() as td:
+        out = os.path.join(td, "result.json")
+        t0 = time.perf_counter()
+        total, failed = run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k}, tag=f"bench_cycles_N{n}_K{k}",
+                                   extra_env={"PF_N": str(n), "PF_K": str(k), "PF_STEPS": str(iterations),
+                                              "PF_SEED": str(seed), "PF_RESULT": out}, quiet=True)
+        wall = time.perf_counter() - t0
+        if failed:
+            raise SimError(f"the bank diverged from the golden model or broke its cycle budget (N={n}, K={k}); "
+                           f"see build/sim/bench_cycles_N{n}_K{k}/sim.log")
+        with open(out) as f:
+            r = json.load(f)
+    cyc = r["cycles"]
+    return {"bench": "cycles", "n": n, "k": k, "m": m, "iterations": len(cyc),
+            "cycles_per_iteration": max(cyc), "cycles_min": min(cyc), "paper_cycles": 4 * m + 50,
+            "us_at_100mhz": round(max(cyc) / 100.0, 2), "sim_wall_s": round(wall, 1)}

@@ -109,6 +109,26 @@ def cmd_bench(a: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_bench_cycles(a: argparse.Namespace) -> int:
+    from .bench import bench_cycles
+    from .rtlsim import SimError
+    try:
+        check_shape(a.n, a.k)
+    except ParamError as e:
+        raise UserError(str(e)) from None
+    try:
+        r = bench_cycles(a.n, a.k, a.iterations, a.seed)
+    except SimError as e:
+        raise UserError(str(e)) from None
+    print(f"N={r['n']} K={r['k']} M={r['m']}: {r['iterations']} iterations in Icarus, bit-exact against the model")
+    print(f"  cycles per iteration  {r['cycles_per_iteration']} (largest seen; smallest {r['cycles_min']})")
+    print(f"  paper's budget        {r['paper_cycles']} (4M + 50)")
+    print(f"  at 100 MHz            {r['us_at_100mhz']} us per iteration")
+    if a.json:
+        print(json.dumps(r))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="pfhost", description="Particle-filter source-localization bench: "
                                 "golden model, float reference, world and (later) the RTL and the board.")
@@ -138,6 +158,13 @@ def build_parser() -> argparse.ArgumentParser:
     bm.add_argument("--repeat", type=int, default=3, help="runs per figure; the best is kept")
     bm.add_argument("--json", action="store_true")
     bm.set_defaults(func=cmd_bench)
+    bc = bsub.add_parser("cycles", help="the RTL bank's clock cycles per iteration, from Icarus")
+    bc.add_argument("--n", type=int, default=256)
+    bc.add_argument("--k", type=int, default=8)
+    bc.add_argument("--iterations", type=int, default=20)
+    bc.add_argument("--seed", type=int, default=1)
+    bc.add_argument("--json", action="store_true")
+    bc.set_defaults(func=cmd_bench_cycles)
     return p
 
 
