@@ -30,7 +30,7 @@ async def sector_check(dut) -> None:
     k = len(dut.in_counts) // (8 * cw)
     rng = np.random.default_rng(k)
     cases = [np.zeros((k, 8), dtype=np.int64), np.full((k, 8), 31)]
-    for t in range(40):
+    for t in range(1000):
         c = rng.integers(0, 33, size=(k, 8))
         if t % 4 == 0:                       # force ties between the top sectors
             c[:, 5] = c[:, 2] = c.max(axis=0).max()
@@ -56,7 +56,7 @@ async def mean(dut) -> None:
     k, m = int(os.environ["PF_K"]), int(os.environ["PF_M"])
     aw = m.bit_length() - 1
     rng = np.random.default_rng(aw)
-    for t in range(40):
+    for t in range(1000):
         if t == 0:
             px = np.full((k, m), -32768); py = np.full((k, m), 32767)
         elif t == 1:

@@ -81,7 +81,7 @@ async def random_weights(dut) -> None:
     await start_clock_and_reset(dut, IDLE)
     m = m_of(dut)
     rng = np.random.default_rng(m)
-    for t in range(60):
+    for t in range(300 if m <= 32 else 60):
         kind = t % 3
         if kind == 0:
             w = rng.integers(1, 65536, size=m)
