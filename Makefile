@@ -39,16 +39,21 @@ $(STAMP): $(LOCK) host/pyproject.toml
 
 # System tools the RTL flow needs.  As root on Debian/Ubuntu they are installed;
 # otherwise the exact command is printed and make stops.
-tools:
-	@if ! command -v iverilog >/dev/null 2>&1; then \
+#   $(call need_tool,COMMAND,DEBIAN_PACKAGE)
+define need_tool
+	@if ! command -v $(1) >/dev/null 2>&1; then \
 	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
-	    echo "installing iverilog with apt-get ..."; \
-	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq iverilog; \
+	    echo "installing $(2) with apt-get ..."; \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(2); \
 	  else \
-	    echo "error: iverilog (Icarus Verilog 11) is missing. Install it with:"; \
-	    echo "       sudo apt-get install -y iverilog"; exit 1; \
+	    echo "error: $(1) is missing. Install it with:"; \
+	    echo "       sudo apt-get install -y $(2)"; exit 1; \
 	  fi; \
 	fi
+endef
+
+tools:
+	$(call need_tool,iverilog,iverilog)
 
 test: $(STAMP) tools lint
 	$(VENV)/bin/pytest -q tests $(PYTEST_ARGS)
@@ -83,15 +88,7 @@ lint: tools-lint
 	@echo "lint clean: every module of rtl/ and pf_bank at $(LINT_SHAPES)"
 
 tools-lint:
-	@if ! command -v $(VERILATOR) >/dev/null 2>&1; then \
-	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
-	    echo "installing verilator with apt-get ..."; \
-	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq verilator; \
-	  else \
-	    echo "error: verilator is missing (for lint). Install it with:"; \
-	    echo "       sudo apt-get install -y verilator"; exit 1; \
-	  fi; \
-	fi
+	$(call need_tool,$(VERILATOR),verilator)
 
 bench-cycles: $(STAMP) tools
 	$(VENV)/bin/pfhost bench cycles --n 256 --k 8
