@@ -249,6 +249,7 @@ class FilterBank:
         self.mem = np.zeros((k, self.m, 2), dtype=np.int64)
         self.ind_r = np.tile(np.arange(self.m, dtype=np.int64), (k, 1))
         self.wseq = self.ind_r.copy()
+        self.last_weights = np.zeros((k, self.m), dtype=np.int64)
         self.init_pending = False
         self.init_pose = (0, 0)
         self.started = False
@@ -303,6 +304,7 @@ class FilterBank:
         self.wseq = write_sequence(ind_r, ind_d)
         self.ind_r = ind_r
         self.mem = mem
+        self.last_weights = wmem
         self.init_pending = False
         self.iteration += 1
         return StepOutput(ex, ey, max_sec, counts, sub_counts, mem.copy(), wmem, ind_r, ind_d, self.wseq.copy(), smem)

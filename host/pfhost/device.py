@@ -1,0 +1,162 @@
+"""Golden model of the whole device behind the serial link (docs/protocol.md).
+
+`DeviceModel` takes the bytes a host sends and returns the bytes the device
+answers: the frame decoder's rules, the command handler, the exactly-once step
+cache, the link statistics and the filter bank (pfhost.model).  The RTL's
+rtl/top.v is checked against it response for response, and the host's link
+tests use it as a fake device.
+"""
+from __future__ import annotations
+
+import struct
+from dataclasses import dataclass
+
+from . import fixed as fx
+from . import protocol as pr
+from .model import FilterBank, Measurement, Settings, check_shape
+
+MAX_BODY = 3 + pr.MAX_REQUEST_PAYLOAD + 2
+
+
+@dataclass
+class DeviceParams:
+    n: int = 256
+    k: int = 8
+    window: int = 4
+    clock_hz: int = 100_000_000
+    clks_per_bit: int = 868
+    build_id: int = 0
+
+    def identity(self) -> pr.Identity:
+        return pr.Identity(pr.PROTOCOL_VERSION, fx.SPEC_VERSION, self.n, self.k, fx.POS_W, fx.POS_FRAC,
+                           fx.ANGLE_W, fx.WEIGHT_W, self.window, self.clock_hz, self.clks_per_bit, self.build_id)
+
+
+class DeviceModel:
+    def __init__(self, params: DeviceParams | None = None) -> None:
+        self.p = params or DeviceParams()
+        self.m = check_shape(self.p.n, self.p.k)
+        self._power_on()
+
+    def _power_on(self) -> None:
+        self.settings = Settings(0, 0, 0, 0, 0)
+        self.bank = FilterBank(self.p.n, self.p.k, self.settings)
+        self.started = False
+        self.stepped = False
+        self.cache: list[tuple[int, bytes]] = []
+        self.last: int | None = None
+        self.frames_good = self.crc_errors = self.framing_errors = self.overruns = self.nacks = 0
+        self.buf = bytearray()
+        self.esc = False
+        self.long = False
+        self.nbytes = 0
+        self.crc = 0xFFFF
+        self.steps_run = 0
+
+    # ------------------------------------------------------------ bytes ----
+    def feed(self, data: bytes) -> bytes:
+        """Bytes in, the device's answer bytes out (every complete frame answered in order)."""
+        out = bytearray()
+        for b in data:
+            if b == pr.FLAG:
+                if self.nbytes or self.esc:
+                    out += self._end_of_frame()
+                self._clear_frame()
+                continue
+            if self.esc:
+                b ^= pr.ESC_XOR
+                self.esc = False
+            elif b == pr.ESC:
+                self.esc = True
+                continue
+            self.nbytes += 1
+            self.crc = pr.crc16(bytes((b,)), self.crc)
+            if len(self.buf) < MAX_BODY:
+                self.buf.append(b)
+            else:
+                self.long = True
+        return bytes(out)
+
+    def _clear_frame(self) -> None:
+        self.buf.clear()
+        self.esc = False
+        self.long = False
+        self.nbytes = 0
+        self.crc = 0xFFFF
+
+    def _end_of_frame(self) -> bytes:
+        body = bytes(self.buf)
+        if self.esc or self.nbytes < 5:
+            self.framing_errors = (self.framing_errors + 1) & 0xFFFFFFFF
+            return b""
+        typ, seq = body[0], body[1]
+        if self.crc != 0:
+            self.crc_errors = (self.crc_errors + 1) & 0xFFFFFFFF
+            return self._nack(seq, pr.E.BAD_CRC, typ)
+        self.frames_good = (self.frames_good + 1) & 0xFFFFFFFF
+        if self.long or body[2] != self.nbytes - 5:
+            return self._nack(seq, pr.E.BAD_LENGTH, typ)
+        return self._command(typ, seq, body[3:-2])
+
+    def _nack(self, seq: int, code: int, typ: int) -> bytes:
+        self.nacks = (self.nacks + 1) & 0xFFFFFFFF
+        return pr.nack(seq, code, typ).encode()
+
+    def _ok(self, typ: int, seq: int, payload: bytes = b"") -> bytes:
+        return pr.Frame(typ | pr.RESPONSE, seq, payload).encode()
+
+    # ----------------------------------------------------------- commands --
+    def _command(self, typ: int, seq: int, p: bytes) -> bytes:
+        if typ not in pr.REQUEST_LEN:
+            return self._nack(seq, pr.E.UNKNOWN_TYPE, typ)
+        if len(p) != pr.REQUEST_LEN[pr.T(typ)]:
+            return self._nack(seq, pr.E.BAD_LENGTH, typ)
+        if typ == pr.T.IDENTIFY:
+            return self._ok(typ, seq, self.p.identity().pack())
+        if typ == pr.T.CONFIGURE:
+            w0, w1, noise, init, seed = struct.unpack(">HHHHI", p)
+            self.settings = Settings(w0, w1, noise, init, seed)
+            self.bank.configure(self.settings)
+            return self._ok(typ, seq)
+        if typ == pr.T.START:
+            x, y = struct.unpack(">hh", p)
+            self.bank.start(x, y)
+            self.started, self.stepped = True, False
+            self.cache.clear()
+            self.last = None
+            return self._ok(typ, seq)
+        if typ == pr.T.STEP:
+            if not self.started:
+                return self._nack(seq, pr.E.NOT_STARTED, typ)
+            rel = pr.seq_relation(seq, [s for s, _ in self.cache], self.last)
+            if rel == "replay":
+                return self._ok(typ, seq, dict(self.cache)[seq])
+            if rel == "stale":
+                return self._nack(seq, pr.E.STALE_SEQ, typ)
+            z, x, y, hd = struct.unpack(">BhhH", p)
+            init = self.bank.init_pending
+            o = self.bank.step(Measurement(z, x, y, hd & fx.ANGLE_MASK))
+            self.steps_run += 1
+            payload = pr.StepResponse(o.est_x, o.est_y, o.max_sector, [int(c) for c in o.counts],
+                                      3 * self.m + 27, pr.STATUS_INIT if init else 0).pack()
+            self.cache.append((seq, payload))
+            if len(self.cache) > self.p.window:
+                self.cache.pop(0)
+            self.last = seq
+            self.stepped = True
+            return self._ok(typ, seq, payload)
+        if typ == pr.T.READ:
+            k, addr, count = p[0], p[1], p[2]
+            if not self.stepped:
+                return self._nack(seq, pr.E.NOT_STARTED, typ)
+            if k >= self.p.k or not 1 <= count <= pr.READ_MAX or addr + count > self.m:
+                return self._nack(seq, pr.E.BAD_ARGUMENT, typ)
+            mem, w = self.bank.mem, self.bank.last_weights
+            xyw = [(int(mem[k, a, 0]), int(mem[k, a, 1]), int(w[k, a])) for a in range(addr, addr + count)]
+            return self._ok(typ, seq, pr.Particles(k, addr, xyw).pack())
+        if typ == pr.T.STATS:
+            return self._ok(typ, seq, pr.Stats(self.frames_good, self.crc_errors, self.framing_errors,
+                                               self.overruns, self.nacks).pack())
+        # RESET: back to the power-on state, then the acknowledgement.
+        self._power_on()
+        return self._ok(typ, seq)

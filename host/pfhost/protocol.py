@@ -1,0 +1,294 @@
+"""The framed serial protocol of docs/protocol.md (version 1): one codec for the host and the testbenches.
+
+Frames are byte-stuffed between FLAG bytes (HDLC style), and carry
+TYPE, SEQ, LEN, PAYLOAD and a CRC-16/CCITT-FALSE.  This module knows nothing
+of serial ports or of particles: it turns requests and responses into bytes
+and bytes back into frames.
+"""
+from __future__ import annotations
+
+import struct
+from dataclasses import dataclass, field
+from enum import IntEnum
+
+PROTOCOL_VERSION = 1
+
+FLAG = 0x7E
+ESC = 0x7D
+ESC_XOR = 0x20
+
+MAX_REQUEST_PAYLOAD = 16      # the device refuses longer requests (BAD_LENGTH)
+READ_MAX = 8                  # particles per READ request
+STEP_RESPONSE_LEN = 24
+
+
+class T(IntEnum):
+    """Frame types: requests below 0x80, their responses = request | 0x80, NACK 0x7F."""
+
+    IDENTIFY = 0x01
+    CONFIGURE = 0x02
+    START = 0x03
+    STEP = 0x04
+    READ = 0x05
+    STATS = 0x06
+    RESET = 0x07
+    NACK = 0x7F
+
+
+RESPONSE = 0x80
+
+
+class E(IntEnum):
+    """NACK error codes."""
+
+    BAD_CRC = 0x01
+    UNKNOWN_TYPE = 0x02
+    BAD_LENGTH = 0x03
+    NOT_STARTED = 0x04
+    RX_OVERFLOW = 0x05
+    STALE_SEQ = 0x06
+    BAD_ARGUMENT = 0x07
+
+
+REQUEST_LEN = {T.IDENTIFY: 0, T.CONFIGURE: 12, T.START: 4, T.STEP: 7, T.READ: 3, T.STATS: 0, T.RESET: 0}
+
+STATUS_INIT = 0x01            # STEP response status: this was the initialisation iteration
+
+
+def crc16(data: bytes, crc: int = 0xFFFF) -> int:
+    """CRC-16/CCITT-FALSE: polynomial 0x1021, initial 0xFFFF, no reflection, no final XOR."""
+    for b in data:
+        crc ^= b << 8
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x1021) & 0xFFFF if crc & 0x8000 else (crc << 1) & 0xFFFF
+    return crc
+
+
+def stuff(body: bytes) -> bytes:
+    out = bytearray()
+    for b in body:
+        if b in (FLAG, ESC):
+            out += bytes((ESC, b ^ ESC_XOR))
+        else:
+            out.append(b)
+    return bytes(out)
+
+
+@dataclass
+class Frame:
+    type: int
+    seq: int
+    payload: bytes = b""
+
+    def body(self) -> bytes:
+        head = bytes((self.type & 0xFF, self.seq & 0xFF, len(self.payload) & 0xFF)) + self.payload
+        return head + struct.pack(">H", crc16(head))
+
+    def encode(self) -> bytes:
+        """FLAG, the stuffed body with its CRC, FLAG."""
+        return bytes((FLAG,)) + stuff(self.body()) + bytes((FLAG,))
+
+
+class Decoder:
+    """Byte-at-a-time frame decoder with the device's own rules; resynchronises at the next FLAG.
+
+    feed() returns the good frames completed by the bytes given; bad ones are
+    counted in `crc_errors` and `framing_errors` and kept in `bad` for tests.
+    """
+
+    def __init__(self, max_body: int = 3 + 255 + 2) -> None:
+        self.buf = bytearray()
+        self.esc = False
+        self.broken = False
+        self.max_body = max_body
+        self.crc_errors = 0
+        self.framing_errors = 0
+        self.bad: list[tuple[str, bytes]] = []
+
+    def feed(self, data: bytes) -> list[Frame]:
+        out: list[Frame] = []
+        for b in data:
+            if b == FLAG:
+                if self.buf or self.broken:
+                    f = self._finish()
+                    if f is not None:
+                        out.append(f)
+                self.buf.clear()
+                self.esc = self.broken = False
+                continue
+            if self.broken:
+                continue
+            if self.esc:
+                b ^= ESC_XOR
+                self.esc = False
+            elif b == ESC:
+                self.esc = True
+                continue
+            if len(self.buf) >= self.max_body:
+                self.broken = True
+                continue
+            self.buf.append(b)
+        return out
+
+    def _finish(self) -> Frame | None:
+        body = bytes(self.buf)
+        if self.broken or self.esc or len(body) < 5:
+            self.framing_errors += 1
+            self.bad.append(("framing", body))
+            return None
+        if crc16(body) != 0:          # the CRC over body-with-CRC leaves 0
+            self.crc_errors += 1
+            self.bad.append(("crc", body))
+            return None
+        n = body[2]
+        if n != len(body) - 5:
+            self.framing_errors += 1
+            self.bad.append(("length", body))
+            return None
+        return Frame(body[0], body[1], body[3:-2])
+
+
+# ----------------------------------------------------------- requests ------
+
+def identify(seq: int) -> Frame:
+    return Frame(T.IDENTIFY, seq)
+
+
+def configure(seq: int, w0: int, w1: int, noise: int, init_spread: int, seed: int) -> Frame:
+    return Frame(T.CONFIGURE, seq, struct.pack(">HHHHI", w0, w1, noise, init_spread, seed & 0xFFFFFFFF))
+
+
+def start(seq: int, x: int, y: int) -> Frame:
+    return Frame(T.START, seq, struct.pack(">hh", x, y))
+
+
+def step(seq: int, z: int, x: int, y: int, heading: int) -> Frame:
+    return Frame(T.STEP, seq, struct.pack(">BhhH", z, x, y, heading))
+
+
+def read(seq: int, k: int, addr: int, count: int) -> Frame:
+    return Frame(T.READ, seq, bytes((k, addr, count)))
+
+
+def stats(seq: int) -> Frame:
+    return Frame(T.STATS, seq)
+
+
+def reset(seq: int) -> Frame:
+    return Frame(T.RESET, seq)
+
+
+# ---------------------------------------------------------- responses ------
+
+@dataclass
+class Identity:
+    version: int
+    spec_version: int
+    n: int
+    k: int
+    pos_w: int
+    pos_frac: int
+    angle_w: int
+    weight_w: int
+    window: int
+    clock_hz: int
+    clks_per_bit: int
+    build_id: int
+
+    FMT = ">BBHBBBBBBIHI"
+
+    def pack(self) -> bytes:
+        return struct.pack(self.FMT, self.version, self.spec_version, self.n, self.k, self.pos_w, self.pos_frac,
+                           self.angle_w, self.weight_w, self.window, self.clock_hz, self.clks_per_bit,
+                           self.build_id)
+
+    @classmethod
+    def unpack(cls, p: bytes) -> "Identity":
+        return cls(*struct.unpack(cls.FMT, p))
+
+
+IDENTIFY_RESPONSE_LEN = struct.calcsize(Identity.FMT)
+
+
+@dataclass
+class StepResponse:
+    est_x: int
+    est_y: int
+    max_sector: int
+    counts: list[int]
+    cycles: int
+    status: int
+
+    def pack(self) -> bytes:
+        return struct.pack(">hhB8HHB", self.est_x, self.est_y, self.max_sector, *self.counts, self.cycles,
+                           self.status)
+
+    @classmethod
+    def unpack(cls, p: bytes) -> "StepResponse":
+        v = struct.unpack(">hhB8HHB", p)
+        return cls(v[0], v[1], v[2], list(v[3:11]), v[11], v[12])
+
+
+@dataclass
+class Stats:
+    frames_good: int
+    crc_errors: int
+    framing_errors: int
+    overruns: int
+    nacks: int
+
+    def pack(self) -> bytes:
+        return struct.pack(">5I", self.frames_good, self.crc_errors, self.framing_errors, self.overruns, self.nacks)
+
+    @classmethod
+    def unpack(cls, p: bytes) -> "Stats":
+        return cls(*struct.unpack(">5I", p))
+
+
+@dataclass
+class Particles:
+    k: int
+    addr: int
+    xyw: list[tuple[int, int, int]] = field(default_factory=list)
+
+    def pack(self) -> bytes:
+        return bytes((self.k, self.addr, len(self.xyw))) + b"".join(struct.pack(">hhH", *t) for t in self.xyw)
+
+    @classmethod
+    def unpack(cls, p: bytes) -> "Particles":
+        k, addr, n = p[0], p[1], p[2]
+        return cls(k, addr, [struct.unpack(">hhH", p[3 + 6 * i: 9 + 6 * i]) for i in range(n)])
+
+
+@dataclass
+class Nack:
+    code: int
+    req_type: int
+
+    def pack(self) -> bytes:
+        return bytes((self.code, self.req_type))
+
+    @classmethod
+    def unpack(cls, p: bytes) -> "Nack":
+        return cls(p[0], p[1])
+
+
+def response(req: Frame, payload: bytes) -> Frame:
+    return Frame(req.type | RESPONSE, req.seq, payload)
+
+
+def nack(seq: int, code: int, req_type: int) -> Frame:
+    return Frame(T.NACK, seq, Nack(code, req_type).pack())
+
+
+def seq_relation(seq: int, cached: list[int], last: int | None) -> str:
+    """'replay', 'new' or 'stale' for a STEP with `seq` (docs/protocol.md, exactly-once steps).
+
+    cached: the sequence numbers of the last (up to W) steps executed since the
+    start; last: the most recent of them, None before the first step.
+    """
+    if seq in cached:
+        return "replay"
+    if last is None or 1 <= ((seq - last) & 0xFF) <= 127:
+        return "new"
+    return "stale"

@@ -1,0 +1,395 @@
+// Command handler (docs/protocol.md): executes one request frame at a time
+// against the filter bank and produces the response body for pf_frame_tx.
+// It owns the run-time settings, the exactly-once cache of the last WINDOW
+// step responses and the link statistics.
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module pf_cmd #(
+    parameter N            = 256,
+    parameter K            = 8,
+    parameter M            = N / K,
+    parameter AW           = $clog2(M),
+    parameter KW           = (K > 1) ? $clog2(K) : 1,
+    parameter WINDOW       = 4,
+    parameter CLOCK_HZ     = 100000000,
+    parameter CLKS_PER_BIT = 868,
+    parameter BUILD_ID     = 0,
+    parameter MAXP         = 16
+) (
+    input  wire              clk,
+    input  wire              rst,
+    // frames from pf_frame_rx
+    input  wire              f_valid,
+    output wire              f_ready,
+    input  wire [1:0]        f_kind,
+    input  wire [7:0]        f_type,
+    input  wire [7:0]        f_seq,
+    input  wire [7:0]        f_len,
+    input  wire [7:0]        f_nbytes,
+    input  wire [8*MAXP-1:0] f_payload,
+    input  wire              overrun,        // a received byte was lost (FIFO full)
+    // response body to pf_frame_tx
+    output wire              t_valid,
+    input  wire              t_ready,
+    output reg  [7:0]        t_data,
+    output wire              t_last,
+    // the filter bank
+    output wire              bank_rst,
+    output reg  [15:0]       cfg_w0,
+    output reg  [15:0]       cfg_w1,
+    output reg  [15:0]       cfg_noise,
+    output reg  [15:0]       cfg_init,
+    output reg  [31:0]       cfg_seed,
+    output wire              b_start,
+    output wire [15:0]       b_start_x,
+    output wire [15:0]       b_start_y,
+    output wire              b_s_valid,
+    input  wire              b_s_ready,
+    output wire [7:0]        b_s_z,
+    output wire [15:0]       b_s_x,
+    output wire [15:0]       b_s_y,
+    output wire [11:0]       b_s_heading,
+    input  wire              b_m_valid,
+    output wire              b_m_ready,
+    input  wire [15:0]       b_m_est_x,
+    input  wire [15:0]       b_m_est_y,
+    input  wire [2:0]        b_m_max_sector,
+    input  wire [8*16-1:0]   b_m_counts,
+    input  wire [15:0]       b_m_cycles,
+    output reg  [KW-1:0]     dbg_k,
+    output reg  [AW-1:0]     dbg_addr,
+    input  wire [15:0]       dbg_x,
+    input  wire [15:0]       dbg_y,
+    input  wire [15:0]       dbg_w,
+    // status for LEDs
+    output reg               started,
+    output reg  [2:0]        last_max_sector
+);
+
+    generate
+        if (WINDOW < 4 || WINDOW > 16) begin : g_bad_w
+            pf_cmd_parameter_error_WINDOW_must_be_4_to_16 u_err ();
+        end
+    endgenerate
+
+    // ----------------------------------------------------------- constants
+    localparam [7:0] T_IDENTIFY = 8'h01, T_CONFIGURE = 8'h02, T_START = 8'h03, T_STEP = 8'h04,
+                     T_READ = 8'h05, T_STATS = 8'h06, T_RESET = 8'h07, T_NACK = 8'h7F;
+    localparam [7:0] E_BAD_CRC = 8'h01, E_UNKNOWN_TYPE = 8'h02, E_BAD_LENGTH = 8'h03, E_NOT_STARTED = 8'h04,
+                     E_RX_OVERFLOW = 8'h05, E_STALE_SEQ = 8'h06, E_BAD_ARGUMENT = 8'h07;
+    localparam [1:0] K_GOOD = 2'd0, K_CRC = 2'd1, K_FRAMING = 2'd2, K_OVERFLOW = 2'd3;
+    localparam PLW = 8 * (3 + 6 * 8);       // longest response payload: READ of 8 particles, 51 bytes
+    localparam [7:0] MAXBODY = 3 + MAXP + 2;
+    localparam [31:0] N32   = N;
+    localparam [31:0] K32   = K;
+    localparam [31:0] W32   = WINDOW;
+    localparam [31:0] CLK32 = CLOCK_HZ;
+    localparam [31:0] CPB32 = CLKS_PER_BIT;
+    localparam [31:0] BID32 = BUILD_ID;
+    // IDENTIFY payload, 20 bytes (protocol.Identity)
+    wire [15:0]  id_n   = N32[15:0];
+    wire [7:0]   id_k   = K32[7:0];
+    wire [7:0]   id_w   = W32[7:0];
+    wire [31:0]  id_clk = CLK32;
+    wire [15:0]  id_cpb = CPB32[15:0];
+    wire [31:0]  id_bid = BID32;
+    wire [159:0] IDENT  = {8'd1, 8'd1, id_n, id_k, 8'd16, 8'd7, 8'd12, 8'd16, id_w, id_clk, id_cpb, id_bid};
+    localparam [9:0] M10 = M;
+    localparam [8:0] K9 = K;
+
+    localparam [3:0] S_IDLE = 4'd0, S_DECIDE = 4'd1, S_STEP_RUN = 4'd2, S_STEP_WAIT = 4'd3,
+                     S_READ = 4'd4, S_READ_DONE = 4'd5, S_SEND = 4'd6;
+
+    reg  [3:0]        st;
+    reg  [1:0]        kind;
+    reg  [7:0]        typ, seq, len, nbytes;
+    reg  [8*MAXP-1:0] pl;
+
+    function [7:0] pbyte;                   // request payload byte i
+        input [8*MAXP-1:0] p;
+        input integer      i;
+        begin
+            pbyte = p[8*i +: 8];
+        end
+    endfunction
+
+    // ----------------------------------------------------------- response
+    reg  [7:0]     r_type, r_seq, r_len;
+    reg  [PLW-1:0] r_pl;                    // payload, first byte in the top 8 bits
+    reg  [7:0]     j;                       // body byte being sent
+
+    // ----------------------------------------------------------- state
+    reg                first_step, stepped, have_last;
+    reg  [7:0]         last_seq;
+    reg  [8*WINDOW-1:0] c_seq;
+    reg  [WINDOW-1:0]  c_val;
+    reg  [192*WINDOW-1:0] c_pay;
+    localparam WPW = (WINDOW > 1) ? $clog2(WINDOW) : 1;
+    localparam [WPW-1:0] WLAST = W32[WPW-1:0] - 1'b1;
+    reg  [WPW-1:0]     c_wp;
+    reg  [31:0]        n_good, n_crc, n_framing, n_overrun, n_nack;
+    reg                soft_rst;
+    reg  [3:0]         rd_i, rd_wait;
+    reg  [383:0]       rd_acc;
+
+    assign bank_rst = rst | soft_rst;
+    assign f_ready  = (st == S_IDLE);
+
+    // Cache lookup for the STEP being decided.
+    reg            hit;
+    reg  [191:0]   hit_pay;
+    integer        c;
+    always @* begin
+        hit     = 1'b0;
+        hit_pay = 192'd0;
+        for (c = 0; c < WINDOW; c = c + 1) begin
+            if (c_val[c] && c_seq[8*c +: 8] == seq) begin
+                hit     = 1'b1;
+                hit_pay = c_pay[192*c +: 192];
+            end
+        end
+    end
+
+    wire [7:0]  ahead   = seq - last_seq;
+    wire        is_new  = !have_last || (ahead != 8'd0 && !ahead[7]);
+    wire        known   = (typ >= T_IDENTIFY) && (typ <= T_RESET);
+    reg  [7:0]  need_len;
+    always @* begin
+        case (typ)
+            T_CONFIGURE: need_len = 8'd12;
+            T_START:     need_len = 8'd4;
+            T_STEP:      need_len = 8'd7;
+            T_READ:      need_len = 8'd3;
+            default:     need_len = 8'd0;
+        endcase
+    end
+    wire [7:0]  rd_k     = pbyte(pl, 0);
+    wire [7:0]  rd_addr  = pbyte(pl, 1);
+    wire [7:0]  rd_count = pbyte(pl, 2);
+    wire        rd_bad   = ({1'b0, rd_k} >= K9) || (rd_count == 8'd0) || (rd_count > 8'd8) ||
+                           ({2'b00, rd_addr} + {2'b00, rd_count} > M10);
+
+    // Bank handshakes
+    assign b_start     = (st == S_DECIDE) && (kind == K_GOOD) && (typ == T_START) && known &&
+                         (len == need_len) && (nbytes <= MAXBODY) && (len == nbytes - 8'd5);
+    assign b_start_x   = {pbyte(pl, 0), pbyte(pl, 1)};
+    assign b_start_y   = {pbyte(pl, 2), pbyte(pl, 3)};
+    assign b_s_valid   = (st == S_STEP_RUN);
+    assign b_s_z       = pbyte(pl, 0);
+    assign b_s_x       = {pbyte(pl, 1), pbyte(pl, 2)};
+    assign b_s_y       = {pbyte(pl, 3), pbyte(pl, 4)};
+    assign b_s_heading = {pl[8*5 +: 4], pl[8*6 +: 8]};       // the low 12 bits of the big-endian u16
+    assign b_m_ready   = (st == S_STEP_WAIT);
+
+    // The step response payload from the bank's result (24 bytes).
+    wire [191:0] step_pay = {b_m_est_x, b_m_est_y, 5'd0, b_m_max_sector,
+                             b_m_counts[0 +: 16], b_m_counts[16 +: 16], b_m_counts[32 +: 16], b_m_counts[48 +: 16],
+                             b_m_counts[64 +: 16], b_m_counts[80 +: 16], b_m_counts[96 +: 16], b_m_counts[112 +: 16],
+                             b_m_cycles, 7'd0, first_step};
+
+    // Body byte j: type, seq, len, then the payload from the top of r_pl.
+    assign t_valid = (st == S_SEND);
+    assign t_last  = (j == r_len + 8'd2);
+    always @* begin
+        case (j)
+            8'd0:    t_data = r_type;
+            8'd1:    t_data = r_seq;
+            8'd2:    t_data = r_len;
+            default: t_data = r_pl[PLW-1 -: 8];
+        endcase
+    end
+
+    task respond;
+        input [7:0]     rtype;
+        input [7:0]     rlen;
+        input [PLW-1:0] payload;
+        begin
+            r_type <= rtype;
+            r_seq  <= seq;
+            r_len  <= rlen;
+            r_pl   <= payload;
+            j      <= 8'd0;
+            st     <= S_SEND;
+        end
+    endtask
+
+    task nack;
+        input [7:0] code;
+        begin
+            respond(T_NACK, 8'd2, {code, typ, {(PLW-16){1'b0}}});
+            n_nack <= n_nack + 1'b1;
+        end
+    endtask
+
+    always @(posedge clk) begin
+        soft_rst <= 1'b0;
+        if (rst || soft_rst) begin
+            st         <= S_IDLE;
+            cfg_w0     <= 16'd0;
+            cfg_w1     <= 16'd0;
+            cfg_noise  <= 16'd0;
+            cfg_init   <= 16'd0;
+            cfg_seed   <= 32'd0;
+            started    <= 1'b0;
+            stepped    <= 1'b0;
+            first_step <= 1'b0;
+            have_last  <= 1'b0;
+            c_val      <= {WINDOW{1'b0}};
+            c_wp       <= {WPW{1'b0}};
+            n_good     <= 32'd0;
+            n_crc      <= 32'd0;
+            n_framing  <= 32'd0;
+            n_overrun  <= 32'd0;
+            n_nack     <= 32'd0;
+            last_max_sector <= 3'd0;
+            if (soft_rst) begin
+                // the RESET acknowledgement, sent after the state is cleared
+                st <= S_SEND;
+            end
+        end else begin
+            if (overrun) begin
+                n_overrun <= n_overrun + 1'b1;
+            end
+            case (st)
+                S_IDLE: begin
+                    if (f_valid) begin
+                        kind   <= f_kind;
+                        typ    <= f_type;
+                        seq    <= f_seq;
+                        len    <= f_len;
+                        nbytes <= f_nbytes;
+                        pl     <= f_payload;
+                        st     <= S_DECIDE;
+                    end
+                end
+                S_DECIDE: begin
+                    case (kind)
+                        K_FRAMING: begin
+                            n_framing <= n_framing + 1'b1;
+                            st        <= S_IDLE;
+                        end
+                        K_OVERFLOW: nack(E_RX_OVERFLOW);
+                        K_CRC: begin
+                            n_crc <= n_crc + 1'b1;
+                            nack(E_BAD_CRC);
+                        end
+                        default: begin
+                            n_good <= n_good + 1'b1;
+                            if (nbytes > MAXBODY || len != nbytes - 8'd5) begin
+                                nack(E_BAD_LENGTH);
+                            end else if (!known) begin
+                                nack(E_UNKNOWN_TYPE);
+                            end else if (len != need_len) begin
+                                nack(E_BAD_LENGTH);
+                            end else begin
+                                case (typ)
+                                    T_IDENTIFY: respond(T_IDENTIFY | 8'h80, 8'd20, {IDENT, {(PLW-160){1'b0}}});
+                                    T_CONFIGURE: begin
+                                        cfg_w0    <= {pbyte(pl, 0), pbyte(pl, 1)};
+                                        cfg_w1    <= {pbyte(pl, 2), pbyte(pl, 3)};
+                                        cfg_noise <= {pbyte(pl, 4), pbyte(pl, 5)};
+                                        cfg_init  <= {pbyte(pl, 6), pbyte(pl, 7)};
+                                        cfg_seed  <= {pbyte(pl, 8), pbyte(pl, 9), pbyte(pl, 10), pbyte(pl, 11)};
+                                        respond(T_CONFIGURE | 8'h80, 8'd0, {PLW{1'b0}});
+                                    end
+                                    T_START: begin               // b_start pulses in this cycle
+                                        started    <= 1'b1;
+                                        stepped    <= 1'b0;
+                                        first_step <= 1'b1;
+                                        have_last  <= 1'b0;
+                                        c_val      <= {WINDOW{1'b0}};
+                                        respond(T_START | 8'h80, 8'd0, {PLW{1'b0}});
+                                    end
+                                    T_STEP: begin
+                                        if (!started) begin
+                                            nack(E_NOT_STARTED);
+                                        end else if (hit) begin
+                                            respond(T_STEP | 8'h80, 8'd24, {hit_pay, {(PLW-192){1'b0}}});
+                                        end else if (is_new) begin
+                                            st <= S_STEP_RUN;
+                                        end else begin
+                                            nack(E_STALE_SEQ);
+                                        end
+                                    end
+                                    T_READ: begin
+                                        if (!stepped) begin
+                                            nack(E_NOT_STARTED);
+                                        end else if (rd_bad) begin
+                                            nack(E_BAD_ARGUMENT);
+                                        end else begin
+                                            rd_i     <= 4'd0;
+                                            rd_wait  <= 4'd0;
+                                            dbg_k    <= rd_k[KW-1:0];
+                                            dbg_addr <= rd_addr[AW-1:0];
+                                            rd_acc   <= 384'd0;
+                                            st       <= S_READ;
+                                        end
+                                    end
+                                    T_STATS: respond(T_STATS | 8'h80, 8'd20,
+                                                     {n_good + 1'b1, n_crc, n_framing, n_overrun, n_nack,
+                                                      {(PLW-160){1'b0}}});
+                                    default: begin               // T_RESET
+                                        r_type   <= T_RESET | 8'h80;
+                                        r_seq    <= seq;
+                                        r_len    <= 8'd0;
+                                        j        <= 8'd0;
+                                        soft_rst <= 1'b1;
+                                    end
+                                endcase
+                            end
+                        end
+                    endcase
+                end
+                S_STEP_RUN: begin
+                    if (b_s_ready) begin
+                        st <= S_STEP_WAIT;
+                    end
+                end
+                S_STEP_WAIT: begin
+                    if (b_m_valid) begin
+                        c_seq[8*c_wp +: 8]   <= seq;
+                        c_pay[192*c_wp +: 192] <= step_pay;
+                        c_val[c_wp]          <= 1'b1;
+                        c_wp                 <= (c_wp == WLAST) ? {WPW{1'b0}} : c_wp + 1'b1;
+                        last_seq             <= seq;
+                        have_last            <= 1'b1;
+                        stepped              <= 1'b1;
+                        first_step           <= 1'b0;
+                        last_max_sector      <= b_m_max_sector;
+                        respond(T_STEP | 8'h80, 8'd24, {step_pay, {(PLW-192){1'b0}}});
+                    end
+                end
+                S_READ: begin
+                    // Hold each address 3 cycles: RAM read, the bank's output register, capture.
+                    rd_wait <= rd_wait + 1'b1;
+                    if (rd_wait == 4'd3) begin
+                        rd_acc[383 - 48*rd_i -: 48] <= {dbg_x, dbg_y, dbg_w};
+                        rd_wait  <= 4'd0;
+                        rd_i     <= rd_i + 1'b1;
+                        dbg_addr <= dbg_addr + 1'b1;
+                        if ({4'd0, rd_i} == rd_count - 8'd1) begin
+                            st <= S_READ_DONE;
+                        end
+                    end
+                end
+                S_READ_DONE: respond(T_READ | 8'h80, 8'd3 + 8'd6 * rd_count, {rd_k, rd_addr, rd_count, rd_acc});
+                default: begin                               // S_SEND
+                    if (t_ready) begin
+                        j <= j + 1'b1;
+                        if (j >= 8'd3) begin
+                            r_pl <= {r_pl[PLW-9:0], 8'h00};
+                        end
+                        if (t_last) begin
+                            st <= S_IDLE;
+                        end
+                    end
+                end
+            endcase
+        end
+    end
+
+endmodule
+
+`resetall

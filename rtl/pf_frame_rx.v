@@ -1,0 +1,109 @@
+// Frame decoder (docs/protocol.md): removes the byte stuffing, checks the
+// CRC-16 and hands one frame at a time to the command handler (which tells a
+// frame longer than 3 + MAXP + 2 body bytes by f_nbytes).  It
+// resynchronises at every FLAG byte.  A byte marked `poison` (bytes were lost
+// before it in the receive FIFO) spoils the frame it belongs to.
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module pf_frame_rx #(
+    parameter MAXP = 16                    // longest request payload kept
+) (
+    input  wire            clk,
+    input  wire            rst,
+    input  wire            s_valid,
+    output wire            s_ready,
+    input  wire [7:0]      s_data,
+    input  wire            s_poison,
+    // one frame, held until f_ready
+    output reg             f_valid,
+    input  wire            f_ready,
+    output reg  [1:0]      f_kind,         // 0 good CRC, 1 bad CRC, 2 framing error, 3 overflow
+    output wire [7:0]      f_type,
+    output wire [7:0]      f_seq,
+    output wire [7:0]      f_len,
+    output reg  [7:0]      f_nbytes,       // body bytes received (type .. CRC), saturating at 255
+    output wire [8*MAXP-1:0] f_payload     // payload byte i in f_payload[8*i +: 8]
+);
+
+    localparam MAXB = 3 + MAXP;            // bytes kept: type, seq, len, payload (not the CRC)
+    localparam [7:0] FLAG = 8'h7E, ESC = 8'h7D;
+    localparam [1:0] K_GOOD = 2'd0, K_CRC = 2'd1, K_FRAMING = 2'd2, K_OVERFLOW = 2'd3;
+    localparam [7:0] MAXB8 = MAXB;
+
+    reg  [8*MAXB-1:0] buf_q;               // body byte i in buf_q[8*i +: 8]
+    reg  [7:0]        n_q;
+    reg               esc_q, ovf_q;
+    reg  [15:0]       crc_q;
+    wire [7:0]        b = esc_q ? (s_data ^ 8'h20) : s_data;
+    wire [15:0]       crc_next;
+
+    pf_crc16 u_crc (.crc_in(crc_q), .data(b), .crc_out(crc_next));
+
+    assign s_ready   = !f_valid;
+    assign f_type    = buf_q[0 +: 8];
+    assign f_seq     = buf_q[8 +: 8];
+    assign f_len     = buf_q[16 +: 8];
+    assign f_payload = buf_q[24 +: 8*MAXP];
+
+    wire take = s_valid && !f_valid;
+
+    always @(posedge clk) begin
+        if (rst) begin
+            f_valid <= 1'b0;
+            n_q     <= 8'd0;
+            esc_q   <= 1'b0;
+            ovf_q   <= 1'b0;
+            crc_q   <= 16'hFFFF;
+            buf_q   <= {(8*MAXB){1'b0}};
+        end else begin
+            if (f_valid && f_ready) begin
+                f_valid <= 1'b0;
+                n_q     <= 8'd0;
+                esc_q   <= 1'b0;
+                ovf_q   <= 1'b0;
+                crc_q   <= 16'hFFFF;
+            end
+            if (take) begin
+                if (s_data == FLAG) begin
+                    if (n_q != 8'd0 || esc_q) begin
+                        // End of a frame: classify it and hold it for the handler.
+                        f_valid  <= 1'b1;
+                        f_nbytes <= n_q;
+                        if (ovf_q || s_poison) begin
+                            f_kind <= K_OVERFLOW;
+                        end else if (esc_q || n_q < 8'd5) begin
+                            f_kind <= K_FRAMING;
+                        end else if (crc_q != 16'h0000) begin
+                            f_kind <= K_CRC;
+                        end else begin
+                            f_kind <= K_GOOD;
+                        end
+                    end else begin
+                        ovf_q <= 1'b0;             // bytes lost between frames spoil nothing
+                    end
+                end else begin
+                    if (s_poison) begin
+                        ovf_q <= 1'b1;
+                    end
+                    if (s_data == ESC && !esc_q) begin
+                        esc_q <= 1'b1;
+                    end else begin
+                        esc_q <= 1'b0;
+                        crc_q <= crc_next;
+                        if (n_q < MAXB8) begin
+                            buf_q[8*n_q +: 8] <= b;
+                        end
+                        if (n_q != 8'hFF) begin
+                            n_q <= n_q + 1'b1;
+                        end
+                    end
+                end
+            end
+        end
+    end
+
+endmodule
+
+`resetall

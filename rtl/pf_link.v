@@ -1,0 +1,116 @@
+// The device behind the byte stream: receive FIFO, frame decoder, command
+// handler, filter bank, frame encoder (docs/protocol.md).  The byte-stream
+// ports are the boundary where rtl/top.v attaches the UART and where
+// testbenches can attach directly.  A byte offered while the FIFO is full is
+// lost and counted as an overrun; the frame it belonged to is answered with
+// NACK RX_OVERFLOW.
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module pf_link #(
+    parameter N            = 256,
+    parameter K            = 8,
+    parameter WINDOW       = 4,
+    parameter CLOCK_HZ     = 100000000,
+    parameter CLKS_PER_BIT = 868,
+    parameter BUILD_ID     = 0,
+    parameter FIFO_DEPTH   = 64
+) (
+    input  wire       clk,
+    input  wire       rst,
+    input  wire       s_rx_valid,
+    output wire       s_rx_ready,
+    input  wire [7:0] s_rx_data,
+    output wire       m_tx_valid,
+    input  wire       m_tx_ready,
+    output wire [7:0] m_tx_data,
+    output wire       started,
+    output wire [2:0] max_sector
+);
+
+    localparam M  = N / K;
+    localparam AW = $clog2(M);
+    localparam KW = (K > 1) ? $clog2(K) : 1;
+
+    // -------------------------------------------------------- receive FIFO
+    reg        lost;                       // bytes were lost since the last stored byte
+    wire       fifo_full_n;
+    wire       overrun = s_rx_valid && !fifo_full_n;
+    always @(posedge clk) begin
+        if (rst) begin
+            lost <= 1'b0;
+        end else if (overrun) begin
+            lost <= 1'b1;
+        end else if (s_rx_valid) begin
+            lost <= 1'b0;
+        end
+    end
+    assign s_rx_ready = fifo_full_n;
+
+    wire       q_valid, q_ready;
+    wire [8:0] q_data;
+    pf_fifo #(.W(9), .D(FIFO_DEPTH)) u_fifo (
+        .clk(clk), .rst(rst), .s_valid(s_rx_valid), .s_ready(fifo_full_n), .s_data({lost, s_rx_data}),
+        .m_valid(q_valid), .m_ready(q_ready), .m_data(q_data));
+
+    // -------------------------------------------------------- frames in
+    wire         f_valid, f_ready;
+    wire [1:0]   f_kind;
+    wire [7:0]   f_type, f_seq, f_len, f_nbytes;
+    wire [127:0] f_payload;
+    pf_frame_rx #(.MAXP(16)) u_rx (
+        .clk(clk), .rst(rst), .s_valid(q_valid), .s_ready(q_ready), .s_data(q_data[7:0]), .s_poison(q_data[8]),
+        .f_valid(f_valid), .f_ready(f_ready), .f_kind(f_kind), .f_type(f_type), .f_seq(f_seq), .f_len(f_len),
+        .f_nbytes(f_nbytes), .f_payload(f_payload));
+
+    // -------------------------------------------------------- handler and bank
+    wire        t_valid, t_ready, t_last;
+    wire [7:0]  t_data;
+    wire        bank_rst;
+    wire [15:0] cfg_w0, cfg_w1, cfg_noise, cfg_init;
+    wire [31:0] cfg_seed;
+    wire        b_start, b_s_valid, b_s_ready, b_m_valid, b_m_ready, b_start_ready, b_started;
+    wire [15:0] b_start_x, b_start_y, b_s_x, b_s_y, b_m_est_x, b_m_est_y, b_m_cycles;
+    wire [7:0]  b_s_z;
+    wire [11:0] b_s_heading;
+    wire [2:0]  b_m_max_sector;
+    wire [127:0] b_m_counts;
+    wire [KW-1:0] dbg_k;
+    wire [AW-1:0] dbg_addr;
+    wire [15:0] dbg_x, dbg_y, dbg_w;
+
+    pf_cmd #(.N(N), .K(K), .WINDOW(WINDOW), .CLOCK_HZ(CLOCK_HZ), .CLKS_PER_BIT(CLKS_PER_BIT),
+             .BUILD_ID(BUILD_ID), .MAXP(16)) u_cmd (
+        .clk(clk), .rst(rst),
+        .f_valid(f_valid), .f_ready(f_ready), .f_kind(f_kind), .f_type(f_type), .f_seq(f_seq), .f_len(f_len),
+        .f_nbytes(f_nbytes), .f_payload(f_payload), .overrun(overrun),
+        .t_valid(t_valid), .t_ready(t_ready), .t_data(t_data), .t_last(t_last),
+        .bank_rst(bank_rst), .cfg_w0(cfg_w0), .cfg_w1(cfg_w1), .cfg_noise(cfg_noise), .cfg_init(cfg_init),
+        .cfg_seed(cfg_seed), .b_start(b_start), .b_start_x(b_start_x), .b_start_y(b_start_y),
+        .b_s_valid(b_s_valid), .b_s_ready(b_s_ready), .b_s_z(b_s_z), .b_s_x(b_s_x), .b_s_y(b_s_y),
+        .b_s_heading(b_s_heading), .b_m_valid(b_m_valid), .b_m_ready(b_m_ready), .b_m_est_x(b_m_est_x),
+        .b_m_est_y(b_m_est_y), .b_m_max_sector(b_m_max_sector), .b_m_counts(b_m_counts), .b_m_cycles(b_m_cycles),
+        .dbg_k(dbg_k), .dbg_addr(dbg_addr), .dbg_x(dbg_x), .dbg_y(dbg_y), .dbg_w(dbg_w),
+        .started(started), .last_max_sector(max_sector));
+
+    pf_bank #(.N(N), .K(K)) u_bank (
+        .clk(clk), .rst(bank_rst),
+        .cfg_w0(cfg_w0), .cfg_w1(cfg_w1), .cfg_noise(cfg_noise), .cfg_init(cfg_init), .cfg_seed(cfg_seed),
+        .start(b_start), .start_x(b_start_x), .start_y(b_start_y), .start_ready(b_start_ready), .started(b_started),
+        .s_valid(b_s_valid), .s_ready(b_s_ready), .s_z(b_s_z), .s_x(b_s_x), .s_y(b_s_y), .s_heading(b_s_heading),
+        .m_valid(b_m_valid), .m_ready(b_m_ready), .m_est_x(b_m_est_x), .m_est_y(b_m_est_y),
+        .m_max_sector(b_m_max_sector), .m_counts(b_m_counts), .m_cycles(b_m_cycles),
+        .dbg_k(dbg_k), .dbg_addr(dbg_addr), .dbg_x(dbg_x), .dbg_y(dbg_y), .dbg_w(dbg_w));
+
+    // -------------------------------------------------------- frames out
+    pf_frame_tx u_tx (
+        .clk(clk), .rst(rst), .s_valid(t_valid), .s_ready(t_ready), .s_data(t_data), .s_last(t_last),
+        .m_valid(m_tx_valid), .m_ready(m_tx_ready), .m_data(m_tx_data));
+
+    // The handler tracks the run itself; these two are for waveforms only.
+    wire unused_ok = &{1'b0, b_start_ready, b_started};
+
+endmodule
+
+`resetall

@@ -1,0 +1,160 @@
+"""Drivers for the device's byte stream (pf_link) and UART pins (top), and the comparison with pfhost.device."""
+from __future__ import annotations
+
+import cocotb
+from cocotb.triggers import ClockCycles, FallingEdge, ReadOnly, RisingEdge
+
+from pfhost import protocol as pr
+from pfhost.device import DeviceModel
+from tbutil import start_clock_and_reset
+
+
+class ByteStream:
+    """Host side of pf_link's byte-stream ports: bytes in with valid/ready, bytes out collected every cycle."""
+
+    IDLE = {"s_rx_valid": 0, "s_rx_data": 0, "m_tx_ready": 1}
+
+    def __init__(self, dut) -> None:
+        self.dut = dut
+        self.rx = bytearray()          # what the device sent
+        self._mon = None
+
+    async def reset(self) -> None:
+        await start_clock_and_reset(self.dut, self.IDLE)
+        self._mon = cocotb.start_soon(self._monitor())
+
+    async def _monitor(self) -> None:
+        d = self.dut
+        while True:
+            await RisingEdge(d.clk)
+            await ReadOnly()
+            if int(d.m_tx_valid.value):
+                self.rx.append(int(d.m_tx_data.value))
+
+    async def send(self, data: bytes, honour_ready: bool = True) -> None:
+        d = self.dut
+        for b in data:
+            await RisingEdge(d.clk)
+            d.s_rx_valid.value = 1
+            d.s_rx_data.value = b
+            if honour_ready:
+                while True:
+                    await ReadOnly()
+                    ok = int(d.s_rx_ready.value)
+                    await RisingEdge(d.clk)
+                    if ok:
+                        break
+                d.s_rx_valid.value = 0
+            else:
+                await RisingEdge(d.clk)
+                d.s_rx_valid.value = 0
+        await RisingEdge(d.clk)
+        d.s_rx_valid.value = 0
+
+    async def wait_for(self, n: int, limit: int = 200000) -> None:
+        """Wait until n bytes have come from the device in all."""
+        waited = 0
+        while len(self.rx) < n and waited < limit:
+            await ClockCycles(self.dut.clk, 10)
+            waited += 10
+
+    async def wait_idle(self, quiet_cycles: int = 60, limit: int = 200000) -> None:
+        """Wait until the device has sent nothing for quiet_cycles cycles."""
+        n, last, waited = 0, len(self.rx), 0
+        while n < quiet_cycles:
+            await ClockCycles(self.dut.clk, 10)
+            waited += 10
+            if len(self.rx) != last:
+                last, n = len(self.rx), 0
+            else:
+                n += 10
+            assert waited < limit, "the device kept sending"
+
+
+class UartPins:
+    """Host side of top's UART pins at CLKS_PER_BIT cycles per bit (8N1), bit for bit."""
+
+    IDLE = {"uart_rxd": 1}
+
+    def __init__(self, dut, clks_per_bit: int) -> None:
+        self.dut = dut
+        self.cpb = clks_per_bit
+        self.rx = bytearray()
+        self._mon = None
+
+    async def reset(self) -> None:
+        await start_clock_and_reset(self.dut, self.IDLE)
+        self._mon = cocotb.start_soon(self._monitor())
+
+    async def _monitor(self) -> None:
+        d, cpb = self.dut, self.cpb
+        while True:
+            await FallingEdge(d.uart_txd)
+            await ClockCycles(d.clk, cpb // 2)
+            if int(d.uart_txd.value):
+                continue                              # a glitch, not a start bit
+            b = 0
+            for i in range(8):
+                await ClockCycles(d.clk, cpb)
+                b |= int(d.uart_txd.value) << i
+            await ClockCycles(d.clk, cpb)
+            assert int(d.uart_txd.value) == 1, "stop bit missing on uart_txd"
+            self.rx.append(b)
+
+    async def send(self, data: bytes, honour_ready: bool = True) -> None:
+        d, cpb = self.dut, self.cpb
+        for b in data:
+            bits = [0] + [(b >> i) & 1 for i in range(8)] + [1]
+            for v in bits:
+                await RisingEdge(d.clk)
+                d.uart_rxd.value = v
+                await ClockCycles(d.clk, cpb - 1)
+
+    async def wait_for(self, n: int, limit: int = 5_000_000) -> None:
+        waited = 0
+        while len(self.rx) < n and waited < limit:
+            await ClockCycles(self.dut.clk, self.cpb)
+            waited += self.cpb
+
+    async def wait_idle(self, quiet_cycles: int | None = None, limit: int = 2_000_000) -> None:
+        q = quiet_cycles or 30 * self.cpb
+        n, last, waited = 0, len(self.rx), 0
+        while n < q:
+            await ClockCycles(self.dut.clk, self.cpb)
+            waited += self.cpb
+            if len(self.rx) != last:
+                last, n = len(self.rx), 0
+            else:
+                n += self.cpb
+            assert waited < limit, "the device kept sending"
+
+
+class Checker:
+    """Sends the same bytes to the device and to pfhost.device.DeviceModel and compares the answers."""
+
+    def __init__(self, port: ByteStream | UartPins, model: DeviceModel) -> None:
+        self.port = port
+        self.model = model
+        self.dec = pr.Decoder()
+        self.n_checked = 0
+
+    async def exchange(self, data: bytes, what: str, honour_ready: bool = True) -> list[pr.Frame]:
+        start = len(self.port.rx)
+        exp = self.model.feed(data)
+        await self.port.send(data, honour_ready)
+        await self.port.wait_for(start + len(exp))
+        await self.port.wait_idle()
+        got = bytes(self.port.rx[start:])
+        self.check(got, exp, what)
+        return self.dec.feed(got)
+
+    def check(self, got: bytes, exp: bytes, what: str) -> None:
+        if got != exp:
+            gf, ef = pr.Decoder().feed(got), pr.Decoder().feed(exp)
+            for i, (g, e) in enumerate(zip(gf, ef)):
+                if (g.type, g.seq, g.payload) != (e.type, e.seq, e.payload):
+                    raise AssertionError(f"{what}: response {i} differs: expected type {e.type:#x} seq {e.seq} "
+                                         f"payload {e.payload.hex()}, got type {g.type:#x} seq {g.seq} "
+                                         f"payload {g.payload.hex()}")
+            raise AssertionError(f"{what}: expected bytes {exp.hex()} got {got.hex()}")
+        self.n_checked += 1
