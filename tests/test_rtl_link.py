@@ -11,3 +11,9 @@ from rtl import run_cocotb
 def test_link_byte_stream(testcase: str) -> None:
     run_cocotb("pf_link", "test_pf_link", {"N": 64, "K": 2}, tag=f"link_{testcase}", testcase=testcase,
                extra_env={"PF_N": "64", "PF_K": "2"})
+
+
+@pytest.mark.parametrize("testcase", ["requests_over_the_pins", "overrun_over_the_pins"])
+def test_top_uart_pins(testcase: str) -> None:
+    run_cocotb("top", "test_top", {"N": 64, "K": 2, "CLKS_PER_BIT": 8}, tag=f"top_{testcase}", testcase=testcase,
+               extra_env={"PF_N": "64", "PF_K": "2", "PF_CPB": "8"})
