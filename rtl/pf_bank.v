@@ -228,10 +228,12 @@ module pf_bank #(
     // ------------------------------------------------------------ debug read
     reg [KW-1:0] dbg_k_q;
     always @(posedge clk) begin
-        dbg_k_q <= dbg_k;
-        dbg_x   <= dx[16*dbg_k_q +: 16];
-        dbg_y   <= dy[16*dbg_k_q +: 16];
-        dbg_w   <= dw[16*dbg_k_q +: 16];
+        if (dbg_sel) begin
+            dbg_k_q <= dbg_k;
+            dbg_x   <= dx[16*dbg_k_q +: 16];
+            dbg_y   <= dy[16*dbg_k_q +: 16];
+            dbg_w   <= dw[16*dbg_k_q +: 16];
+        end
     end
 
 endmodule

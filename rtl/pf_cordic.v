@@ -69,11 +69,13 @@ module pf_cordic #(
     reg             v0_q, zero0_q;
     reg [TAG_W-1:0] tag0_q;
     always @(posedge clk) begin
-        x0_q    <= left ? -dx_w : dx_w;
-        y0_q    <= left ? -dy_w : dy_w;
-        z0_q    <= left ? 16'h8000 : 16'h0000;
-        zero0_q <= (in_dx == 17'd0) && (in_dy == 17'd0);
-        tag0_q  <= in_tag;
+        if (in_valid) begin
+            x0_q    <= left ? -dx_w : dx_w;
+            y0_q    <= left ? -dy_w : dy_w;
+            z0_q    <= left ? 16'h8000 : 16'h0000;
+            zero0_q <= (in_dx == 17'd0) && (in_dy == 17'd0);
+            tag0_q  <= in_tag;
+        end
         v0_q    <= rst ? 1'b0 : in_valid;
     end
     assign x_w[0]    = x0_q;
@@ -98,11 +100,13 @@ module pf_cordic #(
             reg                 v_q, zero_q;
             reg  [TAG_W-1:0]    tag_q;
             always @(posedge clk) begin
-                x_q    <= up ? xc + ys : xc - ys;
-                y_q    <= up ? yc - xs : yc + xs;
-                z_q    <= up ? z_w[s] + a : z_w[s] - a;
-                zero_q <= zero_w[s];
-                tag_q  <= tag_w[s];
+                if (v_w[s]) begin               // data moves only with a valid sample
+                    x_q    <= up ? xc + ys : xc - ys;
+                    y_q    <= up ? yc - xs : yc + xs;
+                    z_q    <= up ? z_w[s] + a : z_w[s] - a;
+                    zero_q <= zero_w[s];
+                    tag_q  <= tag_w[s];
+                end
                 v_q    <= rst ? 1'b0 : v_w[s];
             end
             assign x_w[s+1]    = x_q;

@@ -80,8 +80,10 @@ module pf_importance #(
             w_we <= c_valid;
             done <= c_valid && c_tag[AW];
         end
-        w_waddr <= c_tag[AW-1:0];
-        w_wdata <= w;
+        if (c_valid) begin
+            w_waddr <= c_tag[AW-1:0];
+            w_wdata <= w;
+        end
         if (rst || clear) begin
             sum_w  <= {(AW+16){1'b0}};
             counts <= {(8*CW){1'b0}};

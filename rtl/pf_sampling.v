@@ -76,8 +76,10 @@ module pf_sampling #(
         end else begin
             v1 <= a_valid;
         end
-        slot1 <= a_slot;
-        last1 <= a_last;
+        if (a_valid) begin                      // data moves only with a valid slot
+            slot1 <= a_slot;
+            last1 <= a_last;
+        end
     end
 
     // ------------------------------------------------------------- A1 -> A2
@@ -108,11 +110,13 @@ module pf_sampling #(
         end else begin
             v2 <= v1;
         end
-        last2 <= last1;
-        rep2  <= rep1;
-        slot2 <= slot1;
-        ir2   <= ir_rdata;
-        word2 <= word;
+        if (v1) begin
+            last2 <= last1;
+            rep2  <= rep1;
+            slot2 <= slot1;
+            ir2   <= ir_rdata;
+            word2 <= word;
+        end
     end
 
     // Particle RAM: X in the high half, Y in the low half.
@@ -156,18 +160,20 @@ module pf_sampling #(
         end else begin
             v3 <= v2;
         end
-        last3 <= last2;
-        wa3   <= wa2;
-        word3 <= word2;
-        if (init) begin
-            in3_x <= init_x;
-            in3_y <= init_y;
-        end else if (routed) begin
-            in3_x <= route_in_x;
-            in3_y <= route_in_y;
-        end else begin
-            in3_x <= src[31:16];
-            in3_y <= src[15:0];
+        if (v2) begin
+            last3 <= last2;
+            wa3   <= wa2;
+            word3 <= word2;
+            if (init) begin
+                in3_x <= init_x;
+                in3_y <= init_y;
+            end else if (routed) begin
+                in3_x <= route_in_x;
+                in3_y <= route_in_y;
+            end else begin
+                in3_x <= src[31:16];
+                in3_y <= src[15:0];
+            end
         end
     end
 
@@ -192,12 +198,14 @@ module pf_sampling #(
         end else begin
             v4 <= v3;
         end
-        last4 <= last3;
-        wa4   <= wa3;
-        in4_x <= in3_x;
-        in4_y <= in3_y;
-        n4_x  <= prod_x[25:8];
-        n4_y  <= prod_y[25:8];
+        if (v3) begin
+            last4 <= last3;
+            wa4   <= wa3;
+            in4_x <= in3_x;
+            in4_y <= in3_y;
+            n4_x  <= prod_x[25:8];
+            n4_y  <= prod_y[25:8];
+        end
     end
 
     // ------------------------------------------------------------- A4 -> A5
@@ -223,10 +231,12 @@ module pf_sampling #(
         end else begin
             out_valid <= v4;
         end
-        out_last  <= last4;
-        out_waddr <= wa4;
-        out_x     <= sat16(sum4_x);
-        out_y     <= sat16(sum4_y);
+        if (v4) begin
+            out_last  <= last4;
+            out_waddr <= wa4;
+            out_x     <= sat16(sum4_x);
+            out_y     <= sat16(sum4_y);
+        end
     end
 
     assign pram_we    = out_valid;

@@ -41,18 +41,21 @@ module pf_sector_check #(
     reg        v1;
     reg [127:0] tot1;
     integer p;
+    wire t_all = &t_valid;                      // the 8 trees run in lockstep
     always @(posedge clk) begin
-        for (p = 0; p < 4; p = p + 1) begin
-            if (tot[(2*p+1)*16 +: 16] > tot[(2*p)*16 +: 16]) begin
-                c1[p] <= tot[(2*p+1)*16 +: 16];
-                i1[p] <= {p[1:0], 1'b1};
-            end else begin
-                c1[p] <= tot[(2*p)*16 +: 16];
-                i1[p] <= {p[1:0], 1'b0};
+        if (t_all) begin
+            tot1 <= tot;
+            for (p = 0; p < 4; p = p + 1) begin
+                if (tot[(2*p+1)*16 +: 16] > tot[(2*p)*16 +: 16]) begin
+                    c1[p] <= tot[(2*p+1)*16 +: 16];
+                    i1[p] <= {p[1:0], 1'b1};
+                end else begin
+                    c1[p] <= tot[(2*p)*16 +: 16];
+                    i1[p] <= {p[1:0], 1'b0};
+                end
             end
         end
-        v1   <= rst ? 1'b0 : &t_valid;          // the 8 trees run in lockstep
-        tot1 <= tot;
+        v1   <= rst ? 1'b0 : t_all;
     end
 
     wire        b01 = c1[1] > c1[0];
@@ -64,8 +67,10 @@ module pf_sector_check #(
 
     always @(posedge clk) begin
         out_valid  <= rst ? 1'b0 : v1;
-        out_counts <= tot1;
-        out_max    <= (c2b > c2a) ? i2b : i2a;
+        if (v1) begin
+            out_counts <= tot1;
+            out_max    <= (c2b > c2a) ? i2b : i2a;
+        end
     end
 
 endmodule

@@ -40,10 +40,12 @@ module pf_sum_tree #(
         for (j = 0; j < K; j = j + 1) begin : g_leaf
             reg [OW-1:0] q;
             always @(posedge clk) begin
-                if (SIGNED != 0) begin
-                    q <= {{(OW-IW){in_data[j*IW+IW-1]}}, in_data[j*IW +: IW]};
-                end else begin
-                    q <= {{(OW-IW){1'b0}}, in_data[j*IW +: IW]};
+                if (in_valid) begin             // data moves only with valid inputs
+                    if (SIGNED != 0) begin
+                        q <= {{(OW-IW){in_data[j*IW+IW-1]}}, in_data[j*IW +: IW]};
+                    end else begin
+                        q <= {{(OW-IW){1'b0}}, in_data[j*IW +: IW]};
+                    end
                 end
             end
             assign node[j] = q;
@@ -54,7 +56,9 @@ module pf_sum_tree #(
                 localparam DST = 2 * K - 2 * (K >> l) + j;
                 reg [OW-1:0] q;
                 always @(posedge clk) begin
-                    q <= node[SRC] + node[SRC + 1];
+                    if (v_q[l-1]) begin
+                        q <= node[SRC] + node[SRC + 1];
+                    end
                 end
                 assign node[DST] = q;
             end
