@@ -1,5 +1,5 @@
 # Particle-filter source-localization bench: the one entry point.
-#   make sim    the paper's experiment closed-loop on the RTL (issue 4; not yet built)
+#   make sim    the paper's experiment closed-loop on the RTL in Icarus, over the UART pins
 #   make test   the whole test suite
 #   make venv   only bootstrap .venv/ from host/requirements.lock
 SHELL := /bin/bash
@@ -12,11 +12,13 @@ STAMP       := $(VENV)/.installed
 LOCK        := host/requirements.lock
 PYTEST_ARGS ?=
 
-.PHONY: help venv tools tools-lint test lock clean bench-model
+.PHONY: help venv tools tools-lint test regress sim sim-model lock clean bench-model
 
 help:
 	@echo "make venv         create .venv/ from pinned versions (done by every target on first use)"
+	@echo "make sim          the paper's experiment on rtl/top.v in Icarus over UART (SCENARIO SEED N K STEPS WAVES=1)"
 	@echo "make test         run the whole test suite (what CI runs)"
+	@echo "make regress      replay every golden trace of tests/golden/ through the RTL"
 	@echo "make bench-model  time the golden model beside a plain numpy SIR (docs/perf.md)"
 	@echo "make lint         verilator --lint-only -Wall over rtl/"
 	@echo "make bench-cycles the RTL bank's cycles per iteration (pfhost bench cycles)"
@@ -56,7 +58,26 @@ tools:
 	$(call need_tool,iverilog,iverilog)
 
 test: $(STAMP) tools lint
-	$(VENV)/bin/pytest -q tests $(PYTEST_ARGS)
+	$(VENV)/bin/pytest -q tests --ignore=tests/regress $(PYTEST_ARGS)
+
+# Every golden trace of tests/golden/ replayed through the RTL in Icarus.
+regress: $(STAMP) tools
+	$(VENV)/bin/pytest -q tests/regress $(PYTEST_ARGS)
+
+# The paper's experiment closed-loop on rtl/top.v in Icarus, over its UART pins.
+SCENARIO ?= paper-2d
+SEED     ?= 1
+N        ?= 256
+K        ?= 8
+STEPS    ?= 250
+sim: $(STAMP) tools
+	@mkdir -p build
+	$(VENV)/bin/pfhost run --backend rtl --scenario $(SCENARIO) --seed $(SEED) --n $(N) --k $(K) \
+	  --steps $(STEPS) --plot build/sim-$(SCENARIO)-seed$(SEED).png --json $(if $(WAVES),--waves)
+
+sim-model: $(STAMP)
+	$(VENV)/bin/pfhost run --backend model --scenario $(SCENARIO) --seed $(SEED) --n $(N) --k $(K) \
+	  --steps $(STEPS) --json
 
 bench-model: $(STAMP)
 	$(VENV)/bin/pfhost bench model

@@ -87,6 +87,9 @@ def test_trace_reader_refuses_foreign_and_old_files(tmp_path: Path) -> None:
     f.write_text('{"format": "pfhost-trace", "version": 1, "spec_version": 0}\n')
     with pytest.raises(TraceError, match="spec version 0"):
         read_trace(f)
+    f.write_text('{"format": "pfhost-trace", "version": 1, "spec_version": 1, "protocol_version": 0}\n')
+    with pytest.raises(TraceError, match="protocol version 0"):
+        read_trace(f)
     f.write_text("not json\n")
     with pytest.raises(TraceError, match="not JSON"):
         read_trace(f)

@@ -26,6 +26,7 @@ class Report:
     est: tuple[float, float]  # arena units
     max_sector: int
     counts: list[int]
+    cycles: int | None = None  # clock cycles of the iteration, from hardware backends
 
 
 class Backend(Protocol):
@@ -78,7 +79,7 @@ class ReferenceBackend:
         return Report(None, None, (ex, ey), ms, [int(c) for c in np.asarray(counts)])
 
 
-BACKENDS = ("model", "reference")
+BACKENDS = ("model", "reference", "rtl")
 
 
 def make_backend(name: str, sc: Scenario, seed: int) -> Backend:
@@ -86,4 +87,6 @@ def make_backend(name: str, sc: Scenario, seed: int) -> Backend:
         return ModelBackend(sc, seed)
     if name == "reference":
         return ReferenceBackend(sc, seed)
+    if name == "rtl":
+        raise ValueError("the rtl backend runs the whole loop in the simulator: use pfhost.rtlrun.run_rtl")
     raise ValueError(f"unknown backend '{name}' (known: {', '.join(BACKENDS)})")

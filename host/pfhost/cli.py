@@ -59,6 +59,8 @@ def print_summary(res: RunResult, as_json: bool) -> None:
 
 def cmd_run(a: argparse.Namespace) -> int:
     sc = _scenario_from_args(a)
+    if a.backend == "rtl":
+        return _run_rtl(a, sc)
     backend = make_backend(a.backend, sc, a.seed)
     writer = None
     if a.trace:
@@ -87,6 +89,38 @@ def cmd_run(a: argparse.Namespace) -> int:
             raise UserError(f"cannot write the plot {a.plot}: {e.strerror}") from None
         print(f"plot written to {a.plot}", file=sys.stderr)
     print_summary(res, a.json)
+    return 0
+
+
+def _run_rtl(a: argparse.Namespace, sc: Scenario) -> int:
+    from .rtlrun import run_rtl
+    from .rtlsim import SimError
+    if a.trace:
+        raise UserError("--trace records golden traces from the model; use --backend model")
+    bar = Progress(sc.steps, f"{sc.name} rtl (Icarus, top over UART)", enabled=not a.quiet)
+    try:
+        res, info = run_rtl(sc, a.seed, lambda r: bar.update(r.t + 1, f"error {r.error:7.2f}"), waves=a.waves)
+    except SimError as e:
+        bar.close()
+        raise UserError(str(e)) from None
+    bar.close()
+    if a.plot:
+        from .plot import plot_run
+        plot_run(res, a.plot)
+        print(f"plot written to {a.plot}", file=sys.stderr)
+    if info["waves"]:
+        print(f"waveforms written to {info['waves']}", file=sys.stderr)
+    s = res.summary()
+    s.update({"cycles_per_iteration": info["cycles_per_iteration"], "paper_cycles": 4 * (sc.n // sc.k) + 50,
+              "sim_cycles": info["sim_cycles"], "sim_wall_s": info["wall_s"],
+              "sim_cycles_per_wall_s": info["cycles_per_wall_s"]})
+    print_summary(res, False)
+    print(f"  cycles/iteration {info['cycles_per_iteration']} (paper budget {s['paper_cycles']}), "
+          f"every response equal to the golden model's")
+    print(f"  simulation       {info['sim_cycles']} clock cycles in {info['wall_s']} s "
+          f"({info['cycles_per_wall_s']} cycles per wall second, UART at {info['clks_per_bit']} clocks per bit)")
+    if a.json:
+        print(json.dumps(s))
     return 0
 
 
@@ -129,6 +163,14 @@ def cmd_bench_cycles(a: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_trace_record(a: argparse.Namespace) -> int:
+    """A golden trace: a closed-loop run of the golden model, written with every step's inputs and outputs."""
+    a.backend, a.trace, a.plot, a.json, a.waves = "model", a.out, None, False, False
+    rc = cmd_run(a)
+    print(f"golden trace written to {a.out}")
+    return rc
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="pfhost", description="Particle-filter source-localization bench: "
                                 "golden model, float reference, world and (later) the RTL and the board.")
@@ -136,7 +178,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     r = sub.add_parser("run", help="run a scenario closed-loop on a backend")
     r.add_argument("--backend", choices=BACKENDS, default="model",
-                   help="model: the bit-exact fixed-point golden model; reference: the float SIR")
+                   help="model: the bit-exact fixed-point golden model; reference: the float SIR; "
+                        "rtl: rtl/top.v in Icarus over its UART pins")
     r.add_argument("--scenario", default="paper-2d", help=f"one of: {', '.join(sorted(SCENARIOS))}")
     r.add_argument("--seed", type=int, default=1)
     r.add_argument("--steps", type=int, help="time-steps (default: the scenario's)")
@@ -148,7 +191,22 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--trace", metavar="FILE", help="write every step's inputs and outputs (docs/trace-format.md)")
     r.add_argument("--json", action="store_true", help="end standard output with one JSON summary line")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.add_argument("--waves", action="store_true", help="rtl backend: also write an FST waveform file")
     r.set_defaults(func=cmd_run)
+
+    t = sub.add_parser("trace", help="golden traces")
+    tsub = t.add_subparsers(dest="what", required=True)
+    tr = tsub.add_parser("record", help="record a golden trace from the golden model")
+    tr.add_argument("--scenario", default="paper-2d")
+    tr.add_argument("--seed", type=int, default=1)
+    tr.add_argument("--steps", type=int)
+    tr.add_argument("--n", type=int)
+    tr.add_argument("--k", type=int)
+    tr.add_argument("--alpha", type=float)
+    tr.add_argument("--beta", type=float)
+    tr.add_argument("--out", required=True, metavar="FILE", help="the trace file to write")
+    tr.add_argument("--quiet", action="store_true")
+    tr.set_defaults(func=cmd_trace_record)
 
     b = sub.add_parser("bench", help="benchmarks")
     bsub = b.add_subparsers(dest="what", required=True)

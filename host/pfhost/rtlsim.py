@@ -50,10 +50,17 @@ def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object]
                  timescale=("1ns", "1ps"), waves=waves, always=True,
                  build_args=["-g2005"],   # the RTL is Verilog-2005; the later flag wins over cocotb's -g2012
                  log_file=log)
-    xml = runner.test(test_module=test_module, hdl_toplevel=toplevel, build_dir=build_dir,
-                      test_dir=build_dir, parameters=params, extra_env=dict(extra_env or {}),
-                      testcase=testcase, results_xml=str(build_dir / "results.xml"), waves=waves, seed=1,
-                      log_file=log)
+    xml = build_dir / "results.xml"
+    if xml.exists():
+        xml.unlink()
+    try:
+        runner.test(test_module=test_module, hdl_toplevel=toplevel, build_dir=build_dir,
+                    test_dir=build_dir, parameters=params, extra_env=dict(extra_env or {}),
+                    testcase=testcase, results_xml=str(xml), waves=waves, seed=1, log_file=log)
+    except SystemExit:
+        pass                      # the runner exits when a test failed; the results file says which
+    if not xml.exists():
+        raise SimError(f"the simulation of {toplevel} ended without results" + (f"; see {log}" if log else ""))
     total, failed = get_results(xml)
     if total == 0:
         raise SimError(f"no cocotb test ran for {toplevel}")

@@ -13,6 +13,7 @@ from typing import Any, Iterator
 
 from .fixed import SPEC_VERSION
 from .model import Measurement, Settings
+from .protocol import PROTOCOL_VERSION
 
 TRACE_FORMAT = "pfhost-trace"
 TRACE_VERSION = 1
@@ -48,6 +49,7 @@ def header(scenario: str, backend: str, n: int, k: int, seed: int, settings: Set
            start: tuple[int, int], extra: dict[str, Any] | None = None) -> dict[str, Any]:
     h: dict[str, Any] = {
         "format": TRACE_FORMAT, "version": TRACE_VERSION, "spec_version": SPEC_VERSION,
+        "protocol_version": PROTOCOL_VERSION,
         "scenario": scenario, "backend": backend, "n": n, "k": k, "seed": seed,
         "settings": {"w0": settings.w0, "w1": settings.w1, "noise": settings.noise,
                      "init_spread": settings.init_spread, "seed": settings.seed},
@@ -105,6 +107,9 @@ def read_trace(path: str | Path) -> Trace:
     if head.get("spec_version") != SPEC_VERSION:
         raise TraceError(f"{p}: recorded against spec version {head.get('spec_version')}, "
                          f"the model implements version {SPEC_VERSION}; record it again")
+    if head.get("protocol_version") != PROTOCOL_VERSION:
+        raise TraceError(f"{p}: recorded for protocol version {head.get('protocol_version')}, "
+                         f"this pfhost speaks version {PROTOCOL_VERSION}; record it again")
     for key in ("n", "k", "seed", "settings", "start"):
         if key not in head:
             raise TraceError(f"{p}: header lacks '{key}'")

@@ -1,0 +1,32 @@
+"""`make regress`: every golden trace in tests/golden/ replayed through the RTL in Icarus."""
+from __future__ import annotations
+
+import os
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from rtl import ROOT, run_cocotb  # noqa: E402
+
+from pfhost.trace import read_trace  # noqa: E402
+
+GOLDEN = ROOT / "tests" / "golden"
+
+
+def groups() -> dict[tuple[int, int], list[Path]]:
+    g: dict[tuple[int, int], list[Path]] = defaultdict(list)
+    for p in sorted(GOLDEN.glob("*.jsonl")):
+        h = read_trace(p).header
+        g[(h["n"], h["k"])].append(p)
+    return dict(g)
+
+
+@pytest.mark.parametrize("shape", sorted(groups()), ids=lambda s: f"N{s[0]}_K{s[1]}")
+def test_golden_traces(shape: tuple[int, int]) -> None:
+    n, k = shape
+    paths = groups()[shape]
+    run_cocotb("pf_link", "test_regress", {"N": n, "K": k}, tag=f"regress_N{n}_K{k}",
+               extra_env={"PF_TRACES": os.pathsep.join(str(p) for p in paths)})
