@@ -17,3 +17,9 @@ def test_link_byte_stream(testcase: str) -> None:
 def test_top_uart_pins(testcase: str) -> None:
     run_cocotb("top", "test_top", {"N": 64, "K": 2, "CLKS_PER_BIT": 8}, tag=f"top_{testcase}", testcase=testcase,
                extra_env={"PF_N": "64", "PF_K": "2", "PF_CPB": "8"})
+
+
+def test_link_closed_loop_paper_2d_250_steps() -> None:
+    """The full paper-2d run through the byte stream, every response equal to the golden model's."""
+    run_cocotb("pf_link", "test_pf_link", {"N": 256, "K": 8}, tag="link_paper_2d", testcase="closed_loop_paper_2d",
+               extra_env={"PF_N": "256", "PF_K": "8", "PF_STEPS": "250", "PF_SEED": "1"})
