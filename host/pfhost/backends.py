@@ -90,3 +90,25 @@ def make_backend(name: str, sc: Scenario, seed: int) -> Backend:
     if name == "rtl":
         raise ValueError("the rtl backend runs the whole loop in the simulator: use pfhost.rtlrun.run_rtl")
     raise ValueError(f"unknown backend '{name}' (known: {', '.join(BACKENDS)})")
+
+
+class LinkBackend:
+    """A device (board or sim-server) over pfhost.link: the host runs the world, the device the filter."""
+
+    name = "device"
+
+    def __init__(self, sc: Scenario, seed: int, link: "Link") -> None:  # noqa: F821
+        self.settings = settings_for(sc, seed)
+        self.link = link
+        self.last = None
+
+    def start(self, xq: int, yq: int) -> None:
+        s = self.settings
+        self.link.configure(s.w0, s.w1, s.noise, s.init_spread, s.seed)
+        self.link.start(xq, yq)
+
+    def step(self, meas: Measurement) -> Report:
+        r = self.link.step(meas.z, meas.ugv_x, meas.ugv_y, meas.heading)
+        self.last = r
+        return Report(r.est_x, r.est_y, (fx.q_to_pos(r.est_x), fx.q_to_pos(r.est_y)), r.max_sector,
+                      list(r.counts), r.cycles)

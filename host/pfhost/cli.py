@@ -57,8 +57,19 @@ def print_summary(res: RunResult, as_json: bool) -> None:
         print(json.dumps(s))
 
 
+def _open_link(a: argparse.Namespace):
+    from .link import Link, LinkError
+    timeout = a.timeout if a.timeout is not None else (20.0 if a.port.startswith("socket://") else 1.0)
+    try:
+        return Link(a.port, baud=a.baud, timeout=timeout, retries=a.retries)
+    except LinkError as e:
+        raise UserError(str(e)) from None
+
+
 def cmd_run(a: argparse.Namespace) -> int:
     sc = _scenario_from_args(a)
+    if a.port:
+        return _run_link(a, sc)
     if a.backend == "rtl":
         return _run_rtl(a, sc)
     backend = make_backend(a.backend, sc, a.seed)
@@ -90,6 +101,109 @@ def cmd_run(a: argparse.Namespace) -> int:
         print(f"plot written to {a.plot}", file=sys.stderr)
     print_summary(res, a.json)
     return 0
+
+
+def _run_link(a: argparse.Namespace, sc: Scenario) -> int:
+    from .backends import LinkBackend
+    from .link import LinkError
+    link = _open_link(a)
+    try:
+        link.expect(sc.n, sc.k)
+        bar = Progress(sc.steps, f"{sc.name} at {a.port}", enabled=not a.quiet)
+        res = run_closed_loop(LinkBackend(sc, a.seed, link), sc, a.seed,
+                              lambda r: bar.update(r.t + 1, f"error {r.error:7.2f}"))
+        bar.close()
+    except LinkError as e:
+        raise UserError(str(e)) from None
+    finally:
+        link.close()
+    if a.plot:
+        from .plot import plot_run
+        plot_run(res, a.plot)
+        print(f"plot written to {a.plot}", file=sys.stderr)
+    print_summary(res, False)
+    print(f"  link             {link.counters.requests} requests, {link.counters.retries} retries, "
+          f"{link.counters.timeouts} timeouts")
+    if a.json:
+        s = res.summary()
+        s.update({"port": a.port, "retries": link.counters.retries,
+                  "cycles_per_iteration": max(r.report.cycles or 0 for r in res.records)})
+        print(json.dumps(s))
+    return 0
+
+
+def cmd_compare(a: argparse.Namespace) -> int:
+    from .compare import compare
+    from .link import LinkError
+    sc = _scenario_from_args(a)
+    link = _open_link(a)
+    bar = Progress(sc.steps, f"compare {sc.name} at {a.port}", enabled=not a.quiet)
+    try:
+        link.expect(sc.n, sc.k)
+        be = compare(sc, a.seed, link, a.deep_every if a.deep else 0, lambda r: bar.update(r.t + 1))
+    except LinkError as e:
+        raise UserError(str(e)) from None
+    finally:
+        bar.close()
+        link.close()
+    out = {"port": a.port, "scenario": sc.name, "n": sc.n, "k": sc.k, "seed": a.seed, "steps": be.t,
+           "deep_checks": be.deep_checks, "divergences": 0 if be.divergence is None else 1,
+           "retries": link.counters.retries}
+    if be.divergence is not None:
+        print(f"pfhost compare: {be.divergence}")
+        out["first_divergence"] = {"step": be.divergence.step, "field": be.divergence.field,
+                                   "expected": str(be.divergence.expected), "got": str(be.divergence.got)}
+    else:
+        print(f"pfhost compare: {be.t} steps, every response equal to the golden model's"
+              + (f", particle memory checked {be.deep_checks} times" if be.deep_checks else "")
+              + ": 0 divergences")
+    if a.json:
+        print(json.dumps(out))
+    return 1 if be.divergence is not None else 0
+
+
+def cmd_info(a: argparse.Namespace) -> int:
+    from .link import LinkError
+    link = _open_link(a)
+    try:
+        ident = link.identify()
+        st = link.stats()
+    except LinkError as e:
+        raise UserError(str(e)) from None
+    finally:
+        link.close()
+    print(f"device at {a.port}")
+    for k, v in ident.__dict__.items():
+        print(f"  {k:<16} {v}")
+    print("link statistics")
+    for k, v in st.__dict__.items():
+        print(f"  {k:<16} {v}")
+    if a.json:
+        print(json.dumps({"identity": ident.__dict__, "stats": st.__dict__}))
+    return 0
+
+
+def cmd_sim_server(a: argparse.Namespace) -> int:
+    import signal
+
+    from .rtlsim import SimError
+    from .simserver import serve
+    try:
+        check_shape(a.n, a.k)
+    except ParamError as e:
+        raise UserError(str(e)) from None
+    if a.host not in ("127.0.0.1", "localhost", "::1") and not a.allow_remote:
+        raise UserError(f"--host {a.host} would accept connections from other machines; add --allow-remote if you mean it")
+
+    def on_term(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, on_term)
+    try:
+        return serve(a.n, a.k, a.port, a.host, status=a.status, accept_timeout=a.accept_timeout,
+                     announce=lambda s: print(s, flush=True))
+    except SimError as e:
+        raise UserError(str(e)) from None
 
 
 def _run_rtl(a: argparse.Namespace, sc: Scenario) -> int:
@@ -171,6 +285,24 @@ def cmd_trace_record(a: argparse.Namespace) -> int:
     return rc
 
 
+def add_link_args(p: argparse.ArgumentParser, required: bool) -> None:
+    p.add_argument("--port", required=required, metavar="URL",
+                   help="the device: a serial port (/dev/ttyUSB1) or any pyserial URL (socket://127.0.0.1:PORT)")
+    p.add_argument("--baud", type=int, default=115200)
+    p.add_argument("--timeout", type=float, help="seconds to wait for an answer (default 1, 20 for socket://)")
+    p.add_argument("--retries", type=int, default=3)
+
+
+def add_scenario_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--scenario", default="paper-2d")
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--steps", type=int)
+    p.add_argument("--n", type=int)
+    p.add_argument("--k", type=int)
+    p.add_argument("--alpha", type=float)
+    p.add_argument("--beta", type=float)
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="pfhost", description="Particle-filter source-localization bench: "
                                 "golden model, float reference, world and (later) the RTL and the board.")
@@ -192,7 +324,32 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--json", action="store_true", help="end standard output with one JSON summary line")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.add_argument("--waves", action="store_true", help="rtl backend: also write an FST waveform file")
+    add_link_args(r, required=False)
     r.set_defaults(func=cmd_run)
+
+    c = sub.add_parser("compare", help="run a device beside the golden model and report the first divergence")
+    add_scenario_args(c)
+    add_link_args(c, required=True)
+    c.add_argument("--deep", action="store_true", help="also compare the particle memory (READ)")
+    c.add_argument("--deep-every", type=int, default=10, metavar="S", help="with --deep: every S steps")
+    c.add_argument("--json", action="store_true")
+    c.add_argument("--quiet", action="store_true")
+    c.set_defaults(func=cmd_compare)
+
+    i = sub.add_parser("info", help="the device's identify response and link statistics")
+    add_link_args(i, required=True)
+    i.add_argument("--json", action="store_true")
+    i.set_defaults(func=cmd_info)
+
+    ss = sub.add_parser("sim-server", help="rtl/top.v in Icarus behind a TCP socket (one client)")
+    ss.add_argument("--port", type=int, default=0, help="TCP port (default: any free one, announced)")
+    ss.add_argument("--host", default="127.0.0.1")
+    ss.add_argument("--allow-remote", action="store_true")
+    ss.add_argument("--n", type=int, default=256)
+    ss.add_argument("--k", type=int, default=8)
+    ss.add_argument("--status", metavar="FILE", help="keep the simulated time in this JSON file")
+    ss.add_argument("--accept-timeout", type=float, default=600.0)
+    ss.set_defaults(func=cmd_sim_server)
 
     t = sub.add_parser("trace", help="golden traces")
     tsub = t.add_subparsers(dest="what", required=True)

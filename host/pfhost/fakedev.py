@@ -1,0 +1,42 @@
+"""A fake device on a pyserial port (loop:// or any other): pfhost.device.DeviceModel behind write().
+
+What the host writes goes to the model; the model's answer is written back
+into the port, so the host's reads return it.  Faults for tests: drop the
+next N answers, answer nothing at all, put garbage before answers.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+from .device import DeviceModel
+
+
+class FakeDevicePort:
+    def __init__(self, port: Any, model: DeviceModel) -> None:
+        self.port = port
+        self.model = model
+        self.drop_next = 0
+        self.silent = False
+        self.garbage = b""
+        self.answers = 0
+
+    # the part of the pyserial interface the link uses
+    def write(self, data: bytes) -> int:
+        out = self.model.feed(bytes(data))
+        if out and not self.silent:
+            if self.drop_next:
+                self.drop_next -= 1
+            else:
+                self.port.write(self.garbage + out)
+                self.answers += 1
+        return len(data)
+
+    def read(self, n: int = 1) -> bytes:
+        return self.port.read(n)
+
+    @property
+    def in_waiting(self) -> int:
+        return self.port.in_waiting
+
+    def close(self) -> None:
+        self.port.close()

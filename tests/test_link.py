@@ -1,0 +1,128 @@
+"""pfhost.link over loop:// with a fake device (pfhost.device.DeviceModel): timeouts, retries, errors."""
+from __future__ import annotations
+
+import socket
+
+import pytest
+import serial
+
+from pfhost import protocol as pr
+from pfhost.device import DeviceModel, DeviceParams
+from pfhost.fakedev import FakeDevicePort
+from pfhost.link import Link, LinkError, open_port
+
+
+def fake(n: int = 64, k: int = 2, timeout: float = 0.05) -> tuple[Link, FakeDevicePort]:
+    port = FakeDevicePort(serial.serial_for_url("loop://", timeout=timeout), DeviceModel(DeviceParams(n=n, k=k)))
+    return Link("loop://", timeout=timeout, retries=3, port=port), port
+
+
+def started(link: Link) -> None:
+    link.configure(15123, 65535, 128, 12288, 1)
+    link.start(0, 0)
+
+
+def test_identify_and_a_step() -> None:
+    link, _ = fake()
+    ident = link.expect(64, 2)
+    assert (ident.n, ident.k, ident.version) == (64, 2, pr.PROTOCOL_VERSION)
+    started(link)
+    r = link.step(0x14, 0, 0, 0)
+    assert sum(r.counts) == 64 and r.status == pr.STATUS_INIT
+
+
+def test_a_lost_response_costs_a_retry_never_a_doubled_step() -> None:
+    link, port = fake()
+    ref, _ = fake()
+    started(link)
+    started(ref)
+    for t in range(6):
+        if t in (1, 4):
+            port.drop_next = 1                       # the device ran the step; its answer is lost
+        a = link.step(0x10 | t, t, -t, 100 * t)
+        b = ref.step(0x10 | t, t, -t, 100 * t)
+        assert a == b, f"step {t}"
+    assert link.counters.retries == 2 and link.counters.timeouts == 2
+    assert port.model.steps_run == 6                 # never run twice
+
+
+def test_resynchronises_after_garbage_before_answers() -> None:
+    link, port = fake()
+    port.garbage = bytes([0x7E, 0x11, 0x7D, 0x7E, 0x05, 0x05]) + bytes(range(0x70, 0x80))
+    ident = link.identify()
+    assert ident.n == 64
+    started(link)
+    assert link.step(1, 2, 3, 4).max_sector in range(8)
+    assert link.dec.crc_errors + link.dec.framing_errors > 0
+
+
+def test_nothing_answers_names_the_likely_causes() -> None:
+    link, port = fake()
+    port.silent = True
+    with pytest.raises(LinkError, match="wrong port, board not programmed, or wrong baud"):
+        link.identify()
+    assert link.counters.retries == 3
+
+
+def test_a_design_of_another_shape_or_version_is_refused() -> None:
+    link, _ = fake(n=256, k=8)
+    with pytest.raises(LinkError, match="N=256, K=8; the run needs N=64, K=2"):
+        link.expect(64, 2)
+    link, port = fake()
+    port.model.p.n = 64
+    ident = port.model.p.identity()
+    ident.version = 9
+    port.model.p.identity = lambda: ident              # type: ignore[method-assign]
+    with pytest.raises(LinkError, match="protocol version 9"):
+        link.expect(64, 2)
+
+
+def test_a_refused_request_is_one_sentence() -> None:
+    link, _ = fake()
+    with pytest.raises(LinkError, match="refused STEP: NOT_STARTED"):
+        link.step(0, 0, 0, 0)
+
+
+def test_window_of_requests_in_flight_keeps_order() -> None:
+    link, port = fake()
+    ref, _ = fake()
+    started(link)
+    started(ref)
+    reqs = [pr.step(10 + i, i, i, -i, 7 * i) for i in range(12)]
+    port.drop_next = 0
+    got = link.pipeline(reqs, window=4)
+    want = [ref.request(r) for r in reqs]
+    assert [g.payload for g in got] == [w.payload for w in want]
+    assert port.model.steps_run == 12
+
+
+def test_window_recovers_a_lost_response() -> None:
+    link, port = fake()
+    started(link)
+    reqs = [pr.step(30 + i, i, i, i, i) for i in range(8)]
+    port.drop_next = 1
+    got = link.pipeline(reqs, window=4)
+    assert [g.seq for g in got] == [r.seq for r in reqs] and all(g.type == 0x84 for g in got)
+    assert port.model.steps_run == 8
+
+
+def test_missing_port_is_a_clear_sentence() -> None:
+    with pytest.raises(LinkError, match="no serial port at /dev/ttyNOPE9"):
+        open_port("/dev/ttyNOPE9", 115200, 0.1)
+
+
+def test_permission_error_mapping(monkeypatch) -> None:
+    def boom(*a, **k):  # what pyserial raises for EACCES
+        raise serial.SerialException(13, "could not open port /dev/ttyUSB1: [Errno 13] Permission denied: '/dev/ttyUSB1'")
+    monkeypatch.setattr(serial, "serial_for_url", boom)
+    with pytest.raises(LinkError, match="permission denied on /dev/ttyUSB1: add yourself to the 'dialout' group"):
+        open_port("/dev/ttyUSB1", 115200, 0.1)
+
+
+def test_nothing_listening_on_a_socket_url() -> None:
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    with pytest.raises(LinkError, match="nothing listens at socket://127.0.0.1"):
+        open_port(f"socket://127.0.0.1:{port}", 115200, 0.1)
