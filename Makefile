@@ -12,11 +12,12 @@ STAMP       := $(VENV)/.installed
 LOCK        := host/requirements.lock
 PYTEST_ARGS ?=
 
-.PHONY: help venv tools tools-lint test regress sim sim-model lock clean bench-model
+.PHONY: help venv tools tools-lint test regress sim sim-server sim-model lock clean bench-model
 
 help:
 	@echo "make venv         create .venv/ from pinned versions (done by every target on first use)"
 	@echo "make sim          the paper's experiment on rtl/top.v in Icarus over UART (SCENARIO SEED N K STEPS WAVES=1)"
+	@echo "make sim-server   rtl/top.v behind socket://127.0.0.1:PORT for pfhost run/compare/info --port"
 	@echo "make test         run the whole test suite (what CI runs)"
 	@echo "make regress      replay every golden trace of tests/golden/ through the RTL"
 	@echo "make bench-model  time the golden model beside a plain numpy SIR (docs/perf.md)"
@@ -74,6 +75,11 @@ sim: $(STAMP) tools
 	@mkdir -p build
 	$(VENV)/bin/pfhost run --backend rtl --scenario $(SCENARIO) --seed $(SEED) --n $(N) --k $(K) \
 	  --steps $(STEPS) --plot build/sim-$(SCENARIO)-seed$(SEED).png --json $(if $(WAVES),--waves)
+
+# rtl/top.v in Icarus behind a TCP socket on 127.0.0.1 (pfhost sim-server); PORT=0 picks a free one.
+PORT ?= 0
+sim-server: $(STAMP) tools
+	$(VENV)/bin/pfhost sim-server --n $(N) --k $(K) --port $(PORT)
 
 sim-model: $(STAMP)
 	$(VENV)/bin/pfhost run --backend model --scenario $(SCENARIO) --seed $(SEED) --n $(N) --k $(K) \

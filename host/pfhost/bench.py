@@ -86,3 +86,59 @@ def bench_cycles(n: int, k: int, iterations: int = 20, seed: int = 1) -> dict[st
     return {"bench": "cycles", "n": n, "k": k, "m": m, "iterations": len(cyc),
             "cycles_per_iteration": max(cyc), "cycles_min": min(cyc), "paper_cycles": 4 * m + 50,
             "us_at_100mhz": round(max(cyc) / 100.0, 2), "sim_wall_s": round(wall, 1)}
+
+
+def _sim_ns(status: str | None, bytes_in: int) -> int | None:
+    """The sim-server's simulated time once it has sent `bytes_in` bytes (its status file)."""
+    import json
+    import os
+
+    if not status:
+        return None
+    for _ in range(400):
+        try:
+            with open(status) as f:
+                d = json.load(f)
+            if d.get("bytes_out", 0) >= bytes_in:
+                return int(d["sim_ns"])
+        except (OSError, ValueError):
+            pass
+        time.sleep(0.01)
+    raise RuntimeError(f"the status file {status} did not catch up") if os.path.exists(status) else None
+
+
+def bench_link(link: "Link", sc: Scenario, seed: int, steps: int, window: int,  # noqa: F821
+               status: str | None = None) -> dict[str, Any]:
+    """Steps per second over a link, one request at a time and with `window` in flight."""
+    from . import protocol as pr
+
+    ident = link.expect(sc.n, sc.k)
+    stream = _stream(sc.replace(steps=steps), seed)
+    st = ModelBackend(sc, seed).settings
+    req_bytes = len(pr.step(0, 0x7E, -1, -1, 0xFFF).encode())
+    resp_bytes = len(pr.Frame(0x84, 0, bytes(24)).encode())
+    frame = max(req_bytes, resp_bytes)
+    baud = ident.clock_hz / ident.clks_per_bit if status else link.baud
+    limit = baud / 10.0 / frame
+    rows = []
+    for w in (1, window):
+        link.configure(st.w0, st.w1, st.noise, st.init_spread, st.seed)
+        link.start(stream[0].ugv_x, stream[0].ugv_y)
+        reqs = [pr.step(link.next_seq(), m.z, m.ugv_x, m.ugv_y, m.heading) for m in stream]
+        b0 = link.counters.bytes_in
+        s0 = _sim_ns(status, b0)
+        t0 = time.perf_counter()
+        got = link.pipeline(reqs, w) if w > 1 else [link.request(r) for r in reqs]
+        wall = time.perf_counter() - t0
+        s1 = _sim_ns(status, link.counters.bytes_in)
+        bad = [g for g in got if g.type != pr.T.STEP | pr.RESPONSE]
+        if bad:
+            raise RuntimeError(f"{len(bad)} steps were refused during the benchmark")
+        dt = (s1 - s0) * 1e-9 if s0 is not None and s1 is not None else wall
+        sps = len(reqs) / dt
+        rows.append({"window": w, "steps": len(reqs), "seconds": round(dt, 6),
+                     "time": "simulated" if s0 is not None else "wall", "steps_per_s": round(sps, 1),
+                     "link_share": round(sps / limit, 3),
+                     "bytes_per_step": round((link.counters.bytes_in - b0) / len(reqs), 1)})
+    return {"bench": "link", "port": link.url, "n": sc.n, "k": sc.k, "baud": round(baud), "request_bytes": req_bytes,
+            "response_bytes": resp_bytes, "limit_steps_per_s": round(limit, 1), "rows": rows}

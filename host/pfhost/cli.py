@@ -142,13 +142,18 @@ def cmd_compare(a: argparse.Namespace) -> int:
         link.expect(sc.n, sc.k)
         be = compare(sc, a.seed, link, a.deep_every if a.deep else 0, lambda r: bar.update(r.t + 1))
     except LinkError as e:
+        link.close()
         raise UserError(str(e)) from None
     finally:
         bar.close()
-        link.close()
     out = {"port": a.port, "scenario": sc.name, "n": sc.n, "k": sc.k, "seed": a.seed, "steps": be.t,
            "deep_checks": be.deep_checks, "divergences": 0 if be.divergence is None else 1,
            "retries": link.counters.retries}
+    try:
+        st = link.stats()
+        out["device_stats"] = st.__dict__
+    except LinkError:
+        st = None
     if be.divergence is not None:
         print(f"pfhost compare: {be.divergence}")
         out["first_divergence"] = {"step": be.divergence.step, "field": be.divergence.field,
@@ -157,9 +162,34 @@ def cmd_compare(a: argparse.Namespace) -> int:
         print(f"pfhost compare: {be.t} steps, every response equal to the golden model's"
               + (f", particle memory checked {be.deep_checks} times" if be.deep_checks else "")
               + ": 0 divergences")
+    if st is not None:
+        print(f"  device statistics: {st.frames_good} frames good, {st.crc_errors} CRC errors, "
+              f"{st.framing_errors} framing errors, {st.overruns} overruns, {st.nacks} NACKs")
+    link.close()
     if a.json:
         print(json.dumps(out))
     return 1 if be.divergence is not None else 0
+
+
+def cmd_bench_link(a: argparse.Namespace) -> int:
+    from .bench import bench_link
+    from .link import LinkError
+    sc = _scenario_from_args(a)
+    link = _open_link(a)
+    try:
+        r = bench_link(link, sc, a.seed, a.steps or 40, a.window, a.sim_status)
+    except (LinkError, RuntimeError) as e:
+        raise UserError(str(e)) from None
+    finally:
+        link.close()
+    print(f"link {r['port']}: {r['baud']} baud, STEP request {r['request_bytes']} bytes, response "
+          f"{r['response_bytes']} bytes: at most {r['limit_steps_per_s']} steps/s")
+    print(f"{'window':>6} {'steps':>6} {'steps/s':>10} {'share of the link':>18}  time")
+    for row in r["rows"]:
+        print(f"{row['window']:>6} {row['steps']:>6} {row['steps_per_s']:>10} {row['link_share']:>18.1%}  {row['time']}")
+    if a.json:
+        print(json.dumps(r))
+    return 0
 
 
 def cmd_info(a: argparse.Namespace) -> int:
@@ -373,6 +403,13 @@ def build_parser() -> argparse.ArgumentParser:
     bm.add_argument("--repeat", type=int, default=3, help="runs per figure; the best is kept")
     bm.add_argument("--json", action="store_true")
     bm.set_defaults(func=cmd_bench)
+    bl = bsub.add_parser("link", help="steps per second over a link, with and without a request window")
+    add_scenario_args(bl)
+    add_link_args(bl, required=True)
+    bl.add_argument("--window", type=int, default=4, help="requests in flight (at most the device's W)")
+    bl.add_argument("--sim-status", metavar="FILE", help="the sim-server's --status file: measure in simulated time")
+    bl.add_argument("--json", action="store_true")
+    bl.set_defaults(func=cmd_bench_link)
     bc = bsub.add_parser("cycles", help="the RTL bank's clock cycles per iteration, from Icarus")
     bc.add_argument("--n", type=int, default=256)
     bc.add_argument("--k", type=int, default=8)

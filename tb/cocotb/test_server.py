@@ -3,8 +3,9 @@
 It accepts one client; bytes from the client go into uart_rxd at the design's
 baud, bytes from uart_txd go back to the client.  The simulation ends when the
 client goes away.  Environment: PF_HOST, PF_PORT (0: any free port), PF_CPB,
-PF_ANNOUNCE (a file that receives the port once listening), PF_STATUS (a file
-that receives the simulated time as the run goes), PF_ACCEPT_TIMEOUT (s).
+PF_ANNOUNCE (a file that receives the port once listening), PF_STATUS (a JSON
+file kept up to date with the simulated time and the bytes sent back, written
+after each send), PF_ACCEPT_TIMEOUT (s).
 """
 from __future__ import annotations
 
@@ -85,12 +86,13 @@ async def serve(dut) -> None:
             if len(uart.rx) > sent_back:
                 conn.sendall(bytes(uart.rx[sent_back:]))
                 sent_back = len(uart.rx)
-            if n % 50 == 0:
-                write_status(status, sim_ns=int(get_sim_time("ns")), port=port)
+                write_status(status, sim_ns=int(get_sim_time("ns")), port=port, bytes_out=sent_back)
+            elif n % 50 == 0:
+                write_status(status, sim_ns=int(get_sim_time("ns")), port=port, bytes_out=sent_back)
             if not to_dev and not busy["tx"] and len(uart.rx) == sent_back:
                 select.select([conn], [], [], 0.002)   # nothing in flight: do not spin the simulator
     except (ConnectionResetError, BrokenPipeError):
         pass
     finally:
-        write_status(status, sim_ns=int(get_sim_time("ns")), port=port, done=True)
+        write_status(status, sim_ns=int(get_sim_time("ns")), port=port, bytes_out=sent_back, done=True)
         conn.close()

@@ -1,0 +1,194 @@
+"""The host CLI a board user runs, over socket:// against `pfhost sim-server` (rtl/top.v in Icarus).
+
+Each test starts its own sim-server on a free loopback port (one client per
+server) and checks on the way out that no simulator process and no listening
+socket is left behind.
+"""
+from __future__ import annotations
+
+import json
+import os
+import select
+import signal
+import socket
+import subprocess
+import threading
+import time
+from pathlib import Path
+from typing import Iterator
+
+import pytest
+
+from conftest import pfhost_cmd
+
+N, K = 64, 2
+
+
+def port_is_listening(port: int) -> bool:
+    with socket.socket() as s:
+        return s.connect_ex(("127.0.0.1", port)) == 0
+
+
+class SimServer:
+    def __init__(self, tmp: Path) -> None:
+        self.status = str(tmp / "status.json")
+        self.proc = subprocess.Popen(pfhost_cmd() + ["sim-server", "--n", str(N), "--k", str(K),
+                                                     "--status", self.status, "--accept-timeout", "120"],
+                                     stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                                     start_new_session=True)
+        self.lines: list[str] = []
+        deadline = time.monotonic() + 120
+        self.port = 0
+        assert self.proc.stdout is not None
+        while time.monotonic() < deadline:
+            line = self.proc.stdout.readline()
+            if not line:
+                break
+            self.lines.append(line)
+            if "ready on socket://127.0.0.1:" in line:
+                self.port = int(line.split("127.0.0.1:")[1].split()[0])
+                break
+        assert self.port, "the sim-server did not announce its port: " + "".join(self.lines)
+
+    @property
+    def url(self) -> str:
+        return f"socket://127.0.0.1:{self.port}"
+
+    def stop(self) -> None:
+        try:
+            self.proc.wait(timeout=60)           # it ends by itself once its client has gone
+        except subprocess.TimeoutExpired:
+            os.killpg(self.proc.pid, signal.SIGKILL)
+            self.proc.wait()
+            raise AssertionError("the sim-server did not end after its client went away")
+        finally:
+            try:
+                os.killpg(self.proc.pid, 0)
+                alive = True
+            except ProcessLookupError:
+                alive = False
+            if alive:
+                os.killpg(self.proc.pid, signal.SIGKILL)
+        assert not alive, "a simulator process was left behind"
+        assert not port_is_listening(self.port), "a listening socket was left behind"
+
+
+@pytest.fixture
+def server(tmp_path: Path) -> Iterator[SimServer]:
+    s = SimServer(tmp_path)
+    try:
+        yield s
+    finally:
+        s.stop()
+
+
+class Proxy(threading.Thread):
+    """A TCP proxy between the host and the sim-server that can drop a response or inject garbage."""
+
+    def __init__(self, target: int, drop_step_response: int | None = None, garbage: bytes = b"") -> None:
+        super().__init__(daemon=True)
+        self.target = target
+        self.drop = drop_step_response
+        self.garbage = garbage
+        self.lsock = socket.socket()
+        self.lsock.bind(("127.0.0.1", 0))
+        self.lsock.listen(1)
+        self.port = self.lsock.getsockname()[1]
+        self.dropped = 0
+        self.injected = 0
+        self.start()
+
+    def run(self) -> None:
+        cl, _ = self.lsock.accept()
+        self.lsock.close()
+        sv = socket.create_connection(("127.0.0.1", self.target))
+        down = bytearray()
+        n_step = 0
+        try:
+            while True:
+                r, _, _ = select.select([cl, sv], [], [], 0.5)
+                if cl in r:
+                    d = cl.recv(4096)
+                    if not d:
+                        break
+                    if self.garbage and d[:1] == b"\x7e":
+                        d = self.garbage + d            # garbage between frames
+                        self.injected += 1
+                    sv.sendall(d)
+                if sv in r:
+                    d = sv.recv(4096)
+                    if not d:
+                        break
+                    down += d
+                    out = bytearray()
+                    while True:                          # whole frames: FLAG body FLAG
+                        i = down.find(b"\x7e", 1)
+                        if down[:1] != b"\x7e" or i < 0:
+                            break
+                        frame, down = bytes(down[:i + 1]), down[i + 1:]
+                        if frame[1:2] == b"\x84":
+                            n_step += 1
+                            if n_step == self.drop:
+                                self.dropped += 1
+                                continue
+                        out += frame
+                    cl.sendall(bytes(out))
+        finally:
+            cl.close()
+            sv.close()
+
+
+def cli(*args: str) -> dict:
+    p = subprocess.run(pfhost_cmd() + list(args), capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stdout + p.stderr
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def test_run_over_socket_localizes(server: SimServer) -> None:
+    s = cli("run", "--port", server.url, "--scenario", "paper-2d", "--n", str(N), "--k", str(K), "--seed", "2",
+            "--steps", "40", "--json", "--quiet")
+    assert s["backend"] == "device" and s["localized"] and s["final_error"] < 2.5, s
+
+
+def test_compare_100_steps_zero_divergences(server: SimServer) -> None:
+    s = cli("compare", "--port", server.url, "--n", str(N), "--k", str(K), "--steps", "100", "--deep",
+            "--deep-every", "50", "--json", "--quiet")
+    assert s["steps"] == 100 and s["divergences"] == 0 and s["deep_checks"] == 2, s
+
+
+def test_a_dropped_response_is_retried_and_the_run_still_matches(server: SimServer) -> None:
+    px = Proxy(server.port, drop_step_response=7)
+    s = cli("compare", "--port", f"socket://127.0.0.1:{px.port}", "--n", str(N), "--k", str(K), "--steps", "25",
+            "--timeout", "4", "--json", "--quiet")
+    px.join(timeout=30)
+    assert px.dropped == 1
+    assert s["divergences"] == 0 and s["steps"] == 25 and s["retries"] >= 1, s
+
+
+def test_garbage_between_frames_is_counted_and_the_run_completes(server: SimServer) -> None:
+    px = Proxy(server.port, garbage=bytes([0x13, 0x37, 0x7E, 0x42, 0x99, 0x7D, 0x00, 0x11, 0x22, 0x33, 0x44, 0x55]))
+    s = cli("compare", "--port", f"socket://127.0.0.1:{px.port}", "--n", str(N), "--k", str(K), "--steps", "25",
+            "--json", "--quiet")
+    px.join(timeout=30)
+    assert px.injected > 0
+    assert s["divergences"] == 0 and s["steps"] == 25, s
+    st = s["device_stats"]
+    assert st["crc_errors"] + st["framing_errors"] > 0, st
+
+
+def test_bench_link_in_simulated_time(server: SimServer) -> None:
+    r = cli("bench", "link", "--port", server.url, "--n", str(N), "--k", str(K), "--steps", "12", "--window", "4",
+            "--sim-status", server.status, "--json")
+    one, win = r["rows"]
+    assert one["time"] == win["time"] == "simulated"
+    assert 0 < one["link_share"] < win["link_share"] <= 1.0, r
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_an_interrupted_sim_server_exits_cleanly(tmp_path: Path, sig: int) -> None:
+    s = SimServer(tmp_path)
+    os.kill(s.proc.pid, sig)                     # the server process only, as a terminal's Ctrl-C would reach it
+    out, _ = s.proc.communicate(timeout=30)
+    assert s.proc.returncode == 130, out
+    assert "interrupted, simulation stopped" in out
+    s.stop()                                     # checks: no simulator process, no listening socket
