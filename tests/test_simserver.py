@@ -192,3 +192,9 @@ def test_an_interrupted_sim_server_exits_cleanly(tmp_path: Path, sig: int) -> No
     assert s.proc.returncode == 130, out
     assert "interrupted, simulation stopped" in out
     s.stop()                                     # checks: no simulator process, no listening socket
+
+
+def test_info_prints_identity_and_statistics(server: SimServer) -> None:
+    r = cli("info", "--port", server.url, "--json")
+    assert r["identity"]["n"] == N and r["identity"]["k"] == K and r["identity"]["version"] == 1
+    assert r["identity"]["clks_per_bit"] == 4 and r["stats"]["frames_good"] == 2   # IDENTIFY, then STATS
