@@ -12,7 +12,7 @@ STAMP       := $(VENV)/.installed
 LOCK        := host/requirements.lock
 PYTEST_ARGS ?=
 
-.PHONY: help venv tools tools-lint test regress sim sim-server sim-model lock clean bench-model
+.PHONY: help venv tools tools-lint tools-yosys test regress sim sim-server sim-model lock clean bench-model
 
 help:
 	@echo "make venv         create .venv/ from pinned versions (done by every target on first use)"
@@ -23,6 +23,9 @@ help:
 	@echo "make bench-model  time the golden model beside a plain numpy SIR (docs/perf.md)"
 	@echo "make lint         verilator --lint-only -Wall over rtl/"
 	@echo "make bench-cycles the RTL bank's cycles per iteration (pfhost bench cycles)"
+	@echo "make synth        yosys resource estimates per K, docs/resources.md"
+	@echo "make bitstream BOARD=arty-a7-100t|nexys-video [N= K=]   Vivado batch flow"
+	@echo "make program BOARD=...   program the board with openFPGALoader"
 	@echo "make tools        check (and as root on Debian, install) iverilog"
 	@echo "make clean        remove build outputs (keeps .venv/)"
 
@@ -47,7 +50,7 @@ define need_tool
 	@if ! command -v $(1) >/dev/null 2>&1; then \
 	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
 	    echo "installing $(2) with apt-get ..."; \
-	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(2); \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(2) >/dev/null; \
 	  else \
 	    echo "error: $(1) is missing. Install it with:"; \
 	    echo "       sudo apt-get install -y $(2)"; exit 1; \
@@ -58,7 +61,10 @@ endef
 tools:
 	$(call need_tool,iverilog,iverilog)
 
-test: $(STAMP) tools lint
+tools-yosys:
+	$(call need_tool,yosys,yosys)
+
+test: $(STAMP) tools tools-yosys lint
 	$(VENV)/bin/pytest -q tests --ignore=tests/regress $(PYTEST_ARGS)
 
 # Every golden trace of tests/golden/ replayed through the RTL in Icarus.
@@ -109,13 +115,42 @@ lint: tools-lint
 	  echo "verilator --lint-only -Wall pf_bank N=$$n K=$$k"; \
 	  $(VERILATOR) --lint-only -Wall -Irtl --top-module pf_bank -GN=$$n -GK=$$k rtl/*.v || exit 1; \
 	done
-	@for m in $$(ls rtl/*.v | xargs -n1 basename | sed 's/\.v$$//'); do \
-	  $(VERILATOR) --lint-only -Wall -Irtl --top-module $$m rtl/*.v || exit 1; \
+	@for m in $$(ls rtl/*.v rtl/boards/*.v | xargs -n1 basename | sed 's/\.v$$//'); do \
+	  $(VERILATOR) --lint-only -Wall -Irtl -Irtl/boards --top-module $$m rtl/*.v rtl/boards/*.v || exit 1; \
 	done
-	@echo "lint clean: every module of rtl/ and pf_bank at $(LINT_SHAPES)"
+	@echo "lint clean: every module of rtl/ and rtl/boards/, and pf_bank at $(LINT_SHAPES)"
 
 tools-lint:
 	$(call need_tool,$(VERILATOR),verilator)
 
 bench-cycles: $(STAMP) tools
 	$(VENV)/bin/pfhost bench cycles --n 256 --k 8
+
+# ---------------------------------------------------------------- boards ---
+BOARD ?= arty-a7-100t
+BOARD_DIR = build/$(BOARD)-N$(N)-K$(K)
+BOARD_TOP = $(if $(filter nexys-video,$(BOARD)),nexys_video_top,arty_a7_100t_top)
+OFL_BOARD = $(if $(filter nexys-video,$(BOARD)),nexysVideo,arty_a7_100t)
+
+.PHONY: bitstream program synth
+bitstream:
+	@case "$(BOARD)" in arty-a7-100t|nexys-video) ;; \
+	  *) echo "error: BOARD must be arty-a7-100t or nexys-video, not '$(BOARD)'"; exit 1;; esac
+	@command -v vivado >/dev/null 2>&1 || { \
+	  echo "error: Vivado is not on PATH: install Vivado (with Artix-7 support) and source its settings64.sh, then run make bitstream again"; \
+	  exit 1; }
+	vivado -mode batch -nojournal -log $(BOARD_DIR)/vivado.log -source scripts/vivado_build.tcl \
+	  -tclargs $(BOARD) $(N) $(K) $(BOARD_DIR)
+	@echo "bitstream and reports in $(BOARD_DIR)/"
+
+program:
+	$(call need_tool,openFPGALoader,openfpgaloader)
+	@test -f $(BOARD_DIR)/$(BOARD_TOP).bit || { \
+	  echo "error: no bitstream at $(BOARD_DIR)/$(BOARD_TOP).bit: run make bitstream BOARD=$(BOARD) N=$(N) K=$(K) first"; exit 1; }
+	openFPGALoader -b $(OFL_BOARD) $(BOARD_DIR)/$(BOARD_TOP).bit || { \
+	  echo "error: openFPGALoader could not program the $(BOARD): is it plugged in and powered, and may you use USB (plugdev group)?"; exit 1; }
+
+# Open-source synthesis estimates with Debian's yosys (synth_xilinx -family xc7): docs/resources.md.
+SYNTH_K ?= 1 2 4 8 16
+synth: $(STAMP) tools-yosys
+	$(VENV)/bin/python scripts/synth.py --k $(SYNTH_K) --m 32 --out docs/resources.md

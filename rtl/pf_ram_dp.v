@@ -7,7 +7,8 @@
 module pf_ram_dp #(
     parameter W  = 16,          // data width
     parameter D  = 32,          // depth
-    parameter AW = $clog2(D)    // address width
+    parameter AW = $clog2(D),   // address width
+    parameter BLOCK = 0         // 1: ask synthesis for block RAM (ram_style "block")
 ) (
     input  wire          clk,
     input  wire          we,
@@ -18,19 +19,33 @@ module pf_ram_dp #(
     output reg  [W-1:0]  rdata
 );
 
-    reg [W-1:0] mem [0:D-1];
-
-    always @(posedge clk) begin
-        if (we) begin
-            mem[waddr] <= wdata;
+    generate
+        if (BLOCK != 0) begin : g_block
+            (* ram_style = "block" *) reg [W-1:0] mem [0:D-1];
+            always @(posedge clk) begin
+                if (we) begin
+                    mem[waddr] <= wdata;
+                end
+            end
+            always @(posedge clk) begin
+                if (re) begin
+                    rdata <= mem[raddr];
+                end
+            end
+        end else begin : g_auto
+            reg [W-1:0] mem [0:D-1];
+            always @(posedge clk) begin
+                if (we) begin
+                    mem[waddr] <= wdata;
+                end
+            end
+            always @(posedge clk) begin
+                if (re) begin
+                    rdata <= mem[raddr];
+                end
+            end
         end
-    end
-
-    always @(posedge clk) begin
-        if (re) begin
-            rdata <= mem[raddr];
-        end
-    end
+    endgenerate
 
 endmodule
 

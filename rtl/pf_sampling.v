@@ -124,7 +124,7 @@ module pf_sampling #(
     wire        pram_we;
     wire [AW-1:0] pram_waddr;
     wire [31:0] pram_wdata;
-    pf_ram_dp #(.W(32), .D(M), .AW(AW)) u_pram (
+    pf_ram_dp #(.W(32), .D(M), .AW(AW), .BLOCK(1)) u_pram (
         .clk   (clk),
         .we    (pram_we),
         .waddr (pram_waddr),

@@ -82,7 +82,7 @@ module subfilter #(
     // Weight memory: written by the importance unit, read by the resampler.
     wire [AW-1:0] rs_raddr;
     wire [15:0]   w_rdata;
-    pf_ram_dp #(.W(16), .D(M), .AW(AW)) u_wram (
+    pf_ram_dp #(.W(16), .D(M), .AW(AW), .BLOCK(1)) u_wram (
         .clk(clk), .we(w_we), .waddr(w_waddr), .wdata(w_wdata),
         .re(1'b1), .raddr(dbg_sel ? dbg_addr : rs_raddr), .rdata(w_rdata)
     );

@@ -82,7 +82,7 @@ class BankDriver:
         w = np.zeros((self.k, self.m), dtype=np.int64)
         for j in range(self.k):
             sf = self.dut.g_sf[j].u_sf
-            pm, wm = sf.u_sampling.u_pram.mem, sf.u_wram.mem
+            pm, wm = sf.u_sampling.u_pram.g_block.mem, sf.u_wram.g_block.mem
             for a in range(self.m):
                 v = int(pm[a].value)
                 p[j, a, 0], p[j, a, 1] = to_signed(v >> 16, 16), to_signed(v & 0xFFFF, 16)

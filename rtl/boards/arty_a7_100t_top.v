@@ -1,0 +1,39 @@
+// Board wrapper for the Digilent Arty A7-100T (xc7a100tcsg324-1): the 100 MHz
+// clock, the USB-UART, the reset button (ck_rst, active low) and 4 LEDs:
+// LD4..LD6 the last max sector, LD7 a heartbeat.  constraints/arty_a7_100t.xdc.
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module arty_a7_100t_top #(
+    parameter N    = 256,
+    parameter K    = 8,
+    parameter BAUD = 115200
+) (
+    input  wire       CLK100MHZ,
+    input  wire       ck_rst,          // active low
+    input  wire       uart_txd_in,     // from the USB-UART: the FPGA's RX
+    output wire       uart_rxd_out,    // to the USB-UART: the FPGA's TX
+    output wire [3:0] led
+);
+
+    wire       rst;
+    wire       started;
+    wire [2:0] max_sector;
+    reg  [26:0] beat = 27'd0;
+
+    pf_reset_sync u_rst (.clk(CLK100MHZ), .btn_n(ck_rst), .rst(rst));
+
+    top #(.N(N), .K(K), .CLOCK_HZ(100000000), .BAUD(BAUD)) u_top (
+        .clk(CLK100MHZ), .rst(rst), .uart_rxd(uart_txd_in), .uart_txd(uart_rxd_out),
+        .started(started), .max_sector(max_sector));
+
+    always @(posedge CLK100MHZ) begin
+        beat <= beat + 1'b1;
+    end
+
+    assign led = {beat[26] & (started | beat[24]), max_sector};
+
+endmodule
+
+`resetall

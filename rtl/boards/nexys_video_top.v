@@ -1,0 +1,40 @@
+// Board wrapper for the Digilent Nexys Video (xc7a200tsbg484-1): the 100 MHz
+// clock, the USB-UART, the CPU reset button (cpu_resetn, active low) and 8
+// LEDs: LD0..LD2 the last max sector, LD3 a run is started, LD7 a heartbeat.
+// constraints/nexys_video.xdc.
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module nexys_video_top #(
+    parameter N    = 256,
+    parameter K    = 8,
+    parameter BAUD = 115200
+) (
+    input  wire       sysclk,
+    input  wire       cpu_resetn,      // active low
+    input  wire       uart_tx_in,      // from the USB-UART: the FPGA's RX
+    output wire       uart_rx_out,     // to the USB-UART: the FPGA's TX
+    output wire [7:0] led
+);
+
+    wire       rst;
+    wire       started;
+    wire [2:0] max_sector;
+    reg  [26:0] beat = 27'd0;
+
+    pf_reset_sync u_rst (.clk(sysclk), .btn_n(cpu_resetn), .rst(rst));
+
+    top #(.N(N), .K(K), .CLOCK_HZ(100000000), .BAUD(BAUD)) u_top (
+        .clk(sysclk), .rst(rst), .uart_rxd(uart_tx_in), .uart_txd(uart_rx_out),
+        .started(started), .max_sector(max_sector));
+
+    always @(posedge sysclk) begin
+        beat <= beat + 1'b1;
+    end
+
+    assign led = {beat[26], 3'b000, started, max_sector};
+
+endmodule
+
+`resetall

@@ -1,0 +1,93 @@
+"""Board files: the constraint files against their wrappers and Digilent's master pins; the Vivado and
+yosys flows' entry points."""
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+# From Digilent's master XDC files (shared/notes/facts.md): port -> (pin, IOSTANDARD)
+ARTY = {"CLK100MHZ": ("E3", "LVCMOS33"), "ck_rst": ("C2", "LVCMOS33"), "uart_txd_in": ("A9", "LVCMOS33"),
+        "uart_rxd_out": ("D10", "LVCMOS33"), "led[0]": ("H5", "LVCMOS33"), "led[1]": ("J5", "LVCMOS33"),
+        "led[2]": ("T9", "LVCMOS33"), "led[3]": ("T10", "LVCMOS33")}
+NEXYS = {"sysclk": ("R4", "LVCMOS33"), "cpu_resetn": ("G4", "LVCMOS15"), "uart_tx_in": ("V18", "LVCMOS33"),
+         "uart_rx_out": ("AA19", "LVCMOS33"),
+         **{f"led[{i}]": (p, "LVCMOS25") for i, p in enumerate(["T14", "T15", "T16", "U16", "V15", "W16", "W15", "Y13"])}}
+BOARDS = [("arty_a7_100t_top", "arty_a7_100t.xdc", ARTY, "CLK100MHZ", ["uart_txd_in", "ck_rst"]),
+          ("nexys_video_top", "nexys_video.xdc", NEXYS, "sysclk", ["uart_tx_in", "cpu_resetn"])]
+
+
+def wrapper_ports(module: str) -> list[str]:
+    text = (ROOT / "rtl" / "boards" / f"{module}.v").read_text()
+    header = text[text.index(f"module {module}"):text.index(");")]
+    ports = []
+    for width, name in re.findall(r"(?:input|output)\s+wire\s+(\[\d+:\d+\])?\s*(\w+)", header):
+        if width:
+            hi, lo = (int(v) for v in width[1:-1].split(":"))
+            ports += [f"{name}[{i}]" for i in range(lo, hi + 1)]
+        else:
+            ports.append(name)
+    return ports
+
+
+def xdc_pins(name: str) -> dict[str, tuple[str, str]]:
+    out = {}
+    for line in (ROOT / "constraints" / name).read_text().splitlines():
+        m = re.search(r"PACKAGE_PIN\s+(\w+)\s+IOSTANDARD\s+(\w+)\s*\}\s*\[get_ports\s*\{\s*([\w\[\]]+)\s*\}\]", line)
+        if m and not line.lstrip().startswith("#"):
+            out[m.group(3)] = (m.group(1), m.group(2))
+    return out
+
+
+@pytest.mark.parametrize("module,xdc,pins,clock,async_in", BOARDS)
+def test_constraints_name_every_port_with_the_master_pins(module: str, xdc: str, pins: dict, clock: str,
+                                                         async_in: list[str]) -> None:
+    ports = wrapper_ports(module)
+    got = xdc_pins(xdc)
+    assert sorted(ports) == sorted(got), f"ports {sorted(ports)} vs constrained {sorted(got)}"
+    for p in ports:
+        assert got[p] == pins[p], f"{xdc}: {p} is {got[p]}, Digilent's master file says {pins[p]}"
+    text = (ROOT / "constraints" / xdc).read_text()
+    assert re.search(rf"create_clock .*-period 10\.00 .*get_ports \{{ {clock} \}}", text)
+    for p in async_in:
+        assert re.search(rf"set_false_path -from \[get_ports \{{[^}}]*\b{p}\b", text), f"{p} has no false path"
+
+
+def test_bitstream_without_vivado_stops_with_one_sentence(tmp_path: Path) -> None:
+    env = dict(os.environ)
+    env["PATH"] = os.pathsep.join(d for d in env["PATH"].split(os.pathsep)
+                                  if not (Path(d) / "vivado").exists())
+    p = subprocess.run(["make", "-s", "bitstream", "BOARD=arty-a7-100t"], cwd=ROOT, env=env,
+                       capture_output=True, text=True)
+    assert p.returncode != 0
+    assert "error: Vivado is not on PATH: install Vivado (with Artix-7 support) and source its settings64.sh" \
+        in p.stdout + p.stderr
+
+
+def test_fusesoc_core_lists_every_source_and_constraint() -> None:
+    core = (ROOT / "pf_fpga.core").read_text()
+    assert core.startswith("CAPI=2:")
+    for f in sorted((ROOT / "rtl").glob("*.v")) + sorted((ROOT / "rtl" / "boards").glob("*.v")):
+        assert f"- {f.relative_to(ROOT)}" in core, f"{f.name} missing from pf_fpga.core"
+    for x in ("constraints/arty_a7_100t.xdc", "constraints/nexys_video.xdc"):
+        assert x in core
+    for t in ("sim:", "synth_arty:", "synth_nexys:"):
+        assert t in core
+
+
+@pytest.mark.parametrize("k", [1, 2])
+def test_yosys_maps_k_particle_memories_to_block_ram(k: int) -> None:
+    if shutil.which("yosys") is None:
+        pytest.fail("yosys is not installed: run 'make synth' once as root, or 'sudo apt-get install -y yosys'")
+    import sys
+    sys.path.insert(0, str(ROOT / "scripts"))
+    from synth import synth
+    r = synth(k, 32, ROOT / "build" / "synth-test")
+    assert r["ramb18"] == 2 * k and r["ramb36"] == 0, r    # particle + weight memory per sub-filter
+    assert r["lutram_cells"] == 2 * k, r                    # IndR and IndD
