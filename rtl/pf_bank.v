@@ -43,10 +43,10 @@ module pf_bank #(
     // result
     output reg             m_valid,
     input  wire            m_ready,
-    output reg  [15:0]     m_est_x,
-    output reg  [15:0]     m_est_y,
-    output reg  [2:0]      m_max_sector,
-    output reg  [8*16-1:0] m_counts,
+    output wire [15:0]     m_est_x,       // held by the mean and sector blocks until the next step
+    output wire [15:0]     m_est_y,
+    output wire [2:0]      m_max_sector,
+    output wire [8*16-1:0] m_counts,
     output reg  [15:0]     m_cycles,
     // debug read of the memories while idle
     input  wire [KW-1:0]   dbg_k,
@@ -151,6 +151,11 @@ module pf_bank #(
         .clk(clk), .rst(rst), .in_valid(a_done), .in_counts(counts),
         .out_valid(sect_valid), .out_counts(sect_counts), .out_max(sect_max));
 
+    assign m_est_x      = mean_x;
+    assign m_est_y      = mean_y;
+    assign m_counts     = sect_counts;
+    assign m_max_sector = sect_max;
+
     // ------------------------------------------------------------ controller
     always @(posedge clk) begin
         u0_load  <= (state == S_ISSUE) && (slot == M_SLOTS);   // the U0 word is out next cycle
@@ -199,13 +204,9 @@ module pf_bank #(
                     cycles <= cycles + 1'b1;
                     if (mean_valid) begin
                         have_mean <= 1'b1;
-                        m_est_x   <= mean_x;
-                        m_est_y   <= mean_y;
                     end
                     if (sect_valid) begin
-                        have_sect    <= 1'b1;
-                        m_counts     <= sect_counts;
-                        m_max_sector <= sect_max;
+                        have_sect <= 1'b1;
                     end
                     if (&rs_done && !rs_start && have_mean && have_sect) begin
                         m_valid   <= 1'b1;

@@ -14,7 +14,7 @@ module pf_sector_check #(
     input  wire              in_valid,
     input  wire [K*8*CW-1:0] in_counts,   // sub-filter k, sector j at ((k*8)+j)*CW
     output reg               out_valid,   // $clog2(K) + 3 cycles after in_valid
-    output reg  [8*16-1:0]   out_counts,  // sector j in out_counts[j*16 +: 16]
+    output wire [8*16-1:0]   out_counts,  // sector j in out_counts[j*16 +: 16]; held until the next in_valid
     output reg  [2:0]        out_max
 );
 
@@ -34,17 +34,18 @@ module pf_sector_check #(
         end
     endgenerate
 
+    // The trees hold their sums until the next in_valid: the counts need no copy.
+    assign out_counts = tot;
+
     // Max: pairwise comparisons, registered after the first level; a strict
     // "greater than" keeps the lower (left) index on every tie.
     reg [15:0] c1 [0:3];
     reg [2:0]  i1 [0:3];
     reg        v1;
-    reg [127:0] tot1;
     integer p;
     wire t_all = &t_valid;                      // the 8 trees run in lockstep
     always @(posedge clk) begin
         if (t_all) begin
-            tot1 <= tot;
             for (p = 0; p < 4; p = p + 1) begin
                 if (tot[(2*p+1)*16 +: 16] > tot[(2*p)*16 +: 16]) begin
                     c1[p] <= tot[(2*p+1)*16 +: 16];
@@ -68,7 +69,6 @@ module pf_sector_check #(
     always @(posedge clk) begin
         out_valid  <= rst ? 1'b0 : v1;
         if (v1) begin
-            out_counts <= tot1;
             out_max    <= (c2b > c2a) ? i2b : i2a;
         end
     end
