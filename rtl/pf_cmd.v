@@ -95,7 +95,8 @@ module pf_cmd #(
     wire [31:0]  id_clk = CLK32;
     wire [15:0]  id_cpb = CPB32[15:0];
     wire [31:0]  id_bid = BID32;
-    wire [159:0] IDENT  = {8'd1, 8'd1, id_n, id_k, 8'd16, 8'd7, 8'd12, 8'd16, id_w, id_clk, id_cpb, id_bid};
+    // protocol version 1, docs/spec.md version 2
+    wire [159:0] IDENT  = {8'd1, 8'd2, id_n, id_k, 8'd16, 8'd7, 8'd12, 8'd16, id_w, id_clk, id_cpb, id_bid};
     localparam [9:0] M10 = M;
     localparam [8:0] K9 = K;
 

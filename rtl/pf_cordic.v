@@ -1,10 +1,11 @@
 // Pipelined CORDIC atan2 in vectoring mode (docs/spec.md section 6).
 //
 // theta = atan2(dy, dx) in 12-bit binary angle units, one result per clock,
-// latency 16 cycles: a quadrant stage, 14 micro-rotations, a rounding stage.
-// Inputs are shifted left by 8 guard bits into a 27-bit datapath; the angle
-// accumulates in 16-bit BAU and is rounded to 12 bits.  (0, 0) gives 0.
-// A side-band tag travels with each sample.
+// latency 16 cycles: a quadrant stage, two normalisation stages (leading-zero
+// count, shift to 12 significant bits), 12 micro-rotations on a 17-bit
+// datapath with 2 guard bits, a rounding stage.  The angle accumulates in
+// 16-bit BAU and is rounded to 12 bits.  (0, 0) gives 0.  A side-band tag
+// travels with each sample.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -23,9 +24,9 @@ module pf_cordic #(
     output reg  [TAG_W-1:0] out_tag
 );
 
-    localparam NIT   = 14;
-    localparam GUARD = 8;
-    localparam W     = 17 + GUARD + 2;    // 27
+    localparam NIT   = 12;
+    localparam GUARD = 2;
+    localparam W     = 17;                 // sign, 12 significant bits, 2 guard bits, 2 for the gain
 
     // atan(2^-i) in 16-bit BAU, rounded to nearest.
     function [15:0] atan_bau;
@@ -44,14 +45,82 @@ module pf_cordic #(
                 9:  atan_bau = 16'd20;
                 10: atan_bau = 16'd10;
                 11: atan_bau = 16'd5;
-                12: atan_bau = 16'd3;
-                13: atan_bau = 16'd1;
                 default: atan_bau = 16'd0;
             endcase
         end
     endfunction
 
-    // Stage s holds the values after s steps (stage 0: after the quadrant step).
+    // Leading zeros of a 16-bit value (15 for 0).
+    function [3:0] clz16;
+        input [15:0] m;
+        integer b;
+        begin
+            clz16 = 4'd15;
+            for (b = 0; b < 16; b = b + 1) begin
+                if (m[b]) begin
+                    clz16 = 4'd15 - b[3:0];
+                end
+            end
+        end
+    endfunction
+
+    // ---------------------------------------------------------------- stage Q
+    // Rotate the left half-plane by a half turn so that x >= 0.
+    wire [16:0] ndy = -in_dy;
+    // |dx| <= 65535, so the negated dx fits 16 bits.
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [16:0] ndx = -in_dx;
+    /* verilator lint_on UNUSEDSIGNAL */
+    reg  [15:0] xq;                        // 0..65535
+    reg  [16:0] yq;                        // signed
+    reg  [15:0] zq;
+    reg         vq, zeroq;
+    reg  [TAG_W-1:0] tagq;
+    always @(posedge clk) begin
+        if (in_valid) begin
+            xq    <= in_dx[16] ? ndx[15:0] : in_dx[15:0];
+            yq    <= in_dx[16] ? ndy : in_dy;
+            zq    <= in_dx[16] ? 16'h8000 : 16'h0000;
+            zeroq <= (in_dx == 17'd0) && (in_dy == 17'd0);
+            tagq  <= in_tag;
+        end
+        vq <= rst ? 1'b0 : in_valid;
+    end
+
+    // ---------------------------------------------------------------- stage L
+    // The shift that makes max(x, |y|) fill 16 bits.
+    // |y| <= 65535: 16 bits.
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [16:0] ayq = yq[16] ? -yq : yq;
+    /* verilator lint_on UNUSEDSIGNAL */
+    reg  [15:0] xl;
+    reg  [16:0] yl;
+    reg  [15:0] zl;
+    reg  [3:0]  shl;
+    reg         vl, zerol;
+    reg  [TAG_W-1:0] tagl;
+    always @(posedge clk) begin
+        if (vq) begin
+            xl    <= xq;
+            yl    <= yq;
+            zl    <= zq;
+            shl   <= clz16(xq | ayq[15:0]);
+            zerol <= zeroq;
+            tagl  <= tagq;
+        end
+        vl <= rst ? 1'b0 : vq;
+    end
+
+    // ---------------------------------------------------------------- stage N
+    // Shift and keep the top 12 bits (floor), then the guard bits.
+    // The low 4 bits of the shifted values are what the normalisation drops.
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [30:0] xsh = {15'd0, xl} << shl;
+    wire [31:0] ysh = {{15{yl[16]}}, yl} << shl;
+    /* verilator lint_on UNUSEDSIGNAL */
+    wire [W-1:0] x0 = {3'b000, xsh[15:4], {GUARD{1'b0}}};              // 0 .. 4095, << GUARD
+    wire [W-1:0] y0 = {{2{ysh[16]}}, ysh[16:4], {GUARD{1'b0}}};          // signed, << GUARD
+
     wire [W-1:0]     x_w    [0:NIT];
     wire [W-1:0]     y_w    [0:NIT];
     wire [15:0]      z_w    [0:NIT];
@@ -59,33 +128,29 @@ module pf_cordic #(
     wire             zero_w [0:NIT];
     wire [TAG_W-1:0] tag_w  [0:NIT];
 
-    wire signed [W-1:0] dx_w = {{(W-17-GUARD){in_dx[16]}}, in_dx, {GUARD{1'b0}}};
-    wire signed [W-1:0] dy_w = {{(W-17-GUARD){in_dy[16]}}, in_dy, {GUARD{1'b0}}};
-    wire                left = in_dx[16];
-
-    // Stage 0: rotate the left half-plane by a half turn so that x >= 0.
-    reg [W-1:0]     x0_q, y0_q;
-    reg [15:0]      z0_q;
-    reg             v0_q, zero0_q;
-    reg [TAG_W-1:0] tag0_q;
+    reg [W-1:0]     xn, yn;
+    reg [15:0]      zn;
+    reg             vn, zeron;
+    reg [TAG_W-1:0] tagn;
     always @(posedge clk) begin
-        if (in_valid) begin
-            x0_q    <= left ? -dx_w : dx_w;
-            y0_q    <= left ? -dy_w : dy_w;
-            z0_q    <= left ? 16'h8000 : 16'h0000;
-            zero0_q <= (in_dx == 17'd0) && (in_dy == 17'd0);
-            tag0_q  <= in_tag;
+        if (vl) begin
+            xn    <= x0;
+            yn    <= y0;
+            zn    <= zl;
+            zeron <= zerol;
+            tagn  <= tagl;
         end
-        v0_q    <= rst ? 1'b0 : in_valid;
+        vn <= rst ? 1'b0 : vl;
     end
-    assign x_w[0]    = x0_q;
-    assign y_w[0]    = y0_q;
-    assign z_w[0]    = z0_q;
-    assign v_w[0]    = v0_q;
-    assign zero_w[0] = zero0_q;
-    assign tag_w[0]  = tag0_q;
+    assign x_w[0]    = xn;
+    assign y_w[0]    = yn;
+    assign z_w[0]    = zn;
+    assign v_w[0]    = vn;
+    assign zero_w[0] = zeron;
+    assign tag_w[0]  = tagn;
 
-    // Stages 1..NIT: drive y to zero; arithmetic shifts by the stage number.
+    // ---------------------------------------------------------------- stages R0..R11
+    // Drive y to zero; arithmetic shifts by the stage number.
     genvar s;
     generate
         for (s = 0; s < NIT; s = s + 1) begin : g_stage
@@ -107,7 +172,7 @@ module pf_cordic #(
                     zero_q <= zero_w[s];
                     tag_q  <= tag_w[s];
                 end
-                v_q    <= rst ? 1'b0 : v_w[s];
+                v_q <= rst ? 1'b0 : v_w[s];
             end
             assign x_w[s+1]    = x_q;
             assign y_w[s+1]    = y_q;
@@ -121,6 +186,8 @@ module pf_cordic #(
     // Round to nearest 12-bit BAU: the 4 fraction bits are dropped on purpose.
     /* verilator lint_off UNUSEDSIGNAL */
     wire [15:0] z_round = z_w[NIT] + 16'd8;
+    wire [W-1:0] x_last = x_w[NIT];        // the last stage's x and y are not needed
+    wire [W-1:0] y_last = y_w[NIT];
     /* verilator lint_on UNUSEDSIGNAL */
 
     always @(posedge clk) begin
@@ -129,8 +196,10 @@ module pf_cordic #(
         end else begin
             out_valid <= v_w[NIT];
         end
-        out_theta <= zero_w[NIT] ? 12'd0 : z_round[15:4];
-        out_tag   <= tag_w[NIT];
+        if (v_w[NIT]) begin
+            out_theta <= zero_w[NIT] ? 12'd0 : z_round[15:4];
+            out_tag   <= tag_w[NIT];
+        end
     end
 
 endmodule

@@ -9,6 +9,7 @@ import pytest
 
 from conftest import pfhost_cmd
 from pfhost.backends import ModelBackend
+from pfhost.fixed import SPEC_VERSION
 from pfhost.model import FilterBank
 from pfhost.trace import TraceError, read_trace
 from pfhost.world import get_scenario
@@ -87,7 +88,7 @@ def test_trace_reader_refuses_foreign_and_old_files(tmp_path: Path) -> None:
     f.write_text('{"format": "pfhost-trace", "version": 1, "spec_version": 0}\n')
     with pytest.raises(TraceError, match="spec version 0"):
         read_trace(f)
-    f.write_text('{"format": "pfhost-trace", "version": 1, "spec_version": 1, "protocol_version": 0}\n')
+    f.write_text('{"format": "pfhost-trace", "version": 1, "spec_version": %d, "protocol_version": 0}\n' % SPEC_VERSION)
     with pytest.raises(TraceError, match="protocol version 0"):
         read_trace(f)
     f.write_text("not json\n")
@@ -111,3 +112,11 @@ def test_model_backend_counts_sum_to_n() -> None:
     for _ in range(5):
         r = be.step(Measurement(0b1001, 0, 0, 100))
         assert sum(r.counts) == 256
+
+
+def test_trace_record_writes_a_golden_trace(tmp_path: Path) -> None:
+    out = tmp_path / "g.jsonl"
+    p = run("trace", "record", "--seed", "4", "--steps", "12", "--out", str(out), "--quiet")
+    assert "golden trace written" in p.stdout
+    t = read_trace(out)
+    assert t.header["backend"] == "model" and t.header["seed"] == 4 and len(t.steps) == 12

@@ -103,7 +103,7 @@ def test_resampling_random_vectors_match_algorithm4(m: int) -> None:
 
 def test_atan_table_values() -> None:
     assert ATAN_TABLE[:5] == (8192, 4836, 2555, 1297, 651)
-    assert len(ATAN_TABLE) == 14
+    assert len(ATAN_TABLE) == 12
 
 
 def test_cordic_dense_grid_near_origin() -> None:

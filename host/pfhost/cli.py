@@ -309,7 +309,7 @@ def cmd_bench_cycles(a: argparse.Namespace) -> int:
 
 def cmd_trace_record(a: argparse.Namespace) -> int:
     """A golden trace: a closed-loop run of the golden model, written with every step's inputs and outputs."""
-    a.backend, a.trace, a.plot, a.json, a.waves = "model", a.out, None, False, False
+    a.backend, a.trace, a.plot, a.json, a.waves, a.port = "model", a.out, None, False, False, None
     rc = cmd_run(a)
     print(f"golden trace written to {a.out}")
     return rc

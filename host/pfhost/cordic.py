@@ -1,7 +1,8 @@
 """The hand-written CORDIC atan2 of docs/spec.md section 6, bit for bit.
 
-Vectoring mode, 14 iterations, inputs pre-shifted left by 8 guard bits, a
-16-bit binary-angle accumulator rounded to the 12-bit output.  (0, 0) gives 0.
+Quadrant fold, normalisation of the vector to 12 significant bits, 12
+vectoring iterations on a 17-bit datapath with 2 guard bits, a 16-bit
+binary-angle accumulator rounded to the 12-bit output.  (0, 0) gives 0.
 """
 from __future__ import annotations
 
@@ -11,11 +12,12 @@ import numpy as np
 
 from .fixed import ANGLE_MASK
 
-CORDIC_ITER = 14
-CORDIC_GUARD = 8
+CORDIC_ITER = 12
+CORDIC_GUARD = 2
+NORM_W = 12                   # significant bits kept after normalisation
 Z_W = 16                      # accumulator: 65536 BAU16 per turn
 IN_W = 17                     # dx, dy: difference of two 16-bit positions
-XY_W = IN_W + CORDIC_GUARD + 2  # 27: room for the guard bits and the gain of 1.647 * sqrt(2)
+XY_W = NORM_W + 1 + CORDIC_GUARD + 2  # 17: sign, 12 bits, guard bits, room for the gain 1.647 * sqrt(2)
 HALF_TURN16 = 1 << (Z_W - 1)
 
 # atan(2^-i) in 16-bit BAU, rounded to nearest: 8192, 4836, 2555, 1297, ...
@@ -26,7 +28,16 @@ CORDIC_GAIN = math.prod(math.sqrt(1.0 + 4.0 ** -i) for i in range(CORDIC_ITER))
 
 # Worst-case |error| of the 12-bit output against the exact atan2, in 12-bit BAU,
 # over every non-zero input (spec 6; checked by tests/test_spec.py over dense grids).
-CORDIC_MAX_ERR_BAU = 1.75
+CORDIC_MAX_ERR_BAU = 1.2
+
+
+def leading_zeros16(m: np.ndarray) -> np.ndarray:
+    """Leading zeros of a 16-bit value, 15 for 0 (the shift the normaliser applies)."""
+    m = np.asarray(m, dtype=np.int64)
+    lz = np.full(m.shape, 15, dtype=np.int64)
+    for b in range(15, -1, -1):          # the highest set bit decides
+        lz = np.where((m >> b) & 1 == 1, np.minimum(lz, 15 - b), lz)
+    return np.where(m == 0, 15, lz)
 
 
 def atan2_bau(dy: np.ndarray | int, dx: np.ndarray | int) -> np.ndarray:
@@ -36,14 +47,16 @@ def atan2_bau(dy: np.ndarray | int, dx: np.ndarray | int) -> np.ndarray:
     """
     dx = np.asarray(dx, dtype=np.int64)
     dy = np.asarray(dy, dtype=np.int64)
-    x = dx << CORDIC_GUARD
-    y = dy << CORDIC_GUARD
     # Stage 0: rotate the left half-plane by a half turn so that x >= 0.
-    left = x < 0
-    x = np.where(left, -x, x)
-    y = np.where(left, -y, y)
+    left = dx < 0
+    x = np.where(left, -dx, dx)
+    y = np.where(left, -dy, dy)
     z = np.where(left, HALF_TURN16, 0).astype(np.int64)
-    # Stages 1..14: drive y to zero; arithmetic (floor) shifts.  d = +1 where y >= 0, else -1.
+    # Stages 1-2: normalise so that max(x, |y|) fills 16 bits, keep the top 12 (floor).
+    sh = leading_zeros16(x | np.abs(y))
+    x = ((x << sh) >> (16 - NORM_W)) << CORDIC_GUARD
+    y = ((y << sh) >> (16 - NORM_W)) << CORDIC_GUARD
+    # Stages 3..14: drive y to zero; arithmetic (floor) shifts.  d = +1 where y >= 0, else -1.
     for i in range(CORDIC_ITER):
         d = 1 - ((y < 0).astype(np.int64) << 1)
         xs = x >> i
