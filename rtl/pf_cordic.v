@@ -50,6 +50,28 @@ module pf_cordic #(
         end
     endfunction
 
+    // Bits (signed) that y needs after stage s: the largest |y| over every
+    // normalised input, found by trying all of them (tests/test_spec.py repeats
+    // the search).  Bits above are copies of the sign, so synthesis drops them.
+    function integer ybits;
+        input integer st;
+        begin
+            case (st)
+                0, 1:    ybits = 16;
+                2:       ybits = 15;
+                3:       ybits = 14;
+                4, 5:    ybits = 13;
+                6:       ybits = 12;
+                7:       ybits = 11;
+                8:       ybits = 10;
+                9:       ybits = 9;
+                10:      ybits = 8;
+                11:      ybits = 7;
+                default: ybits = 6;
+            endcase
+        end
+    endfunction
+
     // Leading zeros of a 16-bit value (15 for 0).
     function [3:0] clz16;
         input [15:0] m;
@@ -160,6 +182,8 @@ module pf_cordic #(
             wire signed [W-1:0] xs = xc >>> s;
             wire signed [W-1:0] ys = yc >>> s;
             wire [15:0]         a  = atan_bau(s);
+            localparam          YB = ybits(s + 1);
+            wire [W-1:0]        y_new = up ? yc - xs : yc + xs;
             reg  [W-1:0]        x_q, y_q;
             reg  [15:0]         z_q;
             reg                 v_q, zero_q;
@@ -167,7 +191,7 @@ module pf_cordic #(
             always @(posedge clk) begin
                 if (v_w[s]) begin               // data moves only with a valid sample
                     x_q    <= up ? xc + ys : xc - ys;
-                    y_q    <= up ? yc - xs : yc + xs;
+                    y_q    <= {{(W-YB){y_new[YB-1]}}, y_new[YB-1:0]};   // |y| < 2^(YB-1) here
                     z_q    <= up ? z_w[s] + a : z_w[s] - a;
                     zero_q <= zero_w[s];
                     tag_q  <= tag_w[s];

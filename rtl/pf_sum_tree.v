@@ -31,6 +31,8 @@ module pf_sum_tree #(
 
     // Node e of the tree: leaves 0..K-1 (the registered inputs), then level 1,
     // level 2, ...; level l starts at node 2K - 2(K >> l).  The root is node 2K - 2.
+    // A node of level l holds IW + l bits (no sum can need more), extended to OW
+    // on the node wires.
     localparam NODES = 2 * K - 1;
     wire [OW-1:0] node [0:NODES-1];
     reg  [LK:0]   v_q;
@@ -38,29 +40,43 @@ module pf_sum_tree #(
     genvar j, l;
     generate
         for (j = 0; j < K; j = j + 1) begin : g_leaf
-            reg [OW-1:0] q;
+            reg [IW-1:0] q;
             always @(posedge clk) begin
                 if (in_valid) begin             // data moves only with valid inputs
-                    if (SIGNED != 0) begin
-                        q <= {{(OW-IW){in_data[j*IW+IW-1]}}, in_data[j*IW +: IW]};
-                    end else begin
-                        q <= {{(OW-IW){1'b0}}, in_data[j*IW +: IW]};
-                    end
+                    q <= in_data[j*IW +: IW];
                 end
             end
-            assign node[j] = q;
+            if (OW == IW) begin : g_w
+                assign node[j] = q;
+            end else if (SIGNED != 0) begin : g_s
+                assign node[j] = {{(OW-IW){q[IW-1]}}, q};
+            end else begin : g_u
+                assign node[j] = {{(OW-IW){1'b0}}, q};
+            end
         end
         for (l = 1; l <= LK; l = l + 1) begin : g_level
             for (j = 0; j < (K >> l); j = j + 1) begin : g_node
                 localparam SRC = 2 * K - 2 * (K >> (l - 1)) + 2 * j;
                 localparam DST = 2 * K - 2 * (K >> l) + j;
-                reg [OW-1:0] q;
+                localparam LW  = IW + l;
+                // The sources are level l - 1 nodes: their bits above LW - 1 are extension.
+                /* verilator lint_off UNUSEDSIGNAL */
+                wire [OW-1:0] na = node[SRC];
+                wire [OW-1:0] nb = node[SRC + 1];
+                /* verilator lint_on UNUSEDSIGNAL */
+                reg  [LW-1:0] q;
                 always @(posedge clk) begin
                     if (v_q[l-1]) begin
-                        q <= node[SRC] + node[SRC + 1];
+                        q <= na[LW-1:0] + nb[LW-1:0];
                     end
                 end
-                assign node[DST] = q;
+                if (OW == LW) begin : g_w
+                    assign node[DST] = q;
+                end else if (SIGNED != 0) begin : g_s
+                    assign node[DST] = {{(OW-LW){q[LW-1]}}, q};
+                end else begin : g_u
+                    assign node[DST] = {{(OW-LW){1'b0}}, q};
+                end
             end
         end
         if (LK == 0) begin : g_v1

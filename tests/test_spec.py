@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -348,3 +349,34 @@ def test_lfsr_jump_matches_stepping_and_the_period() -> None:
     assert lfsr.jump(s, 1000) == sum(b << i for i, b in enumerate(bits[-32:]))
     assert lfsr.jump(s, lfsr.PERIOD) == s                  # the full period returns to the start
     assert lfsr.jump(s, lfsr.PERIOD // 3) != s             # and no proper divisor does
+
+
+def test_cordic_y_widths_hold_for_every_normalised_input() -> None:
+    """The RTL keeps only Y_BITS[s] bits of y after stage s: check every input the normaliser can make."""
+    import re
+
+    from pfhost.cordic import ATAN_TABLE as _T, CORDIC_GUARD, CORDIC_ITER, Y_BITS
+    assert len(_T) == CORDIC_ITER and len(Y_BITS) == CORDIC_ITER + 1
+    xs_all = np.arange(0, 4096, dtype=np.int64)
+    worst = np.zeros(CORDIC_ITER + 1, dtype=np.int64)
+    for y0 in range(-4096, 4096, 128):
+        X, Y = np.meshgrid(xs_all, np.arange(y0, y0 + 128, dtype=np.int64))
+        X, Y = X.ravel(), Y.ravel()
+        keep = np.maximum(X, np.abs(Y)) >= 2048
+        x, y = X[keep] << CORDIC_GUARD, Y[keep] << CORDIC_GUARD
+        worst[0] = max(worst[0], np.abs(y).max())
+        for i in range(CORDIC_ITER):
+            d = 1 - ((y < 0).astype(np.int64) << 1)
+            xs = x >> i
+            x, y = x + d * (y >> i), y - d * xs
+            worst[i + 1] = max(worst[i + 1], np.abs(y).max())
+    for s, (w, b) in enumerate(zip(worst, Y_BITS)):
+        assert w < (1 << (b - 1)), f"after stage {s}: |y| reaches {w}, more than {b} signed bits hold"
+    # and the RTL's table is the model's
+    text = (Path(__file__).resolve().parent.parent / "rtl" / "pf_cordic.v").read_text()
+    fn = text[text.index("function integer ybits"):text.index("endfunction", text.index("function integer ybits"))]
+    rtl = {}
+    for cases, bits in re.findall(r"^\s+([\d, ]+|default):\s+ybits = (\d+);", fn, flags=re.M):
+        for c in ([str(i) for i in range(len(Y_BITS))] if cases == "default" else cases.split(",")):
+            rtl.setdefault(int(c), int(bits))
+    assert [rtl[s] for s in range(1, len(Y_BITS))] == list(Y_BITS[1:])

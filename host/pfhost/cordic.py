@@ -26,6 +26,10 @@ ATAN_TABLE: tuple[int, ...] = tuple(
 )
 CORDIC_GAIN = math.prod(math.sqrt(1.0 + 4.0 ** -i) for i in range(CORDIC_ITER))
 
+# Signed bits y needs after stage s (s = 0: after the guard bits), proven over every
+# normalised input by tests/test_spec.py; rtl/pf_cordic.v keeps only these bits.
+Y_BITS: tuple[int, ...] = (16, 16, 15, 14, 13, 13, 12, 11, 10, 9, 8, 7, 6)
+
 # Worst-case |error| of the 12-bit output against the exact atan2, in 12-bit BAU,
 # over every non-zero input (spec 6; checked by tests/test_spec.py over dense grids).
 CORDIC_MAX_ERR_BAU = 1.2
