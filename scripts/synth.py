@@ -113,19 +113,27 @@ def write_md(rows: list[dict[str, object]], out: Path, cmd: str) -> None:
         "Vivado packs differently (it folds inverters into LUTs, for one), so compare orders of magnitude",
         "and trends, and take the Vivado flow (`make bitstream`) for the real figures.",
         "",
-        "| K | LUTs (LUT1-6) | + INV cells | paper slice LUTs | flip-flops | paper registers | BRAM18 | paper BRAM18 | LUTRAM cells | paper LUTRAM | DSP48 | longest path (LUT levels) | yosys time |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| K | LUTs (LUT1-6) | + INV cells | paper slice LUTs | flip-flops | paper registers | BRAM18 | paper BRAM18 | LUTRAM cells | paper LUTRAM | DSP48 | longest path (LUT levels) | at most the paper's LUTs and FFs | yosys time |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for r in rows:
         k = int(r["k"])  # type: ignore[arg-type]
         pl, pram, pff, pb = PAPER.get(k, (None,) * 4)
         bram = int(r["ramb18"]) + 2 * int(r["ramb36"])  # type: ignore[arg-type]
+        ok = pl is not None and int(r["luts"]) <= pl and int(r["ffs"]) <= pff  # type: ignore[arg-type, operator]
         lines.append(f"| {k} | {r['luts']} | {r['inv']} | {pl} | {r['ffs']} | {pff} | {bram} | {pb} | "
-                     f"{r['lutram_cells']} | {pram} | {r['dsp']} | {r['ltp']} | {r['wall_s']} s |")
+                     f"{r['lutram_cells']} | {pram} | {r['dsp']} | {r['ltp']} | {'yes' if ok else 'no'} | {r['wall_s']} s |")
     lines += [
         "",
         "What the columns say:",
         "",
+        "- LUTs: yosys's LUT1..LUT6 cells. yosys also emits INV cells (mostly the inverted operand of a",
+        "  subtraction in front of a carry chain), which Vivado folds into the LUT beside the carry chain;",
+        "  they are listed apart. Counted as LUTs of their own they would add 21 to 22 % (column 3), and",
+        "  then the LUT figures would exceed the paper's by 6 to 12 %: the comparison holds for the",
+        "  LUT1-6 count, and only Vivado can settle it.",
+        "- Flip-flops: FDRE/FDSE cells. The CORDIC is most of a sub-filter (16 stages); its y register",
+        "  keeps only the bits each stage can need (spec 6, proven over every input).",
         "- BRAM18: each sub-filter's particle memory (M x 32 bits) and weight memory (M x 16 bits) are one",
         "  18 kb block RAM each, marked `ram_style = \"block\"` in `rtl/pf_ram_dp.v`: 2K in all, as in the",
         "  paper, so exactly K particle memories of depth M (the paper's single dual-port scheme, not 2K).",
