@@ -37,11 +37,8 @@ CORDIC_MAX_ERR_BAU = 1.2
 
 def leading_zeros16(m: np.ndarray) -> np.ndarray:
     """Leading zeros of a 16-bit value, 15 for 0 (the shift the normaliser applies)."""
-    m = np.asarray(m, dtype=np.int64)
-    lz = np.full(m.shape, 15, dtype=np.int64)
-    for b in range(15, -1, -1):          # the highest set bit decides
-        lz = np.where((m >> b) & 1 == 1, np.minimum(lz, 15 - b), lz)
-    return np.where(m == 0, 15, lz)
+    _, e = np.frexp(np.asarray(m, dtype=np.float64))   # m = f * 2^e, 0.5 <= f < 1: exact for integers
+    return np.minimum(16 - e.astype(np.int64), 15)
 
 
 def atan2_bau(dy: np.ndarray | int, dx: np.ndarray | int) -> np.ndarray:
