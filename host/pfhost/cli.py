@@ -18,16 +18,21 @@ class UserError(Exception):
     """A mistake the user can fix; printed as one sentence, exit status 2."""
 
 
+def _shape(n: int, k: int) -> None:
+    """N and K as the RTL accepts them, or one sentence."""
+    try:
+        check_shape(n, k)
+    except ParamError as e:
+        raise UserError(str(e)) from None
+
+
 def _scenario_from_args(a: argparse.Namespace) -> Scenario:
     try:
         sc = get_scenario(a.scenario)
     except ValueError as e:
         raise UserError(str(e)) from None
     sc = sc.replace(n=a.n, k=a.k, steps=a.steps, alpha=a.alpha, beta=a.beta)
-    try:
-        check_shape(sc.n, sc.k)
-    except ParamError as e:
-        raise UserError(str(e)) from None
+    _shape(sc.n, sc.k)
     if not 0.0 < sc.alpha < 1.0:
         raise UserError(f"--alpha must lie strictly between 0 and 1, got {sc.alpha}")
     if not 0.0 < sc.beta < 1.0:
@@ -218,10 +223,7 @@ def cmd_sim_server(a: argparse.Namespace) -> int:
 
     from .rtlsim import SimError
     from .simserver import serve
-    try:
-        check_shape(a.n, a.k)
-    except ParamError as e:
-        raise UserError(str(e)) from None
+    _shape(a.n, a.k)
     if a.host not in ("127.0.0.1", "localhost", "::1") and not a.allow_remote:
         raise UserError(f"--host {a.host} would accept connections from other machines; add --allow-remote if you mean it")
 
@@ -273,10 +275,7 @@ def cmd_bench(a: argparse.Namespace) -> int:
     sc = get_scenario("paper-2d")
     ns = a.n or [256, 1024]
     for n in ns:
-        try:
-            check_shape(n, a.k)
-        except ParamError as e:
-            raise UserError(str(e)) from None
+        _shape(n, a.k)
     rows = bench_model(sc, ns, a.k, repeat=a.repeat)
     print("time per SIR iteration, paper-2d measurements, one run (ratio = model / plain numpy SIR)")
     print(f"{'N':>6} {'K':>3} {'model (us)':>11} {'plain numpy (us)':>17} {'ratio':>6}")
@@ -290,10 +289,7 @@ def cmd_bench(a: argparse.Namespace) -> int:
 def cmd_bench_cycles(a: argparse.Namespace) -> int:
     from .bench import bench_cycles
     from .rtlsim import SimError
-    try:
-        check_shape(a.n, a.k)
-    except ParamError as e:
-        raise UserError(str(e)) from None
+    _shape(a.n, a.k)
     try:
         r = bench_cycles(a.n, a.k, a.iterations, a.seed)
     except SimError as e:
