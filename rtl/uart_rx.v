@@ -56,7 +56,7 @@ module uart_rx #(
                 S_START: begin
                     if (cnt != {CW{1'b0}}) begin
                         cnt <= cnt - 1'b1;
-                    end else if (!sync2) begin      // still low at mid-bit: a real start bit
+                    end else if (!sync2) begin      // still low at mid-bit: a genuine start bit
                         cnt   <= FULL;
                         bitn  <= 3'd0;
                         state <= S_DATA;
