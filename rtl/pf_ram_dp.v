@@ -19,6 +19,8 @@ module pf_ram_dp #(
     output reg  [W-1:0]  rdata
 );
 
+    // Verilog-2005 attributes take only literal values, so the two styles are
+    // two copies of the same memory, one of them marked.
     generate
         if (BLOCK != 0) begin : g_block
             (* ram_style = "block" *) reg [W-1:0] mem [0:D-1];

@@ -198,3 +198,10 @@ def test_info_prints_identity_and_statistics(server: SimServer) -> None:
     r = cli("info", "--port", server.url, "--json")
     assert r["identity"]["n"] == N and r["identity"]["k"] == K and r["identity"]["version"] == 1
     assert r["identity"]["clks_per_bit"] == 4 and r["stats"]["frames_good"] == 2   # IDENTIFY, then STATS
+
+
+def test_rtl_backend_runs_top_over_its_uart_pins() -> None:
+    """`pfhost run --backend rtl`, what `make sim` runs, on a small shape."""
+    s = cli("run", "--backend", "rtl", "--n", str(N), "--k", str(K), "--steps", "6", "--json", "--quiet")
+    assert s["backend"] == "rtl" and s["steps"] == 6
+    assert s["cycles_per_iteration"] <= s["paper_cycles"] == 4 * (N // K) + 50 and s["sim_cycles"] > 0

@@ -7,7 +7,7 @@ will be further backends of the same shape.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
@@ -15,6 +15,9 @@ from . import fixed as fx
 from .model import FilterBank, Measurement, Settings, StepOutput
 from .reference import FloatSIR
 from .world import Scenario
+
+if TYPE_CHECKING:
+    from .link import Link
 
 
 @dataclass
@@ -97,7 +100,7 @@ class LinkBackend:
 
     name = "device"
 
-    def __init__(self, sc: Scenario, seed: int, link: "Link") -> None:  # noqa: F821
+    def __init__(self, sc: Scenario, seed: int, link: Link) -> None:
         self.settings = settings_for(sc, seed)
         self.link = link
         self.last = None

@@ -6,7 +6,7 @@ measured in the same run, and the ratio is what to compare.
 from __future__ import annotations
 
 import time
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from . import fixed as fx
 from .backends import ModelBackend
@@ -14,6 +14,9 @@ from .model import FilterBank, Measurement
 from .reference import FloatSIR
 from .run import run_closed_loop
 from .world import Scenario
+
+if TYPE_CHECKING:
+    from .link import Link
 
 
 def _stream(sc: Scenario, seed: int) -> list[Measurement]:
@@ -104,10 +107,12 @@ def _sim_ns(status: str | None, bytes_in: int) -> int | None:
         except (OSError, ValueError):
             pass
         time.sleep(0.01)
-    raise RuntimeError(f"the status file {status} did not catch up") if os.path.exists(status) else None
+    if not os.path.exists(status):
+        raise RuntimeError(f"the sim-server's status file {status} does not exist: pass the file given to --status")
+    raise RuntimeError(f"the status file {status} did not catch up with the bytes received")
 
 
-def bench_link(link: "Link", sc: Scenario, seed: int, steps: int, window: int,  # noqa: F821
+def bench_link(link: Link, sc: Scenario, seed: int, steps: int, window: int,
                status: str | None = None) -> dict[str, Any]:
     """Steps per second over a link, one request at a time and with `window` in flight."""
     from . import protocol as pr

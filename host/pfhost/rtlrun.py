@@ -16,7 +16,7 @@ from typing import Any, Callable
 from . import fixed as fx
 from .backends import Report
 from .model import Measurement
-from .rtlsim import SimError, run_cocotb
+from .rtlsim import SimError, repo_root, run_cocotb
 from .run import RunResult, StepRecord
 from .world import Scenario
 
@@ -76,7 +76,7 @@ def run_rtl(sc: Scenario, seed: int, on_step: Callable[[StepRecord], None] | Non
     if "error" in box:
         raise SimError(str(box["error"]))
     total, failed = box.get("result", (0, 1))
-    log = Path(__file__).resolve().parents[2] / "build" / "sim" / tag / "sim.log"
+    log = repo_root() / "build" / "sim" / tag / "sim.log"
     if failed or len(res.records) != sc.steps:
         raise SimError(f"the simulation of top failed after {len(res.records)} of {sc.steps} steps "
                        f"(the design diverged from the golden model, or it stopped); see {log}")
