@@ -48,22 +48,24 @@ def atan2_bau(dy: np.ndarray | int, dx: np.ndarray | int) -> np.ndarray:
     """
     dx = np.asarray(dx, dtype=np.int64)
     dy = np.asarray(dy, dtype=np.int64)
+    # Every intermediate fits 32 bits (|x|, |y| < 2^17, |z| < 2^16 + 2^15), so the datapath runs in int32.
     # Stage 0: rotate the left half-plane by a half turn so that x >= 0.
     left = dx < 0
-    x = np.where(left, -dx, dx)
-    y = np.where(left, -dy, dy)
-    z = np.where(left, HALF_TURN16, 0).astype(np.int64)
+    x = np.where(left, -dx, dx).astype(np.int32)
+    y = np.where(left, -dy, dy).astype(np.int32)
+    z = np.where(left, HALF_TURN16, 0).astype(np.int32)
     # Stages 1-2: normalise so that max(x, |y|) fills 16 bits, keep the top 12 (floor).
-    sh = leading_zeros16(x | np.abs(y))
+    sh = leading_zeros16(x | np.abs(y)).astype(np.int32)
     x = ((x << sh) >> (16 - NORM_W)) << CORDIC_GUARD
     y = ((y << sh) >> (16 - NORM_W)) << CORDIC_GUARD
-    # Stages 3..14: drive y to zero; arithmetic (floor) shifts.  d = +1 where y >= 0, else -1.
+    # Stages 3..14: drive y to zero; arithmetic (floor) shifts.  d = +1 where y >= 0, else -1;
+    # with s = y >> 31 (0 or -1), d * v = (v ^ s) - s.
     for i in range(CORDIC_ITER):
-        d = 1 - ((y < 0).astype(np.int64) << 1)
+        s = y >> 31
         xs = x >> i
-        x = x + d * (y >> i)
-        y = y - d * xs
-        z = z + d * ATAN_TABLE[i]
+        x = x + (((y >> i) ^ s) - s)
+        y = y - ((xs ^ s) - s)
+        z = z + ((ATAN_TABLE[i] ^ s) - s)
     z &= (1 << Z_W) - 1
-    theta = ((z + (1 << 3)) >> 4) & ANGLE_MASK
+    theta = ((z.astype(np.int64) + (1 << 3)) >> 4) & ANGLE_MASK
     return np.where((dx == 0) & (dy == 0), 0, theta)

@@ -54,21 +54,68 @@ def _masks(nbits: int) -> np.ndarray:
     return np.array(m[LFSR_W:], dtype=np.uint64)
 
 
+def advance_bits_many(states: np.ndarray, nbits: int) -> tuple[np.ndarray, np.ndarray]:
+    """The next nbits sequence bits of each window in `states` ([R] uint64), and the windows after them.
+
+    Returns bits [R, nbits] (uint8) and the new windows [R] (uint64): R
+    independent registers advanced together, as the sweeps run many filters.
+    """
+    st = np.asarray(states, dtype=np.uint64).reshape(-1)
+    masks = _masks(nbits)
+    bits = (np.bitwise_count(masks[None, :] & st[:, None]) & 1).astype(np.uint8)
+    # The new window is the last 32 bits of (old window, new bits).
+    old = (st[:, None] >> np.arange(LFSR_W, dtype=np.uint64)) & np.uint64(1)
+    tail = np.concatenate([old, bits.astype(np.uint64)], axis=1)[:, -LFSR_W:]
+    new_states = (tail << np.arange(LFSR_W, dtype=np.uint64)).sum(axis=1, dtype=np.uint64)
+    return bits, new_states
+
+
 def advance_bits(state: int, nbits: int) -> tuple[np.ndarray, int]:
     """The next nbits sequence bits after the window `state`, and the window after them."""
-    masks = _masks(nbits)
-    bits = (np.bitwise_count(masks & np.uint64(state)) & 1).astype(np.uint8)
-    # The new window is the last 32 bits of (old window, new bits).
-    tail = np.concatenate([(np.uint64(state) >> np.arange(LFSR_W, dtype=np.uint64)) & np.uint64(1),
-                           bits.astype(np.uint64)])[-LFSR_W:]
-    new_state = int(np.dot(tail, (np.uint64(1) << np.arange(LFSR_W, dtype=np.uint64))))
-    return bits, new_state
+    bits, new = advance_bits_many(np.array([state], dtype=np.uint64), nbits)
+    return bits[0], int(new[0])
 
 
 def bits_to_words(bits: np.ndarray, k: int) -> np.ndarray:
-    """Pack a (draws * 16k) bit vector into words[draw, k], first bit in the LSB."""
-    b = bits.reshape(-1, k, WORD_W).astype(np.int64)
-    return (b << np.arange(WORD_W, dtype=np.int64)).sum(axis=2)
+    """Pack a (draws * 16k) bit vector into words[draw, k], first bit in the LSB.
+
+    A leading run axis is kept: bits [R, draws * 16k] give words [R, draws, k].
+    """
+    b = bits.reshape(*bits.shape[:-1], -1, k, WORD_W).astype(np.int64)
+    return (b << np.arange(WORD_W, dtype=np.int64)).sum(axis=-1)
+
+
+@lru_cache(maxsize=16)
+def _word_tables(nwords: int) -> np.ndarray:
+    """tables[b, v]: the nwords 16-bit words that byte b of the window, holding v, contributes.
+
+    Every output word is linear over GF(2) in the 32-bit window, so the words
+    of a window are the XOR of the four tables its bytes select.
+    """
+    masks = _masks(nwords * WORD_W)
+    out = np.empty((4, 256, nwords), dtype=np.uint16)
+    vals = np.arange(256, dtype=np.uint64)
+    weights = np.uint64(1) << np.arange(WORD_W, dtype=np.uint64)
+    for b in range(4):
+        bits = np.bitwise_count(masks[None, :] & (vals << np.uint64(8 * b))[:, None]) & np.uint64(1)
+        out[b] = (bits.reshape(256, nwords, WORD_W) * weights).sum(axis=2).astype(np.uint16)
+    return out
+
+
+def advance_words_many(states: np.ndarray, nwords: int) -> tuple[np.ndarray, np.ndarray]:
+    """The next nwords 16-bit words (sequence bits in order, first bit in the LSB) of each window
+    in `states` ([R] uint64), and the windows after them: words [R, nwords] int64, states [R] uint64.
+
+    The same sequence as advance_bits_many, a word at a time (nwords >= 2).
+    """
+    if nwords < 2:
+        raise ValueError("advance_words_many needs at least 2 words (the new window is the last 32 bits)")
+    t = _word_tables(nwords)
+    st = np.asarray(states, dtype=np.uint64).reshape(-1)
+    by = [((st >> np.uint64(8 * b)) & np.uint64(0xFF)).astype(np.intp) for b in range(4)]
+    w = t[0][by[0]] ^ t[1][by[1]] ^ t[2][by[2]] ^ t[3][by[3]]
+    new = w[:, -2].astype(np.uint64) | (w[:, -1].astype(np.uint64) << np.uint64(16))
+    return w.astype(np.int64), new
 
 
 class ParallelLFSR:
@@ -82,6 +129,22 @@ class ParallelLFSR:
         """The next `count` draws as an int64 array [count, K] of 16-bit words."""
         bits, self.state = advance_bits(self.state, count * WORD_W * self.k)
         return bits_to_words(bits, self.k)
+
+
+class LFSRBatch:
+    """R independent parallel LFSRs (one per run of a sweep), each exactly a `ParallelLFSR`."""
+
+    def __init__(self, k: int, seeds: np.ndarray | list[int]) -> None:
+        self.k = k
+        self.states = np.array([seed_state(int(s)) for s in np.asarray(seeds).reshape(-1)], dtype=np.uint64)
+
+    def draws(self, count: int) -> np.ndarray:
+        """The next `count` draws of every run as an int64 array [R, count, K] of 16-bit words."""
+        if count * self.k < 2:
+            bits, self.states = advance_bits_many(self.states, count * WORD_W * self.k)
+            return bits_to_words(bits, self.k)
+        w, self.states = advance_words_many(self.states, count * self.k)
+        return w.reshape(len(self.states), count, self.k)
 
 
 def reference_bits(state: int, nbits: int) -> list[int]:

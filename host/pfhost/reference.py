@@ -13,58 +13,96 @@ import numpy as np
 from . import fixed as fx
 
 SECTOR_RAD = 2.0 * math.pi / fx.N_SECTORS
+RNG_TAG = 0x5F
 
 
-class FloatSIR:
-    """A float particle filter of N particles in K sub-filters.
+class FloatBatch:
+    """R float particle filters of N particles in K sub-filters, advanced together.
 
     K = 1 is the paper's standard SIR (Algorithm 1); K > 1 the modified SIR
     (Algorithm 2) with ring routing of Q = M/2 particles per iteration.
+    dims = 3 is the 3D model of spec section 16 (16 sensors).  The runs draw
+    from one generator seeded with (seeds..., 0x5F): a batch of one run with
+    seed s is exactly `FloatSIR(seed=s)`; in a larger batch each run is an
+    equally valid but different sample.
     """
 
     def __init__(self, n: int, k: int, alpha: float, beta: float, noise_units: float,
-                 init_units: float, seed: int) -> None:
+                 init_units: float, seeds: np.ndarray | list[int], dims: int = 2) -> None:
         if n % k:
             raise ValueError(f"N must be a multiple of K, got N={n}, K={k}")
-        self.n, self.k, self.m = n, k, n // k
-        self.alpha, self.beta = alpha, beta
+        if dims not in (2, 3):
+            raise ValueError(f"dims must be 2 or 3, got {dims}")
+        self.n, self.k, self.m, self.dims = n, k, n // k, dims
+        self.seeds = [int(v) for v in np.asarray(seeds).reshape(-1)]
+        self.r = len(self.seeds)
         self.noise, self.init = noise_units, init_units
-        self.rng = np.random.default_rng([seed, 0x5F])
-        self.p = np.zeros((k, self.m, 2))
-        self.init_pose: tuple[float, float] | None = None
+        self.rng = np.random.default_rng([*self.seeds, RNG_TAG])
+        self.p = np.zeros((self.r, k, self.m, dims))
+        self.init_pose: np.ndarray | None = None
         # Likelihood ratio of the particle's own photodiode (spec 7): 1 / beta for z = 1.
         self.r1 = 1.0 / beta
         self.r0 = (1.0 - alpha) / (1.0 - alpha * beta)
+        self.n_sectors = fx.N_SECTORS * (2 if dims == 3 else 1)
 
-    def start(self, x: float, y: float) -> None:
-        self.init_pose = (x, y)
+    def start(self, pose: np.ndarray) -> None:
+        """The next step spreads every run's particles around its pose [R, D] (units)."""
+        self.init_pose = np.broadcast_to(np.asarray(pose, dtype=np.float64), (self.r, self.dims)).copy()
 
-    def step(self, z: int, ugv_x: float, ugv_y: float, heading_rad: float) -> tuple[float, float, int, np.ndarray]:
-        k, m = self.k, self.m
+    def step(self, z: np.ndarray, pose: np.ndarray, heading_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """One iteration: sensor words z [R], pose [R, D] (units), heading [R] (radians).
+
+        Returns the estimates [R, D], the max sectors [R] and the sector totals [R, S].
+        """
+        r, k, m, d = self.r, self.k, self.m, self.dims
         if self.init_pose is not None:
-            src = np.broadcast_to(np.array(self.init_pose), (k, m, 2))
+            src = np.broadcast_to(self.init_pose[:, None, None, :], (r, k, m, d))
             half = self.init
             self.init_pose = None
         else:
             src = self.p.copy()
             if k > 1:
                 q = m // 2
-                src[:, :q] = np.roll(src[:, :q], 1, axis=0)
+                src[:, :, :q] = np.roll(src[:, :, :q], 1, axis=1)
             half = self.noise
-        x = src + self.rng.uniform(-half, half, size=(k, m, 2))
-        ang = np.arctan2(x[..., 1] - ugv_y, x[..., 0] - ugv_x)
-        rel = np.mod(ang - heading_rad, 2.0 * math.pi)
+        x = src + self.rng.uniform(-half, half, size=(r, k, m, d))
+        pose = np.asarray(pose, dtype=np.float64)[:, None, None, :]
+        hd = np.asarray(heading_rad, dtype=np.float64)[:, None, None]
+        ang = np.arctan2(x[..., 1] - pose[..., 1], x[..., 0] - pose[..., 0])
+        rel = np.mod(ang - hd, 2.0 * math.pi)
         sec = np.minimum((rel // SECTOR_RAD).astype(np.int64), fx.N_SECTORS - 1)
-        bit = (z >> sec) & 1
+        if d == 3:
+            sec = sec + np.where(x[..., 2] - pose[..., 2] >= 0, fx.N_SECTORS, 0)
+        bit = (np.asarray(z, dtype=np.int64)[:, None, None] >> sec) & 1
         w = np.where(bit == 1, self.r1, self.r0)
-        counts = (sec[..., None] == np.arange(fx.N_SECTORS)).sum(axis=(0, 1))
-        est = x.reshape(-1, 2).mean(axis=0)
-        # Systematic resampling inside each sub-filter, normalised weights.
-        c = np.cumsum(w, axis=1)
+        rows = r * k
+        idx = sec.reshape(rows // k, -1) + (np.arange(r, dtype=np.int64) * self.n_sectors)[:, None]
+        counts = np.bincount(idx.ravel(), minlength=r * self.n_sectors).reshape(r, self.n_sectors)
+        est = x.mean(axis=(1, 2))
+        # Systematic resampling inside each sub-filter, normalised weights; rows r*K + k are
+        # offset by their index so that one searchsorted serves them all.
+        c = np.cumsum(w.reshape(rows, m), axis=1)
         c /= c[:, -1:]
-        u = (self.rng.random((k, 1)) + np.arange(m)) / m
-        idx = np.empty((k, m), dtype=np.int64)
-        for j in range(k):
-            idx[j] = np.minimum(np.searchsorted(c[j], u[j], side="left"), m - 1)
-        self.p = np.take_along_axis(x, idx[:, :, None], axis=1)
-        return float(est[0]), float(est[1]), int(np.argmax(counts)), counts
+        u = (self.rng.random((r, k, 1)).reshape(rows, 1) + np.arange(m)) / m
+        off = np.arange(rows, dtype=np.float64)[:, None]
+        idx = np.searchsorted((c + off).ravel(), (u + off).ravel(), side="left").reshape(rows, m)
+        base = np.arange(rows)[:, None] * m
+        idx = np.minimum(idx - base, m - 1) + base
+        self.p = x.reshape(rows * m, d)[idx].reshape(r, k, m, d)
+        return est, np.argmax(counts, axis=1), counts
+
+
+class FloatSIR:
+    """One 2D float filter: a `FloatBatch` of one run."""
+
+    def __init__(self, n: int, k: int, alpha: float, beta: float, noise_units: float,
+                 init_units: float, seed: int) -> None:
+        self.b = FloatBatch(n, k, alpha, beta, noise_units, init_units, [seed])
+        self.n, self.k, self.m = n, k, self.b.m
+
+    def start(self, x: float, y: float) -> None:
+        self.b.start(np.array([[x, y]]))
+
+    def step(self, z: int, ugv_x: float, ugv_y: float, heading_rad: float) -> tuple[float, float, int, np.ndarray]:
+        est, ms, counts = self.b.step(np.array([z]), np.array([[ugv_x, ugv_y]]), np.array([heading_rad]))
+        return float(est[0, 0]), float(est[0, 1]), int(ms[0]), counts[0]

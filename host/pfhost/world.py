@@ -1,4 +1,4 @@
-"""The world: a 2D arena, a stationary light source, a UGV with 8 binary photodiodes.
+"""The world: a 2D arena, a stationary light source, a UGV with 8 binary photodiodes (3D: a UAV with 16).
 
 The world is the only place with a true source position.  It turns the true
 geometry into photodiode bytes (the paper's sensor model) and moves the UGV
@@ -18,22 +18,27 @@ SECTOR_RAD = 2.0 * math.pi / fx.N_SECTORS
 
 @dataclass(frozen=True)
 class Scenario:
-    """Everything a closed-loop run needs besides its seed."""
+    """Everything a closed-loop run needs besides its seed.  dims = 3: source, start and pose gain z."""
 
     name: str
-    source: tuple[float, float]
-    start: tuple[float, float]
+    source: tuple[float, ...]
+    start: tuple[float, ...]
     start_heading_deg: float
     steps: int
     n: int
     k: int
     alpha: float
     beta: float
-    step_size: float = 0.75     # units the UGV advances per step
-    stop_radius: float = 1.0    # the UGV stops when its estimate is this close
+    step_size: float = 0.75     # units the vehicle advances per step
+    stop_radius: float = 1.0    # the vehicle stops when its estimate is this close
     noise_units: float = 0.5    # half-width of the process noise
-    init_units: float = 48.0    # half-width of the initial spread around the UGV
+    init_units: float = 48.0    # half-width of the initial spread around the vehicle
     localized_below: float = 2.5
+    dims: int = 2
+
+    @property
+    def n_sensors(self) -> int:
+        return fx.N_SECTORS * (2 if self.dims == 3 else 1)
 
     def replace(self, **kw: object) -> "Scenario":
         d = dict(self.__dict__)
@@ -46,6 +51,11 @@ SCENARIOS: dict[str, Scenario] = {
         name="paper-2d", source=(6.0, 22.0), start=(38.0, -4.0), start_heading_deg=0.0,
         steps=250, n=256, k=8, alpha=0.8, beta=0.6,
     ),
+    # The paper's 3D experiment (a UAV, 16 sensors: spec section 16).
+    "paper-3d": Scenario(
+        name="paper-3d", source=(40.0, 30.0, 20.0), start=(10.0, 0.0, -20.0), start_heading_deg=0.0,
+        steps=350, n=512, k=8, alpha=0.8, beta=0.4, dims=3,
+    ),
 }
 
 
@@ -56,53 +66,149 @@ def get_scenario(name: str) -> Scenario:
         raise ValueError(f"unknown scenario '{name}' (known: {', '.join(sorted(SCENARIOS))})") from None
 
 
-def true_sector(source: tuple[float, float], x: float, y: float, heading_rad: float) -> int:
-    """The photodiode whose 45-degree sector holds the source, counter-clockwise from the heading."""
-    bearing = math.atan2(source[1] - y, source[0] - x)
-    rel = (bearing - heading_rad) % (2.0 * math.pi)
-    return min(int(rel // SECTOR_RAD), fx.N_SECTORS - 1)
+def true_sectors(source: tuple[float, ...], pose: np.ndarray, heading_rad: np.ndarray) -> np.ndarray:
+    """The sensor whose sector holds the source, for each run: pose [R, D] in units, heading [R] in radians.
+
+    Azimuth sector 0..7 counter-clockwise from the heading; in 3D plus 8 when
+    the source is not below the vehicle (spec 16).
+    """
+    src = np.asarray(source, dtype=np.float64)
+    bearing = np.arctan2(src[1] - pose[:, 1], src[0] - pose[:, 0])
+    rel = np.mod(bearing - heading_rad, 2.0 * math.pi)
+    sec = np.minimum(np.floor_divide(rel, SECTOR_RAD).astype(np.int64), fx.N_SECTORS - 1)
+    if len(src) == 3:
+        sec = sec + np.where(src[2] - pose[:, 2] >= 0, fx.N_SECTORS, 0)
+    return sec
 
 
-def photodiodes(sector: int, alpha: float, beta: float, rng: np.random.Generator) -> int:
-    """The 8 binary readings as a byte: bit j reads 1 with alpha in the source's sector, alpha*beta elsewhere."""
-    p = np.full(fx.N_SECTORS, alpha * beta)
-    p[sector] = alpha
-    bits = rng.random(fx.N_SECTORS) < p
-    return int(np.dot(bits.astype(np.int64), 1 << np.arange(fx.N_SECTORS)))
+def true_sector(source: tuple[float, ...], x: float, y: float, heading_rad: float, z: float = 0.0) -> int:
+    """true_sectors for one pose."""
+    pose = np.array([[x, y, z][:len(source)]], dtype=np.float64)
+    return int(true_sectors(source, pose, np.array([heading_rad]))[0])
+
+
+def photodiode_words(sectors: np.ndarray, u: np.ndarray, alpha: float, beta: float) -> np.ndarray:
+    """Sensor words from uniforms u [R, S]: bit j reads 1 with alpha in the source's sector, alpha*beta elsewhere."""
+    s = u.shape[1]
+    p = np.where(np.arange(s)[None, :] == sectors[:, None], alpha, alpha * beta)
+    bits = (u < p).astype(np.int64)
+    return (bits << np.arange(s, dtype=np.int64)).sum(axis=1)
+
+
+def photodiodes(sector: int, alpha: float, beta: float, rng: np.random.Generator, n: int = fx.N_SECTORS) -> int:
+    """The n binary readings as an integer, bit j = sensor j (n uniforms drawn from rng)."""
+    return int(photodiode_words(np.array([sector]), rng.random((1, n)), alpha, beta)[0])
+
+
+def pos_to_q_many(units: np.ndarray) -> np.ndarray:
+    """fx.pos_to_q over an array: round half away from zero, saturate."""
+    q = np.floor(np.abs(units) * fx.POS_ONE + 0.5)
+    return np.clip(np.where(units >= 0, q, -q), fx.POS_MIN, fx.POS_MAX).astype(np.int64)
+
+
+class WorldBatch:
+    """R closed-loop worlds advanced together: source, vehicle pose and sensor noise of each run.
+
+    Run r's sensor noise comes from numpy's default_rng(seeds[r]) alone, so a
+    run gives the same measurements in a batch as on its own (`World`).  The
+    pose lives on the spec's grids (Q8.7 per axis, 12-bit BAU heading).
+    """
+
+    BLOCK = 256   # steps of uniforms drawn per run at a time
+
+    def __init__(self, sc: Scenario, seeds: np.ndarray | list[int]) -> None:
+        self.sc = sc
+        self.seeds = [int(v) for v in np.asarray(seeds).reshape(-1)]
+        self.r = len(self.seeds)
+        self.rngs = [np.random.default_rng(v) for v in self.seeds]
+        self.q = np.tile(np.array([fx.pos_to_q(c) for c in sc.start], dtype=np.int64), (self.r, 1))
+        self.heading = np.full(self.r, fx.rad_to_bau(math.radians(sc.start_heading_deg)), dtype=np.int64)
+        self.moving = np.ones(self.r, dtype=bool)
+        self.u = np.zeros((self.r, 0, sc.n_sensors))
+        self.t = 0
+
+    @property
+    def pose(self) -> np.ndarray:
+        """[R, D] in arena units."""
+        return self.q / fx.POS_ONE
+
+    def _uniforms(self) -> np.ndarray:
+        if self.t >= self.u.shape[1]:   # per-run streams, drawn in blocks; only at block boundaries
+            self.u = np.stack([g.random((self.BLOCK, self.sc.n_sensors)) for g in self.rngs])
+            self.t = 0
+        u = self.u[:, self.t]
+        self.t += 1
+        return u
+
+    def measure(self) -> np.ndarray:
+        """Each run's sensor word [R] at its present pose."""
+        sec = true_sectors(self.sc.source, self.pose, fx.bau_to_rad(self.heading))
+        return photodiode_words(sec, self._uniforms(), self.sc.alpha, self.sc.beta)
+
+    def error(self, est: np.ndarray) -> np.ndarray:
+        """Distance [R] of the estimates [R, D] (units) from the source."""
+        return np.sqrt(((np.asarray(est, dtype=np.float64) - np.asarray(self.sc.source)) ** 2).sum(axis=1))
+
+    def navigate(self, max_sector: np.ndarray, est: np.ndarray) -> None:
+        """Turn to the centre of the most populated azimuth sector and advance; stay once at the estimate.
+
+        In 3D the vehicle also climbs or descends toward the estimate's height,
+        at most step_size per step (spec 16).
+        """
+        sc = self.sc
+        pose = self.pose
+        est = np.asarray(est, dtype=np.float64)
+        near = np.sqrt(((est - pose) ** 2).sum(axis=1)) <= sc.stop_radius
+        self.moving = ~near
+        half = 1 << (fx.SECTOR_SHIFT - 1)
+        az = np.asarray(max_sector, dtype=np.int64) & (fx.N_SECTORS - 1)
+        new_h = (self.heading + (az << fx.SECTOR_SHIFT) + half) & fx.ANGLE_MASK
+        self.heading = np.where(near, self.heading, new_h)
+        h = fx.bau_to_rad(self.heading)
+        moved = pose.copy()
+        moved[:, 0] = pose[:, 0] + sc.step_size * np.cos(h)
+        moved[:, 1] = pose[:, 1] + sc.step_size * np.sin(h)
+        if sc.dims == 3:
+            moved[:, 2] = pose[:, 2] + np.clip(est[:, 2] - pose[:, 2], -sc.step_size, sc.step_size)
+        self.q = np.where(near[:, None], self.q, pos_to_q_many(moved))
 
 
 class World:
-    """Source, UGV pose and the photodiodes' noise.  The pose lives on the spec's grids (Q8.7, 12-bit BAU)."""
+    """One run's world: a `WorldBatch` of one."""
 
     def __init__(self, sc: Scenario, seed: int) -> None:
         self.sc = sc
-        self.rng = np.random.default_rng(seed)
-        self.xq = fx.pos_to_q(sc.start[0])
-        self.yq = fx.pos_to_q(sc.start[1])
-        self.heading = fx.rad_to_bau(math.radians(sc.start_heading_deg))
-        self.moving = True
+        self.b = WorldBatch(sc, [seed])
 
     @property
-    def pose(self) -> tuple[float, float]:
-        return fx.q_to_pos(self.xq), fx.q_to_pos(self.yq)
+    def xq(self) -> int:
+        return int(self.b.q[0, 0])
+
+    @property
+    def yq(self) -> int:
+        return int(self.b.q[0, 1])
+
+    @property
+    def zq(self) -> int:
+        return int(self.b.q[0, 2]) if self.sc.dims == 3 else 0
+
+    @property
+    def heading(self) -> int:
+        return int(self.b.heading[0])
+
+    @property
+    def moving(self) -> bool:
+        return bool(self.b.moving[0])
+
+    @property
+    def pose(self) -> tuple[float, ...]:
+        return tuple(float(v) for v in self.b.pose[0])
 
     def measure(self) -> int:
-        x, y = self.pose
-        s = true_sector(self.sc.source, x, y, float(fx.bau_to_rad(self.heading)))
-        return photodiodes(s, self.sc.alpha, self.sc.beta, self.rng)
+        return int(self.b.measure()[0])
 
-    def error(self, est: tuple[float, float]) -> float:
-        return math.hypot(est[0] - self.sc.source[0], est[1] - self.sc.source[1])
+    def error(self, est: tuple[float, ...]) -> float:
+        return float(self.b.error(np.array([est]))[0])
 
-    def navigate(self, max_sector: int, est: tuple[float, float]) -> None:
-        """Turn to the centre of the most populated sector and advance; stay once at the estimate."""
-        x, y = self.pose
-        if math.hypot(est[0] - x, est[1] - y) <= self.sc.stop_radius:
-            self.moving = False
-            return
-        self.moving = True
-        half = 1 << (fx.SECTOR_SHIFT - 1)
-        self.heading = (self.heading + (int(max_sector) << fx.SECTOR_SHIFT) + half) & fx.ANGLE_MASK
-        h = float(fx.bau_to_rad(self.heading))
-        self.xq = fx.pos_to_q(x + self.sc.step_size * math.cos(h))
-        self.yq = fx.pos_to_q(y + self.sc.step_size * math.sin(h))
+    def navigate(self, max_sector: int, est: tuple[float, ...]) -> None:
+        self.b.navigate(np.array([max_sector]), np.array([est], dtype=np.float64))

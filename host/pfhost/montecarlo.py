@@ -1,0 +1,90 @@
+"""Monte Carlo runs of the closed loop, many runs advanced together in numpy arrays.
+
+One call runs R closed loops of one filter side by side: R worlds
+(`WorldBatch`), R filters (`BankBatch` or `FloatBatch`), one numpy
+operation per block per step for all of them.  Run r with seed s measures
+what `pfhost run --seed s` measures; for the fixed-point filter its whole
+run is bit for bit that of `pfhost run --backend model --seed s`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import fixed as fx
+from .backends import settings_for
+from .model import BankBatch, check_shape
+from .reference import FloatBatch
+from .world import Scenario, WorldBatch
+
+FILTERS = ("standard", "modified", "fixed")
+FILTER_LABELS = {
+    "standard": "standard SIR (float, K = 1)",
+    "modified": "modified SIR (float, K sub-filters)",
+    "fixed": "fixed-point model (bit-exact to the RTL)",
+}
+
+
+@dataclass
+class BatchResult:
+    """Per-run outcomes, run axis first."""
+
+    seeds: np.ndarray
+    final_error: np.ndarray      # [R] units
+    localized_step: np.ndarray   # [R] first 1-based step with error below the threshold, 0 = never
+    mean_error: np.ndarray       # [R] error averaged over all steps
+    k: int                       # sub-filters the filter used
+
+    def as_dict(self) -> dict[str, list[float] | list[int] | int]:
+        return {"seeds": self.seeds.tolist(), "final_error": [round(float(v), 5) for v in self.final_error],
+                "localized_step": self.localized_step.tolist(),
+                "mean_error": [round(float(v), 5) for v in self.mean_error], "k": self.k}
+
+
+def fixed_k(n: int, k: int) -> int:
+    """The K the fixed-point bank uses for N particles: k, or fewer where M = N/K would fall below 8."""
+    while k > 1 and n // k < 8:
+        k //= 2
+    check_shape(n, k)
+    return k
+
+
+def run_batch(kind: str, sc: Scenario, seeds: np.ndarray | list[int],
+              record: list[np.ndarray] | None = None) -> BatchResult:
+    """R closed-loop runs of `sc` with filter `kind`, the vehicle of each steered by its own filter.
+
+    kind: "standard" (float, K = 1), "modified" (float, K = sc.k) or "fixed"
+    (the bit-exact bank, K = fixed_k(sc.n, sc.k)).  If `record` is a list,
+    each step's estimates [R, D] (units) and poses are appended to it.
+    """
+    seeds = np.asarray(seeds, dtype=np.int64).reshape(-1)
+    r = len(seeds)
+    world = WorldBatch(sc, seeds)
+    if kind == "fixed":
+        k = fixed_k(sc.n, sc.k)
+        bank = BankBatch(sc.n, k, settings_for(sc, int(seeds[0])), seeds, dims=sc.dims)
+        bank.start(world.q)
+    elif kind in ("standard", "modified"):
+        k = 1 if kind == "standard" else sc.k
+        flt = FloatBatch(sc.n, k, sc.alpha, sc.beta, sc.noise_units, sc.init_units, seeds, dims=sc.dims)
+        flt.start(world.pose)
+    else:
+        raise ValueError(f"unknown filter '{kind}' (known: {', '.join(FILTERS)})")
+    first = np.zeros(r, dtype=np.int64)
+    total = np.zeros(r)
+    err = np.full(r, np.inf)
+    for t in range(sc.steps):
+        z = world.measure()
+        if kind == "fixed":
+            o = bank.step(z, world.q, world.heading)
+            est, ms = o.est / fx.POS_ONE, o.max_sector
+        else:
+            est, ms, _ = flt.step(z, world.pose, fx.bau_to_rad(world.heading))
+        if record is not None:
+            record.append(np.stack([est, world.pose]))
+        err = world.error(est)
+        total += err
+        first = np.where((first == 0) & (err < sc.localized_below), t + 1, first)
+        world.navigate(ms, est)
+    return BatchResult(seeds, err, first, total / max(1, sc.steps), k)
