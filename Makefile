@@ -12,7 +12,7 @@ STAMP       := $(VENV)/.installed
 LOCK        := host/requirements.lock
 PYTEST_ARGS ?=
 
-.PHONY: help venv tools tools-lint tools-yosys test regress sim sim-server sim-model lock clean bench-model
+.PHONY: help venv tools tools-lint tools-yosys test regress sim sim-server sim-model lock clean bench-model figures
 
 help:
 	@echo "make venv         create .venv/ from pinned versions (done by every target on first use)"
@@ -20,6 +20,8 @@ help:
 	@echo "make sim-server   rtl/top.v behind socket://127.0.0.1:PORT for pfhost run/compare/info --port"
 	@echo "make test         run the whole test suite (what CI runs)"
 	@echo "make regress      replay every golden trace of tests/golden/ through the RTL"
+	@echo "make sim-model    the same experiment on the golden model (SCENARIO=paper-2d|paper-3d)"
+	@echo "make figures      the paper's figures: every pfhost sweep at full size, docs/results/ (docs/results.md)"
 	@echo "make bench-model  time the golden model beside a plain numpy SIR (docs/perf.md)"
 	@echo "make lint         verilator --lint-only -Wall over rtl/"
 	@echo "make bench-cycles the RTL bank's cycles per iteration (pfhost bench cycles)"
@@ -74,22 +76,37 @@ regress: $(STAMP) tools
 # The paper's experiment closed-loop on rtl/top.v in Icarus, over its UART pins.
 SCENARIO ?= paper-2d
 SEED     ?= 1
-N        ?= 256
-K        ?= 8
-STEPS    ?= 250
+N        ?=
+K        ?=
+STEPS    ?=
+# N, K and STEPS default to the scenario's own (paper-2d: 256, 8, 250; paper-3d: 512, 8, 350).
+SHAPE    = $(if $(N),--n $(N)) $(if $(K),--k $(K)) $(if $(STEPS),--steps $(STEPS))
 sim: $(STAMP) tools
 	@mkdir -p build
-	$(VENV)/bin/pfhost run --backend rtl --scenario $(SCENARIO) --seed $(SEED) --n $(N) --k $(K) \
-	  --steps $(STEPS) --plot build/sim-$(SCENARIO)-seed$(SEED).png --json $(if $(WAVES),--waves)
+	$(VENV)/bin/pfhost run --backend rtl --scenario $(SCENARIO) --seed $(SEED) $(SHAPE) \
+	  --plot build/sim-$(SCENARIO)-seed$(SEED).png --json $(if $(WAVES),--waves)
 
 # rtl/top.v in Icarus behind a TCP socket on 127.0.0.1 (pfhost sim-server); PORT=0 picks a free one.
 PORT ?= 0
 sim-server: $(STAMP) tools
-	$(VENV)/bin/pfhost sim-server --n $(N) --k $(K) --port $(PORT)
+	$(VENV)/bin/pfhost sim-server --n $(or $(N),256) --k $(or $(K),8) --port $(PORT)
 
 sim-model: $(STAMP)
-	$(VENV)/bin/pfhost run --backend model --scenario $(SCENARIO) --seed $(SEED) --n $(N) --k $(K) \
-	  --steps $(STEPS) --json
+	$(VENV)/bin/pfhost run --backend model --scenario $(SCENARIO) --seed $(SEED) $(SHAPE) \
+	  --plot build/model-$(SCENARIO)-seed$(SEED).png --json
+
+# The paper's figures (docs/results.md): every sweep at its full default size, then the runs.
+# Results stay in build/sweep/NAME (an interrupted sweep resumes); figures and numbers are copied to docs/results/.
+SWEEPS  := error-vs-n steps-vs-noise time-vs-k luts-vs-k
+figures: $(STAMP) tools tools-yosys
+	@mkdir -p docs/results
+	@set -e; for s in $(SWEEPS); do \
+	  $(VENV)/bin/pfhost sweep $$s --out build/sweep/$$s; \
+	  cp build/sweep/$$s/$$s.png build/sweep/$$s/$$s.csv docs/results/; done
+	$(VENV)/bin/pfhost sweep error-vs-n --scenario paper-3d --ns 512 --runs 50 --out build/sweep/paper-3d-50seeds
+	cp build/sweep/paper-3d-50seeds/error-vs-n.csv docs/results/paper-3d-50seeds.csv
+	$(VENV)/bin/pfhost run --backend model --scenario paper-2d --seed 1 --plot docs/results/paper-2d-seed1.png --quiet
+	$(VENV)/bin/pfhost run --backend model --scenario paper-3d --seed 1 --plot docs/results/paper-3d-seed1.png --quiet
 
 bench-model: $(STAMP)
 	$(VENV)/bin/pfhost bench model
@@ -128,7 +145,9 @@ bench-cycles: $(STAMP) tools
 
 # ---------------------------------------------------------------- boards ---
 BOARD ?= arty-a7-100t
-BOARD_DIR = build/$(BOARD)-N$(N)-K$(K)
+BN = $(or $(N),256)
+BK = $(or $(K),8)
+BOARD_DIR = build/$(BOARD)-N$(BN)-K$(BK)
 BOARD_TOP = $(if $(filter nexys-video,$(BOARD)),nexys_video_top,arty_a7_100t_top)
 OFL_BOARD = $(if $(filter nexys-video,$(BOARD)),nexysVideo,arty_a7_100t)
 
@@ -140,13 +159,13 @@ bitstream:
 	  echo "error: Vivado is not on PATH: install Vivado (with Artix-7 support) and source its settings64.sh, then run make bitstream again"; \
 	  exit 1; }
 	vivado -mode batch -nojournal -log $(BOARD_DIR)/vivado.log -source scripts/vivado_build.tcl \
-	  -tclargs $(BOARD) $(N) $(K) $(BOARD_DIR)
+	  -tclargs $(BOARD) $(BN) $(BK) $(BOARD_DIR)
 	@echo "bitstream and reports in $(BOARD_DIR)/"
 
 program:
 	$(call need_tool,openFPGALoader,openfpgaloader)
 	@test -f $(BOARD_DIR)/$(BOARD_TOP).bit || { \
-	  echo "error: no bitstream at $(BOARD_DIR)/$(BOARD_TOP).bit: run make bitstream BOARD=$(BOARD) N=$(N) K=$(K) first"; exit 1; }
+	  echo "error: no bitstream at $(BOARD_DIR)/$(BOARD_TOP).bit: run make bitstream BOARD=$(BOARD) N=$(BN) K=$(BK) first"; exit 1; }
 	openFPGALoader -b $(OFL_BOARD) $(BOARD_DIR)/$(BOARD_TOP).bit || { \
 	  echo "error: openFPGALoader could not program the $(BOARD): is it plugged in and powered, and may you use USB (plugdev group)?"; exit 1; }
 

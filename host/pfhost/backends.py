@@ -12,8 +12,8 @@ from typing import TYPE_CHECKING, Protocol
 import numpy as np
 
 from . import fixed as fx
-from .model import FilterBank, Measurement, Settings, StepOutput
-from .reference import FloatSIR
+from .model import BankBatch, FilterBank, Measurement, Settings, StepOutput
+from .reference import FloatBatch, FloatSIR
 from .world import Scenario
 
 if TYPE_CHECKING:
@@ -30,12 +30,13 @@ class Report:
     max_sector: int
     counts: list[int]
     cycles: int | None = None  # clock cycles of the iteration, from hardware backends
+    est_z: int | None = None   # 3D only, Q8.7
 
 
 class Backend(Protocol):
     name: str
 
-    def start(self, xq: int, yq: int) -> None: ...
+    def start(self, xq: int, yq: int, zq: int | None = None) -> None: ...
 
     def step(self, meas: Measurement) -> Report: ...
 
@@ -46,19 +47,30 @@ def settings_for(sc: Scenario, seed: int) -> Settings:
 
 
 class ModelBackend:
-    """The bit-exact fixed-point golden model (pfhost.model)."""
+    """The bit-exact fixed-point golden model (pfhost.model); in 3D a `BankBatch` of one run (spec 17)."""
 
     name = "model"
 
     def __init__(self, sc: Scenario, seed: int) -> None:
         self.settings = settings_for(sc, seed)
+        self.dims = sc.dims
         self.bank = FilterBank(sc.n, sc.k, self.settings)
+        self.bank3 = BankBatch(sc.n, sc.k, self.settings, dims=3) if sc.dims == 3 else None
         self.last: StepOutput | None = None
 
-    def start(self, xq: int, yq: int) -> None:
-        self.bank.start(xq, yq)
+    def start(self, xq: int, yq: int, zq: int | None = None) -> None:
+        if self.bank3 is not None:
+            self.bank3.start(np.array([[xq, yq, zq or 0]]))
+        else:
+            self.bank.start(xq, yq)
 
     def step(self, meas: Measurement) -> Report:
+        if self.bank3 is not None:
+            o = self.bank3.step(np.array([meas.z]), np.array([[meas.ugv_x, meas.ugv_y, meas.ugv_z]]),
+                                np.array([meas.heading]))
+            e = [int(v) for v in o.est[0]]
+            return Report(e[0], e[1], tuple(fx.q_to_pos(v) for v in e), int(o.max_sector[0]),  # type: ignore[arg-type]
+                          [int(c) for c in o.counts[0]], est_z=e[2])
         out = self.bank.step(meas)
         self.last = out
         return Report(out.est_x, out.est_y, (fx.q_to_pos(out.est_x), fx.q_to_pos(out.est_y)),
@@ -71,12 +83,24 @@ class ReferenceBackend:
     name = "reference"
 
     def __init__(self, sc: Scenario, seed: int, k: int | None = None) -> None:
-        self.f = FloatSIR(sc.n, sc.k if k is None else k, sc.alpha, sc.beta, sc.noise_units, sc.init_units, seed)
+        kk = sc.k if k is None else k
+        self.f = FloatSIR(sc.n, kk, sc.alpha, sc.beta, sc.noise_units, sc.init_units, seed)
+        self.f3 = FloatBatch(sc.n, kk, sc.alpha, sc.beta, sc.noise_units, sc.init_units, [seed], dims=3) \
+            if sc.dims == 3 else None
 
-    def start(self, xq: int, yq: int) -> None:
-        self.f.start(fx.q_to_pos(xq), fx.q_to_pos(yq))
+    def start(self, xq: int, yq: int, zq: int | None = None) -> None:
+        if self.f3 is not None:
+            self.f3.start(fx.q_to_pos(np.array([[xq, yq, zq or 0]])))
+        else:
+            self.f.start(fx.q_to_pos(xq), fx.q_to_pos(yq))
 
     def step(self, meas: Measurement) -> Report:
+        if self.f3 is not None:
+            est, ms, counts = self.f3.step(np.array([meas.z]),
+                                           fx.q_to_pos(np.array([[meas.ugv_x, meas.ugv_y, meas.ugv_z]])),
+                                           np.array([fx.bau_to_rad(meas.heading)]))
+            return Report(None, None, tuple(float(v) for v in est[0]), int(ms[0]),  # type: ignore[arg-type]
+                          [int(c) for c in counts[0]])
         ex, ey, ms, counts = self.f.step(meas.z, fx.q_to_pos(meas.ugv_x), fx.q_to_pos(meas.ugv_y),
                                          float(fx.bau_to_rad(meas.heading)))
         return Report(None, None, (ex, ey), ms, [int(c) for c in np.asarray(counts)])
@@ -105,7 +129,7 @@ class LinkBackend:
         self.link = link
         self.last = None
 
-    def start(self, xq: int, yq: int) -> None:
+    def start(self, xq: int, yq: int, zq: int | None = None) -> None:
         s = self.settings
         self.link.configure(s.w0, s.w1, s.noise, s.init_spread, s.seed)
         self.link.start(xq, yq)

@@ -147,3 +147,33 @@ def bench_link(link: Link, sc: Scenario, seed: int, steps: int, window: int,
                      "bytes_per_step": round((link.counters.bytes_in - b0) / len(reqs), 1)})
     return {"bench": "link", "port": link.url, "n": sc.n, "k": sc.k, "baud": round(baud), "request_bytes": req_bytes,
             "response_bytes": resp_bytes, "limit_steps_per_s": round(limit, 1), "rows": rows}
+
+
+def bench_montecarlo(sc: Scenario, ns: list[int], runs: int = 100, steps: int = 50,
+                     single_runs: int = 4) -> list[dict[str, Any]]:
+    """Time per run-step of the sweeps' batched closed loop beside the same runs one at a time.
+
+    Both sides run the whole loop (world, filter, navigation) of the fixed-point
+    bank and of the float modified SIR; `ratio` is one-at-a-time / batched.
+    """
+    import numpy as np
+
+    from .backends import ReferenceBackend
+    from .montecarlo import run_batch
+    rows = []
+    for n in ns:
+        s = sc.replace(n=n, steps=steps)
+        for kind in ("fixed", "modified"):
+            run_batch(kind, s.replace(steps=2), np.arange(2))            # warm the LFSR tables
+            t0 = time.perf_counter()
+            run_batch(kind, s, np.arange(1, runs + 1))
+            t_batch = (time.perf_counter() - t0) / (runs * steps)
+            t0 = time.perf_counter()
+            for seed in range(1, single_runs + 1):
+                be = ModelBackend(s, seed) if kind == "fixed" else ReferenceBackend(s, seed)
+                run_closed_loop(be, s, seed)
+            t_one = (time.perf_counter() - t0) / (single_runs * steps)
+            rows.append({"n": n, "k": s.k, "filter": kind, "runs": runs, "steps": steps,
+                         "batched_us_per_run_step": round(t_batch * 1e6, 1),
+                         "one_at_a_time_us_per_run_step": round(t_one * 1e6, 1), "ratio": round(t_one / t_batch, 2)})
+    return rows

@@ -73,6 +73,12 @@ def _open_link(a: argparse.Namespace):
 
 def cmd_run(a: argparse.Namespace) -> int:
     sc = _scenario_from_args(a)
+    if sc.dims == 3:
+        if a.port or a.backend == "rtl":
+            raise UserError(f"{sc.name} runs on the model and reference backends only: the RTL, the board and "
+                            f"the serial protocol are 2D (docs/spec.md section 17)")
+        if a.trace:
+            raise UserError(f"golden traces (format v1) are 2D; {sc.name} cannot be written to one")
     if a.port:
         return _run_link(a, sc)
     if a.backend == "rtl":
@@ -286,6 +292,87 @@ def cmd_bench(a: argparse.Namespace) -> int:
     return 0
 
 
+def _fmt(v: Any) -> str:
+    return "-" if v is None else (f"{v:g}" if isinstance(v, float) else str(v))
+
+
+def cmd_sweep(a: argparse.Namespace) -> int:
+    import os
+    from pathlib import Path
+
+    from .sweep import SWEEPS, SweepError, SweepInterrupted, run_sweep
+    sw = SWEEPS[a.sweep]
+    if a.scenario is not None:
+        try:
+            get_scenario(a.scenario)
+        except ValueError as e:
+            raise UserError(str(e)) from None
+    for flag, vals in (("--runs", [a.runs]), ("--steps", [a.steps]), ("--ns", a.ns), ("--ks", a.ks),
+                       ("--runs-per-unit", [a.runs_per_unit])):
+        if any(v is not None and v < 1 for v in vals or []):
+            raise UserError(f"{flag} must be at least 1")
+    for flag, vals in (("--alphas", a.alphas), ("--betas", a.betas), ("--alpha", [a.alpha]), ("--beta", [a.beta])):
+        if any(v is not None and not 0.0 < v < 1.0 for v in vals or []):
+            raise UserError(f"{flag} values must lie strictly between 0 and 1")
+    cfg = sw.config(a)
+    if a.sweep in ("error-vs-n", "steps-vs-noise"):
+        from .montecarlo import fixed_k
+        filters = cfg.get("filters", [cfg.get("filter")])
+        for n in cfg.get("ns", [cfg.get("n")]):
+            if "modified" in filters and (n % cfg["k"] or n < cfg["k"]):
+                raise UserError(f"the modified SIR needs N to be a multiple of K, got N={n}, K={cfg['k']}")
+            if "fixed" in filters:
+                try:
+                    fixed_k(n, cfg["k"])
+                except ParamError as e:
+                    raise UserError(f"the fixed-point bank cannot run N={n}: {e}") from None
+    if a.sweep == "luts-vs-k":
+        for k in cfg["ks"]:
+            try:
+                check_shape(k * cfg["m"], k)
+            except ParamError as e:
+                raise UserError(f"luts-vs-k cannot synthesize K={k} with M={cfg['m']}: {e}") from None
+    out = Path(a.out) if a.out else Path("build") / "sweep" / (a.sweep + ("-quick" if a.quick else ""))
+    jobs = a.jobs or (os.cpu_count() or 1)
+    try:
+        r = run_sweep(a.sweep, cfg, out, jobs, fresh=a.fresh, quiet=a.quiet)
+    except SweepError as e:
+        raise UserError(str(e)) from None
+    except SweepInterrupted as e:
+        print(f"pfhost: {e}", file=sys.stderr)
+        return 130
+    rows = r["rows"]
+    print(f"{a.sweep}: {r['units']} units ({r['resumed']} from disk) in {r['wall_s']} s on {jobs} processes "
+          f"({r['compute_s']} s of compute)")
+    if rows:
+        keys: list[str] = []
+        for row in rows:
+            keys += [k for k in row if k not in keys]
+        print("  ".join(f"{k:>10}" for k in keys))
+        for row in rows:
+            print("  ".join(f"{_fmt(row.get(k)):>10}" for k in keys))
+    for kind, f in r["files"].items():
+        print(f"{kind:>4}: {f}")
+    if a.json:
+        print(json.dumps({k: v for k, v in r.items() if k != "config"} | {"config": r["config"]}))
+    return 0
+
+
+def cmd_bench_montecarlo(a: argparse.Namespace) -> int:
+    from .bench import bench_montecarlo
+    for n in a.n:
+        _shape(n, a.k)
+    rows = bench_montecarlo(get_scenario("paper-2d").replace(k=a.k), a.n, runs=a.runs, steps=a.steps)
+    print("closed-loop time per run-step: the sweeps' batched runs beside the same runs one at a time")
+    print(f"{'N':>6} {'K':>3} {'filter':>9} {'batched (us)':>13} {'one at a time (us)':>19} {'ratio':>6}")
+    for r in rows:
+        print(f"{r['n']:>6} {r['k']:>3} {r['filter']:>9} {r['batched_us_per_run_step']:>13} "
+              f"{r['one_at_a_time_us_per_run_step']:>19} {r['ratio']:>6}")
+    if a.json:
+        print(json.dumps({"bench": "montecarlo", "rows": rows}))
+    return 0
+
+
 def cmd_bench_cycles(a: argparse.Namespace) -> int:
     from .bench import bench_cycles
     from .rtlsim import SimError
@@ -406,6 +493,13 @@ def build_parser() -> argparse.ArgumentParser:
     bl.add_argument("--sim-status", metavar="FILE", help="the sim-server's --status file: measure in simulated time")
     bl.add_argument("--json", action="store_true")
     bl.set_defaults(func=cmd_bench_link)
+    bmc = bsub.add_parser("montecarlo", help="the sweeps' batched closed loop beside runs one at a time")
+    bmc.add_argument("--n", type=int, nargs="+", default=[256, 1024])
+    bmc.add_argument("--k", type=int, default=8)
+    bmc.add_argument("--runs", type=int, default=100, help="runs advanced together")
+    bmc.add_argument("--steps", type=int, default=50)
+    bmc.add_argument("--json", action="store_true")
+    bmc.set_defaults(func=cmd_bench_montecarlo)
     bc = bsub.add_parser("cycles", help="the RTL bank's clock cycles per iteration, from Icarus")
     bc.add_argument("--n", type=int, default=256)
     bc.add_argument("--k", type=int, default=8)
@@ -413,6 +507,38 @@ def build_parser() -> argparse.ArgumentParser:
     bc.add_argument("--seed", type=int, default=1)
     bc.add_argument("--json", action="store_true")
     bc.set_defaults(func=cmd_bench_cycles)
+
+    from .montecarlo import FILTERS
+    from .sweep import SWEEPS
+    sw = sub.add_parser("sweep", help="the paper's figures: Monte Carlo sweeps, RTL cycle counts, synthesis",
+                        description="Run (or resume) a sweep; numbers go to CSV and JSON, the figure to PNG, "
+                                    "all in --out (default build/sweep/NAME). Interrupt with Ctrl-C and run "
+                                    "the same command again to resume.")
+    sw.add_argument("sweep", choices=sorted(SWEEPS), help="which figure")
+    sw.add_argument("--quick", action="store_true", help="a small size that runs in under a minute (tests)")
+    sw.add_argument("--runs", type=int, help="Monte Carlo runs per point (default 1000 / 500)")
+    sw.add_argument("--steps", type=int, help="time-steps per run (time-vs-k: RTL iterations per shape)")
+    sw.add_argument("--ns", type=int, nargs="+", help="values of N")
+    sw.add_argument("--ks", type=int, nargs="+", help="values of K (time-vs-k, luts-vs-k)")
+    sw.add_argument("--alphas", type=float, nargs="+", help="steps-vs-noise: alpha values")
+    sw.add_argument("--betas", type=float, nargs="+", help="steps-vs-noise: beta values")
+    sw.add_argument("--filters", nargs="+", choices=FILTERS,
+                    help="error-vs-n: filters to compare; steps-vs-noise: the filter (default fixed)")
+    sw.add_argument("--k", type=int, help="sub-filters of the modified and fixed filters (default 8)")
+    sw.add_argument("--n", type=int, help="steps-vs-noise: particles (default 256)")
+    sw.add_argument("--m", type=int, help="luts-vs-k: particles per sub-filter (default 32)")
+    sw.add_argument("--scenario", choices=sorted(SCENARIOS), help="world of the Monte Carlo sweeps (paper-2d)")
+    sw.add_argument("--alpha", type=float, help="error-vs-n: alpha (default the scenario's)")
+    sw.add_argument("--beta", type=float, help="error-vs-n: beta (default the scenario's)")
+    sw.add_argument("--seed0", type=int, default=1, help="seed of the first run; run i has seed0 + i")
+    sw.add_argument("--runs-per-unit", type=int, help="runs per unit of work, the grain of resuming "
+                    "(default: about 2^17 particles' worth, 16..250)")
+    sw.add_argument("--jobs", type=int, help="worker processes (default: every core)")
+    sw.add_argument("--out", help="results folder (default build/sweep/NAME[-quick])")
+    sw.add_argument("--fresh", action="store_true", help="discard results on disk instead of resuming")
+    sw.add_argument("--json", action="store_true", help="print the summary as one JSON line at the end")
+    sw.add_argument("--quiet", action="store_true", help="no progress bar")
+    sw.set_defaults(func=cmd_sweep)
     return p
 
 

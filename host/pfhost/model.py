@@ -60,7 +60,7 @@ def prn_pair(words: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def prn_z(words: np.ndarray) -> np.ndarray:
-    """PRN_z (3D, spec 16): the signed low byte of a slot's second word."""
+    """PRN_z (3D, spec 17): the signed low byte of a slot's second word."""
     return fx.to_signed(np.asarray(words, dtype=np.int64) & 0xFF, 8)
 
 
@@ -101,7 +101,7 @@ def sector_index(px: np.ndarray, py: np.ndarray, ugv_x: np.ndarray | int, ugv_y:
 
 def sector_index_3d(px: np.ndarray, py: np.ndarray, pz: np.ndarray, ugv_x: np.ndarray | int,
                     ugv_y: np.ndarray | int, ugv_z: np.ndarray | int, heading: np.ndarray | int) -> np.ndarray:
-    """3D index generator (spec 16): azimuth sector 0..7 as in 2D, plus 8 when the particle is
+    """3D index generator (spec 17): azimuth sector 0..7 as in 2D, plus 8 when the particle is
     not below the vehicle (dz >= 0), so sensors 0..7 look down and 8..15 look up."""
     up = (np.asarray(pz, dtype=np.int64) - np.asarray(ugv_z, dtype=np.int64)) >= 0
     return sector_index(px, py, ugv_x, ugv_y, heading) + np.where(up, fx.N_SECTORS, 0)
@@ -244,12 +244,16 @@ class Settings:
 
 @dataclass
 class Measurement:
-    """One step's input: photodiode byte (bit j = photodiode j) and the UGV pose in spec formats."""
+    """One step's input: photodiode byte (bit j = photodiode j) and the UGV pose in spec formats.
+
+    In 3D (spec 17) z is the 16-bit sensor word and ugv_z the vehicle's height.
+    """
 
     z: int
     ugv_x: int
     ugv_y: int
     heading: int
+    ugv_z: int = 0
 
 
 @dataclass
@@ -291,7 +295,7 @@ class BankBatch:
     This is the golden model: `FilterBank` is a batch of one.  The runs share
     N, K, W0, W1 and the noise scales; each has its own seed, so its own LFSR.
     dims = 2 is the paper's design (8 sectors); dims = 3 the 3D model of spec
-    section 16 (positions gain z, 16 sectors, a 16-bit photodiode word).
+    section 17 (positions gain z, 16 sectors, a 16-bit photodiode word).
     """
 
     def __init__(self, n: int, k: int, settings: Settings, seeds: np.ndarray | list[int] | None = None,
@@ -332,7 +336,7 @@ class BankBatch:
         if d == 2:                                   # draws 0..M-1: sampling slots; draw M: U0
             draws = self.lfsr.draws(m + 1)
             words = draws[:, :m].transpose(0, 2, 1)  # [R, K, M]
-        else:                                        # spec 16: two draws per slot, then U0
+        else:                                        # spec 17: two draws per slot, then U0
             draws = self.lfsr.draws(2 * m + 1)
             words = draws[:, 0:2 * m:2].transpose(0, 2, 1)
             zwords = draws[:, 1:2 * m:2].transpose(0, 2, 1)

@@ -9,8 +9,10 @@ from typing import TextIO
 class Progress:
     """A one-line bar when stderr is a terminal; a line per tenth otherwise (logs, CI)."""
 
-    def __init__(self, total: int, label: str, stream: TextIO | None = None, enabled: bool = True) -> None:
+    def __init__(self, total: int, label: str, stream: TextIO | None = None, enabled: bool = True,
+                 percent: bool = False) -> None:
         self.total = max(1, total)
+        self.percent = percent      # show a percentage and the time left instead of done/total and a rate
         self.label = label
         self.stream = stream or sys.stderr
         self.enabled = enabled
@@ -30,16 +32,23 @@ class Progress:
             self.last = now
             width = 30
             fill = int(frac * width)
-            rate = done / (now - self.t0) if now > self.t0 else 0.0
-            self.stream.write(f"\r{self.label} [{'#' * fill}{'.' * (width - fill)}] {done}/{self.total} "
-                              f"{rate:6.1f}/s {note}   ")
+            self.stream.write(f"\r{self.label} [{'#' * fill}{'.' * (width - fill)}] {self._count(done, now)} {note}   ")
             self.stream.flush()
         else:
             t = int(frac * 10)
             if t != self.tenth:
                 self.tenth = t
-                self.stream.write(f"{self.label}: {done}/{self.total} {note}\n")
+                self.stream.write(f"{self.label}: {self._count(done, time.perf_counter())} {note}\n")
                 self.stream.flush()
+
+    def _count(self, done: int, now: float) -> str:
+        el = now - self.t0
+        if not self.percent:
+            rate = done / el if el > 0 else 0.0
+            return f"{done}/{self.total} {rate:6.1f}/s"
+        frac = min(1.0, done / self.total)
+        left = f", {el / frac * (1 - frac):.0f} s left" if frac > 0.02 else ""
+        return f"{100 * frac:5.1f} %{left}"
 
     def close(self) -> None:
         if self.enabled and self.tty:

@@ -21,7 +21,7 @@ class FloatBatch:
 
     K = 1 is the paper's standard SIR (Algorithm 1); K > 1 the modified SIR
     (Algorithm 2) with ring routing of Q = M/2 particles per iteration.
-    dims = 3 is the 3D model of spec section 16 (16 sensors).  The runs draw
+    dims = 3 is the 3D model of spec section 17 (16 sensors).  The runs draw
     from one generator seeded with (seeds..., 0x5F): a batch of one run with
     seed s is exactly `FloatSIR(seed=s)`; in a larger batch each run is an
     equally valid but different sample.

@@ -16,7 +16,7 @@ class StepRecord:
     t: int
     meas: Measurement
     report: Report
-    pose: tuple[float, float]
+    pose: tuple[float, ...]
     error: float
 
 
@@ -67,10 +67,13 @@ def run_closed_loop(backend: Backend, sc: Scenario, seed: int,
     world = World(sc, seed)
     res = RunResult(sc, seed, backend.name)
     t0 = time.perf_counter()
-    backend.start(world.xq, world.yq)
+    if sc.dims == 3:
+        backend.start(world.xq, world.yq, world.zq)
+    else:
+        backend.start(world.xq, world.yq)
     for t in range(sc.steps):
         z = world.measure()
-        meas = Measurement(z, world.xq, world.yq, world.heading)
+        meas = Measurement(z, world.xq, world.yq, world.heading, world.zq)
         pose = world.pose
         rep = backend.step(meas)
         rec = StepRecord(t, meas, rep, pose, world.error(rep.est))

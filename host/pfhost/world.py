@@ -51,7 +51,7 @@ SCENARIOS: dict[str, Scenario] = {
         name="paper-2d", source=(6.0, 22.0), start=(38.0, -4.0), start_heading_deg=0.0,
         steps=250, n=256, k=8, alpha=0.8, beta=0.6,
     ),
-    # The paper's 3D experiment (a UAV, 16 sensors: spec section 16).
+    # The paper's 3D experiment (a UAV, 16 sensors: spec section 17).
     "paper-3d": Scenario(
         name="paper-3d", source=(40.0, 30.0, 20.0), start=(10.0, 0.0, -20.0), start_heading_deg=0.0,
         steps=350, n=512, k=8, alpha=0.8, beta=0.4, dims=3,
@@ -70,7 +70,7 @@ def true_sectors(source: tuple[float, ...], pose: np.ndarray, heading_rad: np.nd
     """The sensor whose sector holds the source, for each run: pose [R, D] in units, heading [R] in radians.
 
     Azimuth sector 0..7 counter-clockwise from the heading; in 3D plus 8 when
-    the source is not below the vehicle (spec 16).
+    the source is not below the vehicle (spec 17).
     """
     src = np.asarray(source, dtype=np.float64)
     bearing = np.arctan2(src[1] - pose[:, 1], src[0] - pose[:, 0])
@@ -153,7 +153,7 @@ class WorldBatch:
         """Turn to the centre of the most populated azimuth sector and advance; stay once at the estimate.
 
         In 3D the vehicle also climbs or descends toward the estimate's height,
-        at most step_size per step (spec 16).
+        at most step_size per step (spec 17).
         """
         sc = self.sc
         pose = self.pose

@@ -1,0 +1,173 @@
+"""Synthesis estimates: yosys (Debian's 0.23) synth_xilinx -family xc7 on pf_bank for several K at
+fixed M, and docs/resources.md with the figures beside the paper's resource table.
+
+Used by `make synth` (scripts/synth.py) and by `pfhost sweep luts-vs-k`.
+
+yosys's figures are estimates of what the design needs, not Vivado's
+placed-and-routed utilisation.
+"""
+from __future__ import annotations
+
+import argparse
+import re
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+BANK_FILES = ["pf_ram_dp", "pf_lfsr", "pf_cordic", "pf_sampling", "pf_importance", "pf_resample", "subfilter",
+              "pf_sum_tree", "pf_mean", "pf_sector_check", "pf_bank"]
+# The paper's Table "Resource utilization on Artix-7 FPGA" (M = 32): K -> (slice LUTs, LUTRAM, registers, BRAM18)
+PAPER = {1: (1437, 51, 1735, 2), 2: (2847, 102, 3259, 4), 4: (5494, 204, 6297, 8), 8: (10973, 408, 12356, 16),
+         16: (21885, 816, 24460, 32), 32: (43804, 1632, 48645, 64), 64: (86101, 3264, 95570, 128)}
+
+
+def synth(k: int, m: int, outdir: Path) -> dict[str, object]:
+    n = k * m
+    outdir.mkdir(parents=True, exist_ok=True)
+    ys = outdir / f"bank_K{k}.ys"
+    log = outdir / f"bank_K{k}.log"
+    from .rtlsim import repo_root
+    srcs = " ".join(str(repo_root() / "rtl" / f"{f}.v") for f in BANK_FILES)
+    ys.write_text(f"read_verilog -defer {srcs}\nchparam -set N {n} -set K {k} pf_bank\n"
+                  f"synth_xilinx -family xc7 -top pf_bank -flatten -noiopad\nstat\nwrite_json {outdir / f'bank_K{k}.json'}\n")
+    t0 = time.perf_counter()
+    p = subprocess.run(["yosys", "-q", "-l", str(log), str(ys)], capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    if p.returncode != 0:
+        raise RuntimeError(f"yosys failed for K={k}; see {log}")
+    text = log.read_text()
+    stat = text[text.rindex("Printing statistics"):]
+    cells: dict[str, int] = {}
+    for name, count in re.findall(r"^\s+(\w+)\s+(\d+)\s*$", stat, flags=re.M):
+        cells[name] = int(count)
+    luts = sum(v for c, v in cells.items() if re.fullmatch(r"LUT[1-6]", c))
+    ffs = sum(v for c, v in cells.items() if re.fullmatch(r"FD[CPRS]E?(_1)?", c))
+    lutram = sum(v for c, v in cells.items() if c.startswith("RAM") and not c.startswith("RAMB"))
+    depth = lut_depth(outdir / f"bank_K{k}.json")
+    return {"k": k, "n": n, "m": m, "luts": luts, "inv": cells.get("INV", 0), "ffs": ffs,
+            "ramb18": cells.get("RAMB18E1", 0), "ramb36": cells.get("RAMB36E1", 0), "lutram_cells": lutram,
+            "dsp": cells.get("DSP48E1", 0), "carry4": cells.get("CARRY4", 0),
+            "ltp": depth, "wall_s": round(wall, 1)}
+
+
+SEQUENTIAL = {"FDRE", "FDSE", "FDCE", "FDPE", "RAMB18E1", "RAMB36E1"}
+LEVELS = {f"LUT{i}": 1 for i in range(1, 7)} | {"RAM32M": 1}   # INV, CARRY4, MUXF7/8, DSP48E1: 0
+
+
+def lut_depth(netlist: Path) -> int:
+    """The most LUTs on any register-to-register path of the mapped netlist (carry chains, muxes,
+    inverters and DSPs pass through without a level)."""
+    import json
+
+    mod = json.loads(netlist.read_text())["modules"]["pf_bank"]
+    cells = mod["cells"]
+    driver: dict[int, str] = {}
+    for name, c in cells.items():
+        for port, bits in c["connections"].items():
+            if c.get("port_directions", {}).get(port) == "output":
+                for b in bits:
+                    if isinstance(b, int):
+                        driver[b] = name
+    inputs: dict[str, list[str]] = {}
+    for name, c in cells.items():
+        srcs = set()
+        for port, bits in c["connections"].items():
+            if c.get("port_directions", {}).get(port) == "input":
+                srcs.update(driver[b] for b in bits if isinstance(b, int) and b in driver)
+        inputs[name] = sorted(srcs)
+    memo: dict[str, int] = {}
+
+    def arrival(root: str) -> int:                # iterative DFS: LUT levels up to and including root
+        stack = [(root, False)]
+        while stack:
+            n, done = stack.pop()
+            if n in memo:
+                continue
+            if cells[n]["type"] in SEQUENTIAL:
+                memo[n] = 0
+                continue
+            if not done:
+                stack.append((n, True))
+                stack.extend((d, False) for d in inputs[n] if d not in memo)
+            else:
+                memo[n] = LEVELS.get(cells[n]["type"], 0) + max(
+                    (memo.get(d, 0) for d in inputs[n]), default=0)
+        return memo[root]
+
+    best = 0
+    for name, c in cells.items():
+        if c["type"] in SEQUENTIAL:                 # a path ends at a register's inputs
+            for d in inputs[name]:
+                best = max(best, arrival(d))
+    return best
+
+
+def write_md(rows: list[dict[str, object]], out: Path, cmd: str) -> None:
+    lines = [
+        "# Resources: yosys estimates beside the paper's table",
+        "",
+        f"Command: `{cmd}` (Debian's yosys 0.23, `synth_xilinx -family xc7 -flatten -noiopad` on `pf_bank`",
+        "with M = 32 particles per sub-filter, N = 32K; logs and scripts in build/synth/). These are",
+        "yosys's estimates of the logic the design needs, not Vivado's placed-and-routed utilisation:",
+        "Vivado packs differently (it folds inverters into LUTs, for one), so compare orders of magnitude",
+        "and trends, and take the Vivado flow (`make bitstream`) for the real figures.",
+        "",
+        "| K | LUTs (LUT1-6) | + INV cells | paper slice LUTs | flip-flops | paper registers | BRAM18 | paper BRAM18 | LUTRAM cells | paper LUTRAM | DSP48 | longest path (LUT levels) | at most the paper's LUTs and FFs | yosys time |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for r in rows:
+        k = int(r["k"])  # type: ignore[arg-type]
+        pl, pram, pff, pb = PAPER.get(k, (None,) * 4)
+        bram = int(r["ramb18"]) + 2 * int(r["ramb36"])  # type: ignore[arg-type]
+        ok = pl is not None and int(r["luts"]) <= pl and int(r["ffs"]) <= pff  # type: ignore[arg-type, operator]
+        lines.append(f"| {k} | {r['luts']} | {r['inv']} | {pl} | {r['ffs']} | {pff} | {bram} | {pb} | "
+                     f"{r['lutram_cells']} | {pram} | {r['dsp']} | {r['ltp']} | {'yes' if ok else 'no'} | {r['wall_s']} s |")
+    lines += [
+        "",
+        "What the columns say:",
+        "",
+        "- LUTs: yosys's LUT1..LUT6 cells. yosys also emits INV cells (mostly the inverted operand of a",
+        "  subtraction in front of a carry chain), which Vivado folds into the LUT beside the carry chain;",
+        "  they are listed apart. Counted as LUTs of their own they would add 21 to 22 % (column 3), and",
+        "  then the LUT figures would exceed the paper's by 6 to 12 %: the comparison holds for the",
+        "  LUT1-6 count, and only Vivado can settle it.",
+        "- Flip-flops: FDRE/FDSE cells. The CORDIC is most of a sub-filter (16 stages); its y register",
+        "  keeps only the bits each stage can need (spec 6, proven over every input).",
+        "- BRAM18: each sub-filter's particle memory (M x 32 bits) and weight memory (M x 16 bits) are one",
+        "  18 kb block RAM each, marked `ram_style = \"block\"` in `rtl/pf_ram_dp.v`: 2K in all, as in the",
+        "  paper, so exactly K particle memories of depth M (the paper's single dual-port scheme, not 2K).",
+        "  IndR and IndD go to LUT RAM (RAM32M cells; the paper's LUTRAM column).",
+        "- DSP48: the noise multipliers (two per sub-filter) and the resampler's U0 x A_w multiply.",
+        "- Longest path: the most LUTs on any register-to-register path of the mapped netlist",
+        "  (scripts/synth.py walks yosys's JSON netlist; carry chains, MUXF7/8, inverters and DSP48s pass",
+        "  through without a level). A proxy for logic depth, not a timing figure: only Vivado's",
+        "  timing report (`make bitstream`) says whether 100 MHz is met.",
+        "",
+    ]
+    out.write_text("\n".join(lines))
+
+
+def main() -> int:
+    from .rtlsim import repo_root
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--k", type=int, nargs="+", default=[1, 2, 4, 8, 16])
+    ap.add_argument("--m", type=int, default=32)
+    ap.add_argument("--out", type=Path, default=repo_root() / "docs" / "resources.md")
+    ap.add_argument("--jobs", type=int, default=2)
+    a = ap.parse_args()
+    outdir = repo_root() / "build" / "synth"
+    t0 = time.perf_counter()
+    with ThreadPoolExecutor(max_workers=a.jobs) as ex:
+        futs = {k: ex.submit(synth, k, a.m, outdir) for k in a.k}
+        rows = []
+        for k in a.k:
+            r = futs[k].result()
+            print(f"K={k:<3} N={r['n']:<5} LUTs {r['luts']:>6} (+{r['inv']} INV)  FFs {r['ffs']:>6}  "
+                  f"BRAM18 {r['ramb18']:>3}  DSP {r['dsp']:>3}  longest path {r['ltp']} LUT levels  "
+                  f"({r['wall_s']} s)", flush=True)
+            rows.append(r)
+    write_md(rows, a.out, "make synth SYNTH_K=\"" + " ".join(map(str, a.k)) + "\"")
+    print(f"wrote {a.out} ({time.perf_counter() - t0:.0f} s)")
+    return 0

@@ -1,0 +1,127 @@
+"""`pfhost sweep`: the quick sizes hold the paper's shapes; results survive interruption and resume."""
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+
+from conftest import pfhost_cmd
+from pfhost.stats import mann_whitney_p
+
+
+def sweep(*args: str, check: bool = True) -> subprocess.CompletedProcess[str]:
+    p = subprocess.run([*pfhost_cmd(), "sweep", *args], capture_output=True, text=True, timeout=600)
+    if check:
+        assert p.returncode == 0, p.stderr
+    return p
+
+
+def last_json(p: subprocess.CompletedProcess[str]) -> dict:
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def unit_values(out: Path, field: str, pattern: str) -> np.ndarray:
+    return np.concatenate([json.loads(f.read_text())[field] for f in sorted((out / "units").glob(pattern))])
+
+
+def check_files(r: dict) -> None:
+    f = r["files"]
+    assert Path(f["png"]).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and Path(f["png"]).stat().st_size > 20_000
+    assert Path(f["csv"]).read_text().count("\n") == len(r["rows"]) + 1
+    assert json.loads(Path(f["json"]).read_text())["rows"] == r["rows"]
+
+
+def test_error_vs_n_quick_falls_levels_off_and_standard_equals_modified(tmp_path: Path) -> None:
+    out = tmp_path / "evn"
+    r = last_json(sweep("error-vs-n", "--quick", "--out", str(out), "--json", "--quiet"))
+    check_files(r)
+    ns = r["config"]["ns"]
+    assert ns == sorted(ns) and len(ns) >= 5 and r["config"]["runs"] >= 100
+    mean = {(x["filter"], x["n"]): x["mean"] for x in r["rows"]}
+    for f in ("standard", "modified", "fixed"):
+        m = [mean[f, n] for n in ns]
+        # Falling: the smallest N is far worse than the largest.
+        assert m[0] > 3 * m[-1], (f, m)
+        # Levelling off: the last doubling of N gains less than the first, and little in absolute terms.
+        assert abs(m[-2] - m[-1]) < abs(m[0] - m[1]), (f, m)
+        assert abs(m[-2] - m[-1]) < 1.5, (f, m)
+    # No significant difference between the standard and the modified SIR wherever the modified
+    # filter has the design's M = N/K >= 8 particles per sub-filter (Mann-Whitney on the raw final
+    # errors, Bonferroni over those N at 1 %).  Below that, at M = 2 or 4, the full sweep finds the
+    # modified SIR significantly worse (docs/results.md), so those N are not part of the claim.
+    k = r["config"]["k"]
+    design = [n for n in ns if n // k >= 8]
+    assert len(design) >= 3
+    for n in design:
+        p = mann_whitney_p(unit_values(out, "final_error", f"standard_N{n}_*.json"),
+                           unit_values(out, "final_error", f"modified_N{n}_*.json"))
+        row = next(x for x in r["rows"] if x["filter"] == "modified" and x["n"] == n)
+        assert abs(row["p_vs_standard"] - p) < 1e-3
+        assert p > 0.01 / len(design), (n, p)
+
+
+def test_steps_vs_noise_quick_grows_with_beta_and_counts_failures(tmp_path: Path) -> None:
+    out = tmp_path / "svn"
+    r = last_json(sweep("steps-vs-noise", "--quick", "--out", str(out), "--json", "--quiet"))
+    check_files(r)
+    rows = sorted(r["rows"], key=lambda x: x["beta"])
+    assert len(rows) >= 3 and r["config"]["runs"] >= 100
+    for x in rows:
+        assert x["localized"] + x["never"] == x["runs"] == r["config"]["runs"]
+    steps = [x["mean_steps"] for x in rows]
+    assert all(a < b for a, b in zip(steps, steps[1:])), steps
+    lo = unit_values(out, "localized_step", f"a*_b{rows[0]['beta']:g}_*.json")
+    hi = unit_values(out, "localized_step", f"a*_b{rows[-1]['beta']:g}_*.json")
+    assert mann_whitney_p(lo[lo > 0], hi[hi > 0]) < 0.001
+    # Runs that never localize are counted, not dropped: a never-localized run has step 0 on disk.
+    assert sum(x["never"] for x in rows) == int((lo == 0).sum() + (hi == 0).sum()
+                                                 + sum((unit_values(out, "localized_step",
+                                                                    f"a*_b{x['beta']:g}_*.json") == 0).sum()
+                                                       for x in rows[1:-1]))
+
+
+SMALL = ["error-vs-n", "--ns", "16", "32", "--runs", "40", "--steps", "30", "--filters", "standard", "fixed",
+         "--quiet", "--json", "--jobs", "2"]
+
+
+def test_sweep_resumes_from_disk_and_refuses_another_configuration(tmp_path: Path) -> None:
+    out = tmp_path / "small"
+    a = last_json(sweep(*SMALL, "--out", str(out)))
+    assert a["resumed"] == 0 and a["units"] == 4
+    victim = sorted((out / "units").glob("*.json"))[0]
+    victim.unlink()
+    b = last_json(sweep(*SMALL, "--out", str(out)))
+    assert b["resumed"] == 3 and b["rows"] == a["rows"]
+    bad = sweep(*SMALL, "--out", str(out), "--runs", "41", check=False)
+    assert bad.returncode == 2 and "another configuration" in bad.stderr and "--fresh" in bad.stderr
+    c = last_json(sweep(*SMALL, "--out", str(out), "--runs", "41", "--fresh"))
+    assert c["resumed"] == 0 and c["rows"][0]["runs"] == 41
+
+
+def test_ctrl_c_keeps_finished_units_and_the_same_command_resumes(tmp_path: Path) -> None:
+    out = tmp_path / "int"
+    # 12 units of 16 runs each: small enough that some finish before the interrupt, and some do not.
+    args = [*pfhost_cmd(), "sweep", "error-vs-n", "--ns", "64", "--runs", "192", "--steps", "120",
+            "--runs-per-unit", "16", "--filters", "fixed", "--out", str(out), "--quiet", "--json", "--jobs", "2"]
+    p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        t0 = time.monotonic()
+        while not list((out / "units").glob("*.json")) and time.monotonic() - t0 < 120:
+            time.sleep(0.05)
+        p.send_signal(signal.SIGINT)
+        _, err = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert p.returncode == 130, err
+    assert "run the same command again to resume" in err
+    kept = len(list((out / "units").glob("*.json")))
+    assert kept >= 1
+    r = subprocess.run(args, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    res = last_json(r)
+    assert res["resumed"] == kept < res["units"] == 12 and res["rows"][0]["runs"] == 192
