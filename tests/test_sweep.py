@@ -125,3 +125,30 @@ def test_ctrl_c_keeps_finished_units_and_the_same_command_resumes(tmp_path: Path
     assert r.returncode == 0, r.stderr
     res = last_json(r)
     assert res["resumed"] == kept < res["units"] == 12 and res["rows"][0]["runs"] == 192
+
+
+def test_time_vs_k_quick_reads_the_rtl_cycle_counter(tmp_path: Path) -> None:
+    """The RTL sweep: each shape built and run in Icarus, bit-exact against the model, its cycles read."""
+    r = last_json(sweep("time-vs-k", "--quick", "--out", str(tmp_path / "tvk"), "--json", "--quiet"))
+    check_files(r)
+    rows = {x["k"]: x for x in r["rows"]}
+    assert sorted(rows) == r["config"]["ks"] and len(rows) >= 2
+    for k, x in rows.items():
+        m = x["n"] // k
+        assert x["paper_cycles"] == 4 * m + 50 and x["us"] == x["cycles"] / 100.0
+        assert 2 * m < x["cycles"] < x["paper_cycles"]
+    ks = sorted(rows)
+    assert rows[ks[0]]["cycles"] > rows[ks[-1]]["cycles"]     # more sub-filters, fewer cycles at fixed N
+
+
+def test_luts_vs_k_quick_synthesizes_each_k(tmp_path: Path) -> None:
+    r = last_json(sweep("luts-vs-k", "--quick", "--out", str(tmp_path / "lvk"), "--json", "--quiet"))
+    check_files(r)
+    rows = sorted(r["rows"], key=lambda x: x["k"])
+    assert [x["k"] for x in rows] == r["config"]["ks"] and len(rows) >= 2
+    for x in rows:
+        assert x["bram18"] == 2 * x["k"] and x["paper_luts"] is not None
+        assert 0.3 * x["paper_luts"] < x["luts"] < 3 * x["paper_luts"]
+    # Resources grow in proportion to K (within 20 %).
+    lo, hi = rows[0], rows[-1]
+    assert 0.8 < (hi["luts"] / lo["luts"]) / (hi["k"] / lo["k"]) < 1.2

@@ -61,6 +61,27 @@ def _mc_work(u: Unit) -> dict[str, Any]:
     return {**res.as_dict(), "wall_s": round(time.perf_counter() - t0, 3)}
 
 
+def _scenario(a: Any) -> Any:
+    from .world import get_scenario
+    return get_scenario(a.scenario or "paper-2d")
+
+
+def _mc_units(c: dict[str, Any], points: list[tuple[str, str, int, float, float]]) -> list[Unit]:
+    """Units of a Monte Carlo sweep: each point (key, filter, N, alpha, beta) cut into chunks of runs."""
+    out = []
+    for key, f, n, al, be in points:
+        for s0, r in _chunks(c["runs"], c["seed0"], c["per_unit"] or _runs_per_unit(n)):
+            out.append({"key": f"{key}_s{s0}", "kind": "mc", "filter": f, "n": n, "k": c["k"], "seed": s0,
+                        "runs": r, "steps": c["steps"], "scenario": c["scenario"], "alpha": al, "beta": be,
+                        "cost": r * n * c["steps"] * (3 if f == "fixed" else 1)})
+    return out
+
+
+def _gather(res: dict[str, Any], units: list[Unit], field: str) -> np.ndarray:
+    """One per-run field of a point, over all of its units."""
+    return np.concatenate([np.asarray(res[u["key"]][field]) for u in units])
+
+
 def _q(v: np.ndarray, p: float) -> float:
     return round(float(np.percentile(v, p)), 4) if v.size else math.nan
 
@@ -73,9 +94,7 @@ class ErrorVsN:
     title = "Estimation error as a function of the number of particles"
 
     def config(self, a: Any) -> dict[str, Any]:
-        from .world import get_scenario
-        q = a.quick
-        sc = get_scenario(a.scenario or "paper-2d")
+        q, sc = a.quick, _scenario(a)
         return {"sweep": self.name, "scenario": sc.name,
                 "ns": a.ns or ([16, 32, 64, 128, 256] if q else ERROR_NS),
                 "filters": a.filters or ["standard", "modified", "fixed"],
@@ -85,15 +104,8 @@ class ErrorVsN:
     def units(self, c: dict[str, Any]) -> list[Unit]:
         from .world import get_scenario
         sc = get_scenario(c["scenario"])
-        out = []
-        for n in c["ns"]:
-            for f in c["filters"]:
-                for s0, r in _chunks(c["runs"], c["seed0"], c["per_unit"] or _runs_per_unit(n)):
-                    out.append({"key": f"{f}_N{n}_s{s0}", "kind": "mc", "filter": f, "n": n, "k": c["k"],
-                                "seed": s0, "runs": r, "steps": c["steps"], "scenario": c["scenario"],
-                                "alpha": c["alpha"] or sc.alpha, "beta": c["beta"] or sc.beta,
-                                "cost": r * n * c["steps"] * (3 if f == "fixed" else 1)})
-        return out
+        return _mc_units(c, [(f"{f}_N{n}", f, n, c["alpha"] or sc.alpha, c["beta"] or sc.beta)
+                             for n in c["ns"] for f in c["filters"]])
 
     def summarize(self, c: dict[str, Any], units: list[Unit], res: dict[str, Any]) -> list[Row]:
         from .stats import mann_whitney_p
@@ -104,8 +116,8 @@ class ErrorVsN:
         for f in c["filters"]:
             for n in c["ns"]:
                 us = [u for u in units if u["filter"] == f and u["n"] == n]
-                e = np.concatenate([np.asarray(res[u["key"]]["final_error"]) for u in us])
-                me = np.concatenate([np.asarray(res[u["key"]]["mean_error"]) for u in us])
+                e = _gather(res, us, "final_error")
+                me = _gather(res, us, "mean_error")
                 by[f, n] = e
                 rows.append({"filter": f, "n": n, "k": res[us[0]["key"]]["k"], "runs": int(e.size),
                              "mean": round(float(e.mean()), 4), "std": round(float(e.std(ddof=1)), 4),
@@ -144,9 +156,7 @@ class ErrorVsN:
         ax.axvline(256, color="k", ls=":", lw=0.8)
         ax.legend(fontsize=8, title="mean, 95 % interval of the mean; band: quartiles", title_fontsize=8)
         ax.set_title(f"{self.title}\n{c['runs']} runs per point, {c['scenario']}", fontsize=10)
-        fig.tight_layout()
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
+        _save(fig, path)
 
 
 @dataclass
@@ -157,9 +167,7 @@ class StepsVsNoise:
     title = "Time-steps to localize the source against alpha and beta"
 
     def config(self, a: Any) -> dict[str, Any]:
-        from .world import get_scenario
-        q = a.quick
-        sc = get_scenario(a.scenario or "paper-2d")
+        q, sc = a.quick, _scenario(a)
         return {"sweep": self.name, "scenario": sc.name,
                 "alphas": a.alphas or ([0.8] if q else [0.6, 0.7, 0.8, 0.9]),
                 "betas": a.betas or ([0.1, 0.45, 0.8] if q else [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8]),
@@ -168,21 +176,15 @@ class StepsVsNoise:
                 "per_unit": a.runs_per_unit}
 
     def units(self, c: dict[str, Any]) -> list[Unit]:
-        out = []
-        for al in c["alphas"]:
-            for be in c["betas"]:
-                for s0, r in _chunks(c["runs"], c["seed0"], c["per_unit"] or _runs_per_unit(c["n"])):
-                    out.append({"key": f"a{al:g}_b{be:g}_s{s0}", "kind": "mc", "filter": c["filter"], "n": c["n"],
-                                "k": c["k"], "seed": s0, "runs": r, "steps": c["steps"], "scenario": c["scenario"],
-                                "alpha": al, "beta": be, "cost": r * c["n"] * c["steps"]})
-        return out
+        return _mc_units(c, [(f"a{al:g}_b{be:g}", c["filter"], c["n"], al, be)
+                             for al in c["alphas"] for be in c["betas"]])
 
     def summarize(self, c: dict[str, Any], units: list[Unit], res: dict[str, Any]) -> list[Row]:
         rows = []
         for al in c["alphas"]:
             for be in c["betas"]:
                 us = [u for u in units if u["alpha"] == al and u["beta"] == be]
-                st = np.concatenate([np.asarray(res[u["key"]]["localized_step"]) for u in us])
+                st = _gather(res, us, "localized_step")
                 ok = st[st > 0]
                 rows.append({"alpha": al, "beta": be, "filter": c["filter"], "n": c["n"], "runs": int(st.size),
                              "localized": int(ok.size), "never": int(st.size - ok.size),
@@ -232,9 +234,7 @@ class StepsVsNoise:
         fig.colorbar(im, ax=ax2, label="mean time-steps to localize")
         ax2.set_title("mean time-steps (and runs of the cell that never localized)", fontsize=9)
         fig.suptitle(self.title, fontsize=11)
-        fig.tight_layout()
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
+        _save(fig, path)
 
 
 # ---------------------------------------------------------------- RTL -------
@@ -305,9 +305,7 @@ class TimeVsK:
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=7, ncol=2)
         ax.set_title(self.title, fontsize=10)
-        fig.tight_layout()
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
+        _save(fig, path)
 
 
 def _synth_work(u: Unit) -> dict[str, Any]:
@@ -366,9 +364,7 @@ class LutsVsK:
             a_.grid(alpha=0.3, which="both")
             a_.legend(fontsize=8)
         fig.suptitle(self.title + " (yosys 0.23 synth_xilinx estimates, not Vivado's)", fontsize=10)
-        fig.tight_layout()
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
+        _save(fig, path)
 
 
 SWEEPS: dict[str, Any] = {s.name: s for s in (ErrorVsN(), StepsVsNoise(), TimeVsK(), LutsVsK())}
@@ -377,6 +373,12 @@ _WORK: dict[str, Callable[[Unit], dict[str, Any]]] = {"mc": _mc_work, "cycles": 
 
 def _work(u: Unit) -> dict[str, Any]:
     return _WORK[u["kind"]](u)
+
+
+def _save(fig: Any, path: Path) -> None:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    _plt().close(fig)
 
 
 def _plt():  # type: ignore[no-untyped-def]
