@@ -141,7 +141,7 @@ def write_md(rows: list[dict[str, object]], out: Path, cmd: str) -> None:
         "  IndR and IndD go to LUT RAM (RAM32M cells; the paper's LUTRAM column).",
         "- DSP48: the noise multipliers (two per sub-filter) and the resampler's U0 x A_w multiply.",
         "- Longest path: the most LUTs on any register-to-register path of the mapped netlist",
-        "  (scripts/synth.py walks yosys's JSON netlist; carry chains, MUXF7/8, inverters and DSP48s pass",
+        "  (pfhost.synth walks yosys's JSON netlist; carry chains, MUXF7/8, inverters and DSP48s pass",
         "  through without a level). A proxy for logic depth, not a timing figure: only Vivado's",
         "  timing report (`make bitstream`) says whether 100 MHz is met.",
         "",
