@@ -105,7 +105,8 @@ def test_sweep_resumes_from_disk_and_refuses_another_configuration(tmp_path: Pat
 def test_ctrl_c_keeps_finished_units_and_the_same_command_resumes(tmp_path: Path) -> None:
     out = tmp_path / "int"
     # 12 units of 16 runs each: small enough that some finish before the interrupt, and some do not.
-    args = [*pfhost_cmd(), "sweep", "error-vs-n", "--ns", "64", "--runs", "192", "--steps", "120",
+    # (about 0.3 s of work each, so the interrupt lands while most are still to run).
+    args = [*pfhost_cmd(), "sweep", "error-vs-n", "--ns", "256", "--runs", "192", "--steps", "200",
             "--runs-per-unit", "16", "--filters", "fixed", "--out", str(out), "--quiet", "--json", "--jobs", "2"]
     p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
