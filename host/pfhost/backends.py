@@ -26,7 +26,7 @@ class Report:
 
     est_x: int | None        # Q8.7, None for a float backend
     est_y: int | None
-    est: tuple[float, float]  # arena units
+    est: tuple[float, ...]    # arena units: (x, y), or (x, y, z) in 3D
     max_sector: int
     counts: list[int]
     cycles: int | None = None  # clock cycles of the iteration, from hardware backends
@@ -69,7 +69,7 @@ class ModelBackend:
             o = self.bank3.step(np.array([meas.z]), np.array([[meas.ugv_x, meas.ugv_y, meas.ugv_z]]),
                                 np.array([meas.heading]))
             e = [int(v) for v in o.est[0]]
-            return Report(e[0], e[1], tuple(fx.q_to_pos(v) for v in e), int(o.max_sector[0]),  # type: ignore[arg-type]
+            return Report(e[0], e[1], tuple(float(fx.q_to_pos(v)) for v in e), int(o.max_sector[0]),
                           [int(c) for c in o.counts[0]], est_z=e[2])
         out = self.bank.step(meas)
         self.last = out
@@ -99,7 +99,7 @@ class ReferenceBackend:
             est, ms, counts = self.f3.step(np.array([meas.z]),
                                            fx.q_to_pos(np.array([[meas.ugv_x, meas.ugv_y, meas.ugv_z]])),
                                            np.array([fx.bau_to_rad(meas.heading)]))
-            return Report(None, None, tuple(float(v) for v in est[0]), int(ms[0]),  # type: ignore[arg-type]
+            return Report(None, None, tuple(float(v) for v in est[0]), int(ms[0]),
                           [int(c) for c in counts[0]])
         ex, ey, ms, counts = self.f.step(meas.z, fx.q_to_pos(meas.ugv_x), fx.q_to_pos(meas.ugv_y),
                                          float(fx.bau_to_rad(meas.heading)))
