@@ -244,6 +244,20 @@ def test_lfsr_words_match_the_bit_serial_register() -> None:
         # The state after the draws is the last 32 bits of the sequence.
         tail = lfsr.reference_bits(lfsr.seed_state(0xDEADBEEF), 5 * 16 * k)[-32:]
         assert g.state == sum(b << i for i, b in enumerate(tail))
+    # One word at a time (K = 1, one draw: the window moves by 16 bits), and a batch of registers.
+    g = lfsr.ParallelLFSR(1, 5)
+    bits = lfsr.reference_bits(g.state, 7 * 16)
+    ref = [sum(bits[16 * d + i] << i for i in range(16)) for d in range(7)]
+    assert [int(g.draws(1)[0, 0]) for _ in range(7)] == ref
+    b = lfsr.LFSRBatch(1, [5, 0xDEADBEEF])
+    got = [b.draws(1)[:, 0, 0] for _ in range(7)]
+    assert [int(w[0]) for w in got] == ref
+    assert int(b.states[0]) == g.state and int(b.states[1]) == _state_after(0xDEADBEEF, 7)
+
+
+def _state_after(seed: int, words: int) -> int:
+    tail = lfsr.reference_bits(lfsr.seed_state(seed), words * 16)[-32:]
+    return sum(b << i for i, b in enumerate(tail))
 
 
 def test_lfsr_seed_zero_does_not_lock_up() -> None:

@@ -13,7 +13,7 @@ import numpy as np
 
 from . import fixed as fx
 from .model import BankBatch, FilterBank, Measurement, Settings, StepOutput
-from .reference import FloatBatch, FloatSIR
+from .reference import FloatBatch
 from .world import Scenario
 
 if TYPE_CHECKING:
@@ -83,27 +83,18 @@ class ReferenceBackend:
     name = "reference"
 
     def __init__(self, sc: Scenario, seed: int, k: int | None = None) -> None:
-        kk = sc.k if k is None else k
-        self.f = FloatSIR(sc.n, kk, sc.alpha, sc.beta, sc.noise_units, sc.init_units, seed)
-        self.f3 = FloatBatch(sc.n, kk, sc.alpha, sc.beta, sc.noise_units, sc.init_units, [seed], dims=3) \
-            if sc.dims == 3 else None
+        self.f = FloatBatch(sc.n, sc.k if k is None else k, sc.alpha, sc.beta, sc.noise_units, sc.init_units,
+                            [seed], dims=sc.dims)   # a batch of one: exactly FloatSIR in 2D
 
     def start(self, xq: int, yq: int, zq: int | None = None) -> None:
-        if self.f3 is not None:
-            self.f3.start(fx.q_to_pos(np.array([[xq, yq, zq or 0]])))
-        else:
-            self.f.start(fx.q_to_pos(xq), fx.q_to_pos(yq))
+        pose = [xq, yq] if self.f.dims == 2 else [xq, yq, zq or 0]
+        self.f.start(fx.q_to_pos(np.array([pose])))
 
     def step(self, meas: Measurement) -> Report:
-        if self.f3 is not None:
-            est, ms, counts = self.f3.step(np.array([meas.z]),
-                                           fx.q_to_pos(np.array([[meas.ugv_x, meas.ugv_y, meas.ugv_z]])),
-                                           np.array([fx.bau_to_rad(meas.heading)]))
-            return Report(None, None, tuple(float(v) for v in est[0]), int(ms[0]),
-                          [int(c) for c in counts[0]])
-        ex, ey, ms, counts = self.f.step(meas.z, fx.q_to_pos(meas.ugv_x), fx.q_to_pos(meas.ugv_y),
-                                         float(fx.bau_to_rad(meas.heading)))
-        return Report(None, None, (ex, ey), ms, [int(c) for c in np.asarray(counts)])
+        pose = [meas.ugv_x, meas.ugv_y] + ([meas.ugv_z] if self.f.dims == 3 else [])
+        est, ms, counts = self.f.step(np.array([meas.z]), fx.q_to_pos(np.array([pose])),
+                                      np.array([fx.bau_to_rad(meas.heading)]))
+        return Report(None, None, tuple(float(v) for v in est[0]), int(ms[0]), [int(c) for c in counts[0]])
 
 
 BACKENDS = ("model", "reference", "rtl")

@@ -354,7 +354,7 @@ def cmd_sweep(a: argparse.Namespace) -> int:
     for kind, f in r["files"].items():
         print(f"{kind:>4}: {f}")
     if a.json:
-        print(json.dumps({k: v for k, v in r.items() if k != "config"} | {"config": r["config"]}))
+        print(json.dumps(r))
     return 0
 
 
@@ -467,13 +467,7 @@ def build_parser() -> argparse.ArgumentParser:
     t = sub.add_parser("trace", help="golden traces")
     tsub = t.add_subparsers(dest="what", required=True)
     tr = tsub.add_parser("record", help="record a golden trace from the golden model")
-    tr.add_argument("--scenario", default="paper-2d")
-    tr.add_argument("--seed", type=int, default=1)
-    tr.add_argument("--steps", type=int)
-    tr.add_argument("--n", type=int)
-    tr.add_argument("--k", type=int)
-    tr.add_argument("--alpha", type=float)
-    tr.add_argument("--beta", type=float)
+    add_scenario_args(tr)
     tr.add_argument("--out", required=True, metavar="FILE", help="the trace file to write")
     tr.add_argument("--quiet", action="store_true")
     tr.set_defaults(func=cmd_trace_record)

@@ -37,7 +37,7 @@ class Lockstep(LinkBackend):
         self.t = 0
         self.deep_checks = 0
 
-    def start(self, xq: int, yq: int) -> None:
+    def start(self, xq: int, yq: int, zq: int | None = None) -> None:
         super().start(xq, yq)
         self.model.start(xq, yq)
 

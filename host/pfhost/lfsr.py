@@ -8,9 +8,10 @@ word made of sequence bits [16k, 16k + 16) of that draw, first bit in the LSB.
 The bit sequence b[n] obeys b[n] = b[n-32] ^ b[n-31] ^ b[n-30] ^ b[n-10];
 b[0..31] are the bits 0..31 of the loaded state (spec 4.3).  The first draw uses b[32..32+S).
 
-The model computes every output bit as the parity of (mask & state), where
-mask is that bit's linear dependence on the 32-bit state window: the same
-XOR network the RTL unrolls, evaluated with numpy.
+Every output bit is the parity of (mask & state), where mask is that bit's
+linear dependence on the 32-bit state window: the same XOR network the RTL
+unrolls.  The model evaluates it a 16-bit word at a time, as the XOR of four
+tables indexed by the window's bytes.
 """
 from __future__ import annotations
 
@@ -54,37 +55,6 @@ def _masks(nbits: int) -> np.ndarray:
     return np.array(m[LFSR_W:], dtype=np.uint64)
 
 
-def advance_bits_many(states: np.ndarray, nbits: int) -> tuple[np.ndarray, np.ndarray]:
-    """The next nbits sequence bits of each window in `states` ([R] uint64), and the windows after them.
-
-    Returns bits [R, nbits] (uint8) and the new windows [R] (uint64): R
-    independent registers advanced together, as the sweeps run many filters.
-    """
-    st = np.asarray(states, dtype=np.uint64).reshape(-1)
-    masks = _masks(nbits)
-    bits = (np.bitwise_count(masks[None, :] & st[:, None]) & 1).astype(np.uint8)
-    # The new window is the last 32 bits of (old window, new bits).
-    old = (st[:, None] >> np.arange(LFSR_W, dtype=np.uint64)) & np.uint64(1)
-    tail = np.concatenate([old, bits.astype(np.uint64)], axis=1)[:, -LFSR_W:]
-    new_states = (tail << np.arange(LFSR_W, dtype=np.uint64)).sum(axis=1, dtype=np.uint64)
-    return bits, new_states
-
-
-def advance_bits(state: int, nbits: int) -> tuple[np.ndarray, int]:
-    """The next nbits sequence bits after the window `state`, and the window after them."""
-    bits, new = advance_bits_many(np.array([state], dtype=np.uint64), nbits)
-    return bits[0], int(new[0])
-
-
-def bits_to_words(bits: np.ndarray, k: int) -> np.ndarray:
-    """Pack a (draws * 16k) bit vector into words[draw, k], first bit in the LSB.
-
-    A leading run axis is kept: bits [R, draws * 16k] give words [R, draws, k].
-    """
-    b = bits.reshape(*bits.shape[:-1], -1, k, WORD_W).astype(np.int64)
-    return (b << np.arange(WORD_W, dtype=np.int64)).sum(axis=-1)
-
-
 @lru_cache(maxsize=16)
 def _word_tables(nwords: int) -> np.ndarray:
     """tables[b, v]: the nwords 16-bit words that byte b of the window, holding v, contributes.
@@ -106,16 +76,16 @@ def advance_words_many(states: np.ndarray, nwords: int) -> tuple[np.ndarray, np.
     """The next nwords 16-bit words (sequence bits in order, first bit in the LSB) of each window
     in `states` ([R] uint64), and the windows after them: words [R, nwords] int64, states [R] uint64.
 
-    The same sequence as advance_bits_many, a word at a time (nwords >= 2).
+    R independent registers advanced together, as the sweeps run many filters.
     """
-    if nwords < 2:
-        raise ValueError("advance_words_many needs at least 2 words (the new window is the last 32 bits)")
     t = _word_tables(nwords)
     st = np.asarray(states, dtype=np.uint64).reshape(-1)
     by = [((st >> np.uint64(8 * b)) & np.uint64(0xFF)).astype(np.intp) for b in range(4)]
     w = t[0][by[0]] ^ t[1][by[1]] ^ t[2][by[2]] ^ t[3][by[3]]
-    new = w[:, -2].astype(np.uint64) | (w[:, -1].astype(np.uint64) << np.uint64(16))
-    return w.astype(np.int64), new
+    # The new window is the last 32 bits of (old window, new words).
+    last = w[:, -1].astype(np.uint64) << np.uint64(16)
+    prev = w[:, -2].astype(np.uint64) if nwords >= 2 else st >> np.uint64(16)
+    return w.astype(np.int64), prev | last
 
 
 class ParallelLFSR:
@@ -127,8 +97,9 @@ class ParallelLFSR:
 
     def draws(self, count: int) -> np.ndarray:
         """The next `count` draws as an int64 array [count, K] of 16-bit words."""
-        bits, self.state = advance_bits(self.state, count * WORD_W * self.k)
-        return bits_to_words(bits, self.k)
+        w, st = advance_words_many(np.array([self.state], dtype=np.uint64), count * self.k)
+        self.state = int(st[0])
+        return w.reshape(count, self.k)
 
 
 class LFSRBatch:
@@ -140,9 +111,6 @@ class LFSRBatch:
 
     def draws(self, count: int) -> np.ndarray:
         """The next `count` draws of every run as an int64 array [R, count, K] of 16-bit words."""
-        if count * self.k < 2:
-            bits, self.states = advance_bits_many(self.states, count * WORD_W * self.k)
-            return bits_to_words(bits, self.k)
         w, self.states = advance_words_many(self.states, count * self.k)
         return w.reshape(len(self.states), count, self.k)
 

@@ -78,12 +78,11 @@ def sample(in_x: np.ndarray, in_y: np.ndarray, words: np.ndarray, scale: int) ->
 
 
 def route(src: np.ndarray) -> np.ndarray:
-    """Ring routing (spec 10): slots 0..Q-1 of sub-filter k come from sub-filter k-1 (K-1 for k = 0)."""
-    m = src.shape[1]
-    q = m // 2
-    out = src.copy()
-    out[:, :q] = np.roll(src[:, :q], 1, axis=0)
-    return out
+    """Ring routing (spec 10): slots 0..Q-1 of sub-filter k come from sub-filter k-1 (K-1 for k = 0).
+
+    src [K, M, ...]; `route_many` is the same over a leading run axis.
+    """
+    return route_many(np.asarray(src)[None])[0]
 
 
 def sector_index(px: np.ndarray, py: np.ndarray, ugv_x: np.ndarray | int, ugv_y: np.ndarray | int,

@@ -6,13 +6,11 @@ judged against these for accuracy, never for bit-exactness.
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from . import fixed as fx
+from .world import float_sectors
 
-SECTOR_RAD = 2.0 * math.pi / fx.N_SECTORS
 RNG_TAG = 0x5F
 
 
@@ -68,11 +66,8 @@ class FloatBatch:
         x = src + self.rng.uniform(-half, half, size=(r, k, m, d))
         pose = np.asarray(pose, dtype=np.float64)[:, None, None, :]
         hd = np.asarray(heading_rad, dtype=np.float64)[:, None, None]
-        ang = np.arctan2(x[..., 1] - pose[..., 1], x[..., 0] - pose[..., 0])
-        rel = np.mod(ang - hd, 2.0 * math.pi)
-        sec = np.minimum((rel // SECTOR_RAD).astype(np.int64), fx.N_SECTORS - 1)
-        if d == 3:
-            sec = sec + np.where(x[..., 2] - pose[..., 2] >= 0, fx.N_SECTORS, 0)
+        sec = float_sectors(x[..., 0] - pose[..., 0], x[..., 1] - pose[..., 1], hd,
+                            x[..., 2] - pose[..., 2] if d == 3 else None)
         bit = (np.asarray(z, dtype=np.int64)[:, None, None] >> sec) & 1
         w = np.where(bit == 1, self.r1, self.r0)
         rows = r * k

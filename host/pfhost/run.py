@@ -67,10 +67,7 @@ def run_closed_loop(backend: Backend, sc: Scenario, seed: int,
     world = World(sc, seed)
     res = RunResult(sc, seed, backend.name)
     t0 = time.perf_counter()
-    if sc.dims == 3:
-        backend.start(world.xq, world.yq, world.zq)
-    else:
-        backend.start(world.xq, world.yq)
+    backend.start(world.xq, world.yq, world.zq if sc.dims == 3 else None)
     for t in range(sc.steps):
         z = world.measure()
         meas = Measurement(z, world.xq, world.yq, world.heading, world.zq)

@@ -17,7 +17,6 @@ import shutil
 import sys
 import time
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
@@ -86,7 +85,6 @@ def _q(v: np.ndarray, p: float) -> float:
     return round(float(np.percentile(v, p)), 4) if v.size else math.nan
 
 
-@dataclass
 class ErrorVsN:
     """Final estimation error against N: standard SIR, modified SIR and the fixed-point bank."""
 
@@ -159,7 +157,6 @@ class ErrorVsN:
         _save(fig, path)
 
 
-@dataclass
 class StepsVsNoise:
     """Time-steps to localize (error below 2.5) over a grid of alpha and beta."""
 
@@ -246,7 +243,6 @@ def _cycles_work(u: Unit) -> dict[str, Any]:
     return {**r, "wall_s": round(time.perf_counter() - t0, 1)}
 
 
-@dataclass
 class TimeVsK:
     """Execution time per iteration against K, from the RTL's cycle counter in Icarus, at 100 MHz."""
 
@@ -313,7 +309,6 @@ def _synth_work(u: Unit) -> dict[str, Any]:
     return synth(u["k"], u["m"], Path(u["dir"]))
 
 
-@dataclass
 class LutsVsK:
     """LUTs (and flip-flops) against K from yosys synth_xilinx, beside the paper's resource table."""
 
@@ -403,7 +398,6 @@ def _label(u: Unit) -> str:
 def _init_worker() -> None:
     import signal
     signal.signal(signal.SIGINT, signal.SIG_IGN)   # Ctrl-C is the parent's to handle: it stops the workers
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 
 def _checked(u: Unit, get: Callable[[], dict[str, Any]]) -> dict[str, Any]:

@@ -66,25 +66,23 @@ def get_scenario(name: str) -> Scenario:
         raise ValueError(f"unknown scenario '{name}' (known: {', '.join(sorted(SCENARIOS))})") from None
 
 
-def true_sectors(source: tuple[float, ...], pose: np.ndarray, heading_rad: np.ndarray) -> np.ndarray:
-    """The sensor whose sector holds the source, for each run: pose [R, D] in units, heading [R] in radians.
-
-    Azimuth sector 0..7 counter-clockwise from the heading; in 3D plus 8 when
-    the source is not below the vehicle (spec 17).
-    """
-    src = np.asarray(source, dtype=np.float64)
-    bearing = np.arctan2(src[1] - pose[:, 1], src[0] - pose[:, 0])
-    rel = np.mod(bearing - heading_rad, 2.0 * math.pi)
+def float_sectors(dx: np.ndarray, dy: np.ndarray, heading_rad: np.ndarray,
+                  dz: np.ndarray | None = None) -> np.ndarray:
+    """The float sector geometry (spec 15, 17) of offsets from the vehicle: azimuth sector 0..7
+    counter-clockwise from the heading, plus 8 where dz >= 0 in 3D.  Shared by the world (the
+    source's true sector) and the float reference (its particles' sectors)."""
+    rel = np.mod(np.arctan2(dy, dx) - heading_rad, 2.0 * math.pi)
     sec = np.minimum(np.floor_divide(rel, SECTOR_RAD).astype(np.int64), fx.N_SECTORS - 1)
-    if len(src) == 3:
-        sec = sec + np.where(src[2] - pose[:, 2] >= 0, fx.N_SECTORS, 0)
+    if dz is not None:
+        sec = sec + np.where(dz >= 0, fx.N_SECTORS, 0)
     return sec
 
 
-def true_sector(source: tuple[float, ...], x: float, y: float, heading_rad: float, z: float = 0.0) -> int:
-    """true_sectors for one pose."""
-    pose = np.array([[x, y, z][:len(source)]], dtype=np.float64)
-    return int(true_sectors(source, pose, np.array([heading_rad]))[0])
+def true_sectors(source: tuple[float, ...], pose: np.ndarray, heading_rad: np.ndarray) -> np.ndarray:
+    """The sensor whose sector holds the source, for each run: pose [R, D] in units, heading [R] in radians."""
+    src = np.asarray(source, dtype=np.float64)
+    return float_sectors(src[0] - pose[:, 0], src[1] - pose[:, 1], heading_rad,
+                         src[2] - pose[:, 2] if len(src) == 3 else None)
 
 
 def photodiode_words(sectors: np.ndarray, u: np.ndarray, alpha: float, beta: float) -> np.ndarray:
@@ -93,11 +91,6 @@ def photodiode_words(sectors: np.ndarray, u: np.ndarray, alpha: float, beta: flo
     p = np.where(np.arange(s)[None, :] == sectors[:, None], alpha, alpha * beta)
     bits = (u < p).astype(np.int64)
     return (bits << np.arange(s, dtype=np.int64)).sum(axis=1)
-
-
-def photodiodes(sector: int, alpha: float, beta: float, rng: np.random.Generator, n: int = fx.N_SECTORS) -> int:
-    """The n binary readings as an integer, bit j = sensor j (n uniforms drawn from rng)."""
-    return int(photodiode_words(np.array([sector]), rng.random((1, n)), alpha, beta)[0])
 
 
 def pos_to_q_many(units: np.ndarray) -> np.ndarray:
