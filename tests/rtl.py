@@ -1,12 +1,12 @@
-"""Run an RTL block's cocotb tests from pytest (through pfhost.rtlsim, shared with pfhost bench)."""
+"""Run an RTL block's cocotb tests from pytest (through pfhost.rtl.runner, shared with pfhost bench)."""
 from __future__ import annotations
 
 from typing import Mapping
 
 import pytest
 
-from pfhost.rtlsim import SimError, repo_root
-from pfhost.rtlsim import run_cocotb as _run
+from pfhost.rtl.runner import SimError, repo_root
+from pfhost.rtl.runner import run_cocotb as _run
 
 ROOT = repo_root()
 

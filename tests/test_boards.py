@@ -85,7 +85,7 @@ def test_fusesoc_core_lists_every_source_and_constraint() -> None:
 def test_yosys_maps_k_particle_memories_to_block_ram(k: int) -> None:
     if shutil.which("yosys") is None:
         pytest.fail("yosys is not installed: run 'make synth' once as root, or 'sudo apt-get install -y yosys'")
-    from pfhost.synth import synth
+    from pfhost.rtl.synth import synth
     r = synth(k, 32, ROOT / "build" / "synth-test")
     assert r["ramb18"] == 2 * k and r["ramb36"] == 0, r    # particle + weight memory per sub-filter
     assert r["lutram_cells"] == 2 * k, r                    # IndR and IndD

@@ -8,11 +8,11 @@ from pathlib import Path
 import pytest
 
 from conftest import pfhost_cmd
-from pfhost.backends import ModelBackend
-from pfhost.fixed import SPEC_VERSION
-from pfhost.model import FilterBank
-from pfhost.trace import TraceError, read_trace
-from pfhost.world import get_scenario
+from pfhost.loop.backends import ModelBackend
+from pfhost.loop.trace import TraceError, read_trace
+from pfhost.model.bank import FilterBank, Measurement
+from pfhost.model.fixed import SPEC_VERSION
+from pfhost.world.scenario import get_scenario
 
 
 def run(*args: str, check: bool = True) -> subprocess.CompletedProcess[str]:
@@ -107,8 +107,7 @@ def test_bench_model_prints_both_figures() -> None:
 def test_model_backend_counts_sum_to_n() -> None:
     sc = get_scenario("paper-2d").replace(steps=5)
     be = ModelBackend(sc, 3)
-    be.start(0, 0)
-    from pfhost.model import Measurement
+    be.start((0, 0))
     for _ in range(5):
         r = be.step(Measurement(0b1001, 0, 0, 100))
         assert sum(r.counts) == 256

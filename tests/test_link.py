@@ -6,10 +6,10 @@ import socket
 import pytest
 import serial
 
-from pfhost import protocol as pr
-from pfhost.device import DeviceModel, DeviceParams
-from pfhost.fakedev import FakeDevicePort
-from pfhost.link import Link, LinkError, open_port
+from pfhost.link import protocol as pr
+from pfhost.link.device_model import DeviceModel, DeviceParams
+from pfhost.link.fake_device import FakeDevicePort
+from pfhost.link.host import Link, LinkError, open_port
 
 
 def fake(n: int = 64, k: int = 2, timeout: float = 0.05) -> tuple[Link, FakeDevicePort]:

@@ -1,4 +1,4 @@
-"""Runs advanced together (pfhost.montecarlo, BankBatch, WorldBatch, FloatBatch) against runs one at a time,
+"""Runs advanced together (pfhost.loop.batch, BankBatch, WorldBatch, FloatBatch) against runs one at a time,
 and the 3D model of spec section 17."""
 from __future__ import annotations
 
@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 
 from conftest import pfhost_cmd
-from pfhost import fixed as fx
-from pfhost.backends import ModelBackend, ReferenceBackend, settings_for
-from pfhost.model import BankBatch, FilterBank, Measurement
-from pfhost.montecarlo import fixed_k, run_batch
-from pfhost.run import run_closed_loop
-from pfhost.world import World, get_scenario
+from pfhost.loop.backends import ModelBackend, ReferenceBackend
+from pfhost.loop.batch import fixed_k, run_batch
+from pfhost.loop.closed_loop import Report, Run, run_closed_loop
+from pfhost.model import fixed as fx
+from pfhost.model.bank import BankBatch, FilterBank
+from pfhost.world.scenario import get_scenario
 
 SC2 = get_scenario("paper-2d")
 SC3 = get_scenario("paper-3d")
@@ -24,26 +24,24 @@ SC3 = get_scenario("paper-3d")
 def test_bank_batch_is_each_seed_bank_bit_for_bit() -> None:
     """Open loop, every internal array: a batch of 3 runs against 3 single banks on the same inputs."""
     seeds = [1, 7, 123456]
-    st = settings_for(SC2, 0)
-    batch = BankBatch(64, 4, st, seeds)
-    singles = []
-    for s in seeds:
-        b = FilterBank(64, 4, settings_for(SC2, s))
-        singles.append(b)
-    worlds = [World(SC2.replace(n=64, k=4), s) for s in seeds]
-    batch.start(np.array([[w.xq, w.yq] for w in worlds]))
-    for b, w in zip(singles, worlds):
-        b.start(w.xq, w.yq)
-    for t in range(40):
-        ms = [Measurement(w.measure(), w.xq, w.yq, w.heading) for w in worlds]
+    sc = SC2.replace(n=64, k=4, steps=40)
+    batch = BankBatch(64, 4, sc.settings(0), seeds)
+    singles = [FilterBank(64, 4, sc.settings(s)) for s in seeds]
+    runs = [Run(sc, s) for s in seeds]           # each steered by its single bank
+    batch.start(np.array([r.start for r in runs]))
+    for b, r in zip(singles, runs):
+        b.start(*r.start)
+    steps = [iter(r) for r in runs]
+    for t in range(sc.steps):
+        ms = [next(s) for s in steps]
         o = batch.step(np.array([m.z for m in ms]), np.array([[m.ugv_x, m.ugv_y] for m in ms]),
                        np.array([m.heading for m in ms]))
-        for i, (b, m, w) in enumerate(zip(singles, ms, worlds)):
+        for i, (b, m, r) in enumerate(zip(singles, ms, runs)):
             so = b.step(m)
             assert (so.est_x, so.est_y, so.max_sector) == (o.est[i, 0], o.est[i, 1], o.max_sector[i]), (t, i)
             for name in ("particles", "weights", "ind_r", "ind_d", "wseq", "sectors", "sub_counts", "counts"):
                 assert np.array_equal(getattr(so, name), getattr(o, name)[i]), (t, i, name)
-            w.navigate(so.max_sector, (fx.q_to_pos(so.est_x), fx.q_to_pos(so.est_y)))
+            r.steer(Report.from_q((so.est_x, so.est_y), so.max_sector, so.counts))
 
 
 @pytest.mark.parametrize("sc,seeds", [(SC2, [1, 2, 3]), (SC3, [1, 2])], ids=["2d", "3d"])
@@ -72,8 +70,8 @@ def test_fixed_k_keeps_m_at_least_8() -> None:
 
 def test_3d_sector_geometry_matches_the_world() -> None:
     """The model's 16 sectors (CORDIC azimuth + dz sign) and the world's float geometry agree away from edges."""
-    from pfhost.model import sector_index_3d
-    from pfhost.world import true_sectors
+    from pfhost.model.blocks import sector_index_3d
+    from pfhost.world.world import true_sectors
     rng = np.random.default_rng(3)
     pts = rng.uniform(-60, 60, (4000, 3))
     pose = np.array([3.0, -2.0, 1.0])

@@ -6,7 +6,7 @@ from pathlib import Path
 
 from rtl import ROOT, run_cocotb
 
-from pfhost.rtlsim import run_cocotb as run_raw
+from pfhost.rtl.runner import run_cocotb as run_raw
 
 TRACE = ROOT / "tests" / "golden" / "paper-2d_seed1.jsonl"
 

@@ -10,14 +10,13 @@ from rtl import ROOT, run_cocotb
 
 @pytest.mark.parametrize("n,k", [(256, 8), (64, 1), (256, 2), (1024, 8)])
 def test_bank_closed_loop_250_iterations(n: int, k: int) -> None:
-    run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k},
-               extra_env={"PF_N": str(n), "PF_K": str(k), "PF_STEPS": "250", "PF_SEED": "1"})
+    run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k}, extra_env={"PF_STEPS": "250", "PF_SEED": "1"})
 
 
 def test_bank_debug_port() -> None:
     """A few iterations with every particle and weight read through the bank's own debug port."""
     run_cocotb("pf_bank", "test_pf_bank", {"N": 64, "K": 2}, tag="bank_debug_port",
-               extra_env={"PF_N": "64", "PF_K": "2", "PF_STEPS": "8", "PF_PORT": "1", "PF_SEED": "3"})
+               extra_env={"PF_STEPS": "8", "PF_PORT": "1", "PF_SEED": "3"})
 
 
 @pytest.mark.parametrize("n,k,words", [

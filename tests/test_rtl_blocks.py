@@ -38,5 +38,4 @@ def test_pf_sector_check(k: int) -> None:
 
 @pytest.mark.parametrize("k,m", [(1, 256), (8, 32), (64, 8)])
 def test_pf_mean(k: int, m: int) -> None:
-    run_cocotb("pf_mean", "test_pf_reduce", {"K": k, "M": m}, testcase="mean",
-               extra_env={"PF_K": str(k), "PF_M": str(m)})
+    run_cocotb("pf_mean", "test_pf_reduce", {"K": k, "M": m}, testcase="mean")

@@ -1,25 +1,25 @@
-"""The device behind its byte stream (pf_link) and behind its UART pins (top), against pfhost.device."""
+"""The device behind its byte stream (pf_link) and behind its UART pins (top), against its golden model."""
 from __future__ import annotations
 
 import pytest
 
 from rtl import run_cocotb
 
+LINK = {"N": 64, "K": 2, "WINDOW": 4, "CLKS_PER_BIT": 868}
+
 
 @pytest.mark.parametrize("testcase", ["every_request_type", "every_error_code", "overflow_of_the_receive_fifo",
                                       "retried_step_and_garbage"])
 def test_link_byte_stream(testcase: str) -> None:
-    run_cocotb("pf_link", "test_pf_link", {"N": 64, "K": 2}, tag=f"link_{testcase}", testcase=testcase,
-               extra_env={"PF_N": "64", "PF_K": "2"})
+    run_cocotb("pf_link", "test_pf_link", LINK, tag=f"link_{testcase}", testcase=testcase)
 
 
 @pytest.mark.parametrize("testcase", ["requests_over_the_pins", "overrun_over_the_pins"])
 def test_top_uart_pins(testcase: str) -> None:
-    run_cocotb("top", "test_top", {"N": 64, "K": 2, "CLKS_PER_BIT": 8}, tag=f"top_{testcase}", testcase=testcase,
-               extra_env={"PF_N": "64", "PF_K": "2", "PF_CPB": "8"})
+    run_cocotb("top", "test_top", {"N": 64, "K": 2, "CLKS_PER_BIT": 8}, tag=f"top_{testcase}", testcase=testcase)
 
 
 def test_link_closed_loop_paper_2d_250_steps() -> None:
     """The full paper-2d run through the byte stream, every response equal to the golden model's."""
-    run_cocotb("pf_link", "test_pf_link", {"N": 256, "K": 8}, tag="link_paper_2d", testcase="closed_loop_paper_2d",
-               extra_env={"PF_N": "256", "PF_K": "8", "PF_STEPS": "250", "PF_SEED": "1"})
+    run_cocotb("pf_link", "test_pf_link", {**LINK, "N": 256, "K": 8}, tag="link_paper_2d",
+               testcase="closed_loop_paper_2d", extra_env={"PF_STEPS": "250", "PF_SEED": "1"})

@@ -7,10 +7,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pfhost import fixed as fx
-from pfhost import lfsr
-from pfhost import model as md
-from pfhost.cordic import ATAN_TABLE, CORDIC_MAX_ERR_BAU, atan2_bau
+from pfhost.model import blocks as md
+from pfhost.model import fixed as fx
+from pfhost.model import lfsr
+from pfhost.model.bank import FilterBank, Measurement, Settings
+from pfhost.model.cordic import ATAN_TABLE, CORDIC_MAX_ERR_BAU, atan2_bau
 
 
 def bau_err(got: np.ndarray, dy: np.ndarray, dx: np.ndarray) -> np.ndarray:
@@ -301,10 +302,10 @@ def test_format_conversions() -> None:
 
 
 def test_first_iteration_spreads_around_the_pose() -> None:
-    st = md.Settings(15123, 65535, 128, 12288, 7)
-    bank = md.FilterBank(256, 8, st)
+    st = Settings(15123, 65535, 128, 12288, 7)
+    bank = FilterBank(256, 8, st)
     bank.start(4864, -512)
-    out = bank.step(md.Measurement(0b10, 4864, -512, 0))
+    out = bank.step(Measurement(0b10, 4864, -512, 0))
     d = out.particles - np.array([4864, -512])
     assert d.min() >= -12288 // 2 and d.max() < 12288 // 2
     assert int(out.counts.sum()) == 256
@@ -326,10 +327,10 @@ def test_spec_lfsr_worked_example() -> None:
 
 
 def test_spec_iteration_worked_example() -> None:
-    st = md.Settings(15123, 65535, 128, 12288, 1)
-    bank = md.FilterBank(16, 2, st)
+    st = Settings(15123, 65535, 128, 12288, 1)
+    bank = FilterBank(16, 2, st)
     bank.start(4864, -512)
-    o = bank.step(md.Measurement(0x14, 4864, -512, 0))
+    o = bank.step(Measurement(0x14, 4864, -512, 0))
     assert o.particles[0].tolist() == [[10336, -2768], [4864, -5984], [7984, -4496], [736, 5248],
                                        [1120, -2720], [10576, 400], [7360, -3008], [2608, -2240]]
     assert o.particles[1].tolist() == [[3520, -1808], [9040, -1280], [3136, -224], [3664, 688],
@@ -346,7 +347,7 @@ def test_spec_iteration_worked_example() -> None:
     assert (o.est_x, o.est_y, o.max_sector) == (5200, -1076, 3)
     assert o.est_x == int(o.particles[..., 0].sum()) >> 4
     assert o.counts.tolist() == [2, 0, 2, 3, 3, 0, 3, 3]
-    o2 = bank.step(md.Measurement(0x04, 4901, -423, 768))
+    o2 = bank.step(Measurement(0x04, 4901, -423, 768))
     assert (o2.est_x, o2.est_y, o2.max_sector, o2.counts.tolist()) == (3857, 36, 1, [0, 6, 0, 6, 0, 2, 2, 0])
 
 
@@ -369,7 +370,7 @@ def test_cordic_y_widths_hold_for_every_normalised_input() -> None:
     """The RTL keeps only Y_BITS[s] bits of y after stage s: check every input the normaliser can make."""
     import re
 
-    from pfhost.cordic import ATAN_TABLE as _T, CORDIC_GUARD, CORDIC_ITER, Y_BITS
+    from pfhost.model.cordic import ATAN_TABLE as _T, CORDIC_GUARD, CORDIC_ITER, Y_BITS
     assert len(_T) == CORDIC_ITER and len(Y_BITS) == CORDIC_ITER + 1
     xs_all = np.arange(0, 4096, dtype=np.int64)
     worst = np.zeros(CORDIC_ITER + 1, dtype=np.int64)

@@ -4,10 +4,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pfhost.backends import ModelBackend, ReferenceBackend
-from pfhost.run import run_closed_loop
-from pfhost.stats import mann_whitney_p
-from pfhost.world import get_scenario
+from pfhost.experiments.stats import mann_whitney_p
+from pfhost.loop.backends import ModelBackend, ReferenceBackend
+from pfhost.loop.closed_loop import run_closed_loop
+from pfhost.world.scenario import get_scenario
 
 SEEDS = range(1, 51)
 SC = get_scenario("paper-2d")

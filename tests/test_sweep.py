@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from conftest import pfhost_cmd
-from pfhost.stats import mann_whitney_p
+from pfhost.experiments.stats import mann_whitney_p
 
 
 def sweep(*args: str, check: bool = True) -> subprocess.CompletedProcess[str]:

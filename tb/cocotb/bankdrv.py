@@ -6,7 +6,7 @@ from dataclasses import dataclass
 import numpy as np
 from cocotb.triggers import ReadOnly, RisingEdge
 
-from pfhost.model import Measurement, Settings
+from pfhost.model.bank import Measurement, Settings
 from tbutil import start_clock_and_reset, to_signed
 
 IDLE_INPUTS = {"cfg_w0": 0, "cfg_w1": 0, "cfg_noise": 0, "cfg_init": 0, "cfg_seed": 0, "start": 0,

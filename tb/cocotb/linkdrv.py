@@ -1,12 +1,20 @@
-"""Drivers for the device's byte stream (pf_link) and UART pins (top), and the comparison with pfhost.device."""
+"""Drivers for the device's byte stream (pf_link) and UART pins (top), and the comparison with its golden model
+(pfhost.link.device_model)."""
 from __future__ import annotations
 
 import cocotb
 from cocotb.triggers import ClockCycles, FallingEdge, ReadOnly, RisingEdge
 
-from pfhost import protocol as pr
-from pfhost.device import DeviceModel
+from pfhost.link import protocol as pr
+from pfhost.link.device_model import DeviceModel
+from pfhost.loop.closed_loop import Report
 from tbutil import start_clock_and_reset
+
+
+def step_report(f: pr.Frame) -> Report:
+    """A STEP response as the closed loop takes it."""
+    r = pr.StepResponse.unpack(f.payload)
+    return Report.from_q((r.est_x, r.est_y), r.max_sector, r.counts, r.cycles)
 
 
 class ByteStream:
@@ -130,7 +138,7 @@ class UartPins:
 
 
 class Checker:
-    """Sends the same bytes to the device and to pfhost.device.DeviceModel and compares the answers."""
+    """Sends the same bytes to the device and to its golden model (DeviceModel) and compares the answers."""
 
     def __init__(self, port: ByteStream | UartPins, model: DeviceModel) -> None:
         self.port = port

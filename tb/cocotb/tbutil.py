@@ -22,3 +22,15 @@ async def start_clock_and_reset(dut, inputs: dict[str, int] | None = None, rst_c
 def to_signed(v: int, width: int) -> int:
     v &= (1 << width) - 1
     return v - (1 << width) if v >> (width - 1) else v
+
+
+def param(name: str) -> int:
+    """An HDL parameter of this build, as the runner passed it (pfhost.rtl.runner derives the environment)."""
+    import json
+    import os
+
+    from pfhost.rtl.runner import PARAMS_ENV
+    params = json.loads(os.environ.get(PARAMS_ENV, "{}"))
+    if name not in params:
+        raise RuntimeError(f"the testbench needs the HDL parameter {name}; pass it to run_cocotb (given: {sorted(params)})")
+    return int(params[name])

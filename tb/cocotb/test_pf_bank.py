@@ -1,11 +1,12 @@
-"""pf_bank closed-loop on paper-2d, bit for bit against pfhost.model.FilterBank every iteration.
+"""pf_bank closed-loop on paper-2d, bit for bit against pfhost.model.bank.FilterBank every iteration.
 
-The UGV is steered by the bank's own max sector and estimate.  Every iteration
-compares the estimate, the max sector and the 8 counts and every particle and
-weight of every sub-filter (read from the RAMs; with PF_PORT=1 through the
-bank's debug read port instead, which costs N cycles per iteration); the
-cycle count must stay within 4M + 50.
-Environment: PF_N, PF_K, PF_STEPS, PF_SEED, PF_PORT; PF_RESULT names a JSON file for the figures.
+The closed loop is pfhost.loop.closed_loop.Run, the same one every backend
+runs: the UGV is steered by the bank's own max sector and estimate.  Every
+iteration compares the estimate, the max sector, the 8 counts and the cycle
+count with the model, and every particle and weight of every sub-filter (read
+from the RAMs; with PF_PORT=1 through the bank's debug read port instead,
+which costs N cycles per iteration).
+Environment: PF_STEPS, PF_SEED, PF_PORT; PF_RESULT names a JSON file for the figures.  N and K: the build's.
 """
 from __future__ import annotations
 
@@ -16,10 +17,11 @@ import cocotb
 import numpy as np
 
 from bankdrv import BankDriver
-from pfhost.backends import settings_for
-from pfhost.model import FilterBank, Measurement
-from pfhost import fixed as fx
-from pfhost.world import World, get_scenario
+from pfhost.loop.closed_loop import Report, Run
+from pfhost.model.bank import FilterBank
+from pfhost.model.cycles import design_cycles
+from pfhost.world.scenario import get_scenario
+from tbutil import param
 
 
 def first_particle_divergence(it: int, want_p: np.ndarray, got_p: np.ndarray,
@@ -36,45 +38,37 @@ def first_particle_divergence(it: int, want_p: np.ndarray, got_p: np.ndarray,
 
 @cocotb.test()
 async def closed_loop_paper_2d(dut) -> None:
-    n = int(os.environ.get("PF_N", "256"))
-    k = int(os.environ.get("PF_K", "8"))
+    n, k = param("N"), param("K")
     steps = int(os.environ.get("PF_STEPS", "250"))
     seed = int(os.environ.get("PF_SEED", "1"))
     via_port = os.environ.get("PF_PORT", "0") == "1"
-    m = n // k
-    budget = 4 * m + 50
     sc = get_scenario("paper-2d").replace(n=n, k=k, steps=steps)
-    st = settings_for(sc, seed)
-    world = World(sc, seed)
+    st = sc.settings(seed)
+    run = Run(sc, seed)
     model = FilterBank(n, k, st)
 
     drv = BankDriver(dut, n, k)
     await drv.reset()
-    await drv.configure_and_start(st, world.xq, world.yq)
-    model.start(world.xq, world.yq)
-    worst = 0
+    await drv.configure_and_start(st, *run.start)
+    model.start(*run.start)
     cycles: list[int] = []
-    for it in range(steps):
-        meas = Measurement(world.measure(), world.xq, world.yq, world.heading)
+    for it, meas in enumerate(run):
         want = model.step(meas)
         got = await drv.step(meas)
         for field, w, g in (("est_x", want.est_x, got.est_x), ("est_y", want.est_y, got.est_y),
-                            ("max_sector", want.max_sector, got.max_sector)):
+                            ("max_sector", want.max_sector, got.max_sector),
+                            ("cycles", design_cycles(sc.m), got.cycles)):
             assert w == g, f"iteration {it}: first divergence in {field}: expected {w} got {g}"
         for j in range(8):
             assert int(want.counts[j]) == got.counts[j], \
                 f"iteration {it}: first divergence in count of sector {j}: expected {int(want.counts[j])} got {got.counts[j]}"
-        assert got.cycles <= budget, f"iteration {it}: {got.cycles} cycles, budget 4M + 50 = {budget}"
-        worst = max(worst, got.cycles)
         cycles.append(got.cycles)
         gp, gw = (await drv.read_memories()) if via_port else drv.peek_memories()
         msg = first_particle_divergence(it, want.particles, gp, want.weights, gw)
         assert msg is None, msg
-        # Closed loop: the bank's own outputs steer the UGV.
-        world.navigate(got.max_sector, (fx.q_to_pos(got.est_x), fx.q_to_pos(got.est_y)))
-    err = world.error((fx.q_to_pos(got.est_x), fx.q_to_pos(got.est_y)))
+        run.steer(Report.from_q((got.est_x, got.est_y), got.max_sector, got.counts, got.cycles))
     if os.environ.get("PF_RESULT"):
         with open(os.environ["PF_RESULT"], "w") as f:
-            json.dump({"n": n, "k": k, "iterations": steps, "cycles": cycles, "final_error": err}, f)
-    dut._log.info(f"N={n} K={k}: {steps} iterations bit-exact, final error {err:.3f}, "
-                  f"cycles per iteration at most {worst} (budget {budget})")
+            json.dump({"n": n, "k": k, "iterations": steps, "cycles": cycles, "final_error": run.final_error}, f)
+    dut._log.info(f"N={n} K={k}: {steps} iterations bit-exact, final error {run.final_error:.3f}, "
+                  f"cycles per iteration {max(cycles)} (this design's {design_cycles(sc.m)})")

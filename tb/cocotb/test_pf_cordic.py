@@ -7,7 +7,7 @@ import cocotb
 import numpy as np
 from cocotb.triggers import RisingEdge, ReadOnly
 
-from pfhost.cordic import atan2_bau
+from pfhost.model.cordic import atan2_bau
 from tbutil import start_clock_and_reset
 
 LATENCY = 16   # cycles from in_valid high to out_valid high

@@ -5,8 +5,8 @@ import cocotb
 import numpy as np
 from cocotb.triggers import ReadOnly, RisingEdge
 
-from pfhost import fixed as fx
-from pfhost import model as md
+from pfhost.model import fixed as fx
+from pfhost.model import blocks as md
 from tbutil import start_clock_and_reset
 
 IDLE = {"clear": 0, "in_valid": 0, "in_last": 0, "in_x": 0, "in_y": 0, "in_waddr": 0, "ugv_x": 0, "ugv_y": 0,

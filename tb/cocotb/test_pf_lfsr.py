@@ -5,7 +5,7 @@ import cocotb
 import numpy as np
 from cocotb.triggers import ReadOnly, RisingEdge
 
-from pfhost import lfsr
+from pfhost.model import lfsr
 from tbutil import start_clock_and_reset
 
 IDLE = {"load": 0, "seed": 0, "draw": 0}

@@ -1,4 +1,4 @@
-"""pf_link (the device behind its byte stream) against pfhost.device.DeviceModel, byte for byte.
+"""pf_link (the device behind its byte stream) against its golden model (pfhost.link.device_model.DeviceModel), byte for byte.
 
 Every request type, every error code, a retried step, garbage between frames,
 and (with PF_STEPS) a closed-loop paper-2d run whose every response is compared.
@@ -10,12 +10,13 @@ import os
 import cocotb
 import numpy as np
 
-from linkdrv import ByteStream, Checker
-from pfhost import fixed as fx
-from pfhost import protocol as pr
-from pfhost.backends import settings_for
-from pfhost.device import DeviceModel, DeviceParams
-from pfhost.world import World, get_scenario
+from linkdrv import ByteStream, Checker, step_report
+from pfhost.link import protocol as pr
+from pfhost.link.device_model import DeviceModel, DeviceParams
+from pfhost.loop.closed_loop import Run
+from pfhost.model.cycles import paper_cycles
+from pfhost.world.scenario import get_scenario
+from tbutil import param
 
 
 def answer(frames: list[pr.Frame], req_type: int) -> pr.Frame:
@@ -26,9 +27,7 @@ def answer(frames: list[pr.Frame], req_type: int) -> pr.Frame:
 
 
 def params() -> DeviceParams:
-    return DeviceParams(n=int(os.environ.get("PF_N", "64")), k=int(os.environ.get("PF_K", "2")),
-                        window=int(os.environ.get("PF_WINDOW", "4")),
-                        clks_per_bit=int(os.environ.get("PF_CPB", "868")))
+    return DeviceParams(n=param("N"), k=param("K"), window=param("WINDOW"), clks_per_bit=param("CLKS_PER_BIT"))
 
 
 async def setup(dut) -> Checker:
@@ -37,13 +36,14 @@ async def setup(dut) -> Checker:
     return Checker(port, DeviceModel(params()))
 
 
-async def configure_and_start(ck: Checker, seed: int = 1) -> World:
-    sc = get_scenario("paper-2d").replace(n=ck.model.p.n, k=ck.model.p.k)
-    st = settings_for(sc, seed)
-    world = World(sc, seed)
+async def configure_and_start(ck: Checker, seed: int = 1, steps: int | None = None) -> Run:
+    """CONFIGURE and START for a closed-loop paper-2d run of this shape; the run to drive."""
+    sc = get_scenario("paper-2d").replace(n=ck.model.p.n, k=ck.model.p.k, steps=steps)
+    st = sc.settings(seed)
+    run = Run(sc, seed)
     await ck.exchange(pr.configure(1, st.w0, st.w1, st.noise, st.init_spread, st.seed).encode(), "configure")
-    await ck.exchange(pr.start(2, world.xq, world.yq).encode(), "start")
-    return world
+    await ck.exchange(pr.start(2, *run.start).encode(), "start")
+    return run
 
 
 @cocotb.test()
@@ -52,12 +52,10 @@ async def every_request_type(dut) -> None:
     f = await ck.exchange(pr.identify(7).encode(), "identify")
     ident = pr.Identity.unpack(f[0].payload)
     assert (ident.version, ident.n, ident.k, ident.window) == (pr.PROTOCOL_VERSION, ck.model.p.n, ck.model.p.k, 4)
-    world = await configure_and_start(ck)
-    for t in range(4):
-        z = world.measure()
-        f = await ck.exchange(pr.step(10 + t, z, world.xq, world.yq, world.heading).encode(), f"step {t}")
-        r = pr.StepResponse.unpack(f[0].payload)
-        world.navigate(r.max_sector, (fx.q_to_pos(r.est_x), fx.q_to_pos(r.est_y)))
+    run = await configure_and_start(ck, steps=4)
+    for t, m in enumerate(run):
+        f = await ck.exchange(pr.step(10 + t, m.z, m.ugv_x, m.ugv_y, m.heading).encode(), f"step {t}")
+        run.steer(step_report(f[0]))
     m = ck.model.m
     await ck.exchange(pr.read(20, ck.model.p.k - 1, m - 8, 8).encode(), "read 8 particles")
     await ck.exchange(pr.read(21, 0, 0, 1).encode(), "read 1 particle")
@@ -83,10 +81,11 @@ async def every_error_code(dut) -> None:
     body = body[:-2] + pr.crc16(bytes(body[:-2])).to_bytes(2, "big")
     await ck.exchange(bytes([pr.FLAG]) + pr.stuff(bytes(body)) + bytes([pr.FLAG]), "BAD_LENGTH: LEN field")
     await ck.exchange(pr.Frame(pr.T.CONFIGURE, 6, bytes(30)).encode(), "BAD_LENGTH: overlong frame")
-    world = await configure_and_start(ck)
+    run = await configure_and_start(ck, steps=6)
     await ck.exchange(pr.read(7, 0, 0, 1).encode(), "NOT_STARTED: read before the first step")
-    for t in range(6):
-        await ck.exchange(pr.step(100 + t, world.measure(), world.xq, world.yq, world.heading).encode(), f"step {t}")
+    for t, ms in enumerate(run):
+        f = await ck.exchange(pr.step(100 + t, ms.z, ms.ugv_x, ms.ugv_y, ms.heading).encode(), f"step {t}")
+        run.steer(step_report(f[0]))
     await ck.exchange(pr.step(100, 0, 0, 0, 0).encode(), "STALE_SEQ: older than the window")
     await ck.exchange(pr.step(103, 0, 0, 0, 0).encode(), "STALE_SEQ: just outside the window of 4")
     for args in [(k, 0, 1), (0, 0, 0), (0, 0, 9), (0, m - 2, 3)]:
@@ -125,19 +124,18 @@ async def overflow_of_the_receive_fifo(dut) -> None:
 @cocotb.test()
 async def retried_step_and_garbage(dut) -> None:
     ck = await setup(dut)
-    world = await configure_and_start(ck, seed=4)
+    run = await configure_and_start(ck, seed=4, steps=8)
     rng = np.random.default_rng(4)
     seq = 40
-    for t in range(8):
-        req = pr.step(seq, world.measure(), world.xq, world.yq, world.heading).encode()
+    for t, m in enumerate(run):
+        req = pr.step(seq, m.z, m.ugv_x, m.ugv_y, m.heading).encode()
         f = answer(await ck.exchange(req, f"step {t}"), pr.T.STEP)
         if t % 3 == 1:   # the host lost the response: the same request again returns the same bytes
             g = answer(await ck.exchange(req, f"retry of step {t}"), pr.T.STEP)
             assert g.payload == f.payload
         garbage = bytes(rng.integers(0, 256, size=int(rng.integers(1, 40)), dtype=np.uint8))
         await ck.exchange(garbage, f"garbage after step {t}")
-        r = pr.StepResponse.unpack(f.payload)
-        world.navigate(r.max_sector, (fx.q_to_pos(r.est_x), fx.q_to_pos(r.est_y)))
+        run.steer(step_report(f))
         seq = (seq + 1) & 0xFF
     f = answer(await ck.exchange(pr.stats(200).encode(), "stats after garbage"), pr.T.STATS)
     st = pr.Stats.unpack(f.payload)
@@ -150,12 +148,10 @@ async def closed_loop_paper_2d(dut) -> None:
     if steps == 0:
         return
     ck = await setup(dut)
-    world = await configure_and_start(ck, seed=int(os.environ.get("PF_SEED", "1")))
-    for t in range(steps):
-        f = await ck.exchange(pr.step(t & 0xFF, world.measure(), world.xq, world.yq, world.heading).encode(),
-                              f"paper-2d step {t}")
-        r = pr.StepResponse.unpack(f[0].payload)
-        assert r.cycles <= 4 * ck.model.m + 50
-        world.navigate(r.max_sector, (fx.q_to_pos(r.est_x), fx.q_to_pos(r.est_y)))
-    dut._log.info(f"paper-2d: {steps} steps, every response equal to the model's; "
-                  f"final error {world.error((fx.q_to_pos(r.est_x), fx.q_to_pos(r.est_y))):.3f}")
+    run = await configure_and_start(ck, seed=int(os.environ.get("PF_SEED", "1")), steps=steps)
+    for t, m in enumerate(run):
+        f = await ck.exchange(pr.step(t & 0xFF, m.z, m.ugv_x, m.ugv_y, m.heading).encode(), f"paper-2d step {t}")
+        rep = step_report(f[0])
+        assert rep.cycles is not None and rep.cycles <= paper_cycles(ck.model.m)
+        run.steer(rep)
+    dut._log.info(f"paper-2d: {steps} steps, every response equal to the model's; final error {run.final_error:.3f}")

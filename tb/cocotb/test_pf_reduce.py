@@ -1,14 +1,12 @@
 """pf_sector_check and pf_mean against the model's sector check and mean estimation blocks."""
 from __future__ import annotations
 
-import os
-
 import cocotb
 import numpy as np
 from cocotb.triggers import ReadOnly, RisingEdge
 
-from pfhost import model as md
-from tbutil import start_clock_and_reset, to_signed
+from pfhost.model import blocks as md
+from tbutil import param, start_clock_and_reset, to_signed
 
 
 async def pulse_and_wait(dut) -> None:
@@ -53,7 +51,7 @@ async def sector_check(dut) -> None:
 @cocotb.test()
 async def mean(dut) -> None:
     await start_clock_and_reset(dut, {"in_valid": 0, "in_sum_x": 0, "in_sum_y": 0})
-    k, m = int(os.environ["PF_K"]), int(os.environ["PF_M"])
+    k, m = param("K"), param("M")
     aw = m.bit_length() - 1
     rng = np.random.default_rng(aw)
     for t in range(1000):

@@ -5,7 +5,7 @@ import cocotb
 import numpy as np
 from cocotb.triggers import ReadOnly, RisingEdge
 
-from pfhost import model as md
+from pfhost.model import blocks as md
 from tbutil import start_clock_and_reset
 
 IDLE = {"w_we": 0, "w_waddr": 0, "w_wdata": 0, "start": 0, "sum_w": 0, "u0": 0, "ir_raddr": 0, "id_raddr": 0}

@@ -12,8 +12,8 @@ import cocotb
 import numpy as np
 from cocotb.triggers import ReadOnly, RisingEdge
 
-from pfhost import fixed as fx
-from pfhost import model as md
+from pfhost.model import fixed as fx
+from pfhost.model import blocks as md
 from tbutil import start_clock_and_reset, to_signed
 
 IDLE = {"ir_we": 0, "id_we": 0, "ind_waddr": 0, "ind_wdata": 0, "a_valid": 0, "a_slot": 0, "a_last": 0,

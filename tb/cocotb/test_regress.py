@@ -12,8 +12,8 @@ from pathlib import Path
 import cocotb
 
 from linkdrv import ByteStream
-from pfhost import protocol as pr
-from pfhost.trace import read_trace
+from pfhost.link import protocol as pr
+from pfhost.loop.trace import read_trace
 
 
 async def exchange(port: ByteStream, dec: pr.Decoder, frame: pr.Frame, what: str) -> pr.Frame:

@@ -1,11 +1,14 @@
-"""`pfhost sim-server`: top in Icarus behind a TCP socket on 127.0.0.1, bridged to its UART pins.
+"""The sim-server's simulation: top behind a TCP socket on 127.0.0.1, bridged to its UART pins.
 
 It accepts one client; bytes from the client go into uart_rxd at the design's
-baud, bytes from uart_txd go back to the client.  The simulation ends when the
-client goes away.  Environment: PF_HOST, PF_PORT (0: any free port), PF_CPB,
-PF_ANNOUNCE (a file that receives the port once listening), PF_STATUS (a JSON
-file kept up to date with the simulated time and the bytes sent back, written
-after each send), PF_ACCEPT_TIMEOUT (s).
+baud, bytes from uart_txd go back to the client.  While the design has
+nothing left to do (no byte in flight either way, and it has been silent for
+longer than any request takes to answer) the simulation waits for the client
+without spending simulated time.  It ends when the client goes away.
+Environment (pfhost.rtl.simserver sets it): PF_HOST, PF_PORT (0: any free
+port), PF_ANNOUNCE (a file that receives the port once listening), PF_STATUS
+(a JSON file kept up to date with the simulated time and the bytes sent
+back), PF_ACCEPT_TIMEOUT (s).  N, K and CLKS_PER_BIT: the build's.
 """
 from __future__ import annotations
 
@@ -19,6 +22,8 @@ from cocotb.triggers import ClockCycles
 from cocotb.utils import get_sim_time
 
 from linkdrv import UartPins
+from pfhost.model.cycles import design_cycles
+from tbutil import param
 
 
 def write_status(path: str | None, **kw: object) -> None:
@@ -29,10 +34,21 @@ def write_status(path: str | None, **kw: object) -> None:
         os.replace(tmp, path)
 
 
+def announce(path: str | None, port: int) -> None:
+    if path:
+        with open(path + ".tmp", "w") as f:
+            f.write(str(port))
+        os.replace(path + ".tmp", path)
+
+
 @cocotb.test()
 async def serve(dut) -> None:
     env = os.environ
-    cpb = int(env["PF_CPB"])
+    cpb = param("CLKS_PER_BIT")
+    byte_time = cpb * 10
+    # Silent this long, the design has answered everything it was sent: the longest request is a
+    # bank iteration plus a frame's worth of command handling.
+    quiet = 2 * design_cycles(param("N") // param("K")) + 64 * byte_time
     uart = UartPins(dut, cpb)
     await uart.reset()
     srv = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
@@ -41,10 +57,8 @@ async def serve(dut) -> None:
     srv.listen(1)
     port = srv.getsockname()[1]
     status = env.get("PF_STATUS")
-    if env.get("PF_ANNOUNCE"):
-        with open(env["PF_ANNOUNCE"] + ".tmp", "w") as f:
-            f.write(str(port))
-        os.replace(env["PF_ANNOUNCE"] + ".tmp", env["PF_ANNOUNCE"])
+    write_status(status, sim_ns=int(get_sim_time("ns")), port=port, bytes_out=0)
+    announce(env.get("PF_ANNOUNCE"), port)
     srv.settimeout(float(env.get("PF_ACCEPT_TIMEOUT", "600")))
     try:
         conn, _ = srv.accept()
@@ -67,15 +81,13 @@ async def serve(dut) -> None:
                 await uart.send(chunk)
                 busy["tx"] = False
             else:
-                await ClockCycles(dut.clk, cpb * 10)
+                await ClockCycles(dut.clk, byte_time)
 
     cocotb.start_soon(feeder())
-    byte_time = cpb * 10
-    n = 0
+    silent = 0
     try:
         while True:
             await ClockCycles(dut.clk, byte_time)
-            n += 1
             try:
                 data = conn.recv(4096)
                 if not data:
@@ -87,10 +99,16 @@ async def serve(dut) -> None:
                 conn.sendall(bytes(uart.rx[sent_back:]))
                 sent_back = len(uart.rx)
                 write_status(status, sim_ns=int(get_sim_time("ns")), port=port, bytes_out=sent_back)
-            elif n % 50 == 0:
+                silent = 0
+            elif to_dev or busy["tx"]:
+                silent = 0
+            else:
+                silent += byte_time
+            if silent >= quiet:
+                # Nothing in flight and nothing to answer: wait for the client in wall time only.
                 write_status(status, sim_ns=int(get_sim_time("ns")), port=port, bytes_out=sent_back)
-            if not to_dev and not busy["tx"] and len(uart.rx) == sent_back:
-                select.select([conn], [], [], 0.002)   # nothing in flight: do not spin the simulator
+                select.select([conn], [], [])
+                silent = 0
     except (ConnectionResetError, BrokenPipeError):
         pass
     finally:

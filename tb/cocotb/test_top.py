@@ -1,21 +1,19 @@
-"""top through its UART pins (8N1 at a small CLKS_PER_BIT), against pfhost.device.DeviceModel."""
+"""top through its UART pins (8N1 at a small CLKS_PER_BIT), against its golden model (pfhost.link.device_model)."""
 from __future__ import annotations
-
-import os
 
 import cocotb
 import numpy as np
 
-from linkdrv import Checker, UartPins
-from pfhost import fixed as fx
-from pfhost import protocol as pr
-from pfhost.backends import settings_for
-from pfhost.device import DeviceModel, DeviceParams
-from pfhost.world import World, get_scenario
+from linkdrv import Checker, UartPins, step_report
+from pfhost.link import protocol as pr
+from pfhost.link.device_model import DeviceModel, DeviceParams
+from pfhost.loop.closed_loop import Run
+from pfhost.world.scenario import get_scenario
+from tbutil import param
 
 
 def setup_params() -> DeviceParams:
-    return DeviceParams(n=int(os.environ["PF_N"]), k=int(os.environ["PF_K"]), clks_per_bit=int(os.environ["PF_CPB"]))
+    return DeviceParams(n=param("N"), k=param("K"), clks_per_bit=param("CLKS_PER_BIT"))
 
 
 async def setup(dut) -> Checker:
@@ -36,21 +34,20 @@ async def requests_over_the_pins(dut) -> None:
     ck = await setup(dut)
     f = await ck.exchange(pr.identify(1).encode(), "identify")
     assert pr.Identity.unpack(f[0].payload).clks_per_bit == ck.model.p.clks_per_bit
-    sc = get_scenario("paper-2d").replace(n=ck.model.p.n, k=ck.model.p.k)
-    st = settings_for(sc, 2)
-    world = World(sc, 2)
+    sc = get_scenario("paper-2d").replace(n=ck.model.p.n, k=ck.model.p.k, steps=3)
+    st = sc.settings(2)
+    run = Run(sc, 2)
     await ck.exchange(pr.configure(2, st.w0, st.w1, st.noise, st.init_spread, st.seed).encode(), "configure")
-    await ck.exchange(pr.start(3, world.xq, world.yq).encode(), "start")
+    await ck.exchange(pr.start(3, *run.start).encode(), "start")
     rng = np.random.default_rng(8)
-    for t in range(3):
-        req = pr.step(10 + t, world.measure(), world.xq, world.yq, world.heading).encode()
+    for t, m in enumerate(run):
+        req = pr.step(10 + t, m.z, m.ugv_x, m.ugv_y, m.heading).encode()
         f = answer(await ck.exchange(req, f"step {t}"), pr.T.STEP)
         if t == 1:
             g = answer(await ck.exchange(req, "retried step"), pr.T.STEP)
             assert g.payload == f.payload
         await ck.exchange(bytes(rng.integers(0, 256, size=12, dtype=np.uint8)), "garbage")
-        r = pr.StepResponse.unpack(f.payload)
-        world.navigate(r.max_sector, (fx.q_to_pos(r.est_x), fx.q_to_pos(r.est_y)))
+        run.steer(step_report(f))
     await ck.exchange(pr.read(20, 1, 4, 8).encode(), "read")
     await ck.exchange(pr.Frame(0x55, 21).encode(), "unknown type")
     answer(await ck.exchange(pr.stats(22).encode(), "stats"), pr.T.STATS)

@@ -11,7 +11,7 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from rtl import ROOT, run_cocotb  # noqa: E402
 
-from pfhost.trace import read_trace  # noqa: E402
+from pfhost.loop.trace import read_trace  # noqa: E402
 
 GOLDEN = ROOT / "tests" / "golden"
 

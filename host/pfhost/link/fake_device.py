@@ -1,4 +1,4 @@
-"""A fake device on a pyserial port (loop:// or any other): pfhost.device.DeviceModel behind write().
+"""A fake device on a pyserial port (loop:// or any other): pfhost.link.device_model.DeviceModel behind write().
 
 What the host writes goes to the model; the model's answer is written back
 into the port, so the host's reads return it.  Faults for tests: drop the
@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from .device import DeviceModel
+from .device_model import DeviceModel
 
 
 class FakeDevicePort:

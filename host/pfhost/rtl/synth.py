@@ -11,7 +11,6 @@ from __future__ import annotations
 import argparse
 import re
 import subprocess
-import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -28,7 +27,7 @@ def synth(k: int, m: int, outdir: Path) -> dict[str, object]:
     outdir.mkdir(parents=True, exist_ok=True)
     ys = outdir / f"bank_K{k}.ys"
     log = outdir / f"bank_K{k}.log"
-    from .rtlsim import repo_root
+    from .runner import repo_root
     srcs = " ".join(str(repo_root() / "rtl" / f"{f}.v") for f in BANK_FILES)
     ys.write_text(f"read_verilog -defer {srcs}\nchparam -set N {n} -set K {k} pf_bank\n"
                   f"synth_xilinx -family xc7 -top pf_bank -flatten -noiopad\nstat\nwrite_json {outdir / f'bank_K{k}.json'}\n")
@@ -150,7 +149,7 @@ def write_md(rows: list[dict[str, object]], out: Path, cmd: str) -> None:
 
 
 def main() -> int:
-    from .rtlsim import repo_root
+    from .runner import repo_root
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--k", type=int, nargs="+", default=[1, 2, 4, 8, 16])
     ap.add_argument("--m", type=int, default=32)

@@ -11,9 +11,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterator
 
-from .fixed import SPEC_VERSION
-from .model import Measurement, Settings
-from .protocol import PROTOCOL_VERSION
+from ..link.protocol import PROTOCOL_VERSION
+from ..model.bank import Measurement, Settings
+from ..model.fixed import SPEC_VERSION
+from .closed_loop import Report
 
 TRACE_FORMAT = "pfhost-trace"
 TRACE_VERSION = 1
@@ -62,6 +63,15 @@ def header(scenario: str, backend: str, n: int, k: int, seed: int, settings: Set
 
 def step_line(t: int, meas: Measurement, out: dict[str, Any]) -> dict[str, Any]:
     return {"t": t, "in": {"z": meas.z, "x": meas.ugv_x, "y": meas.ugv_y, "heading": meas.heading}, "out": out}
+
+
+def report_fields(rep: Report) -> dict[str, Any]:
+    """A step's outputs as a trace line holds them: Q8.7 integers, or units from a float filter."""
+    if rep.est_q is not None:
+        est: dict[str, Any] = {"est_x": rep.est_q[0], "est_y": rep.est_q[1]}
+    else:
+        est = {"est_x_units": round(rep.est[0], 6), "est_y_units": round(rep.est[1], 6)}
+    return {**est, "max_sector": rep.max_sector, "counts": rep.counts}
 
 
 class TraceWriter:

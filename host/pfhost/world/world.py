@@ -7,75 +7,12 @@ from the filter's output; it knows nothing of how the filter is built.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
-from . import fixed as fx
-
-SECTOR_RAD = 2.0 * math.pi / fx.N_SECTORS
-
-
-@dataclass(frozen=True)
-class Scenario:
-    """Everything a closed-loop run needs besides its seed.  dims = 3: source, start and pose gain z."""
-
-    name: str
-    source: tuple[float, ...]
-    start: tuple[float, ...]
-    start_heading_deg: float
-    steps: int
-    n: int
-    k: int
-    alpha: float
-    beta: float
-    step_size: float = 0.75     # units the vehicle advances per step
-    stop_radius: float = 1.0    # the vehicle stops when its estimate is this close
-    noise_units: float = 0.5    # half-width of the process noise
-    init_units: float = 48.0    # half-width of the initial spread around the vehicle
-    localized_below: float = 2.5
-    dims: int = 2
-
-    @property
-    def n_sensors(self) -> int:
-        return fx.N_SECTORS * (2 if self.dims == 3 else 1)
-
-    def replace(self, **kw: object) -> "Scenario":
-        d = dict(self.__dict__)
-        d.update({k: v for k, v in kw.items() if v is not None})
-        return Scenario(**d)  # type: ignore[arg-type]
-
-
-SCENARIOS: dict[str, Scenario] = {
-    "paper-2d": Scenario(
-        name="paper-2d", source=(6.0, 22.0), start=(38.0, -4.0), start_heading_deg=0.0,
-        steps=250, n=256, k=8, alpha=0.8, beta=0.6,
-    ),
-    # The paper's 3D experiment (a UAV, 16 sensors: spec section 17).
-    "paper-3d": Scenario(
-        name="paper-3d", source=(40.0, 30.0, 20.0), start=(10.0, 0.0, -20.0), start_heading_deg=0.0,
-        steps=350, n=512, k=8, alpha=0.8, beta=0.4, dims=3,
-    ),
-}
-
-
-def get_scenario(name: str) -> Scenario:
-    try:
-        return SCENARIOS[name]
-    except KeyError:
-        raise ValueError(f"unknown scenario '{name}' (known: {', '.join(sorted(SCENARIOS))})") from None
-
-
-def float_sectors(dx: np.ndarray, dy: np.ndarray, heading_rad: np.ndarray,
-                  dz: np.ndarray | None = None) -> np.ndarray:
-    """The float sector geometry (spec 15, 17) of offsets from the vehicle: azimuth sector 0..7
-    counter-clockwise from the heading, plus 8 where dz >= 0 in 3D.  Shared by the world (the
-    source's true sector) and the float reference (its particles' sectors)."""
-    rel = np.mod(np.arctan2(dy, dx) - heading_rad, 2.0 * math.pi)
-    sec = np.minimum(np.floor_divide(rel, SECTOR_RAD).astype(np.int64), fx.N_SECTORS - 1)
-    if dz is not None:
-        sec = sec + np.where(dz >= 0, fx.N_SECTORS, 0)
-    return sec
+from ..model import fixed as fx
+from ..model.geometry import float_sectors
+from .scenario import Scenario
 
 
 def true_sectors(source: tuple[float, ...], pose: np.ndarray, heading_rad: np.ndarray) -> np.ndarray:
@@ -114,7 +51,7 @@ class WorldBatch:
         self.seeds = [int(v) for v in np.asarray(seeds).reshape(-1)]
         self.r = len(self.seeds)
         self.rngs = [np.random.default_rng(v) for v in self.seeds]
-        self.q = np.tile(np.array([fx.pos_to_q(c) for c in sc.start], dtype=np.int64), (self.r, 1))
+        self.q = np.tile(np.array(sc.start_q, dtype=np.int64), (self.r, 1))
         self.heading = np.full(self.r, fx.rad_to_bau(math.radians(sc.start_heading_deg)), dtype=np.int64)
         self.moving = np.ones(self.r, dtype=bool)
         self.u = np.zeros((self.r, 0, sc.n_sensors))

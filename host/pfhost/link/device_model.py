@@ -3,17 +3,19 @@
 `DeviceModel` takes the bytes a host sends and returns the bytes the device
 answers: the frame decoder's rules, the command handler, the exactly-once step
 cache, the link statistics and the filter bank (pfhost.model).  The RTL's
-rtl/top.v is checked against it response for response, and the host's link
-tests use it as a fake device.
+rtl/top.v is checked against it response for response, the host's lockstep
+check runs it beside a device (`answer`), and the link tests use it as a fake device.
 """
 from __future__ import annotations
 
 import struct
 from dataclasses import dataclass
 
-from . import fixed as fx
+from ..model import fixed as fx
+from ..model.bank import FilterBank, Measurement, Settings
+from ..model.blocks import check_shape
+from ..model.cycles import design_cycles
 from . import protocol as pr
-from .model import FilterBank, Measurement, Settings, check_shape
 
 MAX_BODY = 3 + pr.MAX_REQUEST_PAYLOAD + 2
 
@@ -60,7 +62,9 @@ class DeviceModel:
         for b in data:
             if b == pr.FLAG:
                 if self.nbytes or self.esc:
-                    out += self._end_of_frame()
+                    f = self._end_of_frame()
+                    if f is not None:
+                        out += f.encode()
                 self._clear_frame()
                 continue
             if self.esc:
@@ -84,11 +88,11 @@ class DeviceModel:
         self.nbytes = 0
         self.crc = 0xFFFF
 
-    def _end_of_frame(self) -> bytes:
+    def _end_of_frame(self) -> pr.Frame | None:
         body = bytes(self.buf)
         if self.esc or self.nbytes < 5:
             self.framing_errors = (self.framing_errors + 1) & 0xFFFFFFFF
-            return b""
+            return None
         typ, seq = body[0], body[1]
         if self.crc != 0:
             self.crc_errors = (self.crc_errors + 1) & 0xFFFFFFFF
@@ -98,15 +102,20 @@ class DeviceModel:
             return self._nack(seq, pr.E.BAD_LENGTH, typ)
         return self._command(typ, seq, body[3:-2])
 
-    def _nack(self, seq: int, code: int, typ: int) -> bytes:
+    def _nack(self, seq: int, code: int, typ: int) -> pr.Frame:
         self.nacks = (self.nacks + 1) & 0xFFFFFFFF
-        return pr.nack(seq, code, typ).encode()
+        return pr.nack(seq, code, typ)
 
-    def _ok(self, typ: int, seq: int, payload: bytes = b"") -> bytes:
-        return pr.Frame(typ | pr.RESPONSE, seq, payload).encode()
+    def _ok(self, typ: int, seq: int, payload: bytes = b"") -> pr.Frame:
+        return pr.Frame(typ | pr.RESPONSE, seq, payload)
 
     # ----------------------------------------------------------- commands --
-    def _command(self, typ: int, seq: int, p: bytes) -> bytes:
+    def answer(self, req: pr.Frame) -> pr.Frame:
+        """The response to a request that arrived intact: what `feed` answers for its bytes."""
+        self.frames_good = (self.frames_good + 1) & 0xFFFFFFFF
+        return self._command(req.type, req.seq, req.payload)
+
+    def _command(self, typ: int, seq: int, p: bytes) -> pr.Frame:
         if typ not in pr.REQUEST_LEN:
             return self._nack(seq, pr.E.UNKNOWN_TYPE, typ)
         if len(p) != pr.REQUEST_LEN[pr.T(typ)]:
@@ -138,7 +147,7 @@ class DeviceModel:
             o = self.bank.step(Measurement(z, x, y, hd & fx.ANGLE_MASK))
             self.steps_run += 1
             payload = pr.StepResponse(o.est_x, o.est_y, o.max_sector, [int(c) for c in o.counts],
-                                      3 * self.m + 27, pr.STATUS_INIT if init else 0).pack()
+                                      design_cycles(self.m), pr.STATUS_INIT if init else 0).pack()
             self.cache.append((seq, payload))
             if len(self.cache) > self.p.window:
                 self.cache.pop(0)

@@ -8,15 +8,17 @@ from __future__ import annotations
 import time
 from typing import TYPE_CHECKING, Any
 
-from . import fixed as fx
-from .backends import ModelBackend
-from .model import FilterBank, Measurement
-from .reference import FloatSIR
-from .run import run_closed_loop
-from .world import Scenario
+from ..loop.backends import ModelBackend, ReferenceBackend
+from ..loop.batch import run_batch
+from ..loop.closed_loop import run_closed_loop
+from ..model import fixed as fx
+from ..model.bank import FilterBank, Measurement
+from ..model.cycles import paper_cycles
+from ..model.reference import FloatSIR
+from ..world.scenario import Scenario
 
 if TYPE_CHECKING:
-    from .link import Link
+    from ..link.host import Link
 
 
 def _stream(sc: Scenario, seed: int) -> list[Measurement]:
@@ -28,8 +30,7 @@ def _stream(sc: Scenario, seed: int) -> list[Measurement]:
 def _time_bank(sc: Scenario, seed: int, stream: list[Measurement], repeat: int) -> float:
     best = float("inf")
     for _ in range(repeat):
-        be = ModelBackend(sc, seed)
-        bank: FilterBank = be.bank
+        bank = FilterBank(sc.n, sc.k, sc.settings(seed))
         bank.start(stream[0].ugv_x, stream[0].ugv_y)
         t0 = time.perf_counter()
         for m in stream:
@@ -65,29 +66,29 @@ def bench_model(sc: Scenario, ns: list[int], k: int, seed: int = 1, repeat: int 
 
 
 def bench_cycles(n: int, k: int, iterations: int = 20, seed: int = 1) -> dict[str, Any]:
-    """Run the bank in Icarus (closed-loop paper-2d, bit-exact against the model) and report its cycles."""
+    """Run the bank in the simulator (closed-loop paper-2d, bit-exact against the model) and report its cycles."""
     import json
     import os
     import tempfile
 
-    from .rtlsim import SimError, run_cocotb
+    from ..rtl.runner import SimError, build_dir, run_cocotb
 
     m = n // k
+    tag = f"bench_cycles_N{n}_K{k}"
     with tempfile.TemporaryDirectory() as td:
         out = os.path.join(td, "result.json")
         t0 = time.perf_counter()
-        total, failed = run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k}, tag=f"bench_cycles_N{n}_K{k}",
-                                   extra_env={"PF_N": str(n), "PF_K": str(k), "PF_STEPS": str(iterations),
-                                              "PF_SEED": str(seed), "PF_RESULT": out}, quiet=True)
+        total, failed = run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k}, tag=tag, quiet=True,
+                                   extra_env={"PF_STEPS": str(iterations), "PF_SEED": str(seed), "PF_RESULT": out})
         wall = time.perf_counter() - t0
         if failed:
             raise SimError(f"the bank diverged from the golden model or broke its cycle budget (N={n}, K={k}); "
-                           f"see build/sim/bench_cycles_N{n}_K{k}/sim.log")
+                           f"see {build_dir(tag) / 'sim.log'}")
         with open(out) as f:
             r = json.load(f)
     cyc = r["cycles"]
     return {"bench": "cycles", "n": n, "k": k, "m": m, "iterations": len(cyc),
-            "cycles_per_iteration": max(cyc), "cycles_min": min(cyc), "paper_cycles": 4 * m + 50,
+            "cycles_per_iteration": max(cyc), "cycles_min": min(cyc), "paper_cycles": paper_cycles(m),
             "us_at_100mhz": round(max(cyc) / 100.0, 2), "sim_wall_s": round(wall, 1)}
 
 
@@ -98,7 +99,10 @@ def _sim_ns(status: str | None, bytes_in: int) -> int | None:
 
     if not status:
         return None
-    for _ in range(400):
+    if not os.path.exists(status):
+        raise RuntimeError(f"the sim-server's status file {status} does not exist: pass the file given to --status")
+    deadline = time.monotonic() + 120.0      # a ceiling for a busy machine, not the expected wait
+    while time.monotonic() < deadline:
         try:
             with open(status) as f:
                 d = json.load(f)
@@ -107,19 +111,17 @@ def _sim_ns(status: str | None, bytes_in: int) -> int | None:
         except (OSError, ValueError):
             pass
         time.sleep(0.01)
-    if not os.path.exists(status):
-        raise RuntimeError(f"the sim-server's status file {status} does not exist: pass the file given to --status")
     raise RuntimeError(f"the status file {status} did not catch up with the bytes received")
 
 
 def bench_link(link: Link, sc: Scenario, seed: int, steps: int, window: int,
                status: str | None = None) -> dict[str, Any]:
     """Steps per second over a link, one request at a time and with `window` in flight."""
-    from . import protocol as pr
+    from ..link import protocol as pr
 
     ident = link.expect(sc.n, sc.k)
     stream = _stream(sc.replace(steps=steps), seed)
-    st = ModelBackend(sc, seed).settings
+    st = sc.settings(seed)
     req_bytes = len(pr.step(0, 0x7E, -1, -1, 0xFFF).encode())
     resp_bytes = len(pr.Frame(0x84, 0, bytes(24)).encode())
     frame = max(req_bytes, resp_bytes)
@@ -158,8 +160,6 @@ def bench_montecarlo(sc: Scenario, ns: list[int], runs: int = 100, steps: int = 
     """
     import numpy as np
 
-    from .backends import ReferenceBackend
-    from .montecarlo import run_batch
     rows = []
     for n in ns:
         s = sc.replace(n=n, steps=steps)

@@ -1,14 +1,27 @@
-"""Plots of a run, drawn the way the paper's 2D figure is: the UGV's path, the source, the estimates."""
+"""Plots: a run drawn the way the paper's figures are (the vehicle's path, the source, the estimates),
+and the helpers every sweep's figure uses."""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from .run import RunResult  # noqa: E402
+from ..loop.closed_loop import RunResult  # noqa: E402
+
+
+def pyplot() -> Any:
+    """matplotlib.pyplot on the file-only Agg backend."""
+    return plt
+
+
+def save(fig: Any, path: Path) -> None:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def plot_run(res: RunResult, path: str | Path) -> None:
@@ -34,9 +47,7 @@ def plot_run(res: RunResult, path: str | Path) -> None:
     ax.legend(loc="best", fontsize=8)
     ax.set_title(f"{sc.name}, backend {res.backend}, N={sc.n}, K={sc.k}, seed {res.seed}")
     _error_panel(ax2, res)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, Path(path))
 
 
 def _error_panel(ax2, res: RunResult) -> None:  # type: ignore[no-untyped-def]
@@ -72,6 +83,4 @@ def plot_run_3d(res: RunResult, path: str | Path) -> None:
     ax.legend(loc="upper left", fontsize=7)
     ax.set_title(f"{sc.name}, backend {res.backend}, N={sc.n}, K={sc.k}, seed {res.seed}", fontsize=9)
     _error_panel(fig.add_subplot(1, 2, 2), res)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, Path(path))

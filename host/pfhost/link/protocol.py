@@ -7,6 +7,7 @@ and bytes back into frames.
 """
 from __future__ import annotations
 
+import binascii
 import struct
 from dataclasses import dataclass, field
 from enum import IntEnum
@@ -56,12 +57,9 @@ STATUS_INIT = 0x01            # STEP response status: this was the initialisatio
 
 
 def crc16(data: bytes, crc: int = 0xFFFF) -> int:
-    """CRC-16/CCITT-FALSE: polynomial 0x1021, initial 0xFFFF, no reflection, no final XOR."""
-    for b in data:
-        crc ^= b << 8
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x1021) & 0xFFFF if crc & 0x8000 else (crc << 1) & 0xFFFF
-    return crc
+    """CRC-16/CCITT-FALSE: polynomial 0x1021, initial 0xFFFF, no reflection, no final XOR
+    (the standard library's CRC-CCITT, binascii.crc_hqx, started at 0xFFFF)."""
+    return binascii.crc_hqx(data, crc)
 
 
 def stuff(body: bytes) -> bytes:

@@ -12,11 +12,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import fixed as fx
-from .backends import settings_for
-from .model import BankBatch, check_shape
-from .reference import FloatBatch
-from .world import Scenario, WorldBatch
+from ..model import fixed as fx
+from ..model.bank import BankBatch
+from ..model.blocks import check_shape
+from ..model.reference import FloatBatch
+from ..world.scenario import Scenario
+from .closed_loop import ClosedLoop
 
 FILTERS = ("standard", "modified", "fixed")
 FILTER_LABELS = {
@@ -58,33 +59,24 @@ def run_batch(kind: str, sc: Scenario, seeds: np.ndarray | list[int],
     (the bit-exact bank, K = fixed_k(sc.n, sc.k)).  If `record` is a list,
     each step's estimates [R, D] (units) and poses are appended to it.
     """
-    seeds = np.asarray(seeds, dtype=np.int64).reshape(-1)
-    r = len(seeds)
-    world = WorldBatch(sc, seeds)
+    loop = ClosedLoop(sc, np.asarray(seeds, dtype=np.int64).reshape(-1))
     if kind == "fixed":
         k = fixed_k(sc.n, sc.k)
-        bank = BankBatch(sc.n, k, settings_for(sc, int(seeds[0])), seeds, dims=sc.dims)
-        bank.start(world.q)
+        bank = BankBatch(sc.n, k, sc.settings(int(loop.seeds[0])), loop.seeds, dims=sc.dims)
+        bank.start(loop.start)
     elif kind in ("standard", "modified"):
         k = 1 if kind == "standard" else sc.k
-        flt = FloatBatch(sc.n, k, sc.alpha, sc.beta, sc.noise_units, sc.init_units, seeds, dims=sc.dims)
-        flt.start(world.pose)
+        flt = FloatBatch(sc.n, k, sc.alpha, sc.beta, sc.noise_units, sc.init_units, loop.seeds, dims=sc.dims)
+        flt.start(fx.q_to_pos(loop.start))
     else:
         raise ValueError(f"unknown filter '{kind}' (known: {', '.join(FILTERS)})")
-    first = np.zeros(r, dtype=np.int64)
-    total = np.zeros(r)
-    err = np.full(r, np.inf)
-    for t in range(sc.steps):
-        z = world.measure()
+    for m in loop:
         if kind == "fixed":
-            o = bank.step(z, world.q, world.heading)
+            o = bank.step(m.z, m.pose_q, m.heading)
             est, ms = o.est / fx.POS_ONE, o.max_sector
         else:
-            est, ms, _ = flt.step(z, world.pose, fx.bau_to_rad(world.heading))
+            est, ms, _ = flt.step(m.z, m.pose, m.heading_rad)
         if record is not None:
-            record.append(np.stack([est, world.pose]))
-        err = world.error(est)
-        total += err
-        first = np.where((first == 0) & (err < sc.localized_below), t + 1, first)
-        world.navigate(ms, est)
-    return BatchResult(seeds, err, first, total / max(1, sc.steps), k)
+            record.append(np.stack([est, m.pose]))
+        loop.steer(est, ms)
+    return BatchResult(loop.seeds, loop.error, loop.first, loop.mean_error, k)

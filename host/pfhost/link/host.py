@@ -14,7 +14,7 @@ import errno
 import time
 from collections import deque
 from dataclasses import dataclass
-from typing import Any, Iterable
+from typing import Any, Callable, Iterable
 
 from . import protocol as pr
 
@@ -73,6 +73,8 @@ class Link:
         self.seq = 0
         self.counters = LinkCounters()
         self.identity: pr.Identity | None = None
+        # Called with (request, response) for every answered request of call(): the lockstep check's tap.
+        self.tap: Callable[[pr.Frame, pr.Frame], None] | None = None
 
     # ---------------------------------------------------------------- bytes
     def close(self) -> None:
@@ -87,15 +89,27 @@ class Link:
     def __exit__(self, *exc: object) -> None:
         self.close()
 
+    def _gone(self, e: Exception) -> LinkError:
+        return LinkError(f"the connection to {self.url} broke ({e}): the device was unplugged, "
+                         f"or the sim-server stopped (see its log)")
+
     def _write(self, data: bytes) -> None:
-        self.ser.write(data)
+        import serial
+        try:
+            self.ser.write(data)
+        except (serial.SerialException, OSError) as e:
+            raise self._gone(e) from None
         self.counters.bytes_out += len(data)
 
     def _read_frames(self, deadline: float) -> bool:
         """Read what arrives until a frame is decoded or the deadline passes; True if any frame came."""
+        import serial
         while time.monotonic() < deadline:
-            n = max(1, getattr(self.ser, "in_waiting", 0) or 1)
-            data = self.ser.read(n)
+            try:
+                n = max(1, getattr(self.ser, "in_waiting", 0) or 1)
+                data = self.ser.read(n)
+            except (serial.SerialException, OSError) as e:
+                raise self._gone(e) from None
             if data:
                 self.counters.bytes_in += len(data)
                 frames = self.dec.feed(data)
@@ -196,8 +210,15 @@ class Link:
             raise LinkError(f"the device refused {what}: {name}")
         return resp
 
+    def call(self, req: pr.Frame, what: str) -> pr.Frame:
+        """Send a request, show the exchange to the tap, and return the response; a NACK is a LinkError."""
+        resp = self.request(req)
+        if self.tap is not None:
+            self.tap(req, resp)
+        return self.check(resp, what)
+
     def identify(self) -> pr.Identity:
-        r = self.check(self.request(pr.identify(self.next_seq())), "IDENTIFY")
+        r = self.call(pr.identify(self.next_seq()), "IDENTIFY")
         if len(r.payload) < pr.IDENTIFY_RESPONSE_LEN:
             raise LinkError(f"the device at {self.url} answered IDENTIFY with {len(r.payload)} bytes: "
                             f"not this project's design, or another protocol version")
@@ -216,21 +237,19 @@ class Link:
         return ident
 
     def configure(self, w0: int, w1: int, noise: int, init_spread: int, seed: int) -> None:
-        self.check(self.request(pr.configure(self.next_seq(), w0, w1, noise, init_spread, seed)), "CONFIGURE")
+        self.call(pr.configure(self.next_seq(), w0, w1, noise, init_spread, seed), "CONFIGURE")
 
     def start(self, x: int, y: int) -> None:
-        self.check(self.request(pr.start(self.next_seq(), x, y)), "START")
+        self.call(pr.start(self.next_seq(), x, y), "START")
 
     def step(self, z: int, x: int, y: int, heading: int) -> pr.StepResponse:
-        r = self.check(self.request(pr.step(self.next_seq(), z, x, y, heading)), "STEP")
-        return pr.StepResponse.unpack(r.payload)
+        return pr.StepResponse.unpack(self.call(pr.step(self.next_seq(), z, x, y, heading), "STEP").payload)
 
     def read(self, k: int, addr: int, count: int) -> pr.Particles:
-        r = self.check(self.request(pr.read(self.next_seq(), k, addr, count)), "READ")
-        return pr.Particles.unpack(r.payload)
+        return pr.Particles.unpack(self.call(pr.read(self.next_seq(), k, addr, count), "READ").payload)
 
     def stats(self) -> pr.Stats:
-        return pr.Stats.unpack(self.check(self.request(pr.stats(self.next_seq())), "STATS").payload)
+        return pr.Stats.unpack(self.call(pr.stats(self.next_seq()), "STATS").payload)
 
     def reset(self) -> None:
-        self.check(self.request(pr.reset(self.next_seq())), "RESET")
+        self.call(pr.reset(self.next_seq()), "RESET")

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import fixed as fx
-from .world import float_sectors
+from .geometry import float_sectors
 
 RNG_TAG = 0x5F
 

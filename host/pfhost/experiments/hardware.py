@@ -1,0 +1,144 @@
+"""The hardware sweeps: the RTL's cycle counter against K (`time-vs-k`), yosys's resources against K (`luts-vs-k`)."""
+from __future__ import annotations
+
+import shutil
+import time
+from pathlib import Path
+from typing import Any
+
+from ..model.blocks import ParamError, check_shape
+from ..model.cycles import design_cycles, paper_cycles
+from ..rtl.synth import PAPER, synth
+from .bench import bench_cycles
+from .plots import pyplot, save
+from .runner import Row, SweepError, Unit
+
+def cycles_work(u: Unit) -> dict[str, Any]:
+    """One unit: one shape of the bank built and run in the simulator, its cycle counter read."""
+    t0 = time.perf_counter()
+    r = bench_cycles(u["n"], u["k"], iterations=u["iterations"])
+    return {**r, "wall_s": round(time.perf_counter() - t0, 1)}
+
+
+class TimeVsK:
+    """Execution time per iteration against K, from the RTL's cycle counter in Icarus, at 100 MHz."""
+
+    name = "time-vs-k"
+    title = "Execution time per SIR iteration against the number of sub-filters"
+    work = staticmethod(cycles_work)
+
+    def config(self, a: Any) -> dict[str, Any]:
+        q = a.quick
+        return {"sweep": self.name, "ns": a.ns or ([256] if q else [256, 512, 1024, 2048]),
+                "ks": a.ks or ([4, 8] if q else [1, 2, 4, 8, 16, 32, 64]),
+                "iterations": a.steps or 3, "clock_mhz": 100.0}
+
+    def units(self, c: dict[str, Any], out: Path) -> list[Unit]:
+        out = []
+        for n in c["ns"]:
+            for k in c["ks"]:
+                try:
+                    check_shape(n, k)
+                except ParamError:
+                    continue
+                out.append({"key": f"N{n}_K{k}", "n": n, "k": k,
+                            "iterations": c["iterations"], "cost": k * (design_cycles(n // k) + 60)})
+        if not out:
+            raise SweepError("no (N, K) of the sweep is a shape the RTL accepts (8 <= N/K <= 256)")
+        return out
+
+    def summarize(self, c: dict[str, Any], units: list[Unit], res: dict[str, Any]) -> list[Row]:
+        rows = []
+        for u in units:
+            r = res[u["key"]]
+            cyc = int(r["cycles_per_iteration"])
+            paper = paper_cycles(u["n"] // u["k"])
+            rows.append({"n": u["n"], "k": u["k"], "m": u["n"] // u["k"], "cycles": cyc,
+                         "us": round(cyc / c["clock_mhz"], 3), "paper_cycles": paper,
+                         "paper_us": round(paper / c["clock_mhz"], 3), "ratio_to_paper": round(cyc / paper, 3),
+                         "sample_rate_khz": round(c["clock_mhz"] * 1e3 / cyc, 1), "sim_wall_s": r["wall_s"]})
+        return rows
+
+    def plot(self, c: dict[str, Any], rows: list[Row], path: Path) -> None:
+        plt = pyplot()
+        fig, ax = plt.subplots(figsize=(8, 5))
+        for n in c["ns"]:
+            rs = sorted((r for r in rows if r["n"] == n), key=lambda r: r["k"])
+            if not rs:
+                continue
+            ks = [r["k"] for r in rs]
+            line = ax.plot(ks, [r["us"] for r in rs], "o-", label=f"N = {n}, RTL (Icarus cycle counter)")
+            ax.plot(ks, [r["paper_us"] for r in rs], "--", color=line[0].get_color(), lw=1,
+                    label=f"N = {n}, paper (4N/K + 50) cycles")
+        ax.set_xscale("log", base=2)
+        ax.set_yscale("log")
+        ax.set_xticks(c["ks"], [str(k) for k in c["ks"]])
+        ax.set_xlabel("sub-filters K")
+        ax.set_ylabel(f"time per iteration at {c['clock_mhz']:g} MHz (us)")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7, ncol=2)
+        ax.set_title(self.title, fontsize=10)
+        save(fig, path)
+
+
+def synth_work(u: Unit) -> dict[str, Any]:
+    """One unit: yosys on the bank at one K."""
+    return synth(u["k"], u["m"], Path(u["dir"]))
+
+
+class LutsVsK:
+    """LUTs (and flip-flops) against K from yosys synth_xilinx, beside the paper's resource table."""
+
+    name = "luts-vs-k"
+    title = "Resources against the number of sub-filters (M = 32)"
+    work = staticmethod(synth_work)
+
+    def config(self, a: Any) -> dict[str, Any]:
+        q = a.quick
+        c = {"sweep": self.name, "ks": a.ks or ([1, 2] if q else [1, 2, 4, 8, 16, 32, 64]), "m": a.m or 32}
+        for k in c["ks"]:
+            try:
+                check_shape(k * c["m"], k)
+            except ParamError as e:
+                raise SweepError(f"luts-vs-k cannot synthesize K={k} with M={c['m']}: {e}") from None
+        return c
+
+    def units(self, c: dict[str, Any], out: Path) -> list[Unit]:
+        if shutil.which("yosys") is None:
+            raise SweepError("yosys is not installed: run `make tools-yosys` (or apt-get install yosys)")
+        return [{"key": f"K{k}", "k": k, "m": c["m"], "dir": str((out / "synth").resolve()),
+                 "cost": k * k + 4} for k in c["ks"]]
+
+    def summarize(self, c: dict[str, Any], units: list[Unit], res: dict[str, Any]) -> list[Row]:
+        rows = []
+        for u in units:
+            r = res[u["key"]]
+            pl, _, pff, pb = PAPER.get(u["k"], (None, None, None, None))
+            rows.append({"k": u["k"], "m": c["m"], "n": u["k"] * c["m"], "luts": r["luts"], "inv": r["inv"],
+                         "luts_with_inv": r["luts"] + r["inv"], "ffs": r["ffs"],
+                         "bram18": r["ramb18"] + 2 * r["ramb36"], "dsp": r["dsp"],
+                         "paper_luts": pl, "paper_ffs": pff, "paper_bram18": pb,
+                         "luts_to_paper": round(r["luts"] / pl, 3) if pl else None,
+                         "yosys_s": r["wall_s"]})
+        return rows
+
+    def plot(self, c: dict[str, Any], rows: list[Row], path: Path) -> None:
+        plt = pyplot()
+        fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 5))
+        ks = [r["k"] for r in rows]
+        pk = sorted(PAPER)
+        ax.plot(ks, [r["luts"] for r in rows], "o-", label="this RTL, yosys LUT1-6")
+        ax.plot(ks, [r["luts_with_inv"] for r in rows], "^:", label="this RTL, LUT1-6 + INV cells")
+        ax.plot(pk, [PAPER[k][0] for k in pk], "s--", color="k", label="paper, Vivado slice LUTs")
+        ax2.plot(ks, [r["ffs"] for r in rows], "o-", label="this RTL, yosys flip-flops")
+        ax2.plot(pk, [PAPER[k][2] for k in pk], "s--", color="k", label="paper, slice registers")
+        for a_, what in ((ax, "LUTs"), (ax2, "flip-flops")):
+            a_.set_xscale("log", base=2)
+            a_.set_xticks(pk, [str(k) for k in pk])
+            a_.set_yscale("log")
+            a_.set_xlabel("sub-filters K (M = 32 particles each)")
+            a_.set_ylabel(what)
+            a_.grid(alpha=0.3, which="both")
+            a_.legend(fontsize=8)
+        fig.suptitle(self.title + " (yosys 0.23 synth_xilinx estimates, not Vivado's)", fontsize=10)
+        save(fig, path)

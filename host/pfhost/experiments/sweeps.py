@@ -1,0 +1,8 @@
+"""Every `pfhost sweep` by its name: the paper's figures, from this project's own model, RTL and synthesis."""
+from __future__ import annotations
+
+from .accuracy import ErrorVsN, StepsVsNoise
+from .hardware import LutsVsK, TimeVsK
+from .runner import Sweep
+
+SWEEPS: dict[str, Sweep] = {s.name: s for s in (ErrorVsN(), StepsVsNoise(), TimeVsK(), LutsVsK())}

@@ -1,0 +1,117 @@
+"""Filters of one run behind one interface: the golden model, the float reference, a device over the link.
+
+A backend takes the run's start pose, then one `Measurement` per step, and
+answers each with a `Report`; `figures()` gives what it measured besides
+(cycles, link counters, simulation speed) under the same keys for every
+backend.  The RTL in a simulator is a device behind a socket
+(pfhost.rtl.backend), so it is a backend like the others.
+"""
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any, Sequence
+
+import numpy as np
+
+from ..model import fixed as fx
+from ..model.bank import BankBatch, Measurement
+from ..model.cycles import design_cycles
+from ..model.reference import FloatBatch
+from ..world.scenario import Scenario
+from .closed_loop import Measurements, Report
+
+if TYPE_CHECKING:
+    from ..link.host import Link
+
+# The figures every backend reports, and so every run's summary and JSON line holds (None where a
+# backend has no such figure).
+FIGURE_KEYS = ("cycles_per_iteration", "port", "requests", "retries", "timeouts", "checked_responses",
+               "simulator", "sim_cycles", "sim_wall_s", "sim_cycles_per_wall_s", "waves")
+
+
+def no_figures() -> dict[str, Any]:
+    return dict.fromkeys(FIGURE_KEYS)
+
+
+def _batch_of_one(meas: Measurement, dims: int) -> Measurements:
+    pose = [meas.ugv_x, meas.ugv_y] + ([meas.ugv_z] if dims == 3 else [])
+    return Measurements(np.array([meas.z]), np.array([pose], dtype=np.int64), np.array([meas.heading]))
+
+
+class ModelBackend:
+    """The bit-exact fixed-point golden model: a `BankBatch` of one run (2D, or 3D of spec 17)."""
+
+    name = "model"
+
+    def __init__(self, sc: Scenario, seed: int) -> None:
+        self.sc = sc
+        self.bank = BankBatch(sc.n, sc.k, sc.settings(seed), dims=sc.dims)
+
+    def start(self, pose_q: Sequence[int]) -> None:
+        self.bank.start(np.array([pose_q], dtype=np.int64))
+
+    def step(self, meas: Measurement) -> Report:
+        m = _batch_of_one(meas, self.sc.dims)
+        o = self.bank.step(m.z, m.pose_q, m.heading)
+        return Report.from_q(o.est[0], int(o.max_sector[0]), o.counts[0], design_cycles(self.sc.m))
+
+    def figures(self) -> dict[str, Any]:
+        return {**no_figures(), "cycles_per_iteration": design_cycles(self.sc.m)}
+
+    def close(self) -> None:
+        pass
+
+
+class ReferenceBackend:
+    """The float modified SIR (K > 1) or standard SIR (K = 1) of pfhost.model.reference, a batch of one."""
+
+    name = "reference"
+
+    def __init__(self, sc: Scenario, seed: int, k: int | None = None) -> None:
+        self.sc = sc
+        self.f = FloatBatch(sc.n, sc.k if k is None else k, sc.alpha, sc.beta, sc.noise_units, sc.init_units,
+                            [seed], dims=sc.dims)
+
+    def start(self, pose_q: Sequence[int]) -> None:
+        self.f.start(fx.q_to_pos(np.array([pose_q])))
+
+    def step(self, meas: Measurement) -> Report:
+        m = _batch_of_one(meas, self.sc.dims)
+        est, ms, counts = self.f.step(m.z, m.pose, m.heading_rad)
+        return Report(tuple(float(v) for v in est[0]), int(ms[0]), [int(c) for c in counts[0]])
+
+    def figures(self) -> dict[str, Any]:
+        return no_figures()
+
+    def close(self) -> None:
+        pass
+
+
+class DeviceBackend:
+    """A device (a board, or the RTL behind a sim-server) over the link: the host runs the world,
+    the device the filter."""
+
+    name = "device"
+
+    def __init__(self, sc: Scenario, seed: int, link: Link) -> None:
+        self.sc = sc
+        self.settings = sc.settings(seed)
+        self.link = link
+        self.cycles = 0
+
+    def start(self, pose_q: Sequence[int]) -> None:
+        s = self.settings
+        self.link.configure(s.w0, s.w1, s.noise, s.init_spread, s.seed)
+        self.link.start(pose_q[0], pose_q[1])
+
+    def step(self, meas: Measurement) -> Report:
+        r = self.link.step(meas.z, meas.ugv_x, meas.ugv_y, meas.heading)
+        self.cycles = max(self.cycles, r.cycles)
+        return Report.from_q((r.est_x, r.est_y), r.max_sector, r.counts, r.cycles)
+
+    def figures(self) -> dict[str, Any]:
+        c = self.link.counters
+        return {**no_figures(), "cycles_per_iteration": self.cycles, "port": self.link.url,
+                "requests": c.requests, "retries": c.retries, "timeouts": c.timeouts}
+
+    def close(self) -> None:
+        self.link.close()

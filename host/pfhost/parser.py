@@ -1,0 +1,149 @@
+"""The arguments of every `pfhost` command (pfhost.cli runs them)."""
+from __future__ import annotations
+
+import argparse
+
+from .loop.batch import FILTERS
+from .world.scenario import SCENARIOS
+
+BACKENDS = ("model", "reference", "rtl")
+
+
+def add_link_args(p: argparse.ArgumentParser, required: bool) -> None:
+    p.add_argument("--port", required=required, metavar="URL",
+                   help="the device: a serial port (/dev/ttyUSB1) or any pyserial URL (socket://127.0.0.1:PORT)")
+    p.add_argument("--baud", type=int, default=115200)
+    p.add_argument("--timeout", type=float, help="seconds to wait for an answer (default 1, 20 for socket://)")
+    p.add_argument("--retries", type=int, default=3)
+
+
+def add_scenario_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--scenario", default="paper-2d", help=f"one of: {', '.join(sorted(SCENARIOS))}")
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--steps", type=int, help="time-steps (default: the scenario's)")
+    p.add_argument("--n", type=int, help="particles N, a power of two")
+    p.add_argument("--k", type=int, help="sub-filters K, a power of two dividing N")
+    p.add_argument("--alpha", type=float)
+    p.add_argument("--beta", type=float)
+
+
+def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    from .experiments.sweeps import SWEEPS
+    sw = sub.add_parser("sweep", help="the paper's figures: Monte Carlo sweeps, RTL cycle counts, synthesis",
+                        description="Run (or resume) a sweep; numbers go to CSV and JSON, the figure to PNG, "
+                                    "all in --out (default build/sweep/NAME). Interrupt with Ctrl-C and run "
+                                    "the same command again to resume.")
+    sw.add_argument("sweep", choices=sorted(SWEEPS), help="which figure")
+    sw.add_argument("--quick", action="store_true", help="a small size that runs in under a minute (tests)")
+    sw.add_argument("--runs", type=int, help="Monte Carlo runs per point (default 1000 / 500)")
+    sw.add_argument("--steps", type=int, help="time-steps per run (time-vs-k: RTL iterations per shape)")
+    sw.add_argument("--ns", type=int, nargs="+", help="values of N")
+    sw.add_argument("--ks", type=int, nargs="+", help="values of K (time-vs-k, luts-vs-k)")
+    sw.add_argument("--alphas", type=float, nargs="+", help="steps-vs-noise: alpha values")
+    sw.add_argument("--betas", type=float, nargs="+", help="steps-vs-noise: beta values")
+    sw.add_argument("--filters", nargs="+", choices=FILTERS,
+                    help="error-vs-n: filters to compare; steps-vs-noise: the filter (default fixed)")
+    sw.add_argument("--k", type=int, help="sub-filters of the modified and fixed filters (default 8)")
+    sw.add_argument("--n", type=int, help="steps-vs-noise: particles (default 256)")
+    sw.add_argument("--m", type=int, help="luts-vs-k: particles per sub-filter (default 32)")
+    sw.add_argument("--scenario", choices=sorted(SCENARIOS), help="world of the Monte Carlo sweeps (paper-2d)")
+    sw.add_argument("--alpha", type=float, help="error-vs-n: alpha (default the scenario's)")
+    sw.add_argument("--beta", type=float, help="error-vs-n: beta (default the scenario's)")
+    sw.add_argument("--seed0", type=int, default=1, help="seed of the first run; run i has seed0 + i")
+    sw.add_argument("--runs-per-unit", type=int, help="runs per unit of work, the grain of resuming "
+                    "(default: about 2^17 particles' worth, 16..250)")
+    sw.add_argument("--jobs", type=int, help="worker processes (default: every core)")
+    sw.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                    help="run the units on the workers of this Dask scheduler instead of local processes")
+    sw.add_argument("--out", help="results folder (default build/sweep/NAME[-quick])")
+    sw.add_argument("--fresh", action="store_true", help="discard results on disk instead of resuming")
+    sw.add_argument("--json", action="store_true", help="print the summary as one JSON line at the end")
+    sw.add_argument("--quiet", action="store_true", help="no progress bar")
+    sw.set_defaults(command="sweep")
+
+
+def _bench_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    b = sub.add_parser("bench", help="benchmarks")
+    bsub = b.add_subparsers(dest="what", required=True)
+    bm = bsub.add_parser("model", help="model time per iteration beside a plain numpy SIR")
+    bm.add_argument("--n", type=int, action="append", help="N to time (repeatable; default 256 and 1024)")
+    bm.add_argument("--k", type=int, default=8)
+    bm.add_argument("--repeat", type=int, default=3, help="runs per figure; the best is kept")
+    bm.add_argument("--json", action="store_true")
+    bm.set_defaults(command="bench model")
+    bl = bsub.add_parser("link", help="steps per second over a link, with and without a request window")
+    add_scenario_args(bl)
+    add_link_args(bl, required=True)
+    bl.add_argument("--window", type=int, default=4, help="requests in flight (at most the device's W)")
+    bl.add_argument("--sim-status", metavar="FILE", help="the sim-server's --status file: measure in simulated time")
+    bl.add_argument("--json", action="store_true")
+    bl.set_defaults(command="bench link")
+    bmc = bsub.add_parser("montecarlo", help="the sweeps' batched closed loop beside runs one at a time")
+    bmc.add_argument("--n", type=int, nargs="+", default=[256, 1024])
+    bmc.add_argument("--k", type=int, default=8)
+    bmc.add_argument("--runs", type=int, default=100, help="runs advanced together")
+    bmc.add_argument("--steps", type=int, default=50)
+    bmc.add_argument("--json", action="store_true")
+    bmc.set_defaults(command="bench montecarlo")
+    bc = bsub.add_parser("cycles", help="the RTL bank's clock cycles per iteration, from the simulator")
+    bc.add_argument("--n", type=int, default=256)
+    bc.add_argument("--k", type=int, default=8)
+    bc.add_argument("--iterations", type=int, default=20)
+    bc.add_argument("--seed", type=int, default=1)
+    bc.add_argument("--json", action="store_true")
+    bc.set_defaults(command="bench cycles")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="pfhost", description="Particle-filter source-localization bench: "
+                                "golden model, float reference, world, the RTL in a simulator and the board.")
+    sub = p.add_subparsers(dest="cmd", required=True)
+
+    r = sub.add_parser("run", help="run a scenario closed-loop on a backend")
+    r.add_argument("--backend", choices=BACKENDS, default="model",
+                   help="model: the bit-exact fixed-point golden model; reference: the float SIR; "
+                        "rtl: rtl/top.v in a simulator over its UART pins, checked against the model")
+    add_scenario_args(r)
+    r.add_argument("--plot", metavar="FILE.png", help="draw the run (the vehicle's path, the source, the estimates)")
+    r.add_argument("--trace", metavar="FILE", help="write every step's inputs and outputs (docs/trace-format.md)")
+    r.add_argument("--json", action="store_true", help="end standard output with one JSON summary line")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.add_argument("--waves", action="store_true", help="rtl backend: also write an FST waveform file")
+    add_link_args(r, required=False)
+    r.set_defaults(command="run")
+
+    c = sub.add_parser("compare", help="run a device beside the golden model and report the first divergence")
+    add_scenario_args(c)
+    add_link_args(c, required=True)
+    c.add_argument("--deep", action="store_true", help="also compare the particle memory (READ)")
+    c.add_argument("--deep-every", type=int, default=10, metavar="S", help="with --deep: every S steps")
+    c.add_argument("--json", action="store_true")
+    c.add_argument("--quiet", action="store_true")
+    c.set_defaults(command="compare")
+
+    i = sub.add_parser("info", help="the device's identify response and link statistics")
+    add_link_args(i, required=True)
+    i.add_argument("--json", action="store_true")
+    i.set_defaults(command="info")
+
+    ss = sub.add_parser("sim-server", help="rtl/top.v in a simulator behind a TCP socket (one client)")
+    ss.add_argument("--port", type=int, default=0, help="TCP port (default: any free one, announced)")
+    ss.add_argument("--host", default="127.0.0.1")
+    ss.add_argument("--allow-remote", action="store_true")
+    ss.add_argument("--n", type=int, default=256)
+    ss.add_argument("--k", type=int, default=8)
+    ss.add_argument("--status", metavar="FILE", help="keep the simulated time in this JSON file")
+    ss.add_argument("--accept-timeout", type=float, default=600.0)
+    ss.set_defaults(command="sim-server")
+
+    t = sub.add_parser("trace", help="golden traces")
+    tsub = t.add_subparsers(dest="what", required=True)
+    tr = tsub.add_parser("record", help="record a golden trace from the golden model")
+    add_scenario_args(tr)
+    tr.add_argument("--out", required=True, metavar="FILE", help="the trace file to write")
+    tr.add_argument("--quiet", action="store_true")
+    tr.set_defaults(command="trace record")
+
+    _bench_parser(sub)
+    _sweep_parser(sub)
+    return p

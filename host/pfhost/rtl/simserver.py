@@ -1,0 +1,109 @@
+"""The sim-server: rtl/top.v in a simulator behind a TCP socket, where a board would sit behind a USB-UART.
+
+The simulation (tb/cocotb/test_server.py) bridges one client's bytes to the
+design's UART pins.  `SimServer` starts it in a process of its own session
+(pfhost.rtl.runner.SimProcess), waits until it listens and stops it, with
+everything it started, on stop(), on Ctrl-C or on SIGTERM, at any phase of
+its life.  `pfhost sim-server` serves one client with it; the rtl backend
+runs its own behind a socket.
+"""
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+import time
+from pathlib import Path
+from typing import Any, Callable
+
+from .runner import SimError, SimProcess
+
+SIM_CLKS_PER_BIT = 4          # the UART runs at CLOCK_HZ / 4 in simulation: 25 Mbaud at 100 MHz
+CLOCK_NS = 10                 # the testbenches' clock period
+
+
+class SimServer:
+    """top for N, K behind socket://HOST:PORT, one client; a context manager."""
+
+    def __init__(self, n: int, k: int, port: int = 0, host: str = "127.0.0.1", cpb: int = SIM_CLKS_PER_BIT,
+                 status: str | None = None, accept_timeout: float = 600.0, waves: bool = False,
+                 sim: str = "icarus") -> None:
+        self.n, self.k, self.host, self.cpb, self.sim = n, k, host, cpb, sim
+        fd, self._ann = tempfile.mkstemp(prefix="pfhost-port-")
+        os.close(fd)
+        os.unlink(self._ann)
+        self.status = status
+        env = {"PF_HOST": host, "PF_PORT": str(port), "PF_ANNOUNCE": self._ann,
+               "PF_ACCEPT_TIMEOUT": str(accept_timeout), **({"PF_STATUS": status} if status else {})}
+        self.tag = f"server_{sim}_N{n}_K{k}_CPB{cpb}" + ("_waves" if waves else "") + f"_{os.getpid()}"
+        self.waves = waves
+        self.proc = SimProcess("top", "test_server", {"N": n, "K": k, "CLKS_PER_BIT": cpb}, self.tag, env,
+                               waves=waves, sim=sim)
+        self.port = 0
+
+    @property
+    def url(self) -> str:
+        return f"socket://{self.host}:{self.port}"
+
+    @property
+    def log(self) -> Path:
+        return self.proc.log
+
+    @property
+    def wave_file(self) -> Path:
+        return self.proc.log.parent / "top.fst"
+
+    def wait_ready(self) -> str:
+        """Block until the simulation listens (it builds first); returns the URL."""
+        while self.proc.alive() and not os.path.exists(self._ann):
+            time.sleep(0.05)
+        if not os.path.exists(self._ann):
+            self.proc.wait()                          # raises the child's sentence, if it has one
+            raise SimError(f"the sim-server's simulation ended before it listened; see {self.log}")
+        self.port = int(Path(self._ann).read_text().strip())
+        os.unlink(self._ann)
+        return self.url
+
+    def wait(self) -> tuple[int, int]:
+        """Block until the simulation ends (its client went away): (tests, failed)."""
+        return self.proc.wait()
+
+    def read_status(self) -> dict[str, Any]:
+        if not self.status:
+            return {}
+        try:
+            return json.loads(Path(self.status).read_text())
+        except (OSError, ValueError):
+            return {}
+
+    def stop(self) -> None:
+        self.proc.stop()
+        if os.path.exists(self._ann):
+            os.unlink(self._ann)
+
+    def __enter__(self) -> "SimServer":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.stop()
+
+
+def serve(n: int, k: int, port: int = 0, host: str = "127.0.0.1", status: str | None = None,
+          accept_timeout: float = 600.0, sim: str = "icarus", announce: Callable[[str], None] = print) -> int:
+    """`pfhost sim-server`: build top for N, K and serve one client; 0 when the client has gone,
+    130 on Ctrl-C or SIGTERM (the caller turns SIGTERM into KeyboardInterrupt)."""
+    srv = SimServer(n, k, port, host, status=status, accept_timeout=accept_timeout, sim=sim)
+    try:
+        announce(f"pfhost sim-server: building top N={n} K={k} ({sim}) in {srv.log.parent}")
+        url = srv.wait_ready()
+        announce(f"pfhost sim-server: top N={n} K={k} ready on {url} "
+                 f"(UART at {srv.cpb} clocks per bit); waiting for one client")
+        srv.wait()
+    except KeyboardInterrupt:
+        srv.stop()
+        announce("pfhost sim-server: interrupted, simulation stopped")
+        return 130
+    finally:
+        srv.stop()
+    announce("pfhost sim-server: the client went away; simulation ended")
+    return 0

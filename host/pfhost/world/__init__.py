@@ -1,0 +1,1 @@
+"""The world: scenarios, the arena with its light source, the vehicle and its photodiodes."""

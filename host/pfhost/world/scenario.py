@@ -1,0 +1,71 @@
+"""Scenarios: everything a closed-loop run needs besides its seed (the paper's 2D and 3D experiments)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..model import fixed as fx
+from ..model.bank import Settings
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A source, a vehicle's start, the filter's shape and the sensor model.  dims = 3: source, start and pose gain z."""
+
+    name: str
+    source: tuple[float, ...]
+    start: tuple[float, ...]
+    start_heading_deg: float
+    steps: int
+    n: int
+    k: int
+    alpha: float
+    beta: float
+    step_size: float = 0.75     # units the vehicle advances per step
+    stop_radius: float = 1.0    # the vehicle stops when its estimate is this close
+    noise_units: float = 0.5    # half-width of the process noise
+    init_units: float = 48.0    # half-width of the initial spread around the vehicle
+    localized_below: float = 2.5
+    dims: int = 2
+
+    @property
+    def n_sensors(self) -> int:
+        return fx.N_SECTORS * (2 if self.dims == 3 else 1)
+
+    @property
+    def start_q(self) -> tuple[int, ...]:
+        """The vehicle's start pose on the spec's grid (Q8.7 per axis)."""
+        return tuple(fx.pos_to_q(c) for c in self.start)
+
+    @property
+    def m(self) -> int:
+        """Particles per sub-filter."""
+        return self.n // self.k
+
+    def replace(self, **kw: object) -> "Scenario":
+        d = dict(self.__dict__)
+        d.update({k: v for k, v in kw.items() if v is not None})
+        return Scenario(**d)  # type: ignore[arg-type]
+
+    def settings(self, seed: int) -> Settings:
+        """The run-time settings this scenario and a seed give the design (the host computes W0, W1)."""
+        return Settings.from_physical(self.alpha, self.beta, self.noise_units, self.init_units, seed)
+
+
+SCENARIOS: dict[str, Scenario] = {
+    "paper-2d": Scenario(
+        name="paper-2d", source=(6.0, 22.0), start=(38.0, -4.0), start_heading_deg=0.0,
+        steps=250, n=256, k=8, alpha=0.8, beta=0.6,
+    ),
+    # The paper's 3D experiment (a UAV, 16 sensors: spec section 17).
+    "paper-3d": Scenario(
+        name="paper-3d", source=(40.0, 30.0, 20.0), start=(10.0, 0.0, -20.0), start_heading_deg=0.0,
+        steps=350, n=512, k=8, alpha=0.8, beta=0.4, dims=3,
+    ),
+}
+
+
+def get_scenario(name: str) -> Scenario:
+    try:
+        return SCENARIOS[name]
+    except KeyError:
+        raise ValueError(f"unknown scenario '{name}' (known: {', '.join(sorted(SCENARIOS))})") from None
