@@ -111,10 +111,14 @@ figures: $(STAMP) tools tools-yosys
 bench-model: $(STAMP)
 	$(VENV)/bin/pfhost bench model
 
-# Re-pin: build a scratch venv from requirements.txt and freeze it into the lock file.
+# Re-pin: build a scratch venv from requirements.txt and freeze it into the lock file.  The old lock
+# constrains the packages requirements.txt does not name, so a re-pin moves only what you changed.
 lock:
 	@rm -rf build/lockvenv && $(PYTHON_BOOT) -m venv build/lockvenv
-	@build/lockvenv/bin/pip install -q -r host/requirements.txt setuptools==80.9.0
+	@grep -v '^#' host/requirements.txt | cut -d= -f1 | tr 'A-Z_' 'a-z-' > build/lock-named.txt
+	@grep -v '^#' $(LOCK) | awk -F== 'NR==FNR {named[$$1]=1; next} {n=tolower($$1); gsub("_","-",n); if (!(n in named)) print}' \
+	  build/lock-named.txt - > build/lock-constraints.txt
+	@build/lockvenv/bin/pip install -q -r host/requirements.txt -c build/lock-constraints.txt setuptools==80.9.0
 	@{ echo "# Every package of .venv/, pinned. Regenerate with 'make lock' after changing requirements.txt."; \
 	   build/lockvenv/bin/pip freeze --all | grep -v '^pip=='; } > $(LOCK)
 	@echo "wrote $(LOCK)"

@@ -20,6 +20,7 @@ from typing import Iterator
 import pytest
 
 from conftest import pfhost_cmd
+from pfhost.model.cycles import design_cycles, paper_cycles
 
 N, K = 64, 2
 
@@ -204,4 +205,5 @@ def test_rtl_backend_runs_top_over_its_uart_pins() -> None:
     """`pfhost run --backend rtl`, what `make sim` runs, on a small shape."""
     s = cli("run", "--backend", "rtl", "--n", str(N), "--k", str(K), "--steps", "6", "--json", "--quiet")
     assert s["backend"] == "rtl" and s["steps"] == 6
-    assert s["cycles_per_iteration"] <= s["paper_cycles"] == 4 * (N // K) + 50 and s["sim_cycles"] > 0
+    assert s["cycles_per_iteration"] == design_cycles(N // K) and s["paper_cycles"] == paper_cycles(N // K)
+    assert s["checked_responses"] == 2 + 6 and s["sim_cycles"] > 0          # CONFIGURE, START, 6 STEPs

@@ -395,3 +395,11 @@ def test_cordic_y_widths_hold_for_every_normalised_input() -> None:
         for c in ([str(i) for i in range(len(Y_BITS))] if cases == "default" else cases.split(",")):
             rtl.setdefault(int(c), int(bits))
     assert [rtl[s] for s in range(1, len(Y_BITS))] == list(Y_BITS[1:])
+
+
+def test_cycle_budgets_are_the_papers_and_this_designs() -> None:
+    """The paper's T_SIR = 4N/K + 50 at its headline shapes (178 cycles at N = 256, K = 8; 5.62 us at
+    100 MHz for N = 1024, K = 8), and this design's count (docs/architecture.md: 123 at M = 32)."""
+    from pfhost.model.cycles import design_cycles, paper_cycles
+    assert paper_cycles(256 // 8) == 178 and paper_cycles(1024 // 8) == 562
+    assert [design_cycles(m) for m in (8, 32, 128, 256)] == [51, 123, 411, 795]

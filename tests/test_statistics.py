@@ -49,3 +49,10 @@ def test_mann_whitney_detects_a_real_difference() -> None:
     a = rng.normal(0.0, 1.0, 50)
     assert mann_whitney_p(a, a + 1.5) < 1e-6
     assert mann_whitney_p(a, rng.permutation(a)) > 0.9
+
+
+def test_mann_whitney_is_the_normal_approximation_with_continuity_correction() -> None:
+    """U = 0 for two separated samples of 5: z = (12.5 - 0.5) / sqrt(25 * 11 / 12), p = erfc(z / sqrt 2)."""
+    import math
+    z = (12.5 - 0.5) / math.sqrt(25 * 11 / 12)
+    assert mann_whitney_p(np.arange(1, 6), np.arange(6, 11)) == pytest.approx(math.erfc(z / math.sqrt(2)), rel=1e-12)

@@ -11,6 +11,7 @@ import numpy as np
 
 from conftest import pfhost_cmd
 from pfhost.experiments.stats import mann_whitney_p
+from pfhost.model.cycles import paper_cycles
 
 
 def sweep(*args: str, check: bool = True) -> subprocess.CompletedProcess[str]:
@@ -136,7 +137,7 @@ def test_time_vs_k_quick_reads_the_rtl_cycle_counter(tmp_path: Path) -> None:
     assert sorted(rows) == r["config"]["ks"] and len(rows) >= 2
     for k, x in rows.items():
         m = x["n"] // k
-        assert x["paper_cycles"] == 4 * m + 50 and x["us"] == x["cycles"] / 100.0
+        assert x["paper_cycles"] == paper_cycles(m) and x["us"] == x["cycles"] / 100.0
         assert 2 * m < x["cycles"] < x["paper_cycles"]
     ks = sorted(rows)
     assert rows[ks[0]]["cycles"] > rows[ks[-1]]["cycles"]     # more sub-filters, fewer cycles at fixed N

@@ -2,13 +2,16 @@
 (pfhost.link.device_model)."""
 from __future__ import annotations
 
+import logging
+
 import cocotb
-from cocotb.triggers import ClockCycles, FallingEdge, ReadOnly, RisingEdge
+from cocotb.triggers import ReadOnly, RisingEdge, Timer
+from cocotbext.uart import UartSink, UartSource
 
 from pfhost.link import protocol as pr
 from pfhost.link.device_model import DeviceModel
 from pfhost.loop.closed_loop import Report
-from tbutil import start_clock_and_reset
+from tbutil import CLOCK_NS, start_clock_and_reset
 
 
 def step_report(f: pr.Frame) -> Report:
@@ -63,14 +66,14 @@ class ByteStream:
         """Wait until n bytes have come from the device in all."""
         waited = 0
         while len(self.rx) < n and waited < limit:
-            await ClockCycles(self.dut.clk, 10)
+            await Timer(10 * CLOCK_NS, "ns")
             waited += 10
 
     async def wait_idle(self, quiet_cycles: int = 60, limit: int = 200000) -> None:
         """Wait until the device has sent nothing for quiet_cycles cycles."""
         n, last, waited = 0, len(self.rx), 0
         while n < quiet_cycles:
-            await ClockCycles(self.dut.clk, 10)
+            await Timer(10 * CLOCK_NS, "ns")
             waited += 10
             if len(self.rx) != last:
                 last, n = len(self.rx), 0
@@ -80,55 +83,55 @@ class ByteStream:
 
 
 class UartPins:
-    """Host side of top's UART pins at CLKS_PER_BIT cycles per bit (8N1), bit for bit."""
+    """Host side of top's UART pins at CLKS_PER_BIT cycles per bit (8N1): cocotbext-uart's UartSource
+    on uart_rxd and UartSink on uart_txd, one simulator trigger per bit."""
 
     IDLE = {"uart_rxd": 1}
 
     def __init__(self, dut, clks_per_bit: int) -> None:
         self.dut = dut
         self.cpb = clks_per_bit
-        self.rx = bytearray()
-        self._mon = None
+        self.bit_ns = clks_per_bit * CLOCK_NS
+        # cocotbext-uart times a bit as int(1e9 / baud) ns (a half bit as int(1e9 / baud / 2)): a quarter
+        # nanosecond over the bit time makes both exact whatever the float rounding.
+        self.baud = 1e9 / (self.bit_ns + 0.25)
+        self._rx = bytearray()
+        self.src: UartSource | None = None
+        self.snk: UartSink | None = None
 
     async def reset(self) -> None:
-        await start_clock_and_reset(self.dut, self.IDLE)
-        self._mon = cocotb.start_soon(self._monitor())
+        d = self.dut
+        for sig in (d.uart_rxd, d.uart_txd):
+            logging.getLogger(f"cocotb.{sig._path}").setLevel(logging.WARNING)   # no line per byte
+        await start_clock_and_reset(d, self.IDLE)
+        self.src = UartSource(d.uart_rxd, baud=self.baud, bits=8)
+        self.snk = UartSink(d.uart_txd, baud=self.baud, bits=8)
 
-    async def _monitor(self) -> None:
-        d, cpb = self.dut, self.cpb
-        while True:
-            await FallingEdge(d.uart_txd)
-            await ClockCycles(d.clk, cpb // 2)
-            if int(d.uart_txd.value):
-                continue                              # a glitch, not a start bit
-            b = 0
-            for i in range(8):
-                await ClockCycles(d.clk, cpb)
-                b |= int(d.uart_txd.value) << i
-            await ClockCycles(d.clk, cpb)
-            assert int(d.uart_txd.value) == 1, "stop bit missing on uart_txd"
-            self.rx.append(b)
+    @property
+    def rx(self) -> bytearray:
+        """Every byte the device has sent so far."""
+        assert self.snk is not None, "reset() first"
+        if not self.snk.empty():
+            self._rx += self.snk.read_nowait()
+        return self._rx
 
     async def send(self, data: bytes, honour_ready: bool = True) -> None:
-        d, cpb = self.dut, self.cpb
-        for b in data:
-            bits = [0] + [(b >> i) & 1 for i in range(8)] + [1]
-            for v in bits:
-                await RisingEdge(d.clk)
-                d.uart_rxd.value = v
-                await ClockCycles(d.clk, cpb - 1)
+        """Send bytes on uart_rxd; returns when the last stop bit has gone out."""
+        assert self.src is not None, "reset() first"
+        await self.src.write(data)
+        await self.src.wait()
 
     async def wait_for(self, n: int, limit: int = 5_000_000) -> None:
         waited = 0
         while len(self.rx) < n and waited < limit:
-            await ClockCycles(self.dut.clk, self.cpb)
+            await Timer(self.bit_ns, "ns")
             waited += self.cpb
 
     async def wait_idle(self, quiet_cycles: int | None = None, limit: int = 2_000_000) -> None:
         q = quiet_cycles or 30 * self.cpb
         n, last, waited = 0, len(self.rx), 0
         while n < q:
-            await ClockCycles(self.dut.clk, self.cpb)
+            await Timer(self.bit_ns, "ns")
             waited += self.cpb
             if len(self.rx) != last:
                 last, n = len(self.rx), 0

@@ -5,13 +5,15 @@ import cocotb
 from cocotb.clock import Clock
 from cocotb.triggers import RisingEdge
 
+from pfhost.rtl.runner import CLOCK_NS
+
 
 async def start_clock_and_reset(dut, inputs: dict[str, int] | None = None, rst_cycles: int = 3) -> None:
     """Drive `inputs` (name: value; every other input the caller uses must be in it), start a
     10 ns clock on dut.clk and hold the synchronous active-high reset dut.rst for rst_cycles."""
     for name, v in (inputs or {}).items():
         getattr(dut, name).value = v
-    cocotb.start_soon(Clock(dut.clk, 10, unit="ns").start())
+    cocotb.start_soon(Clock(dut.clk, CLOCK_NS, unit="ns").start())
     dut.rst.value = 1
     for _ in range(rst_cycles):
         await RisingEdge(dut.clk)

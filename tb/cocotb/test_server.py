@@ -18,12 +18,12 @@ import select
 import socket
 
 import cocotb
-from cocotb.triggers import ClockCycles
+from cocotb.triggers import Timer
 from cocotb.utils import get_sim_time
 
 from linkdrv import UartPins
 from pfhost.model.cycles import design_cycles
-from tbutil import param
+from tbutil import CLOCK_NS, param
 
 
 def write_status(path: str | None, **kw: object) -> None:
@@ -81,13 +81,13 @@ async def serve(dut) -> None:
                 await uart.send(chunk)
                 busy["tx"] = False
             else:
-                await ClockCycles(dut.clk, byte_time)
+                await Timer(byte_time * CLOCK_NS, "ns")
 
     cocotb.start_soon(feeder())
     silent = 0
     try:
         while True:
-            await ClockCycles(dut.clk, byte_time)
+            await Timer(byte_time * CLOCK_NS, "ns")
             try:
                 data = conn.recv(4096)
                 if not data:

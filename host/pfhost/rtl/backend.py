@@ -17,7 +17,8 @@ from ..loop.closed_loop import Report
 from ..loop.lockstep import Lockstep
 from ..model.bank import Measurement
 from ..world.scenario import Scenario
-from .simserver import CLOCK_NS, SimServer
+from .runner import CLOCK_NS
+from .simserver import SimServer
 
 LINK_TIMEOUT_S = 120.0        # a simulator is slow, and a local socket loses nothing: wait long, retry rarely
 

@@ -21,6 +21,7 @@ from typing import Any, Mapping
 
 PARAMS_ENV = "PFHOST_HDL_PARAMS"      # the HDL parameters, as JSON, for the testbench
 SIMULATORS = ("icarus",)
+CLOCK_NS = 10                         # the clock period of every testbench (tb/cocotb/tbutil.py)
 
 
 class SimError(RuntimeError):

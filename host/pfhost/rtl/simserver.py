@@ -19,7 +19,6 @@ from typing import Any, Callable
 from .runner import SimError, SimProcess
 
 SIM_CLKS_PER_BIT = 4          # the UART runs at CLOCK_HZ / 4 in simulation: 25 Mbaud at 100 MHz
-CLOCK_NS = 10                 # the testbenches' clock period
 
 
 class SimServer:
