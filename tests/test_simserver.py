@@ -17,6 +17,7 @@ import time
 from pathlib import Path
 from typing import Iterator
 
+import psutil
 import pytest
 
 from conftest import pfhost_cmd
@@ -31,25 +32,26 @@ def port_is_listening(port: int) -> bool:
 
 
 class SimServer:
-    def __init__(self, tmp: Path) -> None:
+    def __init__(self, tmp: Path, until: str = "ready on socket://127.0.0.1:") -> None:
+        """Start `pfhost sim-server` and read its output up to the line holding `until`."""
         self.status = str(tmp / "status.json")
         self.proc = subprocess.Popen(pfhost_cmd() + ["sim-server", "--n", str(N), "--k", str(K),
                                                      "--status", self.status, "--accept-timeout", "120"],
                                      stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                                      start_new_session=True)
         self.lines: list[str] = []
-        deadline = time.monotonic() + 120
         self.port = 0
         assert self.proc.stdout is not None
-        while time.monotonic() < deadline:
+        while True:                               # the server announces each phase on a line of its own
             line = self.proc.stdout.readline()
             if not line:
                 break
             self.lines.append(line)
             if "ready on socket://127.0.0.1:" in line:
                 self.port = int(line.split("127.0.0.1:")[1].split()[0])
+            if until in line:
                 break
-        assert self.port, "the sim-server did not announce its port: " + "".join(self.lines)
+        assert any(until in ln for ln in self.lines), f"the sim-server never said '{until}': " + "".join(self.lines)
 
     @property
     def url(self) -> str:
@@ -71,7 +73,7 @@ class SimServer:
             if alive:
                 os.killpg(self.proc.pid, signal.SIGKILL)
         assert not alive, "a simulator process was left behind"
-        assert not port_is_listening(self.port), "a listening socket was left behind"
+        assert not self.port or not port_is_listening(self.port), "a listening socket was left behind"
 
 
 @pytest.fixture
@@ -185,14 +187,32 @@ def test_bench_link_in_simulated_time(server: SimServer) -> None:
     assert 0 < one["link_share"] < win["link_share"] <= 1.0, r
 
 
+def simulator_processes(server_pid: int) -> list[psutil.Process]:
+    return psutil.Process(server_pid).children(recursive=True)
+
+
+@pytest.mark.parametrize("phase", ["build", "serving"])
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
-def test_an_interrupted_sim_server_exits_cleanly(tmp_path: Path, sig: int) -> None:
-    s = SimServer(tmp_path)
+def test_an_interrupted_sim_server_exits_cleanly(tmp_path: Path, sig: int, phase: str) -> None:
+    """Ctrl-C or SIGTERM while the simulator is still being built, or while it serves: exit 130 at once,
+    with every process it started gone.  During the build the simulator is frozen (SIGSTOP) first, so the
+    signal provably lands before the server listens."""
+    s = SimServer(tmp_path, until="building top" if phase == "build" else "ready on socket://")
+    sim = simulator_processes(s.proc.pid)
+    assert sim, "the sim-server started no simulator process"
+    if phase == "build":
+        for p in sim:
+            p.send_signal(signal.SIGSTOP)
+        assert not any("ready on" in ln for ln in s.lines)
     os.kill(s.proc.pid, sig)                     # the server process only, as a terminal's Ctrl-C would reach it
-    out, _ = s.proc.communicate(timeout=30)
+    out, _ = s.proc.communicate(timeout=120)     # a ceiling for a busy machine; it exits at once
     assert s.proc.returncode == 130, out
     assert "interrupted, simulation stopped" in out
-    s.stop()                                     # checks: no simulator process, no listening socket
+    if phase == "build":
+        assert "ready on" not in out
+    gone, alive = psutil.wait_procs(sim, timeout=60)
+    assert not alive, f"left behind: {[p.pid for p in alive]}"
+    s.stop()                                     # checks: no process in its group, no listening socket
 
 
 def test_info_prints_identity_and_statistics(server: SimServer) -> None:

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import os
 import signal
 import subprocess
 import time
@@ -104,25 +105,33 @@ def test_sweep_resumes_from_disk_and_refuses_another_configuration(tmp_path: Pat
 
 
 def test_ctrl_c_keeps_finished_units_and_the_same_command_resumes(tmp_path: Path) -> None:
+    """The interrupt lands while the sweep provably has work left: the sweep and its workers are frozen
+    (SIGSTOP) as soon as the first unit is on disk, the units are counted while frozen, and the
+    Ctrl-C is delivered as they thaw."""
     out = tmp_path / "int"
-    # 12 units of 16 runs each: small enough that some finish before the interrupt, and some do not.
-    # (about 0.3 s of work each, so the interrupt lands while most are still to run).
     args = [*pfhost_cmd(), "sweep", "error-vs-n", "--ns", "256", "--runs", "192", "--steps", "200",
             "--runs-per-unit", "16", "--filters", "fixed", "--out", str(out), "--quiet", "--json", "--jobs", "2"]
-    p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    units = out / "units"
+    p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
     try:
         t0 = time.monotonic()
-        while not list((out / "units").glob("*.json")) and time.monotonic() - t0 < 120:
-            time.sleep(0.05)
-        p.send_signal(signal.SIGINT)
-        _, err = p.communicate(timeout=60)
+        while not list(units.glob("*.json")):
+            assert p.poll() is None and time.monotonic() - t0 < 300, "the sweep wrote no unit"
+            time.sleep(0.02)
+        os.killpg(p.pid, signal.SIGSTOP)                       # the sweep and its workers
+        frozen = len(list(units.glob("*.json")))
+        assert 1 <= frozen < 12, f"{frozen} of 12 units done: no work left to interrupt"
+        p.send_signal(signal.SIGINT)                            # Ctrl-C reaches the sweep itself
+        os.killpg(p.pid, signal.SIGCONT)
+        _, err = p.communicate(timeout=300)
     finally:
         if p.poll() is None:
-            p.kill()
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
     assert p.returncode == 130, err
     assert "run the same command again to resume" in err
-    kept = len(list((out / "units").glob("*.json")))
-    assert kept >= 1
+    kept = len(list(units.glob("*.json")))
+    assert frozen <= kept < 12
     r = subprocess.run(args, capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr
     res = last_json(r)

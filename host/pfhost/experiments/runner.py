@@ -109,7 +109,7 @@ def _dask(todo: list[Unit], work: Work, scheduler: str, name: str) -> Done:
         for u in todo:
             f = client.submit(work, u, key=f"pfhost-{name}-{u['key']}-{run}", pure=False)
             futs[f.key] = (f, u)
-        for f in as_completed([f for f, _ in futs.values()]):
+        for f in as_completed([f for f, _ in futs.values()], loop=client.loop):
             yield futs[f.key][1], f.result
     finally:
         client.cancel([f for f, _ in futs.values() if not f.done()])
