@@ -5,8 +5,7 @@ import numpy as np
 import pytest
 
 from pfhost.experiments.stats import mann_whitney_p
-from pfhost.loop.backends import ModelBackend, ReferenceBackend
-from pfhost.loop.closed_loop import run_closed_loop
+from pfhost.loop.batch import run_batch
 from pfhost.world.scenario import get_scenario
 
 SEEDS = range(1, 51)
@@ -15,12 +14,10 @@ SC = get_scenario("paper-2d")
 
 @pytest.fixture(scope="module")
 def finals() -> dict[str, np.ndarray]:
-    out: dict[str, list[float]] = {"model": [], "modified": [], "standard": []}
-    for s in SEEDS:
-        out["model"].append(run_closed_loop(ModelBackend(SC, s), SC, s).final_error)
-        out["modified"].append(run_closed_loop(ReferenceBackend(SC, s), SC, s).final_error)
-        out["standard"].append(run_closed_loop(ReferenceBackend(SC, s, k=1), SC, s).final_error)
-    return {k: np.array(v) for k, v in out.items()}
+    """Final errors of 50 runs of each filter, advanced together (pfhost.loop.batch; the fixed-point runs
+    are bit for bit the single runs, tests/test_montecarlo.py)."""
+    return {name: run_batch(kind, SC, np.array(SEEDS)).final_error
+            for name, kind in (("model", "fixed"), ("modified", "modified"), ("standard", "standard"))}
 
 
 def test_float_reference_localizes_in_90_percent(finals: dict[str, np.ndarray]) -> None:

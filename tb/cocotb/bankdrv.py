@@ -23,9 +23,16 @@ class BankResult:
     cycles: int
 
 
+def pm_reversed(mem) -> bool:  # type: ignore[no-untyped-def]
+    """True when a memory handle's .value lists its words from the highest index down."""
+    lo, hi = mem.range.left, mem.range.right
+    return lo > hi
+
+
 class BankDriver:
     def __init__(self, dut, n: int, k: int) -> None:
         self.dut, self.n, self.k, self.m = dut, n, k, n // k
+        self._mems: list | None = None
 
     async def reset(self) -> None:
         await start_clock_and_reset(self.dut, IDLE_INPUTS)
@@ -78,16 +85,15 @@ class BankDriver:
     def peek_memories(self) -> tuple[np.ndarray, np.ndarray]:
         """Particles [K, M, 2] and weights [K, M] read from the RAM arrays through the hierarchy
         (no clock cycles spent; a test-only view, the debug port is what a user has)."""
-        p = np.zeros((self.k, self.m, 2), dtype=np.int64)
-        w = np.zeros((self.k, self.m), dtype=np.int64)
-        for j in range(self.k):
-            sf = self.dut.g_sf[j].u_sf
-            pm, wm = sf.u_sampling.u_pram.g_block.mem, sf.u_wram.g_block.mem
-            for a in range(self.m):
-                v = int(pm[a].value)
-                p[j, a, 0], p[j, a, 1] = to_signed(v >> 16, 16), to_signed(v & 0xFFFF, 16)
-                w[j, a] = int(wm[a].value)
-        return p, w
+        if self._mems is None:                     # the handles, found once
+            self._mems = [(self.dut.g_sf[j].u_sf.u_sampling.u_pram.g_block.mem,
+                           self.dut.g_sf[j].u_sf.u_wram.g_block.mem) for j in range(self.k)]
+        pv = np.array([[int(v) for v in pm.value] for pm, _ in self._mems], dtype=np.int64)
+        wv = np.array([[int(v) for v in wm.value] for _, wm in self._mems], dtype=np.int64)
+        if pm_reversed(self._mems[0][0]):
+            pv, wv = pv[:, ::-1], wv[:, ::-1]
+        p = np.stack([pv >> 16, pv & 0xFFFF], axis=-1)
+        return np.where(p >= 32768, p - 65536, p), wv
 
     async def read_memories(self) -> tuple[np.ndarray, np.ndarray]:
         """Particles [K, M, 2] and weights [K, M] through the debug port (2-cycle latency)."""

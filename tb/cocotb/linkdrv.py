@@ -35,12 +35,15 @@ class ByteStream:
         self._mon = cocotb.start_soon(self._monitor())
 
     async def _monitor(self) -> None:
+        """One byte for every cycle m_tx_valid is high (m_tx_ready is held high); asleep while it is low."""
         d = self.dut
         while True:
-            await RisingEdge(d.clk)
             await ReadOnly()
-            if int(d.m_tx_valid.value):
-                self.rx.append(int(d.m_tx_data.value))
+            if not int(d.m_tx_valid.value):
+                await RisingEdge(d.m_tx_valid)
+                await ReadOnly()
+            self.rx.append(int(d.m_tx_data.value))
+            await RisingEdge(d.clk)
 
     async def send(self, data: bytes, honour_ready: bool = True) -> None:
         d = self.dut

@@ -10,6 +10,9 @@ repository next to host/.
 """
 from __future__ import annotations
 
+import contextlib
+import fcntl
+import hashlib
 import json
 import os
 import shutil
@@ -17,11 +20,12 @@ import signal
 import subprocess
 import sys
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Iterator, Mapping
 
 PARAMS_ENV = "PFHOST_HDL_PARAMS"      # the HDL parameters, as JSON, for the testbench
 SIMULATORS = ("icarus",)
 CLOCK_NS = 10                         # the clock period of every testbench (tb/cocotb/tbutil.py)
+BUILD_ARGS = ["-g2005"]               # the RTL is Verilog-2005; the later flag wins over cocotb's -g2012
 
 
 class SimError(RuntimeError):
@@ -49,12 +53,50 @@ def check_simulator(sim: str) -> None:
                        "or 'sudo apt-get install -y iverilog'")
 
 
+def _tool_identity(sim: str) -> str:
+    """What the build depends on besides the sources: the simulator binary and cocotb."""
+    import cocotb
+    exe = shutil.which("iverilog") or ""
+    st = os.stat(exe) if exe else None
+    return f"{sim}|{exe}|{st.st_size if st else 0}|{st.st_mtime_ns if st else 0}|cocotb {cocotb.__version__}"
+
+
+def _build_key(sim: str, toplevel: str, sources: list[Path], params: Mapping[str, object], waves: bool) -> str:
+    h = hashlib.sha256(json.dumps([_tool_identity(sim), toplevel, sorted((k, str(v)) for k, v in params.items()),
+                                   waves, BUILD_ARGS]).encode())
+    for f in sources:
+        h.update(str(f).encode() + b"\0" + f.read_bytes() + b"\0")
+    return h.hexdigest()[:16]
+
+
+def _dump_module(bdir: Path, toplevel: str) -> Path:
+    """An FST dump of the whole design into the file +dumpfile_path= names."""
+    f = bdir / "pf_waves_dump.v"
+    f.write_text("`timescale 1ns / 1ps\nmodule pf_waves_dump;\n    reg [8*1024-1:0] path;\n    initial begin\n"
+                 "        if (!$value$plusargs(\"dumpfile_path=%s\", path)) path = \"waves.fst\";\n"
+                 f"        $dumpfile(path);\n        $dumpvars(0, {toplevel});\n    end\nendmodule\n")
+    return f
+
+
+@contextlib.contextmanager
+def _locked(path: Path) -> Iterator[None]:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)           # one build of a shape at a time, across processes
+        try:
+            yield
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)
+
+
 def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object] | None = None,
                tag: str = "", extra_env: Mapping[str, str] | None = None, testcase: str | None = None,
                waves: bool = False, wrapper: str | None = None, quiet: bool = False,
                sim: str = "icarus") -> tuple[int, int]:
-    """Build `toplevel` from rtl/*.v (plus tb/cocotb/hdl/<wrapper>.v) in build/sim/<tag> and run
-    tb/cocotb/<test_module>.py.  Returns (tests, failed); raises SimError when nothing ran."""
+    """Build `toplevel` from rtl/*.v (plus tb/cocotb/hdl/<wrapper>.v) and run tb/cocotb/<test_module>.py
+    in build/sim/<tag>.  The build is cached per shape and simulator in build/sim/_builds/ and made
+    again only when an RTL file, a parameter or the simulator changes.  Returns (tests, failed);
+    raises SimError when nothing ran."""
     check_simulator(sim)
     from cocotb_tools.runner import get_results, get_runner
 
@@ -64,23 +106,33 @@ def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object]
         sys.path.insert(0, str(tb))
     params = dict(parameters or {})
     name = tag or "_".join([toplevel] + [f"{k}{v}" for k, v in sorted(params.items())])
-    bdir = build_dir(name)
+    tdir = build_dir(name)
+    tdir.mkdir(parents=True, exist_ok=True)
     sources = sorted((root / "rtl").glob("*.v")) + ([tb / "hdl" / f"{wrapper}.v"] if wrapper else [])
+    key = _build_key(sim, toplevel, sources, params, waves)
+    bdir = root / "build" / "sim" / "_builds" / f"{toplevel}-{sim}-{key}"
     runner = get_runner(sim)
-    log = bdir / "sim.log" if quiet else None
-    bdir.mkdir(parents=True, exist_ok=True)
-    runner.build(sources=sources, hdl_toplevel=toplevel, parameters=params, build_dir=bdir,
-                 timescale=("1ns", "1ps"), waves=waves, always=True,
-                 build_args=["-g2005"],   # the RTL is Verilog-2005; the later flag wins over cocotb's -g2012
-                 log_file=log)
-    xml = bdir / "results.xml"
+    log = tdir / "sim.log" if quiet else None
+    with _locked(bdir.with_suffix(".lock")):
+        if not (bdir / "built").exists():
+            bdir.mkdir(parents=True, exist_ok=True)
+            extra: list[Path] = []
+            args = list(BUILD_ARGS)
+            if waves:                    # cocotb's own dump module is SystemVerilog; this one is Verilog-2005
+                extra = [_dump_module(bdir, toplevel)]
+                args += ["-s", "pf_waves_dump"]
+            runner.build(sources=sources + extra, hdl_toplevel=toplevel, parameters=params, build_dir=bdir,
+                         timescale=("1ns", "1ps"), waves=False, always=True, build_args=args, log_file=log)
+            (bdir / "built").write_text(key)
+    xml = tdir / "results.xml"
     if xml.exists():
         xml.unlink()
     env = {**dict(extra_env or {}), PARAMS_ENV: json.dumps(params)}
     try:
-        runner.test(test_module=test_module, hdl_toplevel=toplevel, build_dir=bdir,
-                    test_dir=bdir, parameters=params, extra_env=env,
-                    testcase=testcase, results_xml=str(xml), waves=waves, seed=1, log_file=log)
+        runner.test(test_module=test_module, hdl_toplevel=toplevel, hdl_toplevel_lang="verilog", build_dir=bdir,
+                    test_dir=tdir, parameters=params, extra_env=env, testcase=testcase, results_xml=str(xml),
+                    waves=waves, seed=1, log_file=log,
+                    plusargs=[f"+dumpfile_path={tdir / (toplevel + '.fst')}"] if waves else [])
     except SystemExit:
         pass                      # the runner exits when a test failed; the results file says which
     if not xml.exists():

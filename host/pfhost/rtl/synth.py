@@ -9,6 +9,9 @@ placed-and-routed utilisation.
 from __future__ import annotations
 
 import argparse
+import hashlib
+import json
+import os
 import re
 import subprocess
 import time
@@ -22,15 +25,30 @@ PAPER = {1: (1437, 51, 1735, 2), 2: (2847, 102, 3259, 4), 4: (5494, 204, 6297, 8
          16: (21885, 816, 24460, 32), 32: (43804, 1632, 48645, 64), 64: (86101, 3264, 95570, 128)}
 
 
+def _cached(kind: str, recipe: str, sources: list[Path]) -> Path:
+    """The cache file of a synthesis result: the same yosys, script and sources give the same netlist."""
+    from .runner import repo_root
+    ver = subprocess.run(["yosys", "-V"], capture_output=True, text=True).stdout.strip()
+    h = hashlib.sha256((ver + "\0" + recipe).encode())
+    for f in sources:
+        h.update(f.read_bytes())
+    return repo_root() / "build" / "synth-cache" / f"{kind}-{h.hexdigest()[:16]}.json"
+
+
 def synth(k: int, m: int, outdir: Path) -> dict[str, object]:
+    """yosys synth_xilinx of pf_bank at K sub-filters of M particles: cells, LUT depth (cached by content)."""
     n = k * m
     outdir.mkdir(parents=True, exist_ok=True)
     ys = outdir / f"bank_K{k}.ys"
     log = outdir / f"bank_K{k}.log"
     from .runner import repo_root
-    srcs = " ".join(str(repo_root() / "rtl" / f"{f}.v") for f in BANK_FILES)
-    ys.write_text(f"read_verilog -defer {srcs}\nchparam -set N {n} -set K {k} pf_bank\n"
-                  f"synth_xilinx -family xc7 -top pf_bank -flatten -noiopad\nstat\nwrite_json {outdir / f'bank_K{k}.json'}\n")
+    files = [repo_root() / "rtl" / f"{f}.v" for f in BANK_FILES]
+    recipe = f"chparam -set N {n} -set K {k} pf_bank\nsynth_xilinx -family xc7 -top pf_bank -flatten -noiopad\n"
+    cache = _cached(f"bank_K{k}_M{m}", recipe, files)
+    if cache.exists():
+        return dict(json.loads(cache.read_text()))
+    ys.write_text(f"read_verilog -defer {' '.join(map(str, files))}\n{recipe}"
+                  f"stat\nwrite_json {outdir / f'bank_K{k}.json'}\n")
     t0 = time.perf_counter()
     p = subprocess.run(["yosys", "-q", "-l", str(log), str(ys)], capture_output=True, text=True)
     wall = time.perf_counter() - t0
@@ -45,10 +63,14 @@ def synth(k: int, m: int, outdir: Path) -> dict[str, object]:
     ffs = sum(v for c, v in cells.items() if re.fullmatch(r"FD[CPRS]E?(_1)?", c))
     lutram = sum(v for c, v in cells.items() if c.startswith("RAM") and not c.startswith("RAMB"))
     depth = lut_depth(outdir / f"bank_K{k}.json")
-    return {"k": k, "n": n, "m": m, "luts": luts, "inv": cells.get("INV", 0), "ffs": ffs,
-            "ramb18": cells.get("RAMB18E1", 0), "ramb36": cells.get("RAMB36E1", 0), "lutram_cells": lutram,
-            "dsp": cells.get("DSP48E1", 0), "carry4": cells.get("CARRY4", 0),
-            "ltp": depth, "wall_s": round(wall, 1)}
+    r = {"k": k, "n": n, "m": m, "luts": luts, "inv": cells.get("INV", 0), "ffs": ffs,
+         "ramb18": cells.get("RAMB18E1", 0), "ramb36": cells.get("RAMB36E1", 0), "lutram_cells": lutram,
+         "dsp": cells.get("DSP48E1", 0), "carry4": cells.get("CARRY4", 0), "ltp": depth, "wall_s": round(wall, 1)}
+    cache.parent.mkdir(parents=True, exist_ok=True)
+    tmp = cache.with_suffix(f".{os.getpid()}.tmp")
+    tmp.write_text(json.dumps(r))
+    os.replace(tmp, cache)
+    return r
 
 
 SEQUENTIAL = {"FDRE", "FDSE", "FDCE", "FDPE", "RAMB18E1", "RAMB36E1"}
@@ -58,8 +80,6 @@ LEVELS = {f"LUT{i}": 1 for i in range(1, 7)} | {"RAM32M": 1}   # INV, CARRY4, MU
 def lut_depth(netlist: Path) -> int:
     """The most LUTs on any register-to-register path of the mapped netlist (carry chains, muxes,
     inverters and DSPs pass through without a level)."""
-    import json
-
     mod = json.loads(netlist.read_text())["modules"]["pf_bank"]
     cells = mod["cells"]
     driver: dict[int, str] = {}
