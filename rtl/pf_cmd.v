@@ -88,6 +88,7 @@ module pf_cmd #(
     localparam [31:0] CLK32 = CLOCK_HZ;
     localparam [31:0] CPB32 = CLKS_PER_BIT;
     localparam [31:0] BID32 = BUILD_ID;
+    localparam [31:0] M32   = M;
     // IDENTIFY payload, 20 bytes (protocol.Identity)
     wire [15:0]  id_n   = N32[15:0];
     wire [7:0]   id_k   = K32[7:0];
@@ -97,8 +98,8 @@ module pf_cmd #(
     wire [31:0]  id_bid = BID32;
     // protocol version 1, docs/spec.md version 2
     wire [159:0] IDENT  = {8'd1, 8'd2, id_n, id_k, 8'd16, 8'd7, 8'd12, 8'd16, id_w, id_clk, id_cpb, id_bid};
-    localparam [9:0] M10 = M;
-    localparam [8:0] K9 = K;
+    wire [9:0]   m10    = M32[9:0];
+    wire [8:0]   k9     = K32[8:0];
 
     localparam [3:0] S_IDLE = 4'd0, S_DECIDE = 4'd1, S_STEP_RUN = 4'd2, S_STEP_WAIT = 4'd3,
                      S_READ = 4'd4, S_READ_DONE = 4'd5, S_SEND = 4'd6;
@@ -169,8 +170,8 @@ module pf_cmd #(
     wire [7:0]  rd_k     = pbyte(pl, 0);
     wire [7:0]  rd_addr  = pbyte(pl, 1);
     wire [7:0]  rd_count = pbyte(pl, 2);
-    wire        rd_bad   = ({1'b0, rd_k} >= K9) || (rd_count == 8'd0) || (rd_count > 8'd8) ||
-                           ({2'b00, rd_addr} + {2'b00, rd_count} > M10);
+    wire        rd_bad   = ({1'b0, rd_k} >= k9) || (rd_count == 8'd0) || (rd_count > 8'd8) ||
+                           ({2'b00, rd_addr} + {2'b00, rd_count} > m10);
 
     // Bank handshakes
     assign b_start     = (st == S_DECIDE) && (kind == K_GOOD) && (typ == T_START) && known &&

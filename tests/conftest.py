@@ -4,8 +4,13 @@ import os
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parent.parent
 VENV_BIN = ROOT / ".venv" / "bin"
+
+from pfhost.rtl.runner import SIM_ENV, default_simulator  # noqa: E402
+from pfhost.rtl.simulators import SIMULATORS  # noqa: E402
 
 
 def pfhost_cmd() -> list[str]:
@@ -17,3 +22,24 @@ def pfhost_cmd() -> list[str]:
 
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption("--sim", choices=SIMULATORS, default=None,
+                     help=f"the simulator of the RTL tests (default ${SIM_ENV}, else icarus)")
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    config.addinivalue_line("markers", "both_simulators: an RTL test that runs under Icarus and Verilator "
+                                       "whichever --sim says")
+    if config.getoption("--sim"):
+        os.environ[SIM_ENV] = config.getoption("--sim")    # the pfhost commands the tests start see it too
+
+
+def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
+    """`sim`: the simulator of this run of an RTL test; both for the tests marked both_simulators."""
+    if "sim" in metafunc.fixturenames:
+        sims = [default_simulator()]
+        if metafunc.definition.get_closest_marker("both_simulators"):
+            sims = list(SIMULATORS)
+        metafunc.parametrize("sim", sims)

@@ -1,7 +1,7 @@
 """Run an RTL block's cocotb tests from pytest (through pfhost.rtl.runner, shared with pfhost bench)."""
 from __future__ import annotations
 
-from typing import Mapping
+from typing import Mapping, Sequence
 
 import pytest
 
@@ -11,11 +11,18 @@ from pfhost.rtl.runner import run_cocotb as _run
 ROOT = repo_root()
 
 
+def link_params(n: int, k: int) -> dict[str, int]:
+    """pf_link's parameters as the tests build it (one build per shape and simulator, shared)."""
+    return {"N": n, "K": k, "WINDOW": 4, "CLKS_PER_BIT": 868}
+
+
 def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object] | None = None,
                tag: str = "", extra_env: Mapping[str, str] | None = None, testcase: str | None = None,
-               waves: bool = False, wrapper: str | None = None) -> None:
+               waves: bool = False, wrapper: str | Sequence[str] | None = None, sim: str | None = None) -> None:
+    """run_cocotb as a pytest check: sim None is the suite's simulator (--sim, $PFHOST_SIM, else Icarus)."""
     try:
-        total, failed = _run(toplevel, test_module, parameters, tag, extra_env, testcase, waves, wrapper)
+        total, failed = _run(toplevel, test_module, parameters, tag, extra_env, testcase, waves, wrapper,
+                             sim=sim)
     except SimError as e:
         pytest.fail(str(e))
     assert failed == 0, f"{failed} of {total} cocotb tests failed for {toplevel} (the log above shows the first divergence)"

@@ -8,9 +8,15 @@ import pytest
 from rtl import ROOT, run_cocotb
 
 
-@pytest.mark.parametrize("n,k", [(256, 8), (64, 1), (256, 2), (1024, 8)])
+@pytest.mark.parametrize("n,k", [(64, 1), (256, 2), (1024, 8)])
 def test_bank_closed_loop_250_iterations(n: int, k: int) -> None:
     run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k}, extra_env={"PF_STEPS": "250", "PF_SEED": "1"})
+
+
+@pytest.mark.both_simulators
+def test_bank_closed_loop_250_iterations_at_the_papers_shape(sim: str) -> None:
+    """N = 256, K = 8 under both simulators (the other shapes under the suite's)."""
+    run_cocotb("pf_bank", "test_pf_bank", {"N": 256, "K": 8}, extra_env={"PF_STEPS": "250", "PF_SEED": "1"}, sim=sim)
 
 
 def test_bank_debug_port() -> None:

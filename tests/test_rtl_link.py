@@ -3,23 +3,26 @@ from __future__ import annotations
 
 import pytest
 
-from rtl import run_cocotb
+from rtl import link_params, run_cocotb
 
-LINK = {"N": 64, "K": 2, "WINDOW": 4, "CLKS_PER_BIT": 868}
+from pfhost.rtl.runner import TOP_WRAPPER
 
 
 @pytest.mark.parametrize("testcase", ["every_request_type", "every_error_code", "overflow_of_the_receive_fifo",
                                       "retried_step_and_garbage"])
 def test_link_byte_stream(testcase: str) -> None:
-    run_cocotb("pf_link", "test_pf_link", LINK, tag=f"link_{testcase}", testcase=testcase)
+    run_cocotb("pf_link", "test_pf_link", link_params(64, 2), tag=f"link_{testcase}", testcase=testcase)
 
 
+@pytest.mark.both_simulators
 @pytest.mark.parametrize("testcase", ["requests_over_the_pins", "overrun_over_the_pins"])
-def test_top_uart_pins(testcase: str) -> None:
-    run_cocotb("top", "test_top", {"N": 64, "K": 2, "CLKS_PER_BIT": 8}, tag=f"top_{testcase}", testcase=testcase)
+def test_top_uart_pins(testcase: str, sim: str) -> None:
+    run_cocotb("tb_top", "test_top", {"N": 64, "K": 2, "CLKS_PER_BIT": 8}, tag=f"top_{testcase}", testcase=testcase,
+               wrapper=TOP_WRAPPER, sim=sim)
 
 
-def test_link_closed_loop_paper_2d_250_steps() -> None:
+@pytest.mark.both_simulators
+def test_link_closed_loop_paper_2d_250_steps(sim: str) -> None:
     """The full paper-2d run through the byte stream, every response equal to the golden model's."""
-    run_cocotb("pf_link", "test_pf_link", {**LINK, "N": 256, "K": 8}, tag="link_paper_2d",
-               testcase="closed_loop_paper_2d", extra_env={"PF_STEPS": "250", "PF_SEED": "1"})
+    run_cocotb("pf_link", "test_pf_link", link_params(256, 8), tag="link_paper_2d",
+               testcase="closed_loop_paper_2d", extra_env={"PF_STEPS": "250", "PF_SEED": "1"}, sim=sim)

@@ -221,16 +221,20 @@ def test_info_prints_identity_and_statistics(server: SimServer) -> None:
     assert r["identity"]["clks_per_bit"] == 4 and r["stats"]["frames_good"] == 2   # IDENTIFY, then STATS
 
 
-def test_rtl_backend_runs_top_over_its_uart_pins() -> None:
+@pytest.mark.both_simulators
+def test_rtl_backend_runs_top_over_its_uart_pins(sim: str) -> None:
     """`pfhost run --backend rtl`, what `make sim` runs, on a small shape."""
-    s = cli("run", "--backend", "rtl", "--n", str(N), "--k", str(K), "--steps", "6", "--json", "--quiet")
-    assert s["backend"] == "rtl" and s["steps"] == 6
+    s = cli("run", "--backend", "rtl", "--sim", sim, "--n", str(N), "--k", str(K), "--steps", "6", "--json", "--quiet")
+    assert s["backend"] == "rtl" and s["steps"] == 6 and s["simulator"] == sim
     assert s["cycles_per_iteration"] == design_cycles(N // K) and s["paper_cycles"] == paper_cycles(N // K)
     assert s["checked_responses"] == 2 + 6 and s["sim_cycles"] > 0          # CONFIGURE, START, 6 STEPs
 
 
-def test_rtl_backend_writes_an_fst_waveform_file() -> None:
-    """`make sim WAVES=1`: the dump module must build with the Verilog-2005 RTL (cocotb's own is SystemVerilog)."""
-    s = cli("run", "--backend", "rtl", "--n", str(N), "--k", str(K), "--steps", "2", "--waves", "--json", "--quiet")
+@pytest.mark.both_simulators
+def test_rtl_backend_writes_an_fst_waveform_file(sim: str) -> None:
+    """`make sim WAVES=1`: an FST file under both simulators (under Icarus the dump module must build with the
+    Verilog-2005 RTL: cocotb's own is SystemVerilog)."""
+    s = cli("run", "--backend", "rtl", "--sim", sim, "--n", str(N), "--k", str(K), "--steps", "2", "--waves",
+            "--json", "--quiet")
     fst = Path(s["waves"])
     assert fst.suffix == ".fst" and fst.read_bytes()[:1] and fst.stat().st_size > 10_000, s

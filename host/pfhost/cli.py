@@ -89,7 +89,7 @@ def _backend(a: argparse.Namespace, sc: Scenario) -> Backend:
         return ReferenceBackend(sc, a.seed)
     from .rtl.backend import RtlBackend
     try:
-        return RtlBackend(sc, a.seed, waves=a.waves, on_build=None if a.quiet else
+        return RtlBackend(sc, a.seed, sim=a.sim, waves=a.waves, on_build=None if a.quiet else
                           (lambda s: print(f"pfhost: {s}", file=sys.stderr, flush=True)))
     except (SimError, LinkError) as e:
         raise UserError(str(e)) from None
@@ -223,7 +223,7 @@ def cmd_sim_server(a: argparse.Namespace) -> int:
     if a.host not in ("127.0.0.1", "localhost", "::1") and not a.allow_remote:
         raise UserError(f"--host {a.host} would accept connections from other machines; add --allow-remote if you mean it")
     try:
-        return serve(a.n, a.k, a.port, a.host, status=a.status, accept_timeout=a.accept_timeout,
+        return serve(a.n, a.k, a.port, a.host, status=a.status, accept_timeout=a.accept_timeout, sim=a.sim,
                      announce=lambda s: print(s, flush=True))
     except SimError as e:
         raise UserError(str(e)) from None
@@ -296,13 +296,14 @@ def cmd_bench_cycles(a: argparse.Namespace) -> int:
     from .rtl.runner import SimError
     _shape(a.n, a.k)
     try:
-        r = bench_cycles(a.n, a.k, a.iterations, a.seed)
+        r = bench_cycles(a.n, a.k, a.iterations, a.seed, sim=a.sim)
     except SimError as e:
         raise UserError(str(e)) from None
-    print(f"N={r['n']} K={r['k']} M={r['m']}: {r['iterations']} iterations in Icarus, bit-exact against the model")
+    print(f"N={r['n']} K={r['k']} M={r['m']}: {r['iterations']} iterations in {a.sim}, bit-exact against the model")
     print(f"  cycles per iteration  {r['cycles_per_iteration']} (largest seen; smallest {r['cycles_min']})")
     print(f"  paper's budget        {r['paper_cycles']} (4M + 50)")
     print(f"  at 100 MHz            {r['us_at_100mhz']} us per iteration")
+    print(f"  simulation            {r['sim_wall_s']} s wall, build included")
     _json(a, r)
     return 0
 

@@ -4,6 +4,8 @@ from __future__ import annotations
 import argparse
 
 from .loop.batch import FILTERS
+from .rtl.runner import default_simulator
+from .rtl.simulators import SIMULATORS
 from .world.scenario import SCENARIOS
 
 BACKENDS = ("model", "reference", "rtl")
@@ -15,6 +17,11 @@ def add_link_args(p: argparse.ArgumentParser, required: bool) -> None:
     p.add_argument("--baud", type=int, default=115200)
     p.add_argument("--timeout", type=float, help="seconds to wait for an answer (default 1, 20 for socket://)")
     p.add_argument("--retries", type=int, default=3)
+
+
+def add_sim_arg(p: argparse.ArgumentParser, default: str | None = None) -> None:
+    p.add_argument("--sim", choices=SIMULATORS, default=default or default_simulator(),
+                   help="the simulator of the RTL (default: %(default)s; $PFHOST_SIM sets it)")
 
 
 def add_scenario_args(p: argparse.ArgumentParser) -> None:
@@ -52,6 +59,8 @@ def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     sw.add_argument("--seed0", type=int, default=1, help="seed of the first run; run i has seed0 + i")
     sw.add_argument("--runs-per-unit", type=int, help="runs per unit of work, the grain of resuming "
                     "(default: about 2^17 particles' worth, 16..250)")
+    sw.add_argument("--sim", choices=SIMULATORS, help="time-vs-k, rtl-vs-model: the simulator of the RTL "
+                    "(default: Icarus for time-vs-k, Verilator for rtl-vs-model)")
     sw.add_argument("--jobs", type=int, help="worker processes (default: every core)")
     sw.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                     help="run the units on the workers of this Dask scheduler instead of local processes")
@@ -90,6 +99,7 @@ def _bench_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     bc.add_argument("--k", type=int, default=8)
     bc.add_argument("--iterations", type=int, default=20)
     bc.add_argument("--seed", type=int, default=1)
+    add_sim_arg(bc)
     bc.add_argument("--json", action="store_true")
     bc.set_defaults(command="bench cycles")
 
@@ -109,6 +119,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--json", action="store_true", help="end standard output with one JSON summary line")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.add_argument("--waves", action="store_true", help="rtl backend: also write an FST waveform file")
+    add_sim_arg(r)
     add_link_args(r, required=False)
     r.set_defaults(command="run")
 
@@ -134,6 +145,7 @@ def build_parser() -> argparse.ArgumentParser:
     ss.add_argument("--k", type=int, default=8)
     ss.add_argument("--status", metavar="FILE", help="keep the simulated time in this JSON file")
     ss.add_argument("--accept-timeout", type=float, default=600.0)
+    add_sim_arg(ss)
     ss.set_defaults(command="sim-server")
 
     t = sub.add_parser("trace", help="golden traces")

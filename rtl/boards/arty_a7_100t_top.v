@@ -20,7 +20,7 @@ module arty_a7_100t_top #(
     wire       rst;
     wire       started;
     wire [2:0] max_sector;
-    reg  [26:0] beat = 27'd0;
+    reg  [26:0] beat;
 
     pf_reset_sync u_rst (.clk(CLK100MHZ), .btn_n(ck_rst), .rst(rst));
 
@@ -29,7 +29,8 @@ module arty_a7_100t_top #(
         .started(started), .max_sector(max_sector));
 
     always @(posedge CLK100MHZ) begin
-        beat <= beat + 1'b1;
+        if (rst) beat <= 27'd0;
+        else     beat <= beat + 1'b1;
     end
 
     assign led = {beat[26] & (started | beat[24]), max_sector};

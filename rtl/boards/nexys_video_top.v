@@ -21,7 +21,7 @@ module nexys_video_top #(
     wire       rst;
     wire       started;
     wire [2:0] max_sector;
-    reg  [26:0] beat = 27'd0;
+    reg  [26:0] beat;
 
     pf_reset_sync u_rst (.clk(sysclk), .btn_n(cpu_resetn), .rst(rst));
 
@@ -30,7 +30,8 @@ module nexys_video_top #(
         .started(started), .max_sector(max_sector));
 
     always @(posedge sysclk) begin
-        beat <= beat + 1'b1;
+        if (rst) beat <= 27'd0;
+        else     beat <= beat + 1'b1;
     end
 
     assign led = {beat[26], 3'b000, started, max_sector};

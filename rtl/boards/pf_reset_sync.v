@@ -10,11 +10,18 @@ module pf_reset_sync #(
 ) (
     input  wire clk,
     input  wire btn_n,              // asynchronous, active low
-    output reg  rst = 1'b1          // synchronous, active high
+    output reg  rst                 // synchronous, active high
 );
 
-    reg [1:0]        sync = 2'b00;  // two-flop synchroniser (0 = pressed)
-    reg [HOLD_W-1:0] hold = {HOLD_W{1'b0}};
+    reg [1:0]        sync;          // two-flop synchroniser (0 = pressed)
+    reg [HOLD_W-1:0] hold;
+
+    // The configuration loads these: the reset's own start state, before any reset exists.
+    initial begin
+        rst  = 1'b1;
+        sync = 2'b00;
+        hold = {HOLD_W{1'b0}};
+    end
 
     always @(posedge clk) begin
         sync <= {sync[0], btn_n};

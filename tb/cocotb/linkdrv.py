@@ -2,11 +2,8 @@
 (pfhost.link.device_model)."""
 from __future__ import annotations
 
-import logging
-
 import cocotb
-from cocotb.triggers import ReadOnly, RisingEdge, Timer
-from cocotbext.uart import UartSink, UartSource
+from cocotb.triggers import Event, First, ReadOnly, RisingEdge, Timer
 
 from pfhost.link import protocol as pr
 from pfhost.link.device_model import DeviceModel
@@ -86,61 +83,73 @@ class ByteStream:
 
 
 class UartPins:
-    """Host side of top's UART pins at CLKS_PER_BIT cycles per bit (8N1): cocotbext-uart's UartSource
-    on uart_rxd and UartSink on uart_txd, one simulator trigger per bit."""
+    """Host side of top's UART pins, through the test wrapper tb_top (tb/cocotb/hdl): an HDL UART at
+    CLKS_PER_BIT cycles per bit drives uart_rxd and listens on uart_txd, so the testbench trades bytes
+    with it (a trigger or two per byte), not bits."""
 
-    IDLE = {"uart_rxd": 1}
+    IDLE = {"h_tx_valid": 0, "h_tx_data": 0}
 
     def __init__(self, dut, clks_per_bit: int) -> None:
         self.dut = dut
         self.cpb = clks_per_bit
-        self.bit_ns = clks_per_bit * CLOCK_NS
-        # cocotbext-uart times a bit as int(1e9 / baud) ns (a half bit as int(1e9 / baud / 2)): a quarter
-        # nanosecond over the bit time makes both exact whatever the float rounding.
-        self.baud = 1e9 / (self.bit_ns + 0.25)
-        self._rx = bytearray()
-        self.src: UartSource | None = None
-        self.snk: UartSink | None = None
+        self.byte_ns = 10 * clks_per_bit * CLOCK_NS
+        self.rx = bytearray()                  # every byte the device has sent
+        self.arrived = Event()                 # set at every byte the device sends
+        self._mon = None
 
     async def reset(self) -> None:
-        d = self.dut
-        for sig in (d.uart_rxd, d.uart_txd):
-            logging.getLogger(f"cocotb.{sig._path}").setLevel(logging.WARNING)   # no line per byte
-        await start_clock_and_reset(d, self.IDLE)
-        self.src = UartSource(d.uart_rxd, baud=self.baud, bits=8)
-        self.snk = UartSink(d.uart_txd, baud=self.baud, bits=8)
+        await start_clock_and_reset(self.dut, self.IDLE)
+        self._mon = cocotb.start_soon(self._monitor())
 
-    @property
-    def rx(self) -> bytearray:
-        """Every byte the device has sent so far."""
-        assert self.snk is not None, "reset() first"
-        if not self.snk.empty():
-            self._rx += self.snk.read_nowait()
-        return self._rx
+    async def _monitor(self) -> None:
+        d = self.dut
+        while True:
+            await RisingEdge(d.h_rx_valid)
+            await ReadOnly()
+            self.rx.append(int(d.h_rx_data.value))
+            self.arrived.set()
+
+    async def write(self, data: bytes) -> None:
+        """Put bytes into the host UART's FIFO, one per clock; they leave on uart_rxd at the bit rate."""
+        d = self.dut
+        await RisingEdge(d.clk)                # drive just after an edge: a Timer may end on one
+        for b in data:
+            d.h_tx_data.value = b
+            d.h_tx_valid.value = 1
+            while True:                        # held until the FIFO takes it
+                await ReadOnly()
+                ok = int(d.h_tx_ready.value)
+                await RisingEdge(d.clk)
+                if ok:
+                    break
+        d.h_tx_valid.value = 0
 
     async def send(self, data: bytes, honour_ready: bool = True) -> None:
         """Send bytes on uart_rxd; returns when the last stop bit has gone out."""
-        assert self.src is not None, "reset() first"
-        await self.src.write(data)
-        await self.src.wait()
+        await self.write(data)
+        await ReadOnly()
+        if not int(self.dut.h_tx_idle.value):
+            await RisingEdge(self.dut.h_tx_idle)
+        await RisingEdge(self.dut.clk)         # leave the read-only phase
+
+    async def _next_byte(self, cycles: int) -> bool:
+        """Wait until a byte arrives or `cycles` pass; True if a byte came."""
+        self.arrived.clear()
+        timeout = Timer(cycles * CLOCK_NS, "ns")
+        return await First(self.arrived.wait(), timeout) is not timeout
 
     async def wait_for(self, n: int, limit: int = 5_000_000) -> None:
-        waited = 0
-        while len(self.rx) < n and waited < limit:
-            await Timer(self.bit_ns, "ns")
-            waited += self.cpb
+        """Wait until n bytes have come from the device in all (or `limit` cycles without a byte)."""
+        while len(self.rx) < n:
+            if not await self._next_byte(limit):
+                return
 
     async def wait_idle(self, quiet_cycles: int | None = None, limit: int = 2_000_000) -> None:
+        """Wait until the device has sent nothing for quiet_cycles cycles."""
         q = quiet_cycles or 30 * self.cpb
-        n, last, waited = 0, len(self.rx), 0
-        while n < q:
-            await Timer(self.bit_ns, "ns")
-            waited += self.cpb
-            if len(self.rx) != last:
-                last, n = len(self.rx), 0
-            else:
-                n += self.cpb
-            assert waited < limit, "the device kept sending"
+        start = len(self.rx)
+        while await self._next_byte(q):
+            assert len(self.rx) - start < limit // (10 * self.cpb), "the device kept sending"
 
 
 class Checker:

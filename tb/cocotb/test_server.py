@@ -1,4 +1,4 @@
-"""The sim-server's simulation: top behind a TCP socket on 127.0.0.1, bridged to its UART pins.
+"""The sim-server's simulation: top behind a TCP socket on 127.0.0.1, bridged to its UART pins (tb_top).
 
 It accepts one client; bytes from the client go into uart_rxd at the design's
 baud, bytes from uart_txd go back to the client.  While the design has
@@ -7,8 +7,8 @@ longer than any request takes to answer) the simulation waits for the client
 without spending simulated time.  It ends when the client goes away.
 Environment (pfhost.rtl.simserver sets it): PF_HOST, PF_PORT (0: any free
 port), PF_ANNOUNCE (a file that receives the port once listening), PF_STATUS
-(a JSON file kept up to date with the simulated time and the bytes sent
-back), PF_ACCEPT_TIMEOUT (s).  N, K and CLKS_PER_BIT: the build's.
+(a JSON file: the bytes sent back and the simulated time of the last,
+written whenever the design falls quiet, and at the end the whole simulated time), PF_ACCEPT_TIMEOUT (s).  N, K and CLKS_PER_BIT: the build's.
 """
 from __future__ import annotations
 
@@ -67,23 +67,10 @@ async def serve(dut) -> None:
         dut._log.warning("no client connected; stopping")
         return
     srv.close()                                  # one client only
+    conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)   # a frame goes out now, not after an ACK
     conn.setblocking(False)
-    to_dev = bytearray()
     sent_back = 0
-    busy = {"tx": False}
-
-    async def feeder() -> None:
-        while True:
-            if to_dev:
-                chunk = bytes(to_dev)
-                to_dev.clear()
-                busy["tx"] = True
-                await uart.send(chunk)
-                busy["tx"] = False
-            else:
-                await Timer(byte_time * CLOCK_NS, "ns")
-
-    cocotb.start_soon(feeder())
+    sent_ns = 0                                  # the simulated time of the last byte sent back
     silent = 0
     try:
         while True:
@@ -92,25 +79,27 @@ async def serve(dut) -> None:
                 data = conn.recv(4096)
                 if not data:
                     break                        # the client went away
-                to_dev += data
+                await uart.write(data)           # into the host UART's FIFO; it sends at the bit rate
+                silent = 0
             except BlockingIOError:
                 pass
             if len(uart.rx) > sent_back:
                 conn.sendall(bytes(uart.rx[sent_back:]))
                 sent_back = len(uart.rx)
-                write_status(status, sim_ns=int(get_sim_time("ns")), port=port, bytes_out=sent_back)
+                sent_ns = int(get_sim_time("ns"))
                 silent = 0
-            elif to_dev or busy["tx"]:
+            elif not int(dut.h_tx_idle.value):
                 silent = 0
             else:
                 silent += byte_time
             if silent >= quiet:
                 # Nothing in flight and nothing to answer: wait for the client in wall time only.
-                write_status(status, sim_ns=int(get_sim_time("ns")), port=port, bytes_out=sent_back)
+                write_status(status, sim_ns=sent_ns, port=port, bytes_out=sent_back)
                 select.select([conn], [], [])
                 silent = 0
     except (ConnectionResetError, BrokenPipeError):
         pass
     finally:
-        write_status(status, sim_ns=int(get_sim_time("ns")), port=port, bytes_out=sent_back, done=True)
+        write_status(status, sim_ns=int(get_sim_time("ns")), sent_ns=sent_ns, port=port, bytes_out=sent_back,
+                     done=True)
         conn.close()

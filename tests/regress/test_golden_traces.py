@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from rtl import ROOT, run_cocotb  # noqa: E402
+from rtl import ROOT, link_params, run_cocotb  # noqa: E402
 
 from pfhost.loop.trace import read_trace  # noqa: E402
 
@@ -28,5 +28,5 @@ def groups() -> dict[tuple[int, int], list[Path]]:
 def test_golden_traces(shape: tuple[int, int]) -> None:
     n, k = shape
     paths = groups()[shape]
-    run_cocotb("pf_link", "test_regress", {"N": n, "K": k}, tag=f"regress_N{n}_K{k}",
+    run_cocotb("pf_link", "test_regress", link_params(n, k), tag=f"regress_N{n}_K{k}",
                extra_env={"PF_TRACES": os.pathsep.join(str(p) for p in paths)})

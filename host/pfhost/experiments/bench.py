@@ -65,29 +65,30 @@ def bench_model(sc: Scenario, ns: list[int], k: int, seed: int = 1, repeat: int 
     return rows
 
 
-def bench_cycles(n: int, k: int, iterations: int = 20, seed: int = 1) -> dict[str, Any]:
+def bench_cycles(n: int, k: int, iterations: int = 20, seed: int = 1, sim: str | None = None) -> dict[str, Any]:
     """Run the bank in the simulator (closed-loop paper-2d, bit-exact against the model) and report its cycles."""
     import json
     import os
     import tempfile
 
-    from ..rtl.runner import SimError, build_dir, run_cocotb
+    from ..rtl.runner import SimError, default_simulator, run_cocotb, run_dir
 
     m = n // k
+    sim = sim or default_simulator()
     tag = f"bench_cycles_N{n}_K{k}"
     with tempfile.TemporaryDirectory() as td:
         out = os.path.join(td, "result.json")
         t0 = time.perf_counter()
-        total, failed = run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k}, tag=tag, quiet=True,
+        total, failed = run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k}, tag=tag, quiet=True, sim=sim,
                                    extra_env={"PF_STEPS": str(iterations), "PF_SEED": str(seed), "PF_RESULT": out})
         wall = time.perf_counter() - t0
         if failed:
             raise SimError(f"the bank diverged from the golden model or broke its cycle budget (N={n}, K={k}); "
-                           f"see {build_dir(tag) / 'sim.log'}")
+                           f"see {run_dir(tag, sim) / 'sim.log'}")
         with open(out) as f:
             r = json.load(f)
     cyc = r["cycles"]
-    return {"bench": "cycles", "n": n, "k": k, "m": m, "iterations": len(cyc),
+    return {"bench": "cycles", "sim": sim, "n": n, "k": k, "m": m, "iterations": len(cyc),
             "cycles_per_iteration": max(cyc), "cycles_min": min(cyc), "paper_cycles": paper_cycles(m),
             "us_at_100mhz": round(max(cyc) / 100.0, 2), "sim_wall_s": round(wall, 1)}
 

@@ -8,20 +8,22 @@ from typing import Any
 
 from ..model.blocks import ParamError, check_shape
 from ..model.cycles import design_cycles, paper_cycles
+from ..rtl.runner import default_simulator
 from ..rtl.synth import PAPER, synth
 from .bench import bench_cycles
 from .plots import pyplot, save
 from .runner import Row, SweepError, Unit
 
+
 def cycles_work(u: Unit) -> dict[str, Any]:
     """One unit: one shape of the bank built and run in the simulator, its cycle counter read."""
     t0 = time.perf_counter()
-    r = bench_cycles(u["n"], u["k"], iterations=u["iterations"])
+    r = bench_cycles(u["n"], u["k"], iterations=u["iterations"], sim=u["sim"])
     return {**r, "wall_s": round(time.perf_counter() - t0, 1)}
 
 
 class TimeVsK:
-    """Execution time per iteration against K, from the RTL's cycle counter in Icarus, at 100 MHz."""
+    """Execution time per iteration against K, from the RTL's cycle counter in a simulator, at 100 MHz."""
 
     name = "time-vs-k"
     title = "Execution time per SIR iteration against the number of sub-filters"
@@ -31,21 +33,22 @@ class TimeVsK:
         q = a.quick
         return {"sweep": self.name, "ns": a.ns or ([256] if q else [256, 512, 1024, 2048]),
                 "ks": a.ks or ([4, 8] if q else [1, 2, 4, 8, 16, 32, 64]),
-                "iterations": a.steps or 3, "clock_mhz": 100.0}
+                "iterations": a.steps or 3, "clock_mhz": 100.0,
+                "sim": a.sim or default_simulator()}
 
     def units(self, c: dict[str, Any], out: Path) -> list[Unit]:
-        out = []
+        units = []
         for n in c["ns"]:
             for k in c["ks"]:
                 try:
                     check_shape(n, k)
                 except ParamError:
                     continue
-                out.append({"key": f"N{n}_K{k}", "n": n, "k": k,
-                            "iterations": c["iterations"], "cost": k * (design_cycles(n // k) + 60)})
-        if not out:
+                units.append({"key": f"N{n}_K{k}", "n": n, "k": k, "iterations": c["iterations"], "sim": c["sim"],
+                              "cost": k * (design_cycles(n // k) + 60)})
+        if not units:
             raise SweepError("no (N, K) of the sweep is a shape the RTL accepts (8 <= N/K <= 256)")
-        return out
+        return units
 
     def summarize(self, c: dict[str, Any], units: list[Unit], res: dict[str, Any]) -> list[Row]:
         rows = []
@@ -67,7 +70,7 @@ class TimeVsK:
             if not rs:
                 continue
             ks = [r["k"] for r in rs]
-            line = ax.plot(ks, [r["us"] for r in rs], "o-", label=f"N = {n}, RTL (Icarus cycle counter)")
+            line = ax.plot(ks, [r["us"] for r in rs], "o-", label=f"N = {n}, RTL ({c['sim']} cycle counter)")
             ax.plot(ks, [r["paper_us"] for r in rs], "--", color=line[0].get_color(), lw=1,
                     label=f"N = {n}, paper (4N/K + 50) cycles")
         ax.set_xscale("log", base=2)

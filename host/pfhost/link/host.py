@@ -39,7 +39,12 @@ def open_port(url: str, baud: int, timeout: float) -> Any:
     import serial
 
     try:
-        return serial.serial_for_url(url, baudrate=baud, timeout=timeout, write_timeout=max(1.0, timeout))
+        port = serial.serial_for_url(url, baudrate=baud, timeout=timeout, write_timeout=max(1.0, timeout))
+        sock = getattr(port, "_socket", None)        # socket://: a request goes out now, not after an ACK
+        if sock is not None:
+            import socket
+            sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        return port
     except serial.SerialException as e:
         cause = e.__cause__ or e.__context__
         err = getattr(e, "errno", None) or getattr(cause, "errno", None)

@@ -17,7 +17,7 @@ from ..loop.closed_loop import Report
 from ..loop.lockstep import Lockstep
 from ..model.bank import Measurement
 from ..world.scenario import Scenario
-from .runner import CLOCK_NS
+from .runner import CLOCK_NS, default_simulator
 from .simserver import SimServer
 
 LINK_TIMEOUT_S = 120.0        # a simulator is slow, and a local socket loses nothing: wait long, retry rarely
@@ -26,11 +26,11 @@ LINK_TIMEOUT_S = 120.0        # a simulator is slow, and a local socket loses no
 class RtlBackend:
     name = "rtl"
 
-    def __init__(self, sc: Scenario, seed: int, sim: str = "icarus", waves: bool = False,
+    def __init__(self, sc: Scenario, seed: int, sim: str | None = None, waves: bool = False,
                  on_build: Callable[[str], None] | None = None) -> None:
         fd, self._status = tempfile.mkstemp(prefix="pfhost-sim-status-", suffix=".json")
         os.close(fd)
-        self.sim = sim
+        self.sim = sim = sim or default_simulator()
         self.server = SimServer(sc.n, sc.k, status=self._status, accept_timeout=600.0, waves=waves, sim=sim)
         try:
             if on_build is not None:

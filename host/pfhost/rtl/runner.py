@@ -20,16 +20,17 @@ import signal
 import subprocess
 import sys
 from pathlib import Path
-from typing import Any, Iterator, Mapping
+from typing import Any, Iterator, Mapping, Sequence
+
+from .simulators import SIMULATORS, SimError
+from .simulators import get as get_simulator
 
 PARAMS_ENV = "PFHOST_HDL_PARAMS"      # the HDL parameters, as JSON, for the testbench
-SIMULATORS = ("icarus",)
+SIM_ENV = "PFHOST_SIM"                # the simulator of the pytest RTL tests and of `make ... SIM=`
 CLOCK_NS = 10                         # the clock period of every testbench (tb/cocotb/tbutil.py)
-BUILD_ARGS = ["-g2005"]               # the RTL is Verilog-2005; the later flag wins over cocotb's -g2012
-
-
-class SimError(RuntimeError):
-    """The simulator is missing or a cocotb test failed; the message says which."""
+# rtl/top.v with the host's UART in HDL on its pins (tb/cocotb/hdl/tb_top.v and the models it uses)
+TOP_WRAPPER = ("tb_top", "tb_uart_tx", "tb_uart_rx")
+__all__ = ["SIMULATORS", "SimError", "run_cocotb", "SimProcess", "default_simulator"]
 
 
 def repo_root() -> Path:
@@ -40,42 +41,43 @@ def repo_root() -> Path:
     return root
 
 
-def build_dir(tag: str) -> Path:
-    return repo_root() / "build" / "sim" / tag
+def run_dir(tag: str, sim: str | None = None) -> Path:
+    """Where a run of run_cocotb writes its results, log and waves: build/sim/<tag>-<simulator>."""
+    return repo_root() / "build" / "sim" / f"{tag}-{sim or default_simulator()}"
+
+
+def default_simulator() -> str:
+    """The simulator a test or a make target asked for ($PFHOST_SIM), Icarus otherwise."""
+    return os.environ.get(SIM_ENV) or "icarus"
 
 
 def check_simulator(sim: str) -> None:
-    """One sentence if the simulator cannot run here."""
-    if sim not in SIMULATORS:
-        raise SimError(f"unknown simulator '{sim}' (known: {', '.join(SIMULATORS)})")
-    if shutil.which("iverilog") is None or shutil.which("vvp") is None:
-        raise SimError("Icarus Verilog (iverilog, vvp) is not installed: run 'make tools' "
-                       "or 'sudo apt-get install -y iverilog'")
+    """One sentence (SimError) if the simulator cannot run here."""
+    get_simulator(sim).check()
 
 
-def _tool_identity(sim: str) -> str:
-    """What the build depends on besides the sources: the simulator binary and cocotb."""
-    import cocotb
-    exe = shutil.which("iverilog") or ""
-    st = os.stat(exe) if exe else None
-    return f"{sim}|{exe}|{st.st_size if st else 0}|{st.st_mtime_ns if st else 0}|cocotb {cocotb.__version__}"
+@contextlib.contextmanager
+def _environment(extra: Mapping[str, str]) -> Iterator[None]:
+    """os.environ with `extra` for the duration (cocotb's runner hands os.environ to the tools)."""
+    old = {k: os.environ.get(k) for k in extra}
+    os.environ.update(extra)
+    try:
+        yield
+    finally:
+        for k, v in old.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
 
 
 def _build_key(sim: str, toplevel: str, sources: list[Path], params: Mapping[str, object], waves: bool) -> str:
-    h = hashlib.sha256(json.dumps([_tool_identity(sim), toplevel, sorted((k, str(v)) for k, v in params.items()),
-                                   waves, BUILD_ARGS]).encode())
+    s = get_simulator(sim)
+    h = hashlib.sha256(json.dumps([s.identity(), toplevel, sorted((k, str(v)) for k, v in params.items()),
+                                   waves, s.build_args(waves)]).encode())
     for f in sources:
         h.update(str(f).encode() + b"\0" + f.read_bytes() + b"\0")
     return h.hexdigest()[:16]
-
-
-def _dump_module(bdir: Path, toplevel: str) -> Path:
-    """An FST dump of the whole design into the file +dumpfile_path= names."""
-    f = bdir / "pf_waves_dump.v"
-    f.write_text("`timescale 1ns / 1ps\nmodule pf_waves_dump;\n    reg [8*1024-1:0] path;\n    initial begin\n"
-                 "        if (!$value$plusargs(\"dumpfile_path=%s\", path)) path = \"waves.fst\";\n"
-                 f"        $dumpfile(path);\n        $dumpvars(0, {toplevel});\n    end\nendmodule\n")
-    return f
 
 
 @contextlib.contextmanager
@@ -91,14 +93,16 @@ def _locked(path: Path) -> Iterator[None]:
 
 def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object] | None = None,
                tag: str = "", extra_env: Mapping[str, str] | None = None, testcase: str | None = None,
-               waves: bool = False, wrapper: str | None = None, quiet: bool = False,
-               sim: str = "icarus") -> tuple[int, int]:
-    """Build `toplevel` from rtl/*.v (plus tb/cocotb/hdl/<wrapper>.v) and run tb/cocotb/<test_module>.py
-    in build/sim/<tag>.  The build is cached per shape and simulator in build/sim/_builds/ and made
+               waves: bool = False, wrapper: str | Sequence[str] | None = None, quiet: bool = False,
+               sim: str | None = None) -> tuple[int, int]:
+    """Build `toplevel` from rtl/*.v (plus tb/cocotb/hdl/<wrapper>.v, one file or several) and run
+    tb/cocotb/<test_module>.py
+    in run_dir(tag, sim).  The build is cached per shape and simulator in build/sim/_builds/ and made
     again only when an RTL file, a parameter or the simulator changes.  Returns (tests, failed);
-    raises SimError when nothing ran."""
+    raises SimError when nothing ran.  sim: "icarus" or "verilator" (default: default_simulator())."""
+    sim = sim or default_simulator()
     check_simulator(sim)
-    from cocotb_tools.runner import get_results, get_runner
+    from cocotb_tools.runner import get_results
 
     root = repo_root()
     tb = root / "tb" / "cocotb"
@@ -106,35 +110,43 @@ def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object]
         sys.path.insert(0, str(tb))
     params = dict(parameters or {})
     name = tag or "_".join([toplevel] + [f"{k}{v}" for k, v in sorted(params.items())])
-    tdir = build_dir(name)
+    tdir = run_dir(name, sim)
     tdir.mkdir(parents=True, exist_ok=True)
-    sources = sorted((root / "rtl").glob("*.v")) + ([tb / "hdl" / f"{wrapper}.v"] if wrapper else [])
+    wrappers = [wrapper] if isinstance(wrapper, str) else list(wrapper or [])
+    sources = sorted((root / "rtl").glob("*.v")) + [tb / "hdl" / f"{w}.v" for w in wrappers]
     key = _build_key(sim, toplevel, sources, params, waves)
     bdir = root / "build" / "sim" / "_builds" / f"{toplevel}-{sim}-{key}"
-    runner = get_runner(sim)
+    simulator = get_simulator(sim)
     log = tdir / "sim.log" if quiet else None
-    with _locked(bdir.with_suffix(".lock")):
-        if not (bdir / "built").exists():
-            bdir.mkdir(parents=True, exist_ok=True)
-            extra: list[Path] = []
-            args = list(BUILD_ARGS)
-            if waves:                    # cocotb's own dump module is SystemVerilog; this one is Verilog-2005
-                extra = [_dump_module(bdir, toplevel)]
-                args += ["-s", "pf_waves_dump"]
-            runner.build(sources=sources + extra, hdl_toplevel=toplevel, parameters=params, build_dir=bdir,
-                         timescale=("1ns", "1ps"), waves=False, always=True, build_args=args, log_file=log)
-            (bdir / "built").write_text(key)
-    xml = tdir / "results.xml"
-    if xml.exists():
-        xml.unlink()
-    env = {**dict(extra_env or {}), PARAMS_ENV: json.dumps(params)}
-    try:
-        runner.test(test_module=test_module, hdl_toplevel=toplevel, hdl_toplevel_lang="verilog", build_dir=bdir,
-                    test_dir=tdir, parameters=params, extra_env=env, testcase=testcase, results_xml=str(xml),
-                    waves=waves, seed=1, log_file=log,
-                    plusargs=[f"+dumpfile_path={tdir / (toplevel + '.fst')}"] if waves else [])
-    except SystemExit:
-        pass                      # the runner exits when a test failed; the results file says which
+    waves_file = tdir / f"{toplevel}.fst" if waves else None
+    with _environment(simulator.env()):
+        runner = simulator.runner()
+        with _locked(bdir.with_suffix(".lock")):
+            if not (bdir / "built").exists():
+                bdir.mkdir(parents=True, exist_ok=True)
+                extra, args = simulator.waves_build(bdir, toplevel) if waves else ([], [])
+                extra += simulator.public_sources(bdir, toplevel)
+                try:
+                    runner.build(sources=sources + extra, hdl_toplevel=toplevel, parameters=params, build_dir=bdir,
+                                 timescale=("1ns", "1ps"), waves=waves and simulator.cocotb_waves, always=True,
+                                 build_args=simulator.build_args(waves) + args,
+                                 log_file=bdir / "build.log" if quiet else None)
+                except (RuntimeError, SystemExit) as e:
+                    raise SimError(f"the {sim} build of {toplevel} failed ({e})"
+                                   + (f"; see {bdir / 'build.log'}" if quiet else "")) from None
+                (bdir / "built").write_text(key)
+        xml = tdir / "results.xml"
+        if xml.exists():
+            xml.unlink()
+        env = {**dict(extra_env or {}), PARAMS_ENV: json.dumps(params)}
+        test_args, plusargs = simulator.run_args(waves_file)
+        try:
+            runner.test(test_module=test_module, hdl_toplevel=toplevel, hdl_toplevel_lang="verilog",
+                        build_dir=bdir, test_dir=tdir, parameters=params, extra_env=env, testcase=testcase,
+                        results_xml=str(xml), waves=waves, seed=1, log_file=log, test_args=test_args,
+                        plusargs=plusargs)
+        except SystemExit:
+            pass                  # the runner exits when a test failed; the results file says which
     if not xml.exists():
         raise SimError(f"the simulation of {toplevel} ended without results" + (f"; see {log}" if log else ""))
     total, failed = get_results(xml)
@@ -144,21 +156,23 @@ def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object]
 
 
 class SimProcess:
-    """`run_cocotb` (quiet, logging to build/sim/<tag>/sim.log) in a child process of its own session.
+    """`run_cocotb` (quiet, logging to run_dir(tag, sim)/sim.log) in a child process of its own session.
 
     stop() ends it and every process it started, whatever it is doing.
     """
 
     def __init__(self, toplevel: str, test_module: str, parameters: Mapping[str, object], tag: str,
-                 extra_env: Mapping[str, str] | None = None, waves: bool = False, sim: str = "icarus") -> None:
+                 extra_env: Mapping[str, str] | None = None, waves: bool = False, sim: str | None = None,
+                 wrapper: Sequence[str] = ()) -> None:
+        sim = sim or default_simulator()
         check_simulator(sim)
         self.tag = tag
-        self.log = build_dir(tag) / "sim.log"
+        self.log = run_dir(tag, sim) / "sim.log"
         job = {"toplevel": toplevel, "test_module": test_module, "parameters": dict(parameters), "tag": tag,
-               "extra_env": dict(extra_env or {}), "waves": waves, "sim": sim}
-        bdir = build_dir(tag)
-        bdir.mkdir(parents=True, exist_ok=True)
-        self.out = bdir / "runner.out"        # the child's own output: its result line, or its traceback
+               "extra_env": dict(extra_env or {}), "waves": waves, "sim": sim, "wrapper": list(wrapper)}
+        tdir = run_dir(tag, sim)
+        tdir.mkdir(parents=True, exist_ok=True)
+        self.out = tdir / "runner.out"        # the child's own output: its result line, or its traceback
         with open(self.out, "w") as fh:
             self.proc = subprocess.Popen([sys.executable, "-m", "pfhost.rtl.runner", json.dumps(job)],
                                          stdout=fh, stderr=subprocess.STDOUT, start_new_session=True)
@@ -199,7 +213,8 @@ class SimProcess:
 def _child(job: dict[str, Any]) -> int:
     try:
         total, failed = run_cocotb(job["toplevel"], job["test_module"], job["parameters"], job["tag"],
-                                   job["extra_env"], waves=job["waves"], quiet=True, sim=job["sim"])
+                                   job["extra_env"], waves=job["waves"], wrapper=job["wrapper"], quiet=True,
+                                   sim=job["sim"])
     except Exception as e:  # noqa: BLE001 - handed to the parent as one sentence
         print(json.dumps({"error": str(e)}), flush=True)
         return 1

@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 from typing import Any, Callable
 
-from .runner import SimError, SimProcess
+from .runner import TOP_WRAPPER, SimError, SimProcess
 
 SIM_CLKS_PER_BIT = 4          # the UART runs at CLOCK_HZ / 4 in simulation: 25 Mbaud at 100 MHz
 
@@ -26,7 +26,7 @@ class SimServer:
 
     def __init__(self, n: int, k: int, port: int = 0, host: str = "127.0.0.1", cpb: int = SIM_CLKS_PER_BIT,
                  status: str | None = None, accept_timeout: float = 600.0, waves: bool = False,
-                 sim: str = "icarus") -> None:
+                 sim: str | None = None) -> None:
         self.n, self.k, self.host, self.cpb, self.sim = n, k, host, cpb, sim
         fd, self._ann = tempfile.mkstemp(prefix="pfhost-port-")
         os.close(fd)
@@ -34,10 +34,10 @@ class SimServer:
         self.status = status
         env = {"PF_HOST": host, "PF_PORT": str(port), "PF_ANNOUNCE": self._ann,
                "PF_ACCEPT_TIMEOUT": str(accept_timeout), **({"PF_STATUS": status} if status else {})}
-        self.tag = f"server_{sim}_N{n}_K{k}_CPB{cpb}" + ("_waves" if waves else "") + f"_{os.getpid()}"
+        self.tag = f"server_N{n}_K{k}_CPB{cpb}" + ("_waves" if waves else "") + f"_{os.getpid()}"
         self.waves = waves
-        self.proc = SimProcess("top", "test_server", {"N": n, "K": k, "CLKS_PER_BIT": cpb}, self.tag, env,
-                               waves=waves, sim=sim)
+        self.proc = SimProcess("tb_top", "test_server", {"N": n, "K": k, "CLKS_PER_BIT": cpb}, self.tag, env,
+                               waves=waves, sim=sim, wrapper=TOP_WRAPPER)
         self.port = 0
 
     @property
@@ -50,7 +50,7 @@ class SimServer:
 
     @property
     def wave_file(self) -> Path:
-        return self.proc.log.parent / "top.fst"
+        return self.proc.log.parent / "tb_top.fst"
 
     def wait_ready(self) -> str:
         """Block until the simulation listens (it builds first); returns the URL."""
@@ -88,7 +88,7 @@ class SimServer:
 
 
 def serve(n: int, k: int, port: int = 0, host: str = "127.0.0.1", status: str | None = None,
-          accept_timeout: float = 600.0, sim: str = "icarus", announce: Callable[[str], None] = print) -> int:
+          accept_timeout: float = 600.0, sim: str | None = None, announce: Callable[[str], None] = print) -> int:
     """`pfhost sim-server`: build top for N, K and serve one client; 0 when the client has gone,
     130 on Ctrl-C or SIGTERM (the caller turns SIGTERM into KeyboardInterrupt)."""
     srv = SimServer(n, k, port, host, status=status, accept_timeout=accept_timeout, sim=sim)
