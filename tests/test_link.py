@@ -1,4 +1,5 @@
-"""pfhost.link over loop:// with a fake device (pfhost.device.DeviceModel): timeouts, retries, errors."""
+"""pfhost.link.host over loop:// with a fake device (pfhost.link.device_model.DeviceModel): timeouts, retries,
+errors; and the lockstep check that compares a device with its golden model."""
 from __future__ import annotations
 
 import socket
@@ -126,3 +127,33 @@ def test_nothing_listening_on_a_socket_url() -> None:
     s.close()
     with pytest.raises(LinkError, match="nothing listens at socket://127.0.0.1"):
         open_port(f"socket://127.0.0.1:{port}", 115200, 0.1)
+
+
+class _OffByOne(DeviceModel):
+    """A device whose estimate goes wrong by one LSB from its fifth step on."""
+
+    def _command(self, typ: int, seq: int, p: bytes) -> pr.Frame:
+        f = super()._command(typ, seq, p)
+        if typ == pr.T.STEP and f.type == pr.T.STEP | pr.RESPONSE and self.steps_run >= 5:
+            r = pr.StepResponse.unpack(f.payload)
+            r.est_y += 1
+            f = pr.Frame(f.type, f.seq, r.pack())
+        return f
+
+
+@pytest.mark.parametrize("device,diverges", [(DeviceModel, False), (_OffByOne, True)])
+def test_lockstep_names_the_first_divergence(device: type, diverges: bool) -> None:
+    """The check every rtl run and `pfhost compare` rely on: silent on a faithful device, and at the
+    first wrong field of a faulty one it names the step and the field."""
+    from pfhost.loop.lockstep import compare
+    from pfhost.world.scenario import get_scenario
+    sc = get_scenario("paper-2d").replace(n=64, k=2, steps=12)
+    port = FakeDevicePort(serial.serial_for_url("loop://", timeout=0.05), device(DeviceParams(n=64, k=2)))
+    link = Link("loop://", timeout=0.05, retries=0, port=port)
+    be, res, div = compare(sc, 3, link, deep_every=4)
+    if not diverges:
+        assert div is None and res is not None and be.t == 12 and be.deep_checks == 3
+        assert be.checked == 2 + 12 + 3 * 2 * (32 // pr.READ_MAX)      # CONFIGURE, START, STEPs, READs
+    else:
+        assert res is None and div is not None and (div.step, div.field) == (4, "est_y"), div
+        assert str(div).startswith("first divergence at step 4: est_y: expected ")

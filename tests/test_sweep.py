@@ -163,3 +163,14 @@ def test_luts_vs_k_quick_synthesizes_each_k(tmp_path: Path) -> None:
     # Resources grow in proportion to K (within 20 %).
     lo, hi = rows[0], rows[-1]
     assert 0.8 < (hi["luts"] / lo["luts"]) / (hi["k"] / lo["k"]) < 1.2
+
+
+def test_rtl_vs_model_quick_every_seed_matches_on_every_response(tmp_path: Path) -> None:
+    """Monte Carlo on the RTL (Verilator, top over its UART pins) beside the golden model."""
+    r = last_json(sweep("rtl-vs-model", "--quick", "--out", str(tmp_path / "rvm"), "--json", "--quiet"))
+    check_files(r)
+    c = r["config"]
+    assert c["sim"] == "verilator" and len(r["rows"]) == c["runs"] >= 4
+    for x in r["rows"]:
+        assert x["matched"] and x["same_outcome"] and x["steps_run"] == c["steps"], x
+        assert x["responses"] == c["steps"] + 2 and x["final_error_rtl"] == x["final_error_model"], x

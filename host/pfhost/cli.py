@@ -337,12 +337,16 @@ def cmd_sweep(a: argparse.Namespace) -> int:
     if rows:
         keys: list[str] = []
         for row in rows:
-            keys += [k for k in row if k not in keys]
+            keys += [k for k in row if k not in keys and k != "divergence"]
         _table(rows, [(k, k) for k in keys])
     for kind, f in r["files"].items():
         print(f"{kind:>4}: {f}")
+    ok = True
+    if hasattr(sw, "verdict"):
+        text, ok = sw.verdict(rows)
+        print(f"{a.sweep}: {text}")
     _json(a, r)
-    return 0
+    return 0 if ok else 1
 
 
 def cmd_trace_record(a: argparse.Namespace) -> int:

@@ -5,23 +5,21 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-from ..loop.closed_loop import RunResult  # noqa: E402
+from ..loop.closed_loop import RunResult
 
 
 def pyplot() -> Any:
-    """matplotlib.pyplot on the file-only Agg backend."""
+    """matplotlib.pyplot on the file-only Agg backend (imported when a figure is drawn: it takes a second)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
     return plt
 
 
 def save(fig: Any, path: Path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
+    pyplot().close(fig)
 
 
 def plot_run(res: RunResult, path: str | Path) -> None:
@@ -33,7 +31,7 @@ def plot_run(res: RunResult, path: str | Path) -> None:
     ys = [r.pose[1] for r in res.records]
     ex = [r.report.est[0] for r in res.records]
     ey = [r.report.est[1] for r in res.records]
-    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 5.2), gridspec_kw={"width_ratios": [1.3, 1]})
+    fig, (ax, ax2) = pyplot().subplots(1, 2, figsize=(12, 5.2), gridspec_kw={"width_ratios": [1.3, 1]})
     ax.plot(ex, ey, ".", color="0.65", ms=3, label="estimate pos_t, every step")
     ax.plot(xs, ys, "-", color="tab:blue", lw=1.6, label="UGV path")
     ax.plot(xs[0], ys[0], "s", color="tab:blue", ms=8, label=f"UGV start ({sc.start[0]:g}, {sc.start[1]:g})")
@@ -67,7 +65,7 @@ def plot_run_3d(res: RunResult, path: str | Path) -> None:
     sc = res.scenario
     p = [r.pose for r in res.records]
     e = [r.report.est for r in res.records]
-    fig = plt.figure(figsize=(12, 5.4))
+    fig = pyplot().figure(figsize=(12, 5.4))
     ax = fig.add_subplot(1, 2, 1, projection="3d")
     ax.plot([v[0] for v in e], [v[1] for v in e], [v[2] for v in e], ".", color="0.65", ms=2,
             label="estimate, every step")

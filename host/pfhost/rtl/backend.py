@@ -1,9 +1,11 @@
 """The `rtl` backend: rtl/top.v in a simulator, driven over its UART pins and framed protocol.
 
-It starts its own sim-server, talks to it over socket:// exactly as the host
-talks to a board, and checks every response against the device's golden model
+`SimDevice` is the design as a device: its own sim-server, and a `Link` to it
+over socket://, exactly as the host talks to a board.  `RtlBackend` is one
+run on it, every response checked against the device's golden model
 (`Lockstep`): the world and the vehicle stay on this side, steered by the
-design's own answers, like every other backend's.
+design's own answers, like every other backend's.  The rtl-vs-model sweep runs
+many seeds on one `SimDevice`.
 """
 from __future__ import annotations
 
@@ -23,52 +25,42 @@ from .simserver import SimServer
 LINK_TIMEOUT_S = 120.0        # a simulator is slow, and a local socket loses nothing: wait long, retry rarely
 
 
-class RtlBackend:
-    name = "rtl"
+class SimDevice:
+    """top for N, K in a simulator behind its own sim-server, and the host's link to it."""
 
-    def __init__(self, sc: Scenario, seed: int, sim: str | None = None, waves: bool = False,
+    def __init__(self, n: int, k: int, sim: str | None = None, waves: bool = False,
                  on_build: Callable[[str], None] | None = None) -> None:
         fd, self._status = tempfile.mkstemp(prefix="pfhost-sim-status-", suffix=".json")
         os.close(fd)
-        self.sim = sim = sim or default_simulator()
-        self.server = SimServer(sc.n, sc.k, status=self._status, accept_timeout=600.0, waves=waves, sim=sim)
+        self.sim = sim or default_simulator()
+        self.server = SimServer(n, k, status=self._status, accept_timeout=600.0, waves=waves, sim=self.sim)
+        self.link: Link | None = None
+        self.final: dict[str, Any] = {}
         try:
             if on_build is not None:
-                on_build(f"building top N={sc.n} K={sc.k} in {sim} ({self.server.log.parent})")
-            url = self.server.wait_ready()
-            self.link = Link(url, timeout=LINK_TIMEOUT_S, retries=1)
-            self.link.expect(sc.n, sc.k)
-            self.lockstep = Lockstep(sc, seed, self.link)
+                on_build(f"building top N={n} K={k} in {self.sim} ({self.server.log.parent})")
+            self.link = Link(self.server.wait_ready(), timeout=LINK_TIMEOUT_S, retries=1)
+            self.link.expect(n, k)
         except BaseException:
             self.close()
             raise
         self.t0 = time.perf_counter()
         self.wall = 0.0
-        self.final: dict[str, Any] = {}
-
-    def start(self, pose_q: Sequence[int]) -> None:
-        self.t0 = time.perf_counter()
-        self.lockstep.start(pose_q)
-
-    def step(self, meas: Measurement) -> Report:
-        return self.lockstep.step(meas)
 
     def figures(self) -> dict[str, Any]:
-        f = self.lockstep.figures()
+        """The simulation's figures: simulated cycles, wall time, the waveform file."""
         st = self.final or self.server.read_status()
         cycles = int(st.get("sim_ns", 0)) // CLOCK_NS
         wall = self.wall or (time.perf_counter() - self.t0)
-        f.update({"port": None, "simulator": self.sim, "sim_cycles": cycles, "sim_wall_s": round(wall, 1),
-                  "sim_cycles_per_wall_s": round(cycles / wall) if wall > 0 else None,
-                  "waves": str(self.server.wave_file) if self.server.waves else None})
-        return f
+        return {"simulator": self.sim, "sim_cycles": cycles, "sim_wall_s": round(wall, 1),
+                "sim_cycles_per_wall_s": round(cycles / wall) if wall > 0 else None,
+                "waves": str(self.server.wave_file) if self.server.waves else None}
 
     def close(self) -> None:
         """Hang up (the simulation ends when its client goes) and wait for the simulator to finish."""
-        link = getattr(self, "link", None)
-        if link is not None:
+        if self.link is not None:
             self.wall = time.perf_counter() - self.t0
-            link.close()
+            self.link.close()
             self.link = None
             try:
                 self.server.wait()
@@ -77,3 +69,34 @@ class RtlBackend:
         self.server.stop()
         if os.path.exists(self._status):
             os.unlink(self._status)
+
+    def __enter__(self) -> "SimDevice":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+class RtlBackend:
+    """One closed-loop run on the RTL, every response compared with the golden model."""
+
+    name = "rtl"
+
+    def __init__(self, sc: Scenario, seed: int, sim: str | None = None, waves: bool = False,
+                 on_build: Callable[[str], None] | None = None) -> None:
+        self.device = SimDevice(sc.n, sc.k, sim, waves, on_build)
+        assert self.device.link is not None
+        self.lockstep = Lockstep(sc, seed, self.device.link)
+
+    def start(self, pose_q: Sequence[int]) -> None:
+        self.device.t0 = time.perf_counter()
+        self.lockstep.start(pose_q)
+
+    def step(self, meas: Measurement) -> Report:
+        return self.lockstep.step(meas)
+
+    def figures(self) -> dict[str, Any]:
+        return {**self.lockstep.figures(), "port": None, **self.device.figures()}
+
+    def close(self) -> None:
+        self.device.close()
