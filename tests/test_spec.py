@@ -403,3 +403,13 @@ def test_cycle_budgets_are_the_papers_and_this_designs() -> None:
     from pfhost.model.cycles import design_cycles, paper_cycles
     assert paper_cycles(256 // 8) == 178 and paper_cycles(1024 // 8) == 562
     assert [design_cycles(m) for m in (8, 32, 128, 256)] == [51, 123, 411, 795]
+
+
+def test_a_missing_or_old_verilator_is_one_sentence(monkeypatch: pytest.MonkeyPatch) -> None:
+    from pfhost.rtl import simulators
+    monkeypatch.setattr(simulators, "verilator_version", lambda: (5, 6))
+    with pytest.raises(simulators.SimError, match=r"the Verilator in this environment is 5\.6; cocotb needs 5\.36 "
+                                                   r"or newer: run 'make venv'"):
+        simulators.get("verilator").check()
+    with pytest.raises(simulators.SimError, match="unknown simulator 'modelsim'"):
+        simulators.get("modelsim")
