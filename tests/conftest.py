@@ -24,6 +24,14 @@ def pfhost_cmd() -> list[str]:
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 
+def as_foreground_job() -> None:
+    """preexec_fn of a process a test interrupts with SIGINT: the default disposition, as a terminal's
+    foreground job has it.  A shell without job control starts background jobs (`make test &` in a
+    script) with SIGINT ignored, and every process below inherits that: Ctrl-C could never reach them."""
+    import signal
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def pytest_addoption(parser: pytest.Parser) -> None:
     parser.addoption("--sim", choices=SIMULATORS, default=None,
                      help=f"the simulator of the RTL tests (default ${SIM_ENV}, else icarus)")

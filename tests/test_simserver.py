@@ -19,7 +19,7 @@ from typing import Iterator
 import psutil
 import pytest
 
-from conftest import pfhost_cmd
+from conftest import as_foreground_job, pfhost_cmd
 from pfhost.model.cycles import design_cycles, paper_cycles
 
 N, K = 64, 2
@@ -37,7 +37,7 @@ class SimServer:
         self.proc = subprocess.Popen(pfhost_cmd() + ["sim-server", "--n", str(N), "--k", str(K),
                                                      "--status", self.status, "--accept-timeout", "120"],
                                      stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                                     start_new_session=True)
+                                     start_new_session=True, preexec_fn=as_foreground_job)
         self.lines: list[str] = []
         self.port = 0
         assert self.proc.stdout is not None

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from conftest import pfhost_cmd
+from conftest import as_foreground_job, pfhost_cmd
 from pfhost.experiments.stats import mann_whitney_p
 from pfhost.model.cycles import paper_cycles
 
@@ -112,7 +112,8 @@ def test_ctrl_c_keeps_finished_units_and_the_same_command_resumes(tmp_path: Path
     args = [*pfhost_cmd(), "sweep", "error-vs-n", "--ns", "256", "--runs", "192", "--steps", "200",
             "--runs-per-unit", "16", "--filters", "fixed", "--out", str(out), "--quiet", "--json", "--jobs", "2"]
     units = out / "units"
-    p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+                         preexec_fn=as_foreground_job)
     try:
         t0 = time.monotonic()
         while not list(units.glob("*.json")):
