@@ -143,6 +143,7 @@ module pf_cmd #(
     reg            hit;
     reg  [191:0]   hit_pay;
     integer        c;
+    integer        e;                       // the cache entry written (sequential block)
     always @* begin
         hit     = 1'b0;
         hit_pay = 192'd0;
@@ -351,9 +352,13 @@ module pf_cmd #(
                 end
                 S_STEP_WAIT: begin
                     if (b_m_valid) begin
-                        c_seq[8*c_wp +: 8]   <= seq;
-                        c_pay[192*c_wp +: 192] <= step_pay;
-                        c_val[c_wp]          <= 1'b1;
+                        for (e = 0; e < WINDOW; e = e + 1) begin   // a decoder, not a shifter over the cache
+                            if (c_wp == e[WPW-1:0]) begin
+                                c_seq[8*e +: 8]     <= seq;
+                                c_pay[192*e +: 192] <= step_pay;
+                                c_val[e]            <= 1'b1;
+                            end
+                        end
                         c_wp                 <= (c_wp == WLAST) ? {WPW{1'b0}} : c_wp + 1'b1;
                         last_seq             <= seq;
                         have_last            <= 1'b1;
@@ -364,14 +369,16 @@ module pf_cmd #(
                     end
                 end
                 S_READ: begin
-                    // Hold each address 3 cycles: RAM read, the bank's output register, capture.
+                    // Hold each address 3 cycles: RAM read, the bank's output register, capture.  The
+                    // particles shift in from the bottom, eight in all (zeros past the count), so that
+                    // the first read ends at the top, where the response sends it first.
                     rd_wait <= rd_wait + 1'b1;
                     if (rd_wait == 4'd3) begin
-                        rd_acc[383 - 48*rd_i -: 48] <= {dbg_x, dbg_y, dbg_w};
+                        rd_acc   <= {rd_acc[335:0], ({4'd0, rd_i} < rd_count) ? {dbg_x, dbg_y, dbg_w} : 48'd0};
                         rd_wait  <= 4'd0;
                         rd_i     <= rd_i + 1'b1;
                         dbg_addr <= dbg_addr + 1'b1;
-                        if ({4'd0, rd_i} == rd_count - 8'd1) begin
+                        if (rd_i == 4'd7) begin
                             st <= S_READ_DONE;
                         end
                     end

@@ -39,8 +39,10 @@ module pf_sector_check #(
 
     // Max: pairwise comparisons, registered after the first level; a strict
     // "greater than" keeps the lower (left) index on every tie.
-    reg [15:0] c1 [0:3];
-    reg [2:0]  i1 [0:3];
+    // Pair p's winner: its count at c1[16p +: 16], its sector at i1[3p +: 3] (vectors, not arrays:
+    // registers, never a memory).
+    reg [63:0] c1;
+    reg [11:0] i1;
     reg        v1;
     integer p;
     wire t_all = &t_valid;                      // the 8 trees run in lockstep
@@ -48,23 +50,23 @@ module pf_sector_check #(
         if (t_all) begin
             for (p = 0; p < 4; p = p + 1) begin
                 if (tot[(2*p+1)*16 +: 16] > tot[(2*p)*16 +: 16]) begin
-                    c1[p] <= tot[(2*p+1)*16 +: 16];
-                    i1[p] <= {p[1:0], 1'b1};
+                    c1[16*p +: 16] <= tot[(2*p+1)*16 +: 16];
+                    i1[3*p +: 3]   <= {p[1:0], 1'b1};
                 end else begin
-                    c1[p] <= tot[(2*p)*16 +: 16];
-                    i1[p] <= {p[1:0], 1'b0};
+                    c1[16*p +: 16] <= tot[(2*p)*16 +: 16];
+                    i1[3*p +: 3]   <= {p[1:0], 1'b0};
                 end
             end
         end
         v1   <= rst ? 1'b0 : t_all;
     end
 
-    wire        b01 = c1[1] > c1[0];
-    wire        b23 = c1[3] > c1[2];
-    wire [15:0] c2a = b01 ? c1[1] : c1[0];
-    wire [2:0]  i2a = b01 ? i1[1] : i1[0];
-    wire [15:0] c2b = b23 ? c1[3] : c1[2];
-    wire [2:0]  i2b = b23 ? i1[3] : i1[2];
+    wire        b01 = c1[16 +: 16] > c1[0 +: 16];
+    wire        b23 = c1[48 +: 16] > c1[32 +: 16];
+    wire [15:0] c2a = b01 ? c1[16 +: 16] : c1[0 +: 16];
+    wire [2:0]  i2a = b01 ? i1[3 +: 3] : i1[0 +: 3];
+    wire [15:0] c2b = b23 ? c1[48 +: 16] : c1[32 +: 16];
+    wire [2:0]  i2b = b23 ? i1[9 +: 3] : i1[6 +: 3];
 
     always @(posedge clk) begin
         out_valid  <= rst ? 1'b0 : v1;

@@ -26,7 +26,10 @@ module uart_rx #(
     localparam integer  HALF_I = CLKS_PER_BIT / 2 - 1;
     localparam [CW-1:0] HALF = HALF_I[CW-1:0];
 
-    reg         sync1, sync2;               // the synchroniser
+    // The two-flop synchroniser: one always block drives both flops (a second driver is a
+    // multiple-driver error in synthesis), and ASYNC_REG keeps them together in one slice, unretimed.
+    (* ASYNC_REG = "TRUE" *) reg sync1;
+    (* ASYNC_REG = "TRUE" *) reg sync2;
     reg  [1:0]  state;
     reg  [CW-1:0] cnt;
     reg  [2:0]  bitn;
@@ -35,16 +38,19 @@ module uart_rx #(
     localparam [1:0] S_IDLE = 2'd0, S_START = 2'd1, S_DATA = 2'd2, S_STOP = 2'd3;
 
     always @(posedge clk) begin
-        sync1 <= rxd;
-        sync2 <= sync1;
+        if (rst) begin
+            sync1 <= 1'b1;                  // the line's idle level: no start bit out of reset
+            sync2 <= 1'b1;
+        end else begin
+            sync1 <= rxd;
+            sync2 <= sync1;
+        end
     end
 
     always @(posedge clk) begin
         m_valid <= 1'b0;
         if (rst) begin
             state <= S_IDLE;
-            sync1 <= 1'b1;
-            sync2 <= 1'b1;
         end else begin
             case (state)
                 S_IDLE: begin

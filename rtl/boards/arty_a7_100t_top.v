@@ -6,9 +6,10 @@
 `default_nettype none
 
 module arty_a7_100t_top #(
-    parameter N    = 256,
-    parameter K    = 8,
-    parameter BAUD = 115200
+    parameter N            = 256,
+    parameter K            = 8,
+    parameter BAUD         = 115200,
+    parameter RESET_HOLD_W = 16            // the reset lasts 2^RESET_HOLD_W cycles after the button
 ) (
     input  wire       CLK100MHZ,
     input  wire       ck_rst,          // active low
@@ -22,7 +23,7 @@ module arty_a7_100t_top #(
     wire [2:0] max_sector;
     reg  [26:0] beat;
 
-    pf_reset_sync u_rst (.clk(CLK100MHZ), .btn_n(ck_rst), .rst(rst));
+    pf_reset_sync #(.HOLD_W(RESET_HOLD_W)) u_rst (.clk(CLK100MHZ), .btn_n(ck_rst), .rst(rst));
 
     top #(.N(N), .K(K), .CLOCK_HZ(100000000), .BAUD(BAUD)) u_top (
         .clk(CLK100MHZ), .rst(rst), .uart_rxd(uart_txd_in), .uart_txd(uart_rxd_out),

@@ -7,9 +7,10 @@
 `default_nettype none
 
 module nexys_video_top #(
-    parameter N    = 256,
-    parameter K    = 8,
-    parameter BAUD = 115200
+    parameter N            = 256,
+    parameter K            = 8,
+    parameter BAUD         = 115200,
+    parameter RESET_HOLD_W = 16            // the reset lasts 2^RESET_HOLD_W cycles after the button
 ) (
     input  wire       sysclk,
     input  wire       cpu_resetn,      // active low
@@ -23,7 +24,7 @@ module nexys_video_top #(
     wire [2:0] max_sector;
     reg  [26:0] beat;
 
-    pf_reset_sync u_rst (.clk(sysclk), .btn_n(cpu_resetn), .rst(rst));
+    pf_reset_sync #(.HOLD_W(RESET_HOLD_W)) u_rst (.clk(sysclk), .btn_n(cpu_resetn), .rst(rst));
 
     top #(.N(N), .K(K), .CLOCK_HZ(100000000), .BAUD(BAUD)) u_top (
         .clk(sysclk), .rst(rst), .uart_rxd(uart_tx_in), .uart_txd(uart_rx_out),

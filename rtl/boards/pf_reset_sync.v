@@ -13,7 +13,7 @@ module pf_reset_sync #(
     output reg  rst                 // synchronous, active high
 );
 
-    reg [1:0]        sync;          // two-flop synchroniser (0 = pressed)
+    (* ASYNC_REG = "TRUE" *) reg [1:0] sync;   // two-flop synchroniser (0 = pressed), kept in one slice
     reg [HOLD_W-1:0] hold;
 
     // The configuration loads these: the reset's own start state, before any reset exists.
