@@ -1,6 +1,12 @@
 # Non-project Vivado batch flow for one board.
 #   vivado -mode batch -source scripts/vivado_build.tcl -tclargs <board> <N> <K> <outdir>
 # board: arty-a7-100t | nexys-video.  Writes <outdir>/<top>.bit and the reports.
+#
+# The flow fails loudly: it exits non-zero, and says why in a line starting with
+# "pf-build: FAILED", when a step reports a critical warning (a multi-driven net,
+# a constraint that matched nothing, ...), when the routed design has a DRC error
+# or critical warning, or when routed timing has negative setup or hold slack.
+# Nothing is written as a bitstream then.
 if {[llength $argv] != 4} {
     puts "usage: vivado -mode batch -source scripts/vivado_build.tcl -tclargs <board> <N> <K> <outdir>"
     exit 1
@@ -11,18 +17,60 @@ switch -- $board {
     nexys-video  { set part xc7a200tsbg484-1; set top nexys_video_top;  set xdc constraints/nexys_video.xdc }
     default      { puts "unknown board '$board' (arty-a7-100t or nexys-video)"; exit 1 }
 }
+
+proc fail {why} {
+    puts "pf-build: FAILED: $why"
+    exit 2
+}
+
+# Every critical warning Vivado has issued so far stops the flow, named by its message id.
+proc stop_on_critical {stage} {
+    set n [get_msg_config -count -severity {CRITICAL WARNING}]
+    if {$n > 0} {
+        fail "$n critical warning(s) by the end of $stage: see the lines starting 'CRITICAL WARNING' in vivado.log"
+    }
+}
+
 file mkdir $outdir
-foreach f [glob rtl/*.v rtl/boards/*.v] { read_verilog $f }
+# The design's files and this board's wrapper only (rtl/boards/ also holds the ULX3S's, for the open flow).
+foreach f [glob rtl/*.v] { read_verilog $f }
+read_verilog rtl/boards/$top.v
+read_verilog rtl/boards/pf_reset_sync.v
 read_xdc $xdc
 synth_design -top $top -part $part -generic N=$n -generic K=$k
 report_utilization -file $outdir/utilization_synth.rpt
+stop_on_critical synth_design
 opt_design
 place_design
 phys_opt_design
 route_design
+stop_on_critical route_design
 report_utilization -file $outdir/utilization.rpt
 report_utilization -hierarchical -file $outdir/utilization_hier.rpt
 report_timing_summary -max_paths 10 -file $outdir/timing_summary.rpt
+
+report_drc -name pf_drc -file $outdir/drc.rpt
+set bad [get_drc_violations -quiet -name pf_drc -filter {SEVERITY == "Error" || SEVERITY == "Critical Warning"}]
+if {[llength $bad] > 0} {
+    set ids {}
+    foreach v $bad { lappend ids [get_property NAME $v] }
+    fail "[llength $bad] DRC violation(s) of severity Error or Critical Warning ([join [lsort -unique $ids] {, }]): see $outdir/drc.rpt"
+}
+
+set setup [get_timing_paths -quiet -delay_type max -max_paths 1]
+set hold  [get_timing_paths -quiet -delay_type min -max_paths 1]
+if {[llength $setup] == 0} { fail "no constrained timing path: is the clock constraint in $xdc applied?" }
+set wns [get_property SLACK $setup]
+set whs [expr {[llength $hold] ? [get_property SLACK $hold] : 0.0}]
+if {$wns < 0} {
+    fail "routed timing fails setup: WNS $wns ns, from [get_property STARTPOINT_PIN $setup] to [get_property ENDPOINT_PIN $setup]: see $outdir/timing_summary.rpt"
+}
+if {$whs < 0} {
+    fail "routed timing fails hold: WHS $whs ns, from [get_property STARTPOINT_PIN $hold] to [get_property ENDPOINT_PIN $hold]: see $outdir/timing_summary.rpt"
+}
+puts "pf-build: routed timing met: WNS $wns ns, WHS $whs ns"
+
 write_checkpoint -force $outdir/$top.dcp
 write_bitstream -force $outdir/$top.bit
+stop_on_critical write_bitstream
 puts "bitstream: $outdir/$top.bit"
