@@ -1,0 +1,39 @@
+"""The boards: which top, which FPGA family and part, which constraints, and how each is programmed.
+
+One table for every flow that needs to know a board: the whole-chip
+synthesis check (pfhost.rtl.chip), the bitstream flows (Vivado for the
+Artix-7 boards, yosys + nextpnr-ecp5 for the ULX3S), `make program`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Board:
+    name: str             # as make's BOARD= takes it
+    top: str              # rtl/boards/<top>.v
+    family: str           # "xc7" (yosys synth_xilinx, Vivado) or "ecp5" (yosys synth_ecp5, nextpnr-ecp5)
+    part: str
+    constraints: str      # constraints/<file>
+    clock_mhz: float      # the board's oscillator
+    block_ram: str        # the primitive a particle or weight memory must map to
+    lut_ram: tuple[str, ...]   # the primitives of the small memories (IndR, IndD, the receive FIFO)
+    openfpgaloader: str   # openFPGALoader -b NAME
+
+
+BOARDS: dict[str, Board] = {b.name: b for b in (
+    Board("arty-a7-100t", "arty_a7_100t_top", "xc7", "xc7a100tcsg324-1", "arty_a7_100t.xdc", 100.0,
+          "RAMB18E1", ("RAM32M", "RAM64M", "RAM32X1D", "RAM64X1D", "RAM128X1D", "RAM256X1D"), "arty_a7_100t"),
+    Board("nexys-video", "nexys_video_top", "xc7", "xc7a200tsbg484-1", "nexys_video.xdc", 100.0,
+          "RAMB18E1", ("RAM32M", "RAM64M", "RAM32X1D", "RAM64X1D", "RAM128X1D", "RAM256X1D"), "nexysVideo"),
+    Board("ulx3s", "ulx3s_top", "ecp5", "LFE5U-85F-6BG381C", "ulx3s.lpf", 25.0,
+          "DP16KD", ("TRELLIS_DPR16X4", "DPR16X4C"), "ulx3s"),
+)}
+
+
+def get_board(name: str) -> Board:
+    try:
+        return BOARDS[name]
+    except KeyError:
+        raise ValueError(f"unknown board '{name}' (known: {', '.join(BOARDS)})") from None

@@ -1,0 +1,147 @@
+"""The whole chip through yosys: every board top synthesized with its family's flow, and what must not be there.
+
+`synth_chip` reads every source of rtl/ and rtl/boards/, elaborates the
+board's top at N, K, and synthesizes it whole (Debian's yosys 0.23:
+`synth_xilinx -family xc7` for the Artix-7 boards, `synth_ecp5` for the
+ULX3S).  Its report lists the cells and the *problems*, each a sentence:
+
+- a net with more than one driver (yosys's `check`),
+- a net used but driven by nothing, a combinational loop (`check`),
+- a latch (`proc` infers one where a combinational block does not assign
+  every output on every path),
+- a memory left as flip-flops or logic ($mem cells after mapping), or a
+  particle or weight memory that did not become a block RAM (there must be 2K).
+
+Unused signals are Verilator's to find (`make lint`, -Wall).  The test suite
+fails on any problem (tests/test_chip.py); `make synth` reports the figures.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import re
+import subprocess
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+from .boards import Board
+from .runner import repo_root
+
+
+@dataclass
+class ChipReport:
+    board: str
+    top: str
+    n: int
+    k: int
+    cells: dict[str, int]
+    luts: int
+    ffs: int
+    block_rams: int
+    lut_rams: int
+    dsps: int
+    problems: list[str] = field(default_factory=list)
+    log: str = ""
+    wall_s: float = 0.0
+
+
+def sources() -> list[Path]:
+    root = repo_root()
+    return sorted((root / "rtl").glob("*.v")) + sorted((root / "rtl" / "boards").glob("*.v"))
+
+
+# How far a synthesis goes: "check" elaborates and checks the RTL (drivers, loops, latches: seconds);
+# "memory" also maps the memories (the block RAM check); "full" maps everything (the figures).
+LEVELS = ("check", "memory", "full")
+
+
+def _script(board: Board, params: dict[str, int], netlist: Path | None, files: list[Path], level: str) -> str:
+    sets = " ".join(f"-set {k} {v}" for k, v in params.items())
+    stop = {"check": None, "memory": " -run begin:fine" if board.family == "xc7" else " -run begin:map_gates",
+            "full": ""}[level]
+    synth = "" if stop is None else (f"synth_xilinx -family xc7 -top {board.top} -flatten{stop}\n"
+                                     if board.family == "xc7" else f"synth_ecp5 -top {board.top}{stop}\n")
+    lib = "read_verilog -lib +/ecp5/cells_bb.v\n" if board.family == "ecp5" else ""   # the PLL's black box
+    return (lib + f"read_verilog -defer {' '.join(str(f) for f in files)}\n"
+            f"chparam {sets} {board.top}\n"
+            f"hierarchy -check -top {board.top}\n"
+            "proc\ntee -o {check1} check\n"
+            f"{synth}"
+            "tee -o {check2} check\nstat\n"
+            + ("" if netlist is None else f"write_json {netlist}\n" if netlist.suffix == ".json"
+               else f"write_verilog -noattr {netlist}\n"))
+
+
+def _problems(log: str, checks: list[str], board: Board, k: int, cells: dict[str, int], level: str) -> list[str]:
+    out = []
+    for m in re.finditer(r"^Latch inferred for signal [`']?(\S+?)'? from process", log, flags=re.M):
+        out.append(f"a latch is inferred for {m.group(1)}")
+    for m in re.finditer(r"^Warning: Replacing memory (\S+) with list of registers. See (\S+)", log, flags=re.M):
+        out.append(f"the array {m.group(1)} ({m.group(2)}) became registers, not a memory")
+    for text in checks:
+        for line in text.splitlines():
+            if line.startswith("Warning:"):
+                out.append(line[len("Warning:"):].strip())
+    if level == "check":
+        return out
+    left = {c: v for c, v in cells.items() if c.startswith("$mem")}
+    if left:
+        out.append(f"memories left unmapped after synthesis: {left}")
+    brams = cells.get(board.block_ram, 0)
+    if brams != 2 * k:
+        out.append(f"{brams} {board.block_ram} cells where the K = {k} particle and weight memories need {2 * k}")
+    return out
+
+
+def _cells(log: str) -> dict[str, int]:
+    stat = log[log.rindex("Printing statistics"):]
+    return {name: int(count) for name, count in re.findall(r"^\s+(\S+)\s+(\d+)\s*$", stat, flags=re.M)
+            if not name.startswith("Number")}
+
+
+def synth_chip(board: Board, n: int, k: int, outdir: Path, params: dict[str, int] | None = None,
+               netlist: Path | None = None, files: list[Path] | None = None, level: str = "full") -> ChipReport:
+    """Synthesize the board's top at N, K (and `params`) whole, as far as `level`; cached by the sources,
+    the script and yosys.  files: the sources instead of rtl/ and rtl/boards/ (the tests give a
+    deliberately broken copy)."""
+    if level not in LEVELS:
+        raise ValueError(f"level must be one of {LEVELS}, got {level!r}")
+    p = {"N": n, "K": k, **(params or {})}
+    files = files or sources()
+    outdir.mkdir(parents=True, exist_ok=True)
+    tag = f"{board.name}-{level}-" + "-".join(f"{a}{b}" for a, b in p.items())
+    ys, log = outdir / f"{tag}.ys", outdir / f"{tag}.log"
+    checks = [outdir / f"{tag}.check-rtl.txt", outdir / f"{tag}.check-netlist.txt"]
+    script = _script(board, p, netlist, files, level).replace("{check1}", str(checks[0])).replace("{check2}", str(checks[1]))
+    ver = subprocess.run(["yosys", "-V"], capture_output=True, text=True).stdout.strip()
+    h = hashlib.sha256((ver + _script(board, p, None, [Path(f.name) for f in files], level)).encode())
+    for f in files:
+        h.update(f.read_bytes())
+    cache = repo_root() / "build" / "synth-cache" / f"chip-{tag}-{h.hexdigest()[:16]}.json"
+    if cache.exists() and (netlist is None or netlist.exists()):
+        return ChipReport(**json.loads(cache.read_text()))
+    ys.write_text(script)
+    t0 = time.perf_counter()
+    r = subprocess.run(["yosys", "-q", "-l", str(log), str(ys)], capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    text = log.read_text() if log.exists() else ""
+    if r.returncode != 0:
+        err = [ln for ln in (r.stderr + text).splitlines() if "ERROR" in ln][:1]
+        raise RuntimeError(f"yosys could not synthesize {board.top} at N={n}, K={k}: "
+                           f"{err[0] if err else 'see ' + str(log)}")
+    cells = _cells(text)
+    xc7 = board.family == "xc7"
+    luts = sum(v for c, v in cells.items() if re.fullmatch(r"LUT[1-6]" if xc7 else r"LUT4", c))
+    ffs = sum(v for c, v in cells.items() if re.fullmatch(r"FD[CPRS]E?(_1)?" if xc7 else r"TRELLIS_FF", c))
+    rep = ChipReport(board.name, board.top, n, k, cells, luts, ffs, cells.get(board.block_ram, 0),
+                     sum(cells.get(c, 0) for c in board.lut_ram),
+                     cells.get("DSP48E1" if xc7 else "MULT18X18D", 0),
+                     _problems(text, [c.read_text() for c in checks if c.exists()], board, k, cells, level),
+                     str(log), round(wall, 1))
+    cache.parent.mkdir(parents=True, exist_ok=True)
+    tmp = cache.with_suffix(f".{os.getpid()}.tmp")
+    tmp.write_text(json.dumps(asdict(rep)))
+    os.replace(tmp, cache)
+    return rep

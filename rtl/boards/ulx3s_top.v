@@ -1,0 +1,51 @@
+// Board wrapper for the Radiona ULX3S (LFE5U-85F-6BG381C, open tools): the 25 MHz
+// oscillator through a PLL to the design's clock, the FT231X USB-UART, FIRE1 as
+// the reset button (active high; held in reset until the PLL locks), and the 8
+// LEDs: LED0..LED2 the last max sector, LED3 a run is started, LED7 a heartbeat.
+// constraints/ulx3s.lpf; `make bitstream BOARD=ulx3s`.
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module ulx3s_top #(
+    parameter N            = 256,
+    parameter K            = 8,
+    parameter BAUD         = 115200,
+    parameter RESET_HOLD_W = 16,           // the reset lasts 2^RESET_HOLD_W cycles after the button
+    parameter CLOCK_HZ     = 100000000,    // what the PLL makes of 25 MHz (its divisors below)
+    parameter CLKI_DIV     = 1,
+    parameter CLKFB_DIV    = 4,
+    parameter CLKOP_DIV    = 6,
+    parameter CLKOP_CPHASE = 2
+) (
+    input  wire       clk_25mhz,
+    input  wire       btn_fire1,       // active high
+    input  wire       ftdi_txd,        // from the USB-UART: the FPGA's RX
+    output wire       ftdi_rxd,        // to the USB-UART: the FPGA's TX
+    output wire [7:0] led
+);
+
+    wire       clk, locked, rst;
+    wire       started;
+    wire [2:0] max_sector;
+    reg  [26:0] beat;
+
+    ulx3s_pll #(.CLKI_DIV(CLKI_DIV), .CLKFB_DIV(CLKFB_DIV), .CLKOP_DIV(CLKOP_DIV), .CLKOP_CPHASE(CLKOP_CPHASE))
+        u_pll (.clk_in(clk_25mhz), .clk_out(clk), .locked(locked));
+
+    pf_reset_sync #(.HOLD_W(RESET_HOLD_W)) u_rst (.clk(clk), .btn_n(locked & ~btn_fire1), .rst(rst));
+
+    top #(.N(N), .K(K), .CLOCK_HZ(CLOCK_HZ), .BAUD(BAUD)) u_top (
+        .clk(clk), .rst(rst), .uart_rxd(ftdi_txd), .uart_txd(ftdi_rxd),
+        .started(started), .max_sector(max_sector));
+
+    always @(posedge clk) begin
+        if (rst) beat <= 27'd0;
+        else     beat <= beat + 1'b1;
+    end
+
+    assign led = {beat[26], 3'b000, started, max_sector};
+
+endmodule
+
+`resetall

@@ -1,0 +1,78 @@
+"""The whole chip: every board top synthesized whole by yosys, and the defects a synthesis finds.
+
+Each board top (the Arty A7 and the Nexys Video with synth_xilinx, the ULX3S
+with synth_ecp5) at N = 16, K = 2, as far as its memories are mapped, must
+come out with no multiple driver, no undriven net, no loop, no latch, no
+array turned into registers and its 2K particle and weight memories in block
+RAM.  Deliberately broken copies of the sources show that each check fails
+when it should: uart_rx's synchroniser driven from two always blocks (the
+defect the board tops had), a latch, a particle memory in LUTs.  (`make synth`
+maps the board tops all the way, for the figures of docs/resources.md.)
+"""
+from __future__ import annotations
+
+import shutil
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import pytest
+
+from rtl import ROOT
+
+from pfhost.rtl.boards import BOARDS, get_board
+from pfhost.rtl.chip import sources, synth_chip
+
+OUT = ROOT / "build" / "chip-test"
+
+
+@pytest.fixture(autouse=True)
+def _yosys() -> None:
+    if shutil.which("yosys") is None:
+        pytest.fail("yosys is not installed: run 'make tools-yosys' or 'sudo apt-get install -y yosys'")
+
+
+def test_every_board_top_synthesizes_whole_without_a_defect() -> None:
+    """The three board tops, two yosys processes at a time (each takes most of a minute)."""
+    with ThreadPoolExecutor(max_workers=2) as ex:
+        reports = list(ex.map(lambda b: synth_chip(get_board(b), 16, 2, OUT, level="memory"), sorted(BOARDS)))
+    for r in reports:
+        assert r.problems == [], f"{r.board}: " + "; ".join(r.problems)
+        assert r.block_rams == 4 and r.lut_rams > 0, r
+
+
+def broken(tmp_path: Path, name: str, old: str, new: str) -> list[Path]:
+    """The sources with one file changed: `old` replaced by `new` (which must be there)."""
+    out = []
+    for f in sources():
+        if f.name == name:
+            text = f.read_text()
+            assert old in text, f"{name} no longer holds the text this test changes"
+            g = tmp_path / name
+            g.write_text(text.replace(old, new))
+            out.append(g)
+        else:
+            out.append(f)
+    return out
+
+
+@pytest.mark.parametrize("board", ["arty-a7-100t", "ulx3s"])
+def test_a_second_driver_of_the_uart_synchroniser_fails_the_check(tmp_path: Path, board: str) -> None:
+    """uart_rx as it was: the reset branch of the receiver's always block also drove sync1 and sync2."""
+    files = broken(tmp_path, "uart_rx.v", "            state <= S_IDLE;\n",
+                   "            state <= S_IDLE;\n            sync1 <= 1'b1;\n            sync2 <= 1'b1;\n")
+    r = synth_chip(get_board(board), 16, 2, tmp_path / "out", files=files, level="check")
+    assert any("multiple conflicting drivers" in p and "sync1" in p for p in r.problems), r.problems
+
+
+def test_a_latch_fails_the_check(tmp_path: Path) -> None:
+    """pf_frame_tx's output mux without its default data: m_data holds its value, a latch."""
+    files = broken(tmp_path, "pf_frame_tx.v", "                m_data  = 8'h00;\n", "")
+    r = synth_chip(get_board("arty-a7-100t"), 16, 2, tmp_path / "out", files=files, level="check")
+    assert any("latch" in p and "m_data" in p for p in r.problems), r.problems
+
+
+def test_a_particle_memory_outside_block_ram_fails_the_check(tmp_path: Path) -> None:
+    files = broken(tmp_path, "pf_ram_dp.v", '(* ram_style = "block" *)', '(* ram_style = "distributed" *)')
+    r = synth_chip(get_board("arty-a7-100t"), 16, 2, tmp_path / "out", files=files, level="memory")
+    assert any("RAMB18E1 cells where the K = 2 particle and weight memories need 4" in p for p in r.problems), \
+        r.problems
