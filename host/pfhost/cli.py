@@ -349,6 +349,43 @@ def cmd_sweep(a: argparse.Namespace) -> int:
     return 0 if ok else 1
 
 
+def cmd_gatesim(a: argparse.Namespace) -> int:
+    from .rtl.gatesim import gatesim
+    from .rtl.runner import SimError
+    _shape(a.n, a.k)
+    try:
+        total, failed = gatesim(a.n, a.k, a.steps, source=a.source)
+    except (SimError, RuntimeError) as e:
+        raise UserError(str(e)) from None
+    what = "RTL" if a.source else "netlist"
+    print(f"pfhost gatesim: the Arty top's {what} at N={a.n} K={a.k}, {a.steps} closed-loop steps over its "
+          f"UART pins: {'every response equal to the golden model' if not failed else 'a response differed'}")
+    return 1 if failed else 0
+
+
+def cmd_bitstream(a: argparse.Namespace) -> int:
+    from dataclasses import asdict
+
+    from .rtl.ecp5 import bitstream
+    from .rtl.simulators import SimError
+    _shape(a.n, a.k)
+    print(f"pfhost bitstream: {a.board} N={a.n} K={a.k} at {a.mhz:g} MHz: yosys, nextpnr-ecp5, ecppack "
+          f"(minutes at the paper's shape)", file=sys.stderr, flush=True)
+    try:
+        r = bitstream(a.n, a.k, a.mhz, Path(a.out) if a.out else None, a.board, a.seed)
+    except (SimError, RuntimeError, ValueError) as e:
+        raise UserError(str(e)) from None
+    verdict = "meets" if r.met else "does NOT meet"
+    print(f"{a.board} N={r.n} K={r.k}: Fmax {r.fmax_mhz} MHz, {verdict} {r.target_mhz:g} MHz "
+          f"(nextpnr, ECP5-85F speed grade 6, seed {r.seed})")
+    print(f"  LUT4 {r.luts}, flip-flops {r.ffs}, DP16KD {r.block_rams}, MULT18X18D {r.dsps}; "
+          f"yosys {r.synth_s} s, nextpnr {r.pnr_s} s")
+    for kind, f in r.files.items():
+        print(f"  {kind:<14} {f}")
+    _json(a, asdict(r))
+    return 0 if r.met else 1
+
+
 def cmd_trace_record(a: argparse.Namespace) -> int:
     """A golden trace: a closed-loop run of the golden model, written with every step's inputs and outputs."""
     a.backend, a.trace, a.plot, a.json, a.waves, a.port = "model", a.out, None, False, False, None
@@ -359,7 +396,8 @@ def cmd_trace_record(a: argparse.Namespace) -> int:
 
 COMMANDS = {"run": cmd_run, "compare": cmd_compare, "info": cmd_info, "sim-server": cmd_sim_server,
             "trace record": cmd_trace_record, "bench model": cmd_bench_model, "bench link": cmd_bench_link,
-            "bench montecarlo": cmd_bench_montecarlo, "bench cycles": cmd_bench_cycles, "sweep": cmd_sweep}
+            "bench montecarlo": cmd_bench_montecarlo, "bench cycles": cmd_bench_cycles, "sweep": cmd_sweep,
+            "gatesim": cmd_gatesim, "bitstream": cmd_bitstream}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -156,6 +156,24 @@ def build_parser() -> argparse.ArgumentParser:
     tr.add_argument("--quiet", action="store_true")
     tr.set_defaults(command="trace record")
 
+    g = sub.add_parser("gatesim", help="the Arty top as yosys maps it, through its UART pins, against the model")
+    g.add_argument("--n", type=int, default=16)
+    g.add_argument("--k", type=int, default=2)
+    g.add_argument("--steps", type=int, default=4, help="closed-loop steps on the netlist")
+    g.add_argument("--source", action="store_true",
+                   help="the same test on the board top's RTL instead of its netlist (the control)")
+    g.set_defaults(command="gatesim")
+
+    bs = sub.add_parser("bitstream", help="the open ECP5 flow: yosys, nextpnr-ecp5, ecppack (the ULX3S)")
+    bs.add_argument("--board", default="ulx3s")
+    bs.add_argument("--n", type=int, default=256)
+    bs.add_argument("--k", type=int, default=8)
+    bs.add_argument("--mhz", type=float, default=100.0, help="the design's clock (the PLL makes it from 25 MHz)")
+    bs.add_argument("--seed", type=int, default=1, help="nextpnr's placement seed")
+    bs.add_argument("--out", help="folder (default build/BOARD-N<N>-K<K>)")
+    bs.add_argument("--json", action="store_true")
+    bs.set_defaults(command="bitstream")
+
     _bench_parser(sub)
     _sweep_parser(sub)
     return p

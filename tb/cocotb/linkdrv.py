@@ -89,9 +89,10 @@ class UartPins:
 
     IDLE = {"h_tx_valid": 0, "h_tx_data": 0}
 
-    def __init__(self, dut, clks_per_bit: int) -> None:
+    def __init__(self, dut, clks_per_bit: int, gap_limit: int = 5_000_000) -> None:
         self.dut = dut
         self.cpb = clks_per_bit
+        self.gap_limit = gap_limit             # cycles without a byte before wait_for gives up
         self.byte_ns = 10 * clks_per_bit * CLOCK_NS
         self.rx = bytearray()                  # every byte the device has sent
         self.arrived = Event()                 # set at every byte the device sends
@@ -138,10 +139,10 @@ class UartPins:
         timeout = Timer(cycles * CLOCK_NS, "ns")
         return await First(self.arrived.wait(), timeout) is not timeout
 
-    async def wait_for(self, n: int, limit: int = 5_000_000) -> None:
+    async def wait_for(self, n: int, limit: int | None = None) -> None:
         """Wait until n bytes have come from the device in all (or `limit` cycles without a byte)."""
         while len(self.rx) < n:
-            if not await self._next_byte(limit):
+            if not await self._next_byte(limit or self.gap_limit):
                 return
 
     async def wait_idle(self, quiet_cycles: int | None = None, limit: int = 2_000_000) -> None:

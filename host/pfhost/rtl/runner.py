@@ -70,10 +70,11 @@ def _environment(extra: Mapping[str, str]) -> Iterator[None]:
                 os.environ[k] = v
 
 
-def _build_key(sim: str, toplevel: str, sources: list[Path], params: Mapping[str, object], waves: bool) -> str:
+def _build_key(sim: str, toplevel: str, sources: list[Path], params: Mapping[str, object], waves: bool,
+               extra: list[str]) -> str:
     s = get_simulator(sim)
     h = hashlib.sha256(json.dumps([s.identity(), toplevel, sorted((k, str(v)) for k, v in params.items()),
-                                   waves, s.build_args(waves)]).encode())
+                                   waves, s.build_args(waves) + extra]).encode())
     for f in sources:
         h.update(str(f).encode() + b"\0" + f.read_bytes() + b"\0")
     return h.hexdigest()[:16]
@@ -93,12 +94,15 @@ def _locked(path: Path) -> Iterator[None]:
 def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object] | None = None,
                tag: str = "", extra_env: Mapping[str, str] | None = None, testcase: str | None = None,
                waves: bool = False, wrapper: str | Sequence[str] | None = None, quiet: bool = False,
-               sim: str | None = None) -> tuple[int, int]:
+               sim: str | None = None, design: Sequence[Path] | None = None,
+               build_args: Sequence[str] = ()) -> tuple[int, int]:
     """Build `toplevel` from rtl/*.v (plus tb/cocotb/hdl/<wrapper>.v, one file or several) and run
     tb/cocotb/<test_module>.py
     in run_dir(tag, sim).  The build is cached per shape and simulator in build/sim/_builds/ and made
     again only when an RTL file, a parameter or the simulator changes.  Returns (tests, failed);
-    raises SimError when nothing ran.  sim: "icarus" or "verilator" (default: default_simulator())."""
+    raises SimError when nothing ran.  sim: "icarus" or "verilator" (default: default_simulator()).
+    design: the design's files instead of rtl/*.v (a gate-level netlist and its cell models);
+    build_args: more arguments for the simulator's build, after its own."""
     sim = sim or default_simulator()
     check_simulator(sim)
     from cocotb_tools.runner import get_results
@@ -112,8 +116,9 @@ def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object]
     tdir = run_dir(name, sim)
     tdir.mkdir(parents=True, exist_ok=True)
     wrappers = [wrapper] if isinstance(wrapper, str) else list(wrapper or [])
-    sources = sorted((root / "rtl").glob("*.v")) + [tb / "hdl" / f"{w}.v" for w in wrappers]
-    key = _build_key(sim, toplevel, sources, params, waves)
+    sources = (list(design) if design is not None else sorted((root / "rtl").glob("*.v"))) \
+        + [tb / "hdl" / f"{w}.v" for w in wrappers]
+    key = _build_key(sim, toplevel, sources, params, waves, list(build_args))
     bdir = root / "build" / "sim" / "_builds" / f"{toplevel}-{sim}-{key}"
     simulator = get_simulator(sim)
     log = tdir / "sim.log" if quiet else None
@@ -128,7 +133,7 @@ def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object]
                 try:
                     runner.build(sources=sources + extra, hdl_toplevel=toplevel, parameters=params, build_dir=bdir,
                                  timescale=("1ns", "1ps"), waves=waves and simulator.cocotb_waves, always=True,
-                                 build_args=simulator.build_args(waves) + args,
+                                 build_args=simulator.build_args(waves) + args + list(build_args),
                                  log_file=bdir / "build.log" if quiet else None)
                 except (RuntimeError, SystemExit) as e:
                     raise SimError(f"the {sim} build of {toplevel} failed ({e})"

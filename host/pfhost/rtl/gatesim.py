@@ -1,0 +1,71 @@
+"""`make gatesim`: the Arty board top as yosys maps it, simulated from yosys's own cell models.
+
+The netlist is synthesized (pfhost.rtl.chip, cached) at a small shape with a
+fast UART and a short reset hold, written as Verilog of Xilinx primitives, and
+simulated in Icarus with /usr/share/yosys/xilinx/cells_sim.v under the host's
+HDL UART (tb/cocotb/hdl/tb_arty_gates.v), every response compared with the
+golden model (tb/cocotb/test_gates.py).
+
+yosys 0.23's cells_sim.v declares the block RAMs (RAMB18E1, RAMB36E1) with their
+ports and timing only, no behaviour: a netlist simulated with it reads Z from
+every block RAM.  The simulation uses cells_sim.v without those two modules and
+a behavioural RAMB18E1 of UG473's modes (tb/cocotb/hdl/xilinx_ramb18e1.v); a
+netlist with a RAMB36E1 is refused.
+"""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from .boards import get_board
+from .chip import synth_chip
+from .runner import SimError, repo_root, run_cocotb
+
+CELLS_SIM = Path("/usr/share/yosys/xilinx/cells_sim.v")
+NO_BEHAVIOUR = ("RAMB18E1", "RAMB36E1")     # declared in cells_sim.v with timing only
+GATE_CPB = 4              # the UART at 100 MHz / 4 = 25 Mbaud in the netlist
+GATE_HOLD_W = 4           # the reset hold: 16 cycles, not 65,536
+
+
+def cell_models(out: Path) -> list[Path]:
+    """yosys's Xilinx cell models without the block RAMs' behaviourless declarations, and ours."""
+    text = CELLS_SIM.read_text()
+    for name in NO_BEHAVIOUR:
+        m = re.search(rf"^module {name}\b.*?^endmodule\b", text, flags=re.M | re.S)
+        if not m:
+            raise SimError(f"{CELLS_SIM} has no module {name}: is this yosys's Xilinx cells_sim.v?")
+        text = text[:m.start()] + f"// {name}: left out by pfhost.rtl.gatesim (no behaviour here)\n" + text[m.end():]
+    f = out / "cells_sim_without_bram.v"
+    if not f.exists() or f.read_text() != text:
+        f.write_text(text)
+    return [f, repo_root() / "tb" / "cocotb" / "hdl" / "xilinx_ramb18e1.v"]
+
+
+def _board_source() -> list[Path]:
+    root = repo_root()
+    return sorted((root / "rtl").glob("*.v")) + [root / "rtl" / "boards" / f for f in
+                                                 ("arty_a7_100t_top.v", "pf_reset_sync.v")]
+
+
+def gatesim(n: int = 16, k: int = 2, steps: int = 4, quiet: bool = False, source: bool = False) -> tuple[int, int]:
+    """Build the netlist (cached), run the closed loop on it; (tests, failed).  source: the same test on
+    the board top's RTL instead of its netlist (the control)."""
+    hdl = {"N": n, "K": k, "CLKS_PER_BIT": GATE_CPB, "RESET_HOLD_W": GATE_HOLD_W}
+    common = dict(extra_env={"PF_STEPS": str(steps)}, quiet=quiet, sim="icarus",
+                  wrapper=["tb_arty_gates", "tb_uart_tx", "tb_uart_rx"])
+    if source:
+        return run_cocotb("tb_arty_gates", "test_gates", hdl, tag=f"gates_source_N{n}_K{k}",
+                          design=_board_source(), **common)
+    if not CELLS_SIM.exists():
+        raise SimError(f"yosys's Xilinx cell models are not at {CELLS_SIM}: sudo apt-get install -y yosys")
+    out = repo_root() / "build" / "gatesim"
+    netlist = out / f"arty_a7_100t_top-N{n}-K{k}.v"
+    params = {"BAUD": 100_000_000 // GATE_CPB, "RESET_HOLD_W": GATE_HOLD_W}
+    rep = synth_chip(get_board("arty-a7-100t"), n, k, out, params, netlist=netlist)
+    if rep.problems:
+        raise SimError(f"the netlist has problems: {'; '.join(rep.problems)}")
+    if rep.cells.get("RAMB36E1"):
+        raise SimError(f"the netlist at N={n}, K={k} has {rep.cells['RAMB36E1']} RAMB36E1, which the gate-level "
+                       f"simulation has no model of (tb/cocotb/hdl/xilinx_ramb18e1.v models RAMB18E1): a smaller N")
+    return run_cocotb("tb_arty_gates", "test_gates", hdl, tag=f"gates_N{n}_K{k}",
+                      design=[netlist, *cell_models(out)], build_args=["-g2012", "-DGATES"], **common)
