@@ -1,4 +1,5 @@
-"""The hardware sweeps: the RTL's cycle counter against K (`time-vs-k`), yosys's resources against K (`luts-vs-k`)."""
+"""The hardware sweeps: the RTL's cycle counter against K (`time-vs-k`), yosys's resources against K
+(`luts-vs-k`), nextpnr's Fmax of the ULX3S top against K (`fmax-vs-k`)."""
 from __future__ import annotations
 
 import shutil
@@ -144,4 +145,66 @@ class LutsVsK:
             a_.grid(alpha=0.3, which="both")
             a_.legend(fontsize=8)
         fig.suptitle(self.title + " (yosys 0.23 synth_xilinx estimates, not Vivado's)", fontsize=10)
+        save(fig, path)
+
+
+def fmax_work(u: Unit) -> dict[str, Any]:
+    """One unit: the ULX3S top at one K through the open ECP5 flow, nextpnr's Fmax read."""
+    from dataclasses import asdict
+
+    from ..rtl.ecp5 import bitstream
+    r = bitstream(u["n"], u["k"], u["mhz"], Path(u["dir"]), pack=False, seed=u["seed"])
+    return {**asdict(r), "wall_s": round(r.synth_s + r.pnr_s, 1)}
+
+
+class FmaxVsK:
+    """nextpnr-ecp5's Fmax of the whole ULX3S top (ECP5-85F, speed grade 6) against K, beside its resources."""
+
+    name = "fmax-vs-k"
+    title = "Fmax and resources of the ULX3S top against the number of sub-filters (M = 32)"
+    work = staticmethod(fmax_work)
+
+    def config(self, a: Any) -> dict[str, Any]:
+        q = a.quick
+        c = {"sweep": self.name, "ks": a.ks or ([1] if q else [1, 2, 4, 8, 16]), "m": a.m or (8 if q else 32),
+             "mhz": 100.0, "seed": 1}
+        for k in c["ks"]:
+            try:
+                check_shape(k * c["m"], k)
+            except ParamError as e:
+                raise SweepError(f"fmax-vs-k cannot build K={k} with M={c['m']}: {e}") from None
+        return c
+
+    def units(self, c: dict[str, Any], out: Path) -> list[Unit]:
+        return [{"key": f"K{k}", "k": k, "n": k * c["m"], "mhz": c["mhz"], "seed": c["seed"],
+                 "dir": str((out / "pnr" / f"K{k}").resolve()), "cost": k * k + 8} for k in c["ks"]]
+
+    def summarize(self, c: dict[str, Any], units: list[Unit], res: dict[str, Any]) -> list[Row]:
+        rows = []
+        for u in units:
+            r = res[u["key"]]
+            rows.append({"k": u["k"], "n": u["n"], "m": c["m"], "fmax_mhz": r["fmax_mhz"],
+                         "meets_mhz": c["mhz"] if r["met"] else None, "lut4": r["luts"], "ffs": r["ffs"],
+                         "dp16kd": r["block_rams"], "mult18": r["dsps"], "yosys_s": r["synth_s"],
+                         "nextpnr_s": r["pnr_s"]})
+        return rows
+
+    def plot(self, c: dict[str, Any], rows: list[Row], path: Path) -> None:
+        plt = pyplot()
+        fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 5))
+        ks = [r["k"] for r in rows]
+        ax.plot(ks, [r["fmax_mhz"] for r in rows], "o-", label="nextpnr-ecp5, ECP5-85F speed 6")
+        ax.axhline(c["mhz"], color="k", ls="--", lw=0.8, label=f"the clock asked for, {c['mhz']:g} MHz")
+        ax.set_ylabel("Fmax (MHz)")
+        ax2.plot(ks, [r["lut4"] for r in rows], "o-", label="LUT4")
+        ax2.plot(ks, [r["ffs"] for r in rows], "s-", label="flip-flops")
+        ax2.set_yscale("log")
+        ax2.set_ylabel("cells")
+        for a_ in (ax, ax2):
+            a_.set_xscale("log", base=2)
+            a_.set_xticks(ks, [str(k) for k in ks])
+            a_.set_xlabel(f"sub-filters K (M = {c['m']} particles each)")
+            a_.grid(alpha=0.3, which="both")
+            a_.legend(fontsize=8)
+        fig.suptitle(self.title, fontsize=10)
         save(fig, path)

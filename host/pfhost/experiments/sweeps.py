@@ -3,7 +3,8 @@ from __future__ import annotations
 
 from .accuracy import ErrorVsN, StepsVsNoise
 from .equivalence import RtlVsModel
-from .hardware import LutsVsK, TimeVsK
+from .hardware import FmaxVsK, LutsVsK, TimeVsK
 from .runner import Sweep
 
-SWEEPS: dict[str, Sweep] = {s.name: s for s in (ErrorVsN(), StepsVsNoise(), TimeVsK(), LutsVsK(), RtlVsModel())}
+SWEEPS: dict[str, Sweep] = {s.name: s for s in (ErrorVsN(), StepsVsNoise(), TimeVsK(), LutsVsK(), FmaxVsK(),
+                                                 RtlVsModel())}
