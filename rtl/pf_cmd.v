@@ -102,7 +102,7 @@ module pf_cmd #(
     wire [8:0]   k9     = K32[8:0];
 
     localparam [3:0] S_IDLE = 4'd0, S_DECIDE = 4'd1, S_STEP_RUN = 4'd2, S_STEP_WAIT = 4'd3,
-                     S_READ = 4'd4, S_READ_DONE = 4'd5, S_SEND = 4'd6;
+                     S_READ = 4'd4, S_READ_DONE = 4'd5, S_SEND = 4'd6, S_CHECK = 4'd7;
 
     reg  [3:0]        st;
     reg  [1:0]        kind;
@@ -174,9 +174,26 @@ module pf_cmd #(
     wire        rd_bad   = ({1'b0, rd_k} >= k9) || (rd_count == 8'd0) || (rd_count > 8'd8) ||
                            ({2'b00, rd_addr} + {2'b00, rd_count} > m10);
 
+    // The request's checks, registered in S_CHECK for S_DECIDE: the compares, the cache lookup and the
+    // sequence window settle in a cycle of their own, and S_DECIDE acts on flip-flops (timing: the
+    // decision drives the enables of the whole response register).
+    reg         q_len_bad, q_known, q_len_ok, q_hit, q_is_new, q_rd_bad;
+    reg [191:0] q_hit_pay;
+    always @(posedge clk) begin
+        if (st == S_CHECK) begin
+            q_len_bad <= (nbytes > MAXBODY) || (len != nbytes - 8'd5);
+            q_known   <= known;
+            q_len_ok  <= (len == need_len);
+            q_hit     <= hit;
+            q_hit_pay <= hit_pay;
+            q_is_new  <= is_new;
+            q_rd_bad  <= rd_bad;
+        end
+    end
+
     // Bank handshakes
-    assign b_start     = (st == S_DECIDE) && (kind == K_GOOD) && (typ == T_START) && known &&
-                         (len == need_len) && (nbytes <= MAXBODY) && (len == nbytes - 8'd5);
+    assign b_start     = (st == S_DECIDE) && (kind == K_GOOD) && (typ == T_START) && !q_len_bad && q_known &&
+                         q_len_ok;
     assign b_start_x   = {pbyte(pl, 0), pbyte(pl, 1)};
     assign b_start_y   = {pbyte(pl, 2), pbyte(pl, 3)};
     assign b_s_valid   = (st == S_STEP_RUN);
@@ -264,9 +281,10 @@ module pf_cmd #(
                         len    <= f_len;
                         nbytes <= f_nbytes;
                         pl     <= f_payload;
-                        st     <= S_DECIDE;
+                        st     <= S_CHECK;
                     end
                 end
+                S_CHECK: st <= S_DECIDE;
                 S_DECIDE: begin
                     case (kind)
                         K_FRAMING: begin
@@ -280,11 +298,11 @@ module pf_cmd #(
                         end
                         default: begin
                             n_good <= n_good + 1'b1;
-                            if (nbytes > MAXBODY || len != nbytes - 8'd5) begin
+                            if (q_len_bad) begin
                                 nack(E_BAD_LENGTH);
-                            end else if (!known) begin
+                            end else if (!q_known) begin
                                 nack(E_UNKNOWN_TYPE);
-                            end else if (len != need_len) begin
+                            end else if (!q_len_ok) begin
                                 nack(E_BAD_LENGTH);
                             end else begin
                                 case (typ)
@@ -308,9 +326,9 @@ module pf_cmd #(
                                     T_STEP: begin
                                         if (!started) begin
                                             nack(E_NOT_STARTED);
-                                        end else if (hit) begin
-                                            respond(T_STEP | 8'h80, 8'd24, {hit_pay, {(PLW-192){1'b0}}});
-                                        end else if (is_new) begin
+                                        end else if (q_hit) begin
+                                            respond(T_STEP | 8'h80, 8'd24, {q_hit_pay, {(PLW-192){1'b0}}});
+                                        end else if (q_is_new) begin
                                             st <= S_STEP_RUN;
                                         end else begin
                                             nack(E_STALE_SEQ);
@@ -319,7 +337,7 @@ module pf_cmd #(
                                     T_READ: begin
                                         if (!stepped) begin
                                             nack(E_NOT_STARTED);
-                                        end else if (rd_bad) begin
+                                        end else if (q_rd_bad) begin
                                             nack(E_BAD_ARGUMENT);
                                         end else begin
                                             rd_i     <= 4'd0;

@@ -68,8 +68,16 @@ module pf_importance #(
     wire [11:0] rel    = c_theta - heading;
     /* verilator lint_on UNUSEDSIGNAL */
     wire [2:0]  sector = rel[11:9];
-    wire [15:0] w_raw  = z[sector] ? w1 : w0;
-    wire [15:0] w      = (w_raw == 16'd0) ? 16'd1 : w_raw;
+
+    // W0 and W1 with 0 made 1, registered: they hold for the whole iteration (set before the first
+    // particle enters the CORDIC, 16 cycles ahead of its first use), so the particle's path is the
+    // subtraction, one bit of z and a 2-way select (timing).
+    reg  [15:0] w0_nz, w1_nz;
+    always @(posedge clk) begin
+        w0_nz <= (w0 == 16'd0) ? 16'd1 : w0;
+        w1_nz <= (w1 == 16'd0) ? 16'd1 : w1;
+    end
+    wire [15:0] w = z[sector] ? w1_nz : w0_nz;
 
     integer j;
     always @(posedge clk) begin

@@ -150,6 +150,14 @@ module pf_sampling #(
         end
     end
 
+    // The noise scale, registered here: the bank holds it for a whole iteration (it changes with
+    // init only between iterations), and a copy per sub-filter keeps the bank's select off the
+    // multiplier's path and its fan-out local (timing).
+    reg [15:0] scale_q;
+    always @(posedge clk) begin
+        scale_q <= scale;
+    end
+
     reg          v3, last3;
     reg [AW-1:0] wa3;
     reg [15:0]   in3_x, in3_y;
@@ -181,7 +189,7 @@ module pf_sampling #(
     // n = (PRN * scale) >> 8: signed 8-bit times unsigned 16-bit, floor.
     wire signed [8:0]  prn_x = {word3[7], word3[7:0]};
     wire signed [8:0]  prn_y = {word3[15], word3[15:8]};
-    wire signed [16:0] scl   = {1'b0, scale};
+    wire signed [16:0] scl   = {1'b0, scale_q};
     // The low 8 bits of the products are the fraction that the >> 8 drops.
     /* verilator lint_off UNUSEDSIGNAL */
     wire signed [25:0] prod_x = prn_x * scl;
@@ -212,15 +220,18 @@ module pf_sampling #(
     wire signed [18:0] sum4_x = {{3{in4_x[15]}}, in4_x} + {n4_x[17], n4_x};
     wire signed [18:0] sum4_y = {{3{in4_y[15]}}, in4_y} + {n4_y[17], n4_y};
 
+    // Saturation to 16 bits: v fits when its top four bits are all equal; else its sign says which
+    // bound.  The same as comparing with 32767 and -32768, read off the sum's bits, not a second
+    // carry chain behind the adder (timing).
     function [15:0] sat16;
         input signed [18:0] v;
         begin
-            if (v > 19'sd32767) begin
-                sat16 = 16'h7FFF;
-            end else if (v < -19'sd32768) begin
+            if (v[18:15] == 4'b0000 || v[18:15] == 4'b1111) begin
+                sat16 = v[15:0];
+            end else if (v[18]) begin
                 sat16 = 16'h8000;
             end else begin
-                sat16 = v[15:0];
+                sat16 = 16'h7FFF;
             end
         end
     endfunction

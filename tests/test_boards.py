@@ -59,6 +59,25 @@ def test_constraints_name_every_port_with_the_master_pins(module: str, xdc: str,
         assert re.search(rf"set_false_path -from \[get_ports \{{[^}}]*\b{p}\b", text), f"{p} has no false path"
 
 
+# From the ULX3S's published ulx3s_v20.lpf (shared/notes/facts.md): port -> site, all LVCMOS33.
+ULX3S = {"clk_25mhz": "G2", "ftdi_txd": "M1", "ftdi_rxd": "L4", "btn_fire1": "R1",
+         **{f"led[{i}]": p for i, p in enumerate(["B2", "C2", "C1", "D2", "D1", "E2", "E1", "H3"])}}
+
+
+def test_the_ulx3s_lpf_names_every_port_with_the_published_sites() -> None:
+    text = (ROOT / "constraints" / "ulx3s.lpf").read_text()
+    lines = [ln for ln in text.splitlines() if not ln.lstrip().startswith("#")]
+    sites = dict(re.findall(r'LOCATE COMP "([\w\[\]]+)" SITE "(\w+)"', "\n".join(lines)))
+    types = dict(re.findall(r'IOBUF PORT "([\w\[\]]+)" .*IO_TYPE=(\w+)', "\n".join(lines)))
+    ports = wrapper_ports("ulx3s_top")
+    assert sorted(ports) == sorted(sites) == sorted(types), (ports, sites)
+    for p in ports:
+        assert sites[p] == ULX3S[p], f"ulx3s.lpf: {p} at {sites[p]}, the published LPF says {ULX3S[p]}"
+        assert types[p] == "LVCMOS33"
+    assert re.search(r'FREQUENCY PORT "clk_25mhz" 25(\.0+)? MHz', text)
+    assert re.search(r'IOBUF PORT "btn_fire1" PULLMODE=DOWN', text), "FIRE1 is active high: pulled down"
+
+
 def test_bitstream_without_vivado_stops_with_one_sentence(tmp_path: Path) -> None:
     env = dict(os.environ)
     env["PATH"] = os.pathsep.join(d for d in env["PATH"].split(os.pathsep)
@@ -75,9 +94,9 @@ def test_fusesoc_core_lists_every_source_and_constraint() -> None:
     assert core.startswith("CAPI=2:")
     for f in sorted((ROOT / "rtl").glob("*.v")) + sorted((ROOT / "rtl" / "boards").glob("*.v")):
         assert f"- {f.relative_to(ROOT)}" in core, f"{f.name} missing from pf_fpga.core"
-    for x in ("constraints/arty_a7_100t.xdc", "constraints/nexys_video.xdc"):
+    for x in ("constraints/arty_a7_100t.xdc", "constraints/nexys_video.xdc", "constraints/ulx3s.lpf"):
         assert x in core
-    for t in ("sim:", "synth_arty:", "synth_nexys:"):
+    for t in ("sim:", "synth_arty:", "synth_nexys:", "synth_ulx3s:"):
         assert t in core
 
 
