@@ -31,7 +31,7 @@ help:
 	@echo "make bench-cycles the RTL bank's cycles per iteration (pfhost bench cycles, SIM=)"
 	@echo "make synth        yosys resource estimates per K, docs/resources.md"
 	@echo "make bitstream BOARD=arty-a7-100t|nexys-video [N= K=]   Vivado batch flow"
-	@echo "make bitstream BOARD=ulx3s [N= K= MHZ=]   open flow: yosys, nextpnr-ecp5, ecppack (runs here)"
+	@echo "make bitstream BOARD=ulx3s [N= K= MHZ=]   open flow: yosys, nextpnr-ecp5, ecppack (runs here; 70 MHz by default)"
 	@echo "make program BOARD=...   program the board with openFPGALoader"
 	@echo "make gatesim      the Arty top's netlist (yosys) through its UART pins against the golden model"
 	@echo "make fpga-tools   install the open ECP5 flow's tools into .venv/ (make bitstream BOARD=ulx3s does)"
@@ -137,8 +137,8 @@ sim-model: $(STAMP)
 
 # The paper's figures (docs/results.md): every sweep at its full default size, then the runs.
 # Results stay in build/sweep/NAME (an interrupted sweep resumes); figures and numbers are copied to docs/results/.
-SWEEPS  := error-vs-n steps-vs-noise time-vs-k luts-vs-k rtl-vs-model
-figures: $(STAMP) tools tools-yosys
+SWEEPS  := error-vs-n steps-vs-noise time-vs-k luts-vs-k rtl-vs-model fmax-vs-k
+figures: $(STAMP) tools tools-yosys fpga-tools
 	@mkdir -p docs/results
 	@set -e; for s in $(SWEEPS); do \
 	  $(VENV)/bin/pfhost sweep $$s --out build/sweep/$$s; \
@@ -203,7 +203,7 @@ bench-cycles: $(STAMP) tools
 BOARD ?= arty-a7-100t
 BN = $(or $(N),256)
 BK = $(or $(K),8)
-MHZ ?= 100
+MHZ ?=
 BOARD_DIR = build/$(BOARD)-N$(BN)-K$(BK)
 BOARD_TOP = $(if $(filter nexys-video,$(BOARD)),nexys_video_top,$(if $(filter ulx3s,$(BOARD)),ulx3s_top,arty_a7_100t_top))
 OFL_BOARD = $(if $(filter nexys-video,$(BOARD)),nexysVideo,$(if $(filter ulx3s,$(BOARD)),ulx3s,arty_a7_100t))
@@ -214,7 +214,7 @@ bitstream: $(STAMP)
 	  *) echo "error: BOARD must be arty-a7-100t, nexys-video or ulx3s, not '$(BOARD)'"; exit 1;; esac
 ifeq ($(BOARD),ulx3s)
 	@$(MAKE) -s tools-yosys fpga-tools
-	$(VENV)/bin/pfhost bitstream --board ulx3s --n $(BN) --k $(BK) --mhz $(MHZ) --out $(BOARD_DIR)
+	$(VENV)/bin/pfhost bitstream --board ulx3s --n $(BN) --k $(BK) $(if $(MHZ),--mhz $(MHZ)) --out $(BOARD_DIR)
 else
 	@command -v vivado >/dev/null 2>&1 || { \
 	  echo "error: Vivado is not on PATH: install Vivado (with Artix-7 support) and source its settings64.sh, then run make bitstream again"; \

@@ -76,3 +76,9 @@ def test_a_particle_memory_outside_block_ram_fails_the_check(tmp_path: Path) -> 
     r = synth_chip(get_board("arty-a7-100t"), 16, 2, tmp_path / "out", files=files, level="memory")
     assert any("RAMB18E1 cells where the K = 2 particle and weight memories need 4" in p for p in r.problems), \
         r.problems
+
+
+def test_a_ulx3s_clock_the_pll_does_not_make_stops_elaboration(tmp_path: Path) -> None:
+    """CLOCK_HZ sets the UART's divider: it must be what the PLL's divisors make of 25 MHz."""
+    with pytest.raises(RuntimeError, match="CLOCK_HZ_is_not_25MHz_times_CLKFB_DIV_over_CLKI_DIV"):
+        synth_chip(get_board("ulx3s"), 16, 2, tmp_path, {"CLOCK_HZ": 75_000_000}, level="check")

@@ -366,9 +366,14 @@ def cmd_gatesim(a: argparse.Namespace) -> int:
 def cmd_bitstream(a: argparse.Namespace) -> int:
     from dataclasses import asdict
 
+    from .rtl.boards import get_board
     from .rtl.ecp5 import bitstream
     from .rtl.simulators import SimError
     _shape(a.n, a.k)
+    try:
+        a.mhz = a.mhz or get_board(a.board).design_mhz
+    except ValueError as e:
+        raise UserError(str(e)) from None
     print(f"pfhost bitstream: {a.board} N={a.n} K={a.k} at {a.mhz:g} MHz: yosys, nextpnr-ecp5, ecppack "
           f"(minutes at the paper's shape)", file=sys.stderr, flush=True)
     try:

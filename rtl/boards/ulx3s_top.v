@@ -12,11 +12,15 @@ module ulx3s_top #(
     parameter K            = 8,
     parameter BAUD         = 115200,
     parameter RESET_HOLD_W = 16,           // the reset lasts 2^RESET_HOLD_W cycles after the button
-    parameter CLOCK_HZ     = 100000000,    // what the PLL makes of 25 MHz (its divisors below)
-    parameter CLKI_DIV     = 1,
-    parameter CLKFB_DIV    = 4,
-    parameter CLKOP_DIV    = 6,
-    parameter CLKOP_CPHASE = 2
+    // The design's clock: what the PLL makes of 25 MHz with the divisors below (yowasp-ecppll's).
+    // 70 MHz by default: the fastest the whole top at N = 256, K = 8 closes at on the ECP5-85F at
+    // speed grade 6 with margin (nextpnr: 75 MHz; docs/resources.md says what limits it).
+    // `make bitstream BOARD=ulx3s MHZ=...` sets all five.
+    parameter CLOCK_HZ     = 70000000,
+    parameter CLKI_DIV     = 5,
+    parameter CLKFB_DIV    = 14,
+    parameter CLKOP_DIV    = 9,
+    parameter CLKOP_CPHASE = 4
 ) (
     input  wire       clk_25mhz,
     input  wire       btn_fire1,       // active high
@@ -24,6 +28,16 @@ module ulx3s_top #(
     output wire       ftdi_rxd,        // to the USB-UART: the FPGA's TX
     output wire [7:0] led
 );
+
+    // The PLL's output is 25 MHz x CLKFB_DIV / CLKI_DIV (feedback from CLKOP): CLOCK_HZ, which sets the
+    // UART's divider and what IDENTIFY reports, must be that clock.
+    localparam [63:0] PLL_HZ_X_DIV = 64'd25000000 * CLKFB_DIV;
+    localparam [63:0] CLOCK_X_DIV  = 64'd1 * CLOCK_HZ * CLKI_DIV;
+    generate
+        if (PLL_HZ_X_DIV != CLOCK_X_DIV) begin : g_bad_clock
+            ulx3s_top_parameter_error_CLOCK_HZ_is_not_25MHz_times_CLKFB_DIV_over_CLKI_DIV u_err ();
+        end
+    endgenerate
 
     wire       clk, locked, rst;
     wire       started;

@@ -17,17 +17,18 @@ class Board:
     part: str
     constraints: str      # constraints/<file>
     clock_mhz: float      # the board's oscillator
+    design_mhz: float     # the design's clock by default (make bitstream): what closes timing on this part
     block_ram: str        # the primitive a particle or weight memory must map to
     lut_ram: tuple[str, ...]   # the primitives of the small memories (IndR, IndD, the receive FIFO)
     openfpgaloader: str   # openFPGALoader -b NAME
 
 
 BOARDS: dict[str, Board] = {b.name: b for b in (
-    Board("arty-a7-100t", "arty_a7_100t_top", "xc7", "xc7a100tcsg324-1", "arty_a7_100t.xdc", 100.0,
+    Board("arty-a7-100t", "arty_a7_100t_top", "xc7", "xc7a100tcsg324-1", "arty_a7_100t.xdc", 100.0, 100.0,
           "RAMB18E1", ("RAM32M", "RAM64M", "RAM32X1D", "RAM64X1D", "RAM128X1D", "RAM256X1D"), "arty_a7_100t"),
-    Board("nexys-video", "nexys_video_top", "xc7", "xc7a200tsbg484-1", "nexys_video.xdc", 100.0,
+    Board("nexys-video", "nexys_video_top", "xc7", "xc7a200tsbg484-1", "nexys_video.xdc", 100.0, 100.0,
           "RAMB18E1", ("RAM32M", "RAM64M", "RAM32X1D", "RAM64X1D", "RAM128X1D", "RAM256X1D"), "nexysVideo"),
-    Board("ulx3s", "ulx3s_top", "ecp5", "LFE5U-85F-6BG381C", "ulx3s.lpf", 25.0,
+    Board("ulx3s", "ulx3s_top", "ecp5", "LFE5U-85F-6BG381C", "ulx3s.lpf", 25.0, 70.0,
           "DP16KD", ("TRELLIS_DPR16X4", "DPR16X4C"), "ulx3s"),
 )}
 
