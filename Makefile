@@ -31,7 +31,7 @@ help:
 	@echo "make bench-cycles the RTL bank's cycles per iteration (pfhost bench cycles, SIM=)"
 	@echo "make synth        yosys resource estimates per K, docs/resources.md"
 	@echo "make bitstream BOARD=arty-a7-100t|nexys-video [N= K=]   Vivado batch flow"
-	@echo "make bitstream BOARD=ulx3s [N= K= MHZ=]   open flow: yosys, nextpnr-ecp5, ecppack (runs here; 70 MHz by default)"
+	@echo "make bitstream BOARD=ulx3s [N= K= MHZ=]   open flow: yosys, nextpnr-ecp5, ecppack (runs here; 75 MHz by default)"
 	@echo "make program BOARD=...   program the board with openFPGALoader"
 	@echo "make gatesim      the Arty top's netlist (yosys) through its UART pins against the golden model"
 	@echo "make fpga-tools   install the open ECP5 flow's tools into .venv/ (make bitstream BOARD=ulx3s does)"

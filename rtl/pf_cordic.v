@@ -5,7 +5,9 @@
 // count, shift to 12 significant bits), 12 micro-rotations on a 17-bit
 // datapath with 2 guard bits, a rounding stage.  The angle accumulates in
 // 16-bit BAU and is rounded to 12 bits.  (0, 0) gives 0.  A side-band tag
-// travels with each sample.
+// travels with each sample.  The result is relative to in_ref: theta - in_ref
+// modulo 4096, subtracted in the rounding stage's one adder (the importance
+// unit's heading; it must hold while samples are in flight).
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -19,6 +21,7 @@ module pf_cordic #(
     input  wire [16:0]      in_dx,        // signed, -65535..65535
     input  wire [16:0]      in_dy,
     input  wire [TAG_W-1:0] in_tag,
+    input  wire [11:0]      in_ref,       // subtracted from every result, modulo 4096
     output reg              out_valid,
     output reg  [11:0]      out_theta,
     output reg  [TAG_W-1:0] out_tag
@@ -207,9 +210,11 @@ module pf_cordic #(
         end
     endgenerate
 
-    // Round to nearest 12-bit BAU: the 4 fraction bits are dropped on purpose.
+    // Round to nearest 12-bit BAU and subtract in_ref: ((z + 8) >> 4) - ref = (z + 8 - 16 ref) >> 4
+    // modulo 2^12, because 16 ref has no fraction bits; one 16-bit add.  (0, 0) gives 0 - ref.
+    wire [11:0] neg_ref = 12'd0 - in_ref;
     /* verilator lint_off UNUSEDSIGNAL */
-    wire [15:0] z_round = z_w[NIT] + 16'd8;
+    wire [15:0] z_round = z_w[NIT] + {neg_ref, 4'd8};
     wire [W-1:0] x_last = x_w[NIT];        // the last stage's x and y are not needed
     wire [W-1:0] y_last = y_w[NIT];
     /* verilator lint_on UNUSEDSIGNAL */
@@ -221,7 +226,7 @@ module pf_cordic #(
             out_valid <= v_w[NIT];
         end
         if (v_w[NIT]) begin
-            out_theta <= zero_w[NIT] ? 12'd0 : z_round[15:4];
+            out_theta <= zero_w[NIT] ? neg_ref : z_round[15:4];
             out_tag   <= tag_w[NIT];
         end
     end

@@ -57,15 +57,16 @@ module pf_importance #(
         .in_dx     (dx),
         .in_dy     (dy),
         .in_tag    ({in_last, in_waddr}),
+        .in_ref    (heading),               // the result is relative to the heading
         .out_valid (c_valid),
         .out_theta (c_theta),
         .out_tag   (c_tag)
     );
 
-    // Sector relative to the heading, counter-clockwise: the top 3 bits.
-    // Only the top 3 bits of the relative angle select the sector.
+    // Sector relative to the heading, counter-clockwise: the top 3 bits of the CORDIC's result,
+    // which is the bearing minus the heading already (its rounding stage subtracts in_ref; timing).
     /* verilator lint_off UNUSEDSIGNAL */
-    wire [11:0] rel    = c_theta - heading;
+    wire [11:0] rel    = c_theta;
     /* verilator lint_on UNUSEDSIGNAL */
     wire [2:0]  sector = rel[11:9];
 

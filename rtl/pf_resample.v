@@ -59,10 +59,16 @@ module pf_resample #(
     reg  [AW-1:0] m;                     // IndD entries written
 
     wire [SW-1:0] a_w_in  = sum_w >> AW;
-    // U0 * A_w >> 16: the low 16 bits are the fraction that the shift drops.
+    // U = (U0 * A_w >> 16) + 1 over two cycles (timing): S_U registers the two partial products
+    // U0 * A_w[15:0] and U0 * A_w[SW-1:16] (each one multiplier), S_PRIME0 adds them:
+    // (p_lo + (p_hi << 16)) >> 16 = p_hi + (p_lo >> 16), as p_hi << 16 has no fraction bits.
+    // U is first read in S_MERGE, so the cycle count does not change.
+    reg  [15:0]    p_lo;                        // U0 * A_w[15:0] >> 16
+    reg  [AW+15:0] p_hi;
     /* verilator lint_off UNUSEDSIGNAL */
-    wire [SW+15:0] prod   = u0 * a_w;
+    wire [31:0]    p_lo_in = u0 * a_w[15:0];      // the low 16 bits are the fraction U drops
     /* verilator lint_on UNUSEDSIGNAL */
+    wire [AW+15:0] p_hi_in = u0 * a_w[SW-1:16];
     // s + w never passes Sum_w < 2^SW, so SW bits hold it.
     wire [SW-1:0] s_add   = s + {{(SW-16){1'b0}}, w_next};
     wire          need    = ({1'b0, s} < u);          // s < U: take the next weight
@@ -106,13 +112,15 @@ module pf_resample #(
                     end
                 end
                 S_U: begin
-                    u     <= {1'b0, prod[SW+15:16]} + 1'b1;
+                    p_lo  <= p_lo_in[31:16];
+                    p_hi  <= p_hi_in;
                     s     <= {SW{1'b0}};
                     i     <= {(AW+1){1'b0}};
                     m     <= {AW{1'b0}};
                     state <= S_PRIME0;
                 end
                 S_PRIME0: begin
+                    u     <= {1'b0, p_hi} + {{(UW-16){1'b0}}, p_lo} + 1'b1;
                     state <= S_PRIME1;
                 end
                 S_PRIME1: begin

@@ -169,7 +169,7 @@ def build_parser() -> argparse.ArgumentParser:
     bs.add_argument("--n", type=int, default=256)
     bs.add_argument("--k", type=int, default=8)
     bs.add_argument("--mhz", type=float, default=None,
-                    help="the design's clock, which the PLL makes from 25 MHz (default: the board's, 70 MHz on "
+                    help="the design's clock, which the PLL makes from 25 MHz (default: the board's, 75 MHz on "
                          "the ULX3S: what closes timing at N=256 K=8)")
     bs.add_argument("--seed", type=int, default=1, help="nextpnr's placement seed")
     bs.add_argument("--out", help="folder (default build/BOARD-N<N>-K<K>)")

@@ -13,13 +13,13 @@ module ulx3s_top #(
     parameter BAUD         = 115200,
     parameter RESET_HOLD_W = 16,           // the reset lasts 2^RESET_HOLD_W cycles after the button
     // The design's clock: what the PLL makes of 25 MHz with the divisors below (yowasp-ecppll's).
-    // 70 MHz by default: the fastest the whole top at N = 256, K = 8 closes at on the ECP5-85F at
-    // speed grade 6 with margin (nextpnr: 75 MHz; docs/resources.md says what limits it).
-    // `make bitstream BOARD=ulx3s MHZ=...` sets all five.
-    parameter CLOCK_HZ     = 70000000,
-    parameter CLKI_DIV     = 5,
-    parameter CLKFB_DIV    = 14,
-    parameter CLKOP_DIV    = 9,
+    // 75 MHz by default: the whole top at N = 256, K = 8 reaches 82 MHz in nextpnr on the ECP5-85F
+    // at speed grade 6, not 100 (docs/resources.md says what limits it); 75 leaves a margin for
+    // placement.  `make bitstream BOARD=ulx3s MHZ=...` sets all five.
+    parameter CLOCK_HZ     = 75000000,
+    parameter CLKI_DIV     = 1,
+    parameter CLKFB_DIV    = 3,
+    parameter CLKOP_DIV    = 8,
     parameter CLKOP_CPHASE = 4
 ) (
     input  wire       clk_25mhz,

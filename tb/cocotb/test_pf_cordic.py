@@ -11,7 +11,7 @@ from pfhost.model.cordic import atan2_bau
 from tbutil import start_clock_and_reset
 
 LATENCY = 16   # cycles from in_valid high to out_valid high
-IDLE = {"in_valid": 0, "in_dx": 0, "in_dy": 0, "in_tag": 0}
+IDLE = {"in_valid": 0, "in_dx": 0, "in_dy": 0, "in_tag": 0, "in_ref": 0}
 
 
 def corner_vectors() -> list[tuple[int, int]]:
@@ -26,11 +26,12 @@ def corner_vectors() -> list[tuple[int, int]]:
     return [(max(-65535, min(65535, x)), max(-65535, min(65535, y))) for x, y in v]
 
 
-async def stream(dut, vecs: list[tuple[int, int]]) -> None:
-    """Feed one vector per clock, collect the outputs, compare with the model."""
+async def stream(dut, vecs: list[tuple[int, int]], ref: int = 0) -> None:
+    """Feed one vector per clock, collect the outputs, compare with the model (relative to ref)."""
     dx = np.array([a for a, _ in vecs])
     dy = np.array([b for _, b in vecs])
-    want = atan2_bau(dy, dx)
+    want = (atan2_bau(dy, dx) - ref) & 0xFFF
+    dut.in_ref.value = ref
     got: list[tuple[int, int]] = []
 
     async def collect() -> None:
@@ -69,6 +70,17 @@ async def random_vectors(dut) -> None:
     big = rng.integers(-65535, 65536, size=(2000, 2))
     small = rng.integers(-300, 301, size=(2000, 2))
     await stream(dut, [(int(a), int(b)) for a, b in np.concatenate([big, small])])
+
+
+@cocotb.test()
+async def relative_to_a_reference_angle(dut) -> None:
+    """The result minus in_ref modulo 4096 (the importance unit's heading), the origin included."""
+    await start_clock_and_reset(dut, IDLE)
+    rng = np.random.default_rng(12)
+    vecs = corner_vectors() + [(int(a), int(b)) for a, b in rng.integers(-65535, 65536, size=(1000, 2))]
+    for ref in (1, 0x9A5, 0xFFF):
+        await stream(dut, vecs, ref)       # ends with every result out: the pipeline is empty
+        await RisingEdge(dut.clk)          # leave the read-only phase before the next in_ref
 
 
 @cocotb.test()

@@ -157,6 +157,26 @@ def fmax_work(u: Unit) -> dict[str, Any]:
     return {**asdict(r), "wall_s": round(r.synth_s + r.pnr_s, 1)}
 
 
+def path_ends(r: dict[str, Any]) -> str:
+    """Where nextpnr's critical path starts and ends, as the registers' blocks, and its length."""
+    import re
+
+    from ..rtl.ecp5 import _critical_path
+    cp = r.get("critical_path") or []
+    if not cp and Path(r["files"]["nextpnr_log"]).exists():
+        cp = _critical_path(Path(r["files"]["nextpnr_log"]).read_text())
+    cells = [ln.split()[3] for ln in cp if len(ln.split()) == 4 and ln.split()[1] == "ns"]
+    if len(cells) < 2:
+        return ""
+
+    def where(pin: str) -> str:                 # u_top.u_link.u_rx.buf_q_TRELLIS_FF_Q_36.M -> u_rx.buf_q
+        parts = pin.split(".")[:-1]             # drop the pin
+        reg = re.split(r"_TRELLIS|_LUT4|_CCU2|_PFUMX|_L6MUX|_MULT|\$", parts[-1])[0]
+        return ".".join(parts[-2:-1] + [reg])
+    total = cp[-2].split()[0] if len(cp) >= 2 else ""
+    return f"{where(cells[0])} -> {where(cells[-1])} ({total} ns; {cp[-1]})"
+
+
 class FmaxVsK:
     """nextpnr-ecp5's Fmax of the whole ULX3S top (ECP5-85F, speed grade 6) against K, beside its resources."""
 
@@ -186,7 +206,7 @@ class FmaxVsK:
             rows.append({"k": u["k"], "n": u["n"], "m": c["m"], "fmax_mhz": r["fmax_mhz"],
                          "meets_mhz": c["mhz"] if r["met"] else None, "lut4": r["luts"], "ffs": r["ffs"],
                          "dp16kd": r["block_rams"], "mult18": r["dsps"], "yosys_s": r["synth_s"],
-                         "nextpnr_s": r["pnr_s"]})
+                         "nextpnr_s": r["pnr_s"], "critical_path": path_ends(r)})
         return rows
 
     def plot(self, c: dict[str, Any], rows: list[Row], path: Path) -> None:

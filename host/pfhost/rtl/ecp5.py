@@ -107,11 +107,23 @@ def _run(cmd: list[str], log: Path, what: str) -> float:
 
 
 def _critical_path(log: str) -> list[str]:
-    """The lines of nextpnr's critical path report for the design's clock (the last one it prints)."""
-    blocks = re.findall(r"Info: Critical path report for clock '[^']*'.*?\n((?:Info: .*\n)+?)Info: *\n", log)
-    if not blocks:
+    """nextpnr's critical path for the design's clock (its last report): each cell passed through with the
+    time so far (carry-chain steps folded into the cell that ends them), then the logic/routing split."""
+    lines = log.splitlines()
+    starts = [i for i, ln in enumerate(lines) if ln.startswith("Info: Critical path report for clock")]
+    if not starts:
         return []
-    return [ln[len("Info: "):].rstrip() for ln in blocks[-1].splitlines() if ln.strip()][:60]
+    out: list[str] = []
+    for ln in lines[starts[-1] + 2:]:
+        if not ln.startswith("Info:"):
+            break
+        f = ln[len("Info:"):].split()
+        if len(f) >= 5 and f[3] == "Source" and "$CCU2_FCI_INT" not in f[4] and not f[4].endswith(".FCO"):
+            out.append(f"{f[2]:>6} ns  {f[0]:<8} {f[4]}")
+        elif "ns logic" in ln:
+            out.append(ln[len("Info:"):].strip())
+            break
+    return out
 
 
 def bitstream(n: int, k: int, mhz: float = 100.0, out: Path | None = None, board: str = "ulx3s",

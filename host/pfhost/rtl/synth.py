@@ -123,9 +123,59 @@ def lut_depth(netlist: Path) -> int:
     return best
 
 
-def write_md(rows: list[dict[str, object]], out: Path, cmd: str) -> None:
+BOARD_SHAPE = (256, 8)      # the whole board tops at the paper's shape
+
+
+def board_tops(outdir: Path) -> list[dict[str, object]]:
+    """Each Artix-7 board top synthesized whole (synth_xilinx, pfhost.rtl.chip) at the paper's shape."""
+    from .boards import BOARDS
+    from .chip import synth_chip
+    n, k = BOARD_SHAPE
+    rows = []
+    for b in BOARDS.values():
+        if b.family != "xc7":
+            continue
+        r = synth_chip(b, n, k, outdir / "chip")
+        rows.append({"board": b.name, "top": b.top, "n": n, "k": k, "luts": r.luts, "ffs": r.ffs,
+                     "block_rams": r.block_rams, "lut_rams": r.lut_rams, "dsps": r.dsps, "problems": r.problems,
+                     "wall_s": r.wall_s})
+    return rows
+
+
+def ecp5_rows(csv_path: Path) -> list[dict[str, str]]:
+    """The rows `pfhost sweep fmax-vs-k` wrote (nextpnr-ecp5's figures), if it has run."""
+    import csv
+    if not csv_path.exists():
+        return []
+    with open(csv_path) as fh:
+        return list(csv.DictReader(fh))
+
+
+# What limits the clock on the ECP5, as measured (issue 13); docs/architecture.md has what was registered.
+ECP5_LIMITS = [
+    "What limits the clock: 100 MHz is not met at speed grade 6. The design started at 62 MHz",
+    "(N = 256, K = 8); registering what is constant over an iteration or a request, and computing",
+    "the same numbers with less logic (docs/architecture.md, \"What is registered for the clock\"),",
+    "took it to 82 MHz with no cycle added. Every path left near the top is mostly routing",
+    "(more than half of each: the critical path column), spread over the receive path",
+    "(pf_frame_rx writing a byte into its payload buffer), the importance and resampling",
+    "arithmetic and the command unit's response register; closing 100 MHz would take pipeline",
+    "stages that add cycles (and a new spec version and golden traces), or the faster speed grade",
+    "8 part. The ULX3S therefore runs at 75 MHz (`make bitstream BOARD=ulx3s`, its default,",
+    "`fmax.json` in build/ulx3s-N256-K8/ says what nextpnr reached), so an iteration at the",
+    "paper's shape takes 123 cycles = 1.64 us there.",
+]
+
+
+def write_md(rows: list[dict[str, object]], out: Path, cmd: str, tops: list[dict[str, object]] | None = None,
+             ecp5: list[dict[str, str]] | None = None) -> None:
     lines = [
-        "# Resources: yosys estimates beside the paper's table",
+        "# Resources: yosys estimates beside the paper's table, nextpnr's Fmax of the ECP5 flow",
+        "",
+        "This file is written by `make synth`; the ECP5 table comes from `pfhost sweep fmax-vs-k`",
+        "(docs/results/fmax-vs-k.csv), which `make synth` reads.",
+        "",
+        "## The bank per K (Artix-7, yosys)",
         "",
         f"Command: `{cmd}` (Debian's yosys 0.23, `synth_xilinx -family xc7 -flatten -noiopad` on `pf_bank`",
         "with M = 32 particles per sub-filter, N = 32K; logs and scripts in build/synth/). These are",
@@ -165,6 +215,39 @@ def write_md(rows: list[dict[str, object]], out: Path, cmd: str) -> None:
         "  timing report (`make bitstream`) says whether 100 MHz is met.",
         "",
     ]
+    if tops:
+        n, k = BOARD_SHAPE
+        lines += [
+            f"## The whole board tops (Artix-7, yosys) at N = {n}, K = {k}",
+            "",
+            "Each board top synthesized whole, UART, framing, command unit, response cache and reset",
+            "included (`synth_xilinx -family xc7 -flatten` through pfhost.rtl.chip, the same run that",
+            "checks for multiple drivers, latches, loops and unmapped memories; a problem is listed).",
+            "",
+            "| board | top | LUTs (LUT1-6) | flip-flops | BRAM18 | LUTRAM cells | DSP48 | problems | yosys time |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        ]
+        for t in tops:
+            lines.append(f"| {t['board']} | `{t['top']}` | {t['luts']} | {t['ffs']} | {t['block_rams']} | "
+                         f"{t['lut_rams']} | {t['dsps']} | {'; '.join(t['problems']) or 'none'} | {t['wall_s']} s |")  # type: ignore[arg-type]
+        lines.append("")
+    if ecp5:
+        lines += [
+            "## The ULX3S top per K (ECP5-85F, yosys synth_ecp5 + nextpnr-ecp5)",
+            "",
+            "Command: `pfhost sweep fmax-vs-k` (M = 32, N = 32K; the whole ULX3S top through",
+            "`pfhost bitstream`'s flow without ecppack: nextpnr-ecp5 `--85k --package CABGA381 --speed 6",
+            "--freq 100 --seed 1`). Fmax is nextpnr's figure for the design's clock after routing;",
+            "LUT4, flip-flops, DP16KD and MULT18X18D are yosys's cells.",
+            "",
+            "| K | N | Fmax (MHz) | meets 100 MHz | LUT4 | flip-flops | DP16KD | MULT18X18D | critical path (nextpnr) | yosys | nextpnr |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        ]
+        for e in ecp5:
+            lines.append(f"| {e['k']} | {e['n']} | {e['fmax_mhz']} | {'yes' if e['meets_mhz'] else 'no'} | "
+                         f"{e['lut4']} | {e['ffs']} | {e['dp16kd']} | {e['mult18']} | {e.get('critical_path', '')} | "
+                         f"{e['yosys_s']} s | {e['nextpnr_s']} s |")
+        lines += ["", *ECP5_LIMITS, ""]
     out.write_text("\n".join(lines))
 
 
@@ -187,6 +270,12 @@ def main() -> int:
                   f"BRAM18 {r['ramb18']:>3}  DSP {r['dsp']:>3}  longest path {r['ltp']} LUT levels  "
                   f"({r['wall_s']} s)", flush=True)
             rows.append(r)
-    write_md(rows, a.out, "make synth SYNTH_K=\"" + " ".join(map(str, a.k)) + "\"")
+    print(f"the whole board tops at N={BOARD_SHAPE[0]} K={BOARD_SHAPE[1]} (a few minutes) ...", flush=True)
+    tops = board_tops(outdir)
+    for t in tops:
+        print(f"{t['board']:<13} LUTs {t['luts']:>6}  FFs {t['ffs']:>6}  BRAM18 {t['block_rams']:>3}  "
+              f"DSP {t['dsps']:>3}  problems: {'; '.join(t['problems']) or 'none'}  ({t['wall_s']} s)", flush=True)  # type: ignore[arg-type]
+    write_md(rows, a.out, "make synth SYNTH_K=\"" + " ".join(map(str, a.k)) + "\"", tops,
+             ecp5_rows(repo_root() / "docs" / "results" / "fmax-vs-k.csv"))
     print(f"wrote {a.out} ({time.perf_counter() - t0:.0f} s)")
     return 0
