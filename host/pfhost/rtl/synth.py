@@ -153,17 +153,22 @@ def ecp5_rows(csv_path: Path) -> list[dict[str, str]]:
 
 # What limits the clock on the ECP5, as measured (issue 13); docs/architecture.md has what was registered.
 ECP5_LIMITS = [
-    "What limits the clock: 100 MHz is not met at speed grade 6. The design started at 62 MHz",
-    "(N = 256, K = 8); registering what is constant over an iteration or a request, and computing",
+    "What limits the clock: 100 MHz is not met at speed grade 6. The whole top at N = 256, K = 8",
+    "started at 62 MHz; registering what is constant over an iteration or a request, and computing",
     "the same numbers with less logic (docs/architecture.md, \"What is registered for the clock\"),",
-    "took it to 82 MHz with no cycle added. Every path left near the top is mostly routing",
-    "(more than half of each: the critical path column), spread over the receive path",
-    "(pf_frame_rx writing a byte into its payload buffer), the importance and resampling",
-    "arithmetic and the command unit's response register; closing 100 MHz would take pipeline",
-    "stages that add cycles (and a new spec version and golden traces), or the faster speed grade",
-    "8 part. The ULX3S therefore runs at 75 MHz (`make bitstream BOARD=ulx3s`, its default,",
-    "`fmax.json` in build/ulx3s-N256-K8/ says what nextpnr reached), so an iteration at the",
-    "paper's shape takes 123 cycles = 1.64 us there.",
+    "took it to 82 MHz with no cycle added. What limits it now, up to K = 8, is the same path (the",
+    "critical path column): the receive framer `pf_frame_rx`, from its byte counter `n_q` through",
+    "the compare with the buffer's size and the CRC update to the byte write into its payload",
+    "buffer `buf_q` (a decoder of `n_q` enabling one of 24 bytes), about 12 ns of which more than",
+    "half is routing. It is the link, not the bank: the next step is to register the byte, its",
+    "index and the room check before the buffer write (a cycle per received byte, which the",
+    "protocol does not see), then the importance and resampling arithmetic and the command",
+    "unit's response register, all within a few ns of it. At K = 16 the LFSR limits it (55 MHz): it",
+    "advances 256 bits per draw through its unrolled XOR network, an 18 ns path as yosys maps it;",
+    "written as a constant matrix (each next-state and output bit the XOR of at most 32 state bits,",
+    "computed at elaboration) it would be three LUT levels. The ULX3S therefore runs at 75 MHz",
+    "(`make bitstream BOARD=ulx3s`'s default; `fmax.json` in build/ulx3s-N256-K8/ says what",
+    "nextpnr reached): an iteration at the paper's shape, 123 cycles, takes 1.64 us there.",
 ]
 
 
