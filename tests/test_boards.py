@@ -24,7 +24,7 @@ BOARDS = [("arty_a7_100t_top", "arty_a7_100t.xdc", ARTY, "CLK100MHZ", ["uart_txd
 
 
 def wrapper_ports(module: str) -> list[str]:
-    text = (ROOT / "rtl" / "boards" / f"{module}.v").read_text()
+    text = re.sub(r"//[^\n]*", "", (ROOT / "rtl" / "boards" / f"{module}.v").read_text())   # comments out
     header = text[text.index(f"module {module}"):text.index(");")]
     ports = []
     for width, name in re.findall(r"(?:input|output)\s+wire\s+(\[\d+:\d+\])?\s*(\w+)", header):

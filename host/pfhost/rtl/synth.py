@@ -162,13 +162,18 @@ ECP5_LIMITS = [
     "buffer `buf_q` (a decoder of `n_q` enabling one of 24 bytes), about 12 ns of which more than",
     "half is routing. It is the link, not the bank: the next step is to register the byte, its",
     "index and the room check before the buffer write (a cycle per received byte, which the",
-    "protocol does not see), then the importance and resampling arithmetic and the command",
-    "unit's response register, all within a few ns of it. At K = 16 the LFSR limits it (55 MHz): it",
+    "protocol does not see); which path comes next was not measured. At K = 16 the LFSR limits",
+    "it (55 MHz): it",
     "advances 256 bits per draw through its unrolled XOR network, an 18 ns path as yosys maps it;",
     "written as a constant matrix (each next-state and output bit the XOR of at most 32 state bits,",
     "computed at elaboration) it would be three LUT levels. The ULX3S therefore runs at 75 MHz",
     "(`make bitstream BOARD=ulx3s`'s default; `fmax.json` in build/ulx3s-N256-K8/ says what",
-    "nextpnr reached): an iteration at the paper's shape, 123 cycles, takes 1.64 us there.",
+    "nextpnr reached): an iteration at the paper's shape, 123 cycles, takes 1.64 us there. 75",
+    "and not 80: while the RTL changed in small ways this session, the top reached 69 to 84 MHz as",
+    "the critical path moved between blocks, so the clock keeps a margin. From a fresh clone on",
+    "2026-12-13, `make bitstream",
+    "BOARD=ulx3s N=256 K=8` wrote the .bit and nextpnr's report in 7 min 20 s, Fmax 83.3 MHz",
+    "against the 75 MHz asked for.",
 ]
 
 
