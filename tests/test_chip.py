@@ -81,4 +81,6 @@ def test_a_particle_memory_outside_block_ram_fails_the_check(tmp_path: Path) -> 
 def test_a_ulx3s_clock_the_pll_does_not_make_stops_elaboration(tmp_path: Path) -> None:
     """CLOCK_HZ sets the UART's divider: it must be what the PLL's divisors make of 25 MHz."""
     with pytest.raises(RuntimeError, match="CLOCK_HZ_is_not_25MHz_times_CLKFB_DIV_over_CLKI_DIV"):
-        synth_chip(get_board("ulx3s"), 16, 2, tmp_path, {"CLOCK_HZ": 75_000_000}, level="check")
+        synth_chip(get_board("ulx3s"), 16, 2, tmp_path,      # the divisors of 100 MHz, the UART told 75
+                   {"CLKI_DIV": 1, "CLKFB_DIV": 4, "CLKOP_DIV": 6, "CLKOP_CPHASE": 2, "CLOCK_HZ": 75_000_000},
+                   level="check")
