@@ -48,7 +48,9 @@ module pf_importance #(
     wire [16:0] dy = {in_y[15], in_y} - {ugv_y[15], ugv_y};
 
     wire          c_valid;
-    wire [11:0]   c_theta;
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [11:0]   c_theta;                  // only the top 3 bits select the sector
+    /* verilator lint_on UNUSEDSIGNAL */
     wire [AW:0]   c_tag;
     pf_cordic #(.TAG_W(AW + 1)) u_cordic (
         .clk       (clk),
@@ -65,14 +67,11 @@ module pf_importance #(
 
     // Sector relative to the heading, counter-clockwise: the top 3 bits of the CORDIC's result,
     // which is the bearing minus the heading already (its rounding stage subtracts in_ref; timing).
-    /* verilator lint_off UNUSEDSIGNAL */
-    wire [11:0] rel    = c_theta;
-    /* verilator lint_on UNUSEDSIGNAL */
-    wire [2:0]  sector = rel[11:9];
+    wire [2:0]  sector = c_theta[11:9];
 
     // W0 and W1 with 0 made 1, registered: they hold for the whole iteration (set before the first
-    // particle enters the CORDIC, 16 cycles ahead of its first use), so the particle's path is the
-    // subtraction, one bit of z and a 2-way select (timing).
+    // particle enters the CORDIC, 16 cycles ahead of its first use), so the particle's path from the
+    // CORDIC is one bit of z and a 2-way select (timing).
     reg  [15:0] w0_nz, w1_nz;
     always @(posedge clk) begin
         w0_nz <= (w0 == 16'd0) ? 16'd1 : w0;

@@ -33,8 +33,8 @@ Info:     source  0.00  0.00 Source btn_fire1$tr_io.O
 """
 
 
-def test_the_critical_path_is_the_clocks_last_report() -> None:
-    cp = ecp5._critical_path(LOG)
+def test_thecritical_path_is_the_clocks_last_report() -> None:
+    cp = ecp5.critical_path(LOG)
     assert cp[0].split() == ["0.52", "ns", "clk-to-q", "u_top.u_link.u_rx.n_q_TRELLIS_FF_Q_7.Q"]
     assert cp[-1] == "5.20 ns logic, 6.97 ns routing"
     assert not any("btn_fire1" in ln or "FCO" in ln for ln in cp)

@@ -1,7 +1,8 @@
 // ECP5 PLL for the ULX3S: the board's 25 MHz oscillator to the design's clock.
-// The divisors are parameters; `make bitstream BOARD=ulx3s` computes them with
-// yowasp-ecppll for the clock asked for (the defaults: 100 MHz, from
-// `yowasp-ecppll -i 25 -o 100`: VCO 600 MHz = 25 / CLKI_DIV * CLKFB_DIV * CLKOP_DIV).
+// The divisors are parameters, always given by ulx3s_top (its defaults are the
+// board's clock; `make bitstream BOARD=ulx3s MHZ=` computes them with
+// yowasp-ecppll).  Output = 25 MHz / CLKI_DIV * CLKFB_DIV; VCO = output * CLKOP_DIV.
+// The defaults here are `yowasp-ecppll -i 25 -o 100`'s.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none

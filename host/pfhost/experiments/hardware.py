@@ -161,10 +161,7 @@ def path_ends(r: dict[str, Any]) -> str:
     """Where nextpnr's critical path starts and ends, as the registers' blocks, and its length."""
     import re
 
-    from ..rtl.ecp5 import _critical_path
-    cp = r.get("critical_path") or []
-    if not cp and Path(r["files"]["nextpnr_log"]).exists():
-        cp = _critical_path(Path(r["files"]["nextpnr_log"]).read_text())
+    cp = r["critical_path"]
     cells = [ln.split()[3] for ln in cp if len(ln.split()) == 4 and ln.split()[1] == "ns"]
     if len(cells) < 2:
         return ""

@@ -17,9 +17,7 @@ fails on any problem (tests/test_chip.py); `make synth` reports the figures.
 """
 from __future__ import annotations
 
-import hashlib
 import json
-import os
 import re
 import subprocess
 import time
@@ -28,6 +26,7 @@ from pathlib import Path
 
 from .boards import Board
 from .runner import repo_root
+from .synth import cache_file, cells_of, store
 
 
 @dataclass
@@ -95,12 +94,6 @@ def _problems(log: str, checks: list[str], board: Board, k: int, cells: dict[str
     return out
 
 
-def _cells(log: str) -> dict[str, int]:
-    stat = log[log.rindex("Printing statistics"):]
-    return {name: int(count) for name, count in re.findall(r"^\s+(\S+)\s+(\d+)\s*$", stat, flags=re.M)
-            if not name.startswith("Number")}
-
-
 def synth_chip(board: Board, n: int, k: int, outdir: Path, params: dict[str, int] | None = None,
                netlist: Path | None = None, files: list[Path] | None = None, level: str = "full") -> ChipReport:
     """Synthesize the board's top at N, K (and `params`) whole, as far as `level`; cached by the sources,
@@ -115,11 +108,7 @@ def synth_chip(board: Board, n: int, k: int, outdir: Path, params: dict[str, int
     ys, log = outdir / f"{tag}.ys", outdir / f"{tag}.log"
     checks = [outdir / f"{tag}.check-rtl.txt", outdir / f"{tag}.check-netlist.txt"]
     script = _script(board, p, netlist, files, level).replace("{check1}", str(checks[0])).replace("{check2}", str(checks[1]))
-    ver = subprocess.run(["yosys", "-V"], capture_output=True, text=True).stdout.strip()
-    h = hashlib.sha256((ver + _script(board, p, None, [Path(f.name) for f in files], level)).encode())
-    for f in files:
-        h.update(f.read_bytes())
-    cache = repo_root() / "build" / "synth-cache" / f"chip-{tag}-{h.hexdigest()[:16]}.json"
+    cache = cache_file(f"chip-{tag}", _script(board, p, None, [Path(f.name) for f in files], level), files)
     if cache.exists() and (netlist is None or netlist.exists()):
         return ChipReport(**json.loads(cache.read_text()))
     ys.write_text(script)
@@ -131,7 +120,7 @@ def synth_chip(board: Board, n: int, k: int, outdir: Path, params: dict[str, int
         err = [ln for ln in (r.stderr + text).splitlines() if "ERROR" in ln][:1]
         raise RuntimeError(f"yosys could not synthesize {board.top} at N={n}, K={k}: "
                            f"{err[0] if err else 'see ' + str(log)}")
-    cells = _cells(text)
+    cells = cells_of(text)
     xc7 = board.family == "xc7"
     luts = sum(v for c, v in cells.items() if re.fullmatch(r"LUT[1-6]" if xc7 else r"LUT4", c))
     ffs = sum(v for c, v in cells.items() if re.fullmatch(r"FD[CPRS]E?(_1)?" if xc7 else r"TRELLIS_FF", c))
@@ -140,8 +129,5 @@ def synth_chip(board: Board, n: int, k: int, outdir: Path, params: dict[str, int
                      cells.get("DSP48E1" if xc7 else "MULT18X18D", 0),
                      _problems(text, [c.read_text() for c in checks if c.exists()], board, k, cells, level),
                      str(log), round(wall, 1))
-    cache.parent.mkdir(parents=True, exist_ok=True)
-    tmp = cache.with_suffix(f".{os.getpid()}.tmp")
-    tmp.write_text(json.dumps(asdict(rep)))
-    os.replace(tmp, cache)
+    store(cache, asdict(rep))
     return rep

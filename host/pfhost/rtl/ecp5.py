@@ -106,7 +106,7 @@ def _run(cmd: list[str], log: Path, what: str) -> float:
     return time.perf_counter() - t0
 
 
-def _critical_path(log: str) -> list[str]:
+def critical_path(log: str) -> list[str]:
     """nextpnr's critical path for the design's clock (its last report): each cell passed through with the
     time so far (carry-chain steps folded into the cell that ends them), then the logic/routing split."""
     lines = log.splitlines()
@@ -152,7 +152,7 @@ def bitstream(n: int, k: int, mhz: float = 100.0, out: Path | None = None, board
         files["bitstream"] = str(bit)
     fmax = _fmax(json.loads(rpt.read_text()))
     res = Fmax(board, n, k, p.mhz, round(fmax, 2), fmax >= p.mhz, seed, rep.luts, rep.ffs, rep.block_rams, rep.dsps,
-               rep.wall_s, round(pnr, 1), _critical_path(log.read_text()), files)
+               rep.wall_s, round(pnr, 1), critical_path(log.read_text()), files)
     (out / "fmax.json").write_text(json.dumps(asdict(res), indent=1))
     return res
 

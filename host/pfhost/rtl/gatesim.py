@@ -18,7 +18,7 @@ import re
 from pathlib import Path
 
 from .boards import get_board
-from .chip import synth_chip
+from .chip import sources, synth_chip
 from .runner import SimError, repo_root, run_cocotb
 
 CELLS_SIM = Path("/usr/share/yosys/xilinx/cells_sim.v")
@@ -41,12 +41,6 @@ def cell_models(out: Path) -> list[Path]:
     return [f, repo_root() / "tb" / "cocotb" / "hdl" / "xilinx_ramb18e1.v"]
 
 
-def _board_source() -> list[Path]:
-    root = repo_root()
-    return sorted((root / "rtl").glob("*.v")) + [root / "rtl" / "boards" / f for f in
-                                                 ("arty_a7_100t_top.v", "pf_reset_sync.v")]
-
-
 def gatesim(n: int = 16, k: int = 2, steps: int = 4, quiet: bool = False, source: bool = False) -> tuple[int, int]:
     """Build the netlist (cached), run the closed loop on it; (tests, failed).  source: the same test on
     the board top's RTL instead of its netlist (the control)."""
@@ -55,7 +49,7 @@ def gatesim(n: int = 16, k: int = 2, steps: int = 4, quiet: bool = False, source
                   wrapper=["tb_arty_gates", "tb_uart_tx", "tb_uart_rx"])
     if source:
         return run_cocotb("tb_arty_gates", "test_gates", hdl, tag=f"gates_source_N{n}_K{k}",
-                          design=_board_source(), **common)
+                          design=sources(), **common)
     if not CELLS_SIM.exists():
         raise SimError(f"yosys's Xilinx cell models are not at {CELLS_SIM}: sudo apt-get install -y yosys")
     out = repo_root() / "build" / "gatesim"

@@ -25,7 +25,7 @@ PAPER = {1: (1437, 51, 1735, 2), 2: (2847, 102, 3259, 4), 4: (5494, 204, 6297, 8
          16: (21885, 816, 24460, 32), 32: (43804, 1632, 48645, 64), 64: (86101, 3264, 95570, 128)}
 
 
-def _cached(kind: str, recipe: str, sources: list[Path]) -> Path:
+def cache_file(kind: str, recipe: str, sources: list[Path]) -> Path:
     """The cache file of a synthesis result: the same yosys, script and sources give the same netlist."""
     from .runner import repo_root
     ver = subprocess.run(["yosys", "-V"], capture_output=True, text=True).stdout.strip()
@@ -33,6 +33,20 @@ def _cached(kind: str, recipe: str, sources: list[Path]) -> Path:
     for f in sources:
         h.update(f.read_bytes())
     return repo_root() / "build" / "synth-cache" / f"{kind}-{h.hexdigest()[:16]}.json"
+
+
+def store(cache: Path, result: dict[str, object]) -> None:
+    """Write a result into its cache file atomically (parallel syntheses may share the cache)."""
+    cache.parent.mkdir(parents=True, exist_ok=True)
+    tmp = cache.with_suffix(f".{os.getpid()}.tmp")
+    tmp.write_text(json.dumps(result))
+    os.replace(tmp, cache)
+
+
+def cells_of(log: str) -> dict[str, int]:
+    """The cell counts of yosys's last `stat` in a log."""
+    stat = log[log.rindex("Printing statistics"):]
+    return {name: int(count) for name, count in re.findall(r"^\s+(\S+)\s+(\d+)\s*$", stat, flags=re.M)}
 
 
 def synth(k: int, m: int, outdir: Path) -> dict[str, object]:
@@ -44,7 +58,7 @@ def synth(k: int, m: int, outdir: Path) -> dict[str, object]:
     from .runner import repo_root
     files = [repo_root() / "rtl" / f"{f}.v" for f in BANK_FILES]
     recipe = f"chparam -set N {n} -set K {k} pf_bank\nsynth_xilinx -family xc7 -top pf_bank -flatten -noiopad\n"
-    cache = _cached(f"bank_K{k}_M{m}", recipe, files)
+    cache = cache_file(f"bank_K{k}_M{m}", recipe, files)
     if cache.exists():
         return dict(json.loads(cache.read_text()))
     ys.write_text(f"read_verilog -defer {' '.join(map(str, files))}\n{recipe}"
@@ -54,11 +68,7 @@ def synth(k: int, m: int, outdir: Path) -> dict[str, object]:
     wall = time.perf_counter() - t0
     if p.returncode != 0:
         raise RuntimeError(f"yosys failed for K={k}; see {log}")
-    text = log.read_text()
-    stat = text[text.rindex("Printing statistics"):]
-    cells: dict[str, int] = {}
-    for name, count in re.findall(r"^\s+(\w+)\s+(\d+)\s*$", stat, flags=re.M):
-        cells[name] = int(count)
+    cells = cells_of(log.read_text())
     luts = sum(v for c, v in cells.items() if re.fullmatch(r"LUT[1-6]", c))
     ffs = sum(v for c, v in cells.items() if re.fullmatch(r"FD[CPRS]E?(_1)?", c))
     lutram = sum(v for c, v in cells.items() if c.startswith("RAM") and not c.startswith("RAMB"))
@@ -66,10 +76,7 @@ def synth(k: int, m: int, outdir: Path) -> dict[str, object]:
     r = {"k": k, "n": n, "m": m, "luts": luts, "inv": cells.get("INV", 0), "ffs": ffs,
          "ramb18": cells.get("RAMB18E1", 0), "ramb36": cells.get("RAMB36E1", 0), "lutram_cells": lutram,
          "dsp": cells.get("DSP48E1", 0), "carry4": cells.get("CARRY4", 0), "ltp": depth, "wall_s": round(wall, 1)}
-    cache.parent.mkdir(parents=True, exist_ok=True)
-    tmp = cache.with_suffix(f".{os.getpid()}.tmp")
-    tmp.write_text(json.dumps(r))
-    os.replace(tmp, cache)
+    store(cache, r)
     return r
 
 
