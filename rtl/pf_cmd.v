@@ -1,7 +1,9 @@
 // Command handler (docs/protocol.md): executes one request frame at a time
 // against the filter bank and produces the response body for pf_frame_tx.
 // It owns the run-time settings, the exactly-once cache of the last WINDOW
-// step responses and the link statistics.
+// steps (step number, request, response), the step counter that orders them,
+// and the link statistics.  A good RESET frame is taken even while the bank is
+// busy: it aborts the iteration (docs/protocol.md, version 2).
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -78,7 +80,11 @@ module pf_cmd #(
     localparam [7:0] T_IDENTIFY = 8'h01, T_CONFIGURE = 8'h02, T_START = 8'h03, T_STEP = 8'h04,
                      T_READ = 8'h05, T_STATS = 8'h06, T_RESET = 8'h07, T_NACK = 8'h7F;
     localparam [7:0] E_BAD_CRC = 8'h01, E_UNKNOWN_TYPE = 8'h02, E_BAD_LENGTH = 8'h03, E_NOT_STARTED = 8'h04,
-                     E_RX_OVERFLOW = 8'h05, E_STALE_SEQ = 8'h06, E_BAD_ARGUMENT = 8'h07;
+                     E_RX_OVERFLOW = 8'h05, E_STALE_STEP = 8'h06, E_BAD_ARGUMENT = 8'h07,
+                     E_STEP_MISMATCH = 8'h08, E_OUT_OF_ORDER = 8'h09;
+    localparam SNW = 32;                    // step number width
+    localparam RQW = 56;                    // a STEP's request after its number: z, X, Y, heading
+    localparam RSW = 192;                   // a STEP's response after its number
     localparam [1:0] K_GOOD = 2'd0, K_CRC = 2'd1, K_FRAMING = 2'd2, K_OVERFLOW = 2'd3;
     localparam PLW = 8 * (3 + 6 * 8);       // longest response payload: READ of 8 particles, 51 bytes
     localparam [7:0] MAXBODY = 3 + MAXP + 2;
@@ -96,8 +102,8 @@ module pf_cmd #(
     wire [31:0]  id_clk = CLK32;
     wire [15:0]  id_cpb = CPB32[15:0];
     wire [31:0]  id_bid = BID32;
-    // protocol version 1, docs/spec.md version 2
-    wire [159:0] IDENT  = {8'd1, 8'd2, id_n, id_k, 8'd16, 8'd7, 8'd12, 8'd16, id_w, id_clk, id_cpb, id_bid};
+    // protocol version 2, docs/spec.md version 2
+    wire [159:0] IDENT  = {8'd2, 8'd2, id_n, id_k, 8'd16, 8'd7, 8'd12, 8'd16, id_w, id_clk, id_cpb, id_bid};
     wire [9:0]   m10    = M32[9:0];
     wire [8:0]   k9     = K32[8:0];
 
@@ -123,47 +129,56 @@ module pf_cmd #(
     reg  [7:0]     j;                       // body byte being sent
 
     // ----------------------------------------------------------- state
-    reg                first_step, stepped, have_last;
-    reg  [7:0]         last_seq;
-    reg  [8*WINDOW-1:0] c_seq;
+    reg                first_step, stepped;
+    reg  [SNW-1:0]     next_num;            // the number the next new step must carry
+    reg  [SNW*WINDOW-1:0] c_num;
+    reg  [RQW*WINDOW-1:0] c_req;
     reg  [WINDOW-1:0]  c_val;
-    reg  [192*WINDOW-1:0] c_pay;
+    reg  [RSW*WINDOW-1:0] c_pay;
     localparam WPW = (WINDOW > 1) ? $clog2(WINDOW) : 1;
     localparam [WPW-1:0] WLAST = W32[WPW-1:0] - 1'b1;
     reg  [WPW-1:0]     c_wp;
-    reg  [31:0]        n_good, n_crc, n_framing, n_overrun, n_nack;
+    reg  [31:0]        n_good, n_crc, n_framing, n_overrun, n_nack, n_steps, n_replay;
     reg                soft_rst;
     reg  [3:0]         rd_i, rd_wait;
     reg  [383:0]       rd_acc;
 
+    // A good RESET waiting while the bank is busy aborts the iteration.
+    wire busy     = (st == S_STEP_RUN) || (st == S_STEP_WAIT);
+    wire f_reset  = f_valid && (f_kind == K_GOOD) && (f_type == T_RESET) && (f_len == 8'd0) && (f_nbytes == 8'd5);
     assign bank_rst = rst | soft_rst;
-    assign f_ready  = (st == S_IDLE);
+    assign f_ready  = (st == S_IDLE) || (busy && f_reset);
 
-    // Cache lookup for the STEP being decided.
-    reg            hit;
-    reg  [191:0]   hit_pay;
+    // The STEP being decided: its number and its request.
+    wire [SNW-1:0] s_num = {pbyte(pl, 0), pbyte(pl, 1), pbyte(pl, 2), pbyte(pl, 3)};
+    wire [RQW-1:0] s_req = pl[8*4 +: RQW];
+
+    // Cache lookup by step number.
+    reg            hit, hit_same;
+    reg  [RSW-1:0] hit_pay;
     integer        c;
     integer        e;                       // the cache entry written (sequential block)
     always @* begin
-        hit     = 1'b0;
-        hit_pay = 192'd0;
+        hit      = 1'b0;
+        hit_same = 1'b0;
+        hit_pay  = {RSW{1'b0}};
         for (c = 0; c < WINDOW; c = c + 1) begin
-            if (c_val[c] && c_seq[8*c +: 8] == seq) begin
-                hit     = 1'b1;
-                hit_pay = c_pay[192*c +: 192];
+            if (c_val[c] && c_num[SNW*c +: SNW] == s_num) begin
+                hit      = 1'b1;
+                hit_same = (c_req[RQW*c +: RQW] == s_req);
+                hit_pay  = c_pay[RSW*c +: RSW];
             end
         end
     end
 
-    wire [7:0]  ahead   = seq - last_seq;
-    wire        is_new  = !have_last || (ahead != 8'd0 && !ahead[7]);
+    wire [SNW-1:0] ahead  = s_num - next_num;
     wire        known   = (typ >= T_IDENTIFY) && (typ <= T_RESET);
     reg  [7:0]  need_len;
     always @* begin
         case (typ)
             T_CONFIGURE: need_len = 8'd12;
-            T_START:     need_len = 8'd4;
-            T_STEP:      need_len = 8'd7;
+            T_START:     need_len = 8'd8;
+            T_STEP:      need_len = 8'd11;
             T_READ:      need_len = 8'd3;
             default:     need_len = 8'd0;
         endcase
@@ -177,17 +192,22 @@ module pf_cmd #(
     // The request's checks, registered in S_CHECK for S_DECIDE: the compares, the cache lookup and the
     // sequence window settle in a cycle of their own, and S_DECIDE acts on flip-flops (timing: the
     // decision drives the enables of the whole response register).
-    reg         q_len_bad, q_known, q_len_ok, q_hit, q_is_new, q_rd_bad;
-    reg [191:0] q_hit_pay;
+    reg         q_len_bad, q_known, q_len_ok, q_hit, q_same, q_run, q_ahead, q_rd_bad, q_cfg_bad;
+    reg [RSW-1:0] q_hit_pay;
     always @(posedge clk) begin
         if (st == S_CHECK) begin
             q_len_bad <= (nbytes > MAXBODY) || (len != nbytes - 8'd5);
             q_known   <= known;
             q_len_ok  <= (len == need_len);
             q_hit     <= hit;
+            q_same    <= hit_same;
             q_hit_pay <= hit_pay;
-            q_is_new  <= is_new;
+            q_run     <= (ahead == {SNW{1'b0}});
+            q_ahead   <= !ahead[SNW-1];
             q_rd_bad  <= rd_bad;
+            // docs/spec.md section 7: 1 <= W0 <= W1
+            q_cfg_bad <= ({pbyte(pl, 0), pbyte(pl, 1)} == 16'd0) ||
+                         ({pbyte(pl, 0), pbyte(pl, 1)} > {pbyte(pl, 2), pbyte(pl, 3)});
         end
     end
 
@@ -197,14 +217,14 @@ module pf_cmd #(
     assign b_start_x   = {pbyte(pl, 0), pbyte(pl, 1)};
     assign b_start_y   = {pbyte(pl, 2), pbyte(pl, 3)};
     assign b_s_valid   = (st == S_STEP_RUN);
-    assign b_s_z       = pbyte(pl, 0);
-    assign b_s_x       = {pbyte(pl, 1), pbyte(pl, 2)};
-    assign b_s_y       = {pbyte(pl, 3), pbyte(pl, 4)};
-    assign b_s_heading = {pl[8*5 +: 4], pl[8*6 +: 8]};       // the low 12 bits of the big-endian u16
+    assign b_s_z       = pbyte(pl, 4);
+    assign b_s_x       = {pbyte(pl, 5), pbyte(pl, 6)};
+    assign b_s_y       = {pbyte(pl, 7), pbyte(pl, 8)};
+    assign b_s_heading = {pl[8*9 +: 4], pl[8*10 +: 8]};      // the low 12 bits of the big-endian u16
     assign b_m_ready   = (st == S_STEP_WAIT);
 
-    // The step response payload from the bank's result (24 bytes).
-    wire [191:0] step_pay = {b_m_est_x, b_m_est_y, 5'd0, b_m_max_sector,
+    // The step response payload from the bank's result (24 bytes after the step number).
+    wire [RSW-1:0] step_pay = {b_m_est_x, b_m_est_y, 5'd0, b_m_max_sector,
                              b_m_counts[0 +: 16], b_m_counts[16 +: 16], b_m_counts[32 +: 16], b_m_counts[48 +: 16],
                              b_m_counts[64 +: 16], b_m_counts[80 +: 16], b_m_counts[96 +: 16], b_m_counts[112 +: 16],
                              b_m_cycles, 7'd0, first_step};
@@ -255,7 +275,7 @@ module pf_cmd #(
             started    <= 1'b0;
             stepped    <= 1'b0;
             first_step <= 1'b0;
-            have_last  <= 1'b0;
+            next_num   <= {SNW{1'b0}};
             c_val      <= {WINDOW{1'b0}};
             c_wp       <= {WPW{1'b0}};
             n_good     <= 32'd0;
@@ -263,6 +283,8 @@ module pf_cmd #(
             n_framing  <= 32'd0;
             n_overrun  <= 32'd0;
             n_nack     <= 32'd0;
+            n_steps    <= 32'd0;
+            n_replay   <= 32'd0;
             last_max_sector <= 3'd0;
             if (soft_rst) begin
                 // the RESET acknowledgement, sent after the state is cleared
@@ -307,7 +329,9 @@ module pf_cmd #(
                             end else begin
                                 case (typ)
                                     T_IDENTIFY: respond(T_IDENTIFY | 8'h80, 8'd20, {IDENT, {(PLW-160){1'b0}}});
-                                    T_CONFIGURE: begin
+                                    T_CONFIGURE: if (q_cfg_bad) begin
+                                        nack(E_BAD_ARGUMENT);
+                                    end else begin
                                         cfg_w0    <= {pbyte(pl, 0), pbyte(pl, 1)};
                                         cfg_w1    <= {pbyte(pl, 2), pbyte(pl, 3)};
                                         cfg_noise <= {pbyte(pl, 4), pbyte(pl, 5)};
@@ -319,19 +343,24 @@ module pf_cmd #(
                                         started    <= 1'b1;
                                         stepped    <= 1'b0;
                                         first_step <= 1'b1;
-                                        have_last  <= 1'b0;
+                                        next_num   <= {pbyte(pl, 4), pbyte(pl, 5), pbyte(pl, 6), pbyte(pl, 7)};
                                         c_val      <= {WINDOW{1'b0}};
                                         respond(T_START | 8'h80, 8'd0, {PLW{1'b0}});
                                     end
                                     T_STEP: begin
                                         if (!started) begin
                                             nack(E_NOT_STARTED);
-                                        end else if (q_hit) begin
-                                            respond(T_STEP | 8'h80, 8'd24, {q_hit_pay, {(PLW-192){1'b0}}});
-                                        end else if (q_is_new) begin
+                                        end else if (q_run) begin
                                             st <= S_STEP_RUN;
+                                        end else if (q_hit && q_same) begin
+                                            n_replay <= n_replay + 1'b1;
+                                            respond(T_STEP | 8'h80, 8'd28, {s_num, q_hit_pay, {(PLW-SNW-RSW){1'b0}}});
+                                        end else if (q_hit) begin
+                                            nack(E_STEP_MISMATCH);
+                                        end else if (q_ahead) begin
+                                            nack(E_OUT_OF_ORDER);
                                         end else begin
-                                            nack(E_STALE_SEQ);
+                                            nack(E_STALE_STEP);
                                         end
                                     end
                                     T_READ: begin
@@ -348,9 +377,9 @@ module pf_cmd #(
                                             st       <= S_READ;
                                         end
                                     end
-                                    T_STATS: respond(T_STATS | 8'h80, 8'd20,
+                                    T_STATS: respond(T_STATS | 8'h80, 8'd28,
                                                      {n_good + 1'b1, n_crc, n_framing, n_overrun, n_nack,
-                                                      {(PLW-160){1'b0}}});
+                                                      n_steps, n_replay, {(PLW-224){1'b0}}});
                                     default: begin               // T_RESET
                                         r_type   <= T_RESET | 8'h80;
                                         r_seq    <= seq;
@@ -363,27 +392,34 @@ module pf_cmd #(
                         end
                     endcase
                 end
-                S_STEP_RUN: begin
-                    if (b_s_ready) begin
-                        st <= S_STEP_WAIT;
-                    end
-                end
-                S_STEP_WAIT: begin
-                    if (b_m_valid) begin
+                S_STEP_RUN, S_STEP_WAIT: begin
+                    if (f_reset) begin
+                        // RESET while the bank is busy: abort the iteration, then acknowledge
+                        r_type   <= T_RESET | 8'h80;
+                        r_seq    <= f_seq;
+                        r_len    <= 8'd0;
+                        j        <= 8'd0;
+                        soft_rst <= 1'b1;
+                    end else if (st == S_STEP_RUN) begin
+                        if (b_s_ready) begin
+                            st <= S_STEP_WAIT;
+                        end
+                    end else if (b_m_valid) begin
                         for (e = 0; e < WINDOW; e = e + 1) begin   // a decoder, not a shifter over the cache
                             if (c_wp == e[WPW-1:0]) begin
-                                c_seq[8*e +: 8]     <= seq;
-                                c_pay[192*e +: 192] <= step_pay;
+                                c_num[SNW*e +: SNW] <= s_num;
+                                c_req[RQW*e +: RQW] <= s_req;
+                                c_pay[RSW*e +: RSW] <= step_pay;
                                 c_val[e]            <= 1'b1;
                             end
                         end
                         c_wp                 <= (c_wp == WLAST) ? {WPW{1'b0}} : c_wp + 1'b1;
-                        last_seq             <= seq;
-                        have_last            <= 1'b1;
+                        next_num             <= s_num + 1'b1;
+                        n_steps              <= n_steps + 1'b1;
                         stepped              <= 1'b1;
                         first_step           <= 1'b0;
                         last_max_sector      <= b_m_max_sector;
-                        respond(T_STEP | 8'h80, 8'd24, {step_pay, {(PLW-192){1'b0}}});
+                        respond(T_STEP | 8'h80, 8'd28, {s_num, step_pay, {(PLW-SNW-RSW){1'b0}}});
                     end
                 end
                 S_READ: begin

@@ -59,7 +59,10 @@ module pf_frame_rx #(
             buf_q   <= {(8*MAXB){1'b0}};
         end else begin
             if (f_valid && f_ready) begin
+                // The next frame starts from a clean buffer: a field it does not bring reads 0, never
+                // the previous frame's (a NACK for a fragment carries no stale TYPE or SEQ).
                 f_valid <= 1'b0;
+                buf_q   <= {(8*MAXB){1'b0}};
                 n_q     <= 8'd0;
                 esc_q   <= 1'b0;
                 ovf_q   <= 1'b0;

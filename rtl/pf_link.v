@@ -14,8 +14,7 @@ module pf_link #(
     parameter WINDOW       = 4,
     parameter CLOCK_HZ     = 100000000,
     parameter CLKS_PER_BIT = 868,
-    parameter BUILD_ID     = 0,
-    parameter FIFO_DEPTH   = 64
+    parameter BUILD_ID     = 0
 ) (
     input  wire       clk,
     input  wire       rst,
@@ -29,6 +28,12 @@ module pf_link #(
     output wire [2:0] max_sector
 );
 
+    // The receive FIFO holds a full window of the longest request, every body byte stuffed (docs/protocol.md):
+    // a host that keeps at most WINDOW requests in flight never loses a byte, however slow the answers.
+    localparam MAXP         = 16;
+    localparam FRAME_MAX    = 2 * (3 + MAXP + 2) + 2;
+    localparam FIFO_NEED    = WINDOW * FRAME_MAX;
+    localparam FIFO_DEPTH   = 1 << $clog2(FIFO_NEED);
     localparam M  = N / K;
     localparam AW = $clog2(M);
     localparam KW = (K > 1) ? $clog2(K) : 1;
@@ -58,8 +63,8 @@ module pf_link #(
     wire         f_valid, f_ready;
     wire [1:0]   f_kind;
     wire [7:0]   f_type, f_seq, f_len, f_nbytes;
-    wire [127:0] f_payload;
-    pf_frame_rx #(.MAXP(16)) u_rx (
+    wire [8*MAXP-1:0] f_payload;
+    pf_frame_rx #(.MAXP(MAXP)) u_rx (
         .clk(clk), .rst(rst), .s_valid(q_valid), .s_ready(q_ready), .s_data(q_data[7:0]), .s_poison(q_data[8]),
         .f_valid(f_valid), .f_ready(f_ready), .f_kind(f_kind), .f_type(f_type), .f_seq(f_seq), .f_len(f_len),
         .f_nbytes(f_nbytes), .f_payload(f_payload));
@@ -81,7 +86,7 @@ module pf_link #(
     wire [15:0] dbg_x, dbg_y, dbg_w;
 
     pf_cmd #(.N(N), .K(K), .WINDOW(WINDOW), .CLOCK_HZ(CLOCK_HZ), .CLKS_PER_BIT(CLKS_PER_BIT),
-             .BUILD_ID(BUILD_ID), .MAXP(16)) u_cmd (
+             .BUILD_ID(BUILD_ID), .MAXP(MAXP)) u_cmd (
         .clk(clk), .rst(rst),
         .f_valid(f_valid), .f_ready(f_ready), .f_kind(f_kind), .f_type(f_type), .f_seq(f_seq), .f_len(f_len),
         .f_nbytes(f_nbytes), .f_payload(f_payload), .overrun(overrun),

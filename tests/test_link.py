@@ -13,9 +13,11 @@ from pfhost.link.fake_device import FakeDevicePort
 from pfhost.link.host import Link, LinkError, open_port
 
 
-def fake(n: int = 64, k: int = 2, timeout: float = 0.05) -> tuple[Link, FakeDevicePort]:
-    port = FakeDevicePort(serial.serial_for_url("loop://", timeout=timeout), DeviceModel(DeviceParams(n=n, k=k)))
-    return Link("loop://", timeout=timeout, retries=3, port=port), port
+def fake(n: int = 64, k: int = 2, timeout: float = 0.05, deadline: float = 2.0,
+         window: int = 4) -> tuple[Link, FakeDevicePort]:
+    port = FakeDevicePort(serial.serial_for_url("loop://", timeout=timeout),
+                          DeviceModel(DeviceParams(n=n, k=k, window=window)))
+    return Link("loop://", timeout=timeout, deadline=deadline, port=port), port
 
 
 def started(link: Link) -> None:
@@ -58,11 +60,12 @@ def test_resynchronises_after_garbage_before_answers() -> None:
 
 
 def test_nothing_answers_names_the_likely_causes() -> None:
-    link, port = fake()
+    link, port = fake(deadline=0.5)
     port.silent = True
-    with pytest.raises(LinkError, match="wrong port, board not programmed, or wrong baud"):
+    with pytest.raises(LinkError, match="no answer .* wrong port, board not programmed, or wrong baud"):
         link.identify()
-    assert link.counters.retries == 3
+    # 0.05, 0.1, 0.2, then the deadline: the waits doubled
+    assert 3 <= link.counters.retries <= 4 and link.counters.timeouts == link.counters.retries + 1
 
 
 def test_a_design_of_another_shape_or_version_is_refused() -> None:
@@ -89,7 +92,7 @@ def test_window_of_requests_in_flight_keeps_order() -> None:
     ref, _ = fake()
     started(link)
     started(ref)
-    reqs = [pr.step(10 + i, i, i, -i, 7 * i) for i in range(12)]
+    reqs = [pr.step(10 + i, i, i, i, -i, 7 * i) for i in range(12)]
     port.drop_next = 0
     got = link.pipeline(reqs, window=4)
     want = [ref.request(r) for r in reqs]
@@ -100,7 +103,7 @@ def test_window_of_requests_in_flight_keeps_order() -> None:
 def test_window_recovers_a_lost_response() -> None:
     link, port = fake()
     started(link)
-    reqs = [pr.step(30 + i, i, i, i, i) for i in range(8)]
+    reqs = [pr.step(30 + i, i, i, i, i, i) for i in range(8)]
     port.drop_next = 1
     got = link.pipeline(reqs, window=4)
     assert [g.seq for g in got] == [r.seq for r in reqs] and all(g.type == 0x84 for g in got)
@@ -149,7 +152,7 @@ def test_lockstep_names_the_first_divergence(device: type, diverges: bool) -> No
     from pfhost.world.scenario import get_scenario
     sc = get_scenario("paper-2d").replace(n=64, k=2, steps=12)
     port = FakeDevicePort(serial.serial_for_url("loop://", timeout=0.05), device(DeviceParams(n=64, k=2)))
-    link = Link("loop://", timeout=0.05, retries=0, port=port)
+    link = Link("loop://", timeout=0.05, deadline=1.0, port=port)
     be, res, div = compare(sc, 3, link, deep_every=4)
     if not diverges:
         assert div is None and res is not None and be.t == 12 and be.deep_checks == 3
@@ -157,3 +160,112 @@ def test_lockstep_names_the_first_divergence(device: type, diverges: bool) -> No
     else:
         assert res is None and div is not None and (div.step, div.field) == (4, "est_y"), div
         assert str(div).startswith("first divergence at step 4: est_y: expected ")
+
+
+# ------------------------------------------------------------ protocol version 2 on a faulty line ------
+
+def faulty(loss: float, flip: float, seed: int, window: int = 4) -> tuple[Link, FakeDevicePort]:
+    from pfhost.link.chaos import Faults, FaultSpec
+    spec = FaultSpec(loss=loss, flip=flip)
+    port = FakeDevicePort(serial.serial_for_url("loop://", timeout=0.01), DeviceModel(DeviceParams(n=64, k=2)),
+                          Faults(spec, 2 * seed), Faults(spec, 2 * seed + 1))
+    return Link("loop://", timeout=0.03, deadline=10.0, port=port, window=window), port
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_a_lossy_noisy_line_runs_every_step_exactly_once(seed: int) -> None:
+    """1% of bytes lost and 1% with a bit flipped, both ways: every step's answer is the golden model's and
+    the device ran each step once, stop-and-wait and with 4 requests in flight."""
+    link, port = faulty(0.01, 0.01, seed)
+    ref, _ = fake()
+    for lk in (link, ref):
+        started(lk)
+    stream = [(t & 0xFF, t % 97, -t, 37 * t) for t in range(60)]
+    for t, a in enumerate(stream[:30]):
+        assert link.step(*a) == ref.step(*a), f"step {t}"
+    reqs = [pr.step(link.next_seq(), 30 + i, *a) for i, a in enumerate(stream[30:])]
+    got = link.pipeline(reqs, window=4)
+    want = [ref.step(*a) for a in stream[30:]]
+    assert [pr.StepResponse.unpack(g.payload) for g in got] == want
+    assert port.model.steps_run == 60
+    c = link.counters
+    assert c.retries > 0 and c.damaged + c.timeouts + c.nacks > 0, c
+
+
+def test_a_lost_request_in_a_window_goes_back_and_keeps_order() -> None:
+    """The second of 8 pipelined STEPs never reaches the device: the later ones are OUT_OF_ORDER (did not
+    run), the host sends them again after it, and they run in order, once each."""
+    link, port = fake()
+    ref, _ = fake()
+    started(link)
+    started(ref)
+    reqs = [pr.step(40 + i, i, i, i, -i, 5 * i) for i in range(8)]
+    real_write = port.write
+    sent = []
+
+    def lose_second(data: bytes) -> int:
+        sent.append(bytes(data))
+        if len(sent) == 2:
+            return len(data)                             # lost on the way
+        return real_write(data)
+    port.write = lose_second                             # type: ignore[method-assign]
+    got = link.pipeline(reqs, window=4)
+    want = [ref.request(r) for r in reqs]
+    assert [g.payload for g in got] == [w.payload for w in want]
+    assert port.model.steps_run == 8
+    assert link.counters.nack_codes.get("OUT_OF_ORDER", 0) >= 1, link.counters
+
+
+def test_same_step_number_with_another_request_is_refused() -> None:
+    link, port = fake()
+    started(link)
+    link.step(1, 2, 3, 4)
+    r = link.request(pr.step(link.next_seq(), 0, 9, 2, 3, 4))
+    assert (r.type, r.payload[0]) == (pr.T.NACK, pr.E.STEP_MISMATCH)
+    assert port.model.steps_run == 1
+
+
+def test_configure_outside_the_spec_is_refused() -> None:
+    link, _ = fake()
+    for w0, w1 in [(0, 65535), (40000, 30000)]:
+        with pytest.raises(LinkError, match="refused CONFIGURE: BAD_ARGUMENT"):
+            link.configure(w0, w1, 128, 12288, 1)
+    link.configure(1, 1, 0, 0, 0)
+
+
+def test_damaged_answers_are_not_called_a_wrong_port() -> None:
+    from pfhost.link.chaos import Faults, FaultSpec
+    port = FakeDevicePort(serial.serial_for_url("loop://", timeout=0.01), DeviceModel(DeviceParams(n=64, k=2)),
+                          None, Faults(FaultSpec(flip=0.5), 1))
+    link = Link("loop://", timeout=0.03, deadline=0.5, port=port)
+    with pytest.raises(LinkError, match=r"although the device does answer \(\d+ damaged frames"):
+        link.identify()
+
+
+def test_a_window_larger_than_the_device_keeps_is_refused() -> None:
+    link, _ = fake(window=4)
+    link.window = 8
+    with pytest.raises(LinkError, match="--window 8 is more than the device .* keeps \\(W = 4\\)"):
+        link.expect(64, 2)
+
+
+def test_step_numbers_wrap_and_old_duplicates_never_run() -> None:
+    link, port = fake()
+    link.configure(15123, 65535, 128, 12288, 1)
+    link.start(0, 0, first=pr.STEP_NUMBER_MOD - 2)
+    for _ in range(6):
+        link.step(1, 2, 3, 4)
+    assert link.step_number == 4 and port.model.steps_run == 6
+    r = link.request(pr.step(link.next_seq(), pr.STEP_NUMBER_MOD - 2, 1, 2, 3, 4))   # 6 back: stale
+    assert (r.type, r.payload[0]) == (pr.T.NACK, pr.E.STALE_STEP)
+    assert port.model.steps_run == 6
+
+
+def test_the_protocol_document_shows_what_the_code_does() -> None:
+    from pathlib import Path
+
+    from pfhost.link.examples import EXAMPLES_MARK, markdown
+    doc = (Path(__file__).resolve().parents[1] / "docs" / "protocol.md").read_text()
+    assert EXAMPLES_MARK in doc, "docs/protocol.md lost its examples marker"
+    assert doc.split(EXAMPLES_MARK)[1] == markdown()[len(EXAMPLES_MARK):], \
+        "docs/protocol.md's examples are stale: python -m pfhost.link.examples --write docs/protocol.md"

@@ -9,9 +9,17 @@ from pfhost.rtl.runner import TOP_WRAPPER
 
 
 @pytest.mark.parametrize("testcase", ["every_request_type", "every_error_code", "overflow_of_the_receive_fifo",
+                                      "a_fragment_carries_no_stale_fields", "reset_aborts_a_running_step",
                                       "retried_step_and_garbage"])
 def test_link_byte_stream(testcase: str) -> None:
     run_cocotb("pf_link", "test_pf_link", link_params(64, 2), tag=f"link_{testcase}", testcase=testcase)
+
+
+@pytest.mark.parametrize("window", [4, 8, 16])
+def test_link_step_window_edge_and_wrap(window: int) -> None:
+    """Every window W the design allows, at its true edge, across the wrap of the step number."""
+    run_cocotb("pf_link", "test_pf_link", link_params(64, 2, window), tag=f"link_window{window}",
+               testcase="window_edge_and_wrap")
 
 
 @pytest.mark.both_simulators
@@ -26,3 +34,7 @@ def test_link_closed_loop_paper_2d_250_steps(sim: str) -> None:
     """The full paper-2d run through the byte stream, every response equal to the golden model's."""
     run_cocotb("pf_link", "test_pf_link", link_params(256, 8), tag="link_paper_2d",
                testcase="closed_loop_paper_2d", extra_env={"PF_STEPS": "250", "PF_SEED": "1"}, sim=sim)
+
+
+def test_link_answers_the_protocol_documents_examples() -> None:
+    run_cocotb("pf_link", "test_pf_link", link_params(256, 8), tag="link_examples", testcase="protocol_examples")

@@ -20,6 +20,7 @@ import psutil
 import pytest
 
 from conftest import as_foreground_job, pfhost_cmd
+from pfhost.link.protocol import PROTOCOL_VERSION
 from pfhost.model.cycles import design_cycles, paper_cycles
 
 N, K = 64, 2
@@ -216,7 +217,7 @@ def test_an_interrupted_sim_server_exits_cleanly(tmp_path: Path, sig: int, phase
 
 def test_info_prints_identity_and_statistics(server: SimServer) -> None:
     r = cli("info", "--port", server.url, "--json")
-    assert r["identity"]["n"] == N and r["identity"]["k"] == K and r["identity"]["version"] == 1
+    assert r["identity"]["n"] == N and r["identity"]["k"] == K and r["identity"]["version"] == PROTOCOL_VERSION
     assert r["identity"]["clks_per_bit"] == 4 and r["stats"]["frames_good"] == 2   # IDENTIFY, then STATS
 
 

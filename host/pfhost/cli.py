@@ -48,9 +48,13 @@ def _open_link(a: argparse.Namespace):  # type: ignore[no-untyped-def]
     from .link.host import Link, LinkError
     timeout = a.timeout if a.timeout is not None else (20.0 if a.port.startswith("socket://") else 1.0)
     try:
-        return Link(a.port, baud=a.baud, timeout=timeout, retries=a.retries)
+        link = Link(a.port, baud=a.baud, timeout=timeout, deadline=a.deadline, window=a.window)
     except LinkError as e:
         raise UserError(str(e)) from None
+    if a.window < 1:
+        link.close()
+        raise UserError(f"--window must be at least 1, got {a.window}")
+    return link
 
 
 def print_summary(s: dict[str, Any]) -> None:
@@ -64,7 +68,9 @@ def print_summary(s: dict[str, Any]) -> None:
     if s["cycles_per_iteration"] is not None:
         print(f"  cycles/iteration {s['cycles_per_iteration']} (paper's budget 4M + 50 = {s['paper_cycles']})")
     if s["requests"] is not None:
-        print(f"  link             {s['requests']} requests, {s['retries']} retries, {s['timeouts']} timeouts")
+        print(f"  link             {s['requests']} requests, {s['retries']} retries, {s['timeouts']} timeouts"
+              + (f", {s['damaged_frames']} damaged answers" if s.get("damaged_frames") else "")
+              + (", NACKs " + ", ".join(f"{k} {v}" for k, v in s["nacks"].items()) if s.get("nacks") else ""))
     if s["checked_responses"] is not None:
         print(f"  golden model     {s['checked_responses']} responses, every one equal to the model's")
     if s["simulator"] is not None:
@@ -171,7 +177,7 @@ def cmd_compare(a: argparse.Namespace) -> int:
         bar.close()
     out: dict[str, Any] = {"port": a.port, "scenario": sc.name, "n": sc.n, "k": sc.k, "seed": a.seed, "steps": be.t,
                            "deep_checks": be.deep_checks, "divergences": 0 if div is None else 1,
-                           "retries": link.counters.retries}
+                           **link.counters.summary()}
     link.tap = None
     try:
         st = link.stats()
@@ -188,7 +194,11 @@ def cmd_compare(a: argparse.Namespace) -> int:
               + ": 0 divergences")
     if st is not None:
         print(f"  device statistics: {st.frames_good} frames good, {st.crc_errors} CRC errors, "
-              f"{st.framing_errors} framing errors, {st.overruns} overruns, {st.nacks} NACKs")
+              f"{st.framing_errors} framing errors, {st.overruns} overruns, {st.nacks} NACKs, "
+              f"{st.steps_run} steps run, {st.steps_replayed} answered from the step cache")
+    c = link.counters
+    print(f"  this host: {c.requests} requests, {c.retries} retries, {c.timeouts} timeouts, "
+          f"{c.damaged} damaged answers")
     link.close()
     if a.json:
         print(json.dumps(out))
@@ -208,11 +218,15 @@ def cmd_info(a: argparse.Namespace) -> int:
     print(f"device at {a.port}")
     for k, v in ident.__dict__.items():
         print(f"  {k:<16} {v}")
-    print("link statistics")
+    print("device link statistics")
     for k, v in st.__dict__.items():
         print(f"  {k:<16} {v}")
+    c = link.counters.summary()
+    print("this host's side")
+    for k, v in c.items():
+        print(f"  {k:<16} {v}")
     if a.json:
-        print(json.dumps({"identity": ident.__dict__, "stats": st.__dict__}))
+        print(json.dumps({"identity": ident.__dict__, "stats": st.__dict__, "host": c}))
     return 0
 
 

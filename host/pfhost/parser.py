@@ -15,8 +15,14 @@ def add_link_args(p: argparse.ArgumentParser, required: bool) -> None:
     p.add_argument("--port", required=required, metavar="URL",
                    help="the device: a serial port (/dev/ttyUSB1) or any pyserial URL (socket://127.0.0.1:PORT)")
     p.add_argument("--baud", type=int, default=115200)
-    p.add_argument("--timeout", type=float, help="seconds to wait for an answer (default 1, 20 for socket://)")
-    p.add_argument("--retries", type=int, default=3)
+    p.add_argument("--timeout", type=float, help="seconds to wait for an answer before sending the request again, "
+                   "until round trips are measured (default 1, 20 for socket://); every silence doubles it")
+    p.add_argument("--deadline", type=float, default=60.0,
+                   help="seconds a request may take in all, retries included, before the link gives up "
+                        "(default %(default)s)")
+    p.add_argument("--window", type=int, default=1, metavar="W",
+                   help="requests in flight where they do not depend on each other (the deep check's READs); "
+                        "at most the device's W (default 1)")
 
 
 def add_sim_arg(p: argparse.ArgumentParser, default: str | None = None) -> None:
@@ -83,7 +89,7 @@ def _bench_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     bl = bsub.add_parser("link", help="steps per second over a link, with and without a request window")
     add_scenario_args(bl)
     add_link_args(bl, required=True)
-    bl.add_argument("--window", type=int, default=4, help="requests in flight (at most the device's W)")
+    bl.set_defaults(window=4)                      # --window (add_link_args): here the pipelined figure's
     bl.add_argument("--sim-status", metavar="FILE", help="the sim-server's --status file: measure in simulated time")
     bl.add_argument("--json", action="store_true")
     bl.set_defaults(command="bench link")

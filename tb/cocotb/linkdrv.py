@@ -32,15 +32,43 @@ class ByteStream:
         self._mon = cocotb.start_soon(self._monitor())
 
     async def _monitor(self) -> None:
-        """One byte for every cycle m_tx_valid is high (m_tx_ready is held high); asleep while it is low."""
+        """One byte for every cycle m_tx_valid and m_tx_ready are high; asleep while either is low."""
         d = self.dut
         while True:
             await ReadOnly()
             if not int(d.m_tx_valid.value):
                 await RisingEdge(d.m_tx_valid)
                 await ReadOnly()
-            self.rx.append(int(d.m_tx_data.value))
+            if not int(d.m_tx_ready.value):
+                await RisingEdge(d.m_tx_ready)
+                await ReadOnly()
+            if int(d.m_tx_valid.value):
+                self.rx.append(int(d.m_tx_data.value))
             await RisingEdge(d.clk)
+
+    async def hold_output(self, hold: bool) -> None:
+        """The host stops (or resumes) reading: m_tx_ready low holds the device's answers back."""
+        await RisingEdge(self.dut.clk)
+        self.dut.m_tx_ready.value = 0 if hold else 1
+
+    async def offer(self, data: bytes, model: DeviceModel) -> bytes:
+        """Offer bytes one per clock whatever s_rx_ready says, as a UART does, feeding the model the bytes the
+        FIFO took and telling it where bytes were lost (the channel's doing: the testbench sees s_rx_ready low
+        as it offers them).  Returns the model's answer to the bytes taken."""
+        d = self.dut
+        out = bytearray()
+        for b in data:
+            await RisingEdge(d.clk)
+            d.s_rx_valid.value = 1
+            d.s_rx_data.value = b
+            await ReadOnly()
+            if int(d.s_rx_ready.value):
+                out += model.feed(bytes((b,)))
+            else:
+                model.lose()
+        await RisingEdge(d.clk)
+        d.s_rx_valid.value = 0
+        return bytes(out)
 
     async def send(self, data: bytes, honour_ready: bool = True) -> None:
         d = self.dut

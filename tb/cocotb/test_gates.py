@@ -38,7 +38,7 @@ async def closed_loop_on_the_netlist(dut) -> None:
     await ck.exchange(pr.configure(2, st.w0, st.w1, st.noise, st.init_spread, st.seed).encode(), "configure")
     await ck.exchange(pr.start(3, *run.start).encode(), "start")
     for t, m in enumerate(run):
-        f = await ck.exchange(pr.step(10 + t, m.z, m.ugv_x, m.ugv_y, m.heading).encode(), f"step {t}")
+        f = await ck.exchange(pr.step(10 + t, t, m.z, m.ugv_x, m.ugv_y, m.heading).encode(), f"step {t}")
         run.steer(step_report(f[0]))
         dut._log.info(f"step {t}: equal to the golden model's")
     await ck.exchange(pr.read(30, k - 1, 0, 8).encode(), "read")

@@ -1,7 +1,10 @@
 """pf_link (the device behind its byte stream) against its golden model (pfhost.link.device_model.DeviceModel), byte for byte.
 
-Every request type, every error code, a retried step, garbage between frames,
-and (with PF_STEPS) a closed-loop paper-2d run whose every response is compared.
+Every request type, every error code, the step window at its true edge for
+the build's W, a step number that wraps, the same number with a new request,
+a RESET that aborts a running step, a retried step, garbage between frames,
+the overrun path with the lost bytes told to the model, and (with PF_STEPS) a
+closed-loop paper-2d run whose every response is compared.
 """
 from __future__ import annotations
 
@@ -36,13 +39,13 @@ async def setup(dut) -> Checker:
     return Checker(port, DeviceModel(params()))
 
 
-async def configure_and_start(ck: Checker, seed: int = 1, steps: int | None = None) -> Run:
-    """CONFIGURE and START for a closed-loop paper-2d run of this shape; the run to drive."""
+async def configure_and_start(ck: Checker, seed: int = 1, steps: int | None = None, first: int = 0) -> Run:
+    """CONFIGURE and START for a closed-loop paper-2d run of this shape (its first step numbered `first`)."""
     sc = get_scenario("paper-2d").replace(n=ck.model.p.n, k=ck.model.p.k, steps=steps)
     st = sc.settings(seed)
     run = Run(sc, seed)
     await ck.exchange(pr.configure(1, st.w0, st.w1, st.noise, st.init_spread, st.seed).encode(), "configure")
-    await ck.exchange(pr.start(2, *run.start).encode(), "start")
+    await ck.exchange(pr.start(2, *run.start, first).encode(), "start")
     return run
 
 
@@ -51,10 +54,11 @@ async def every_request_type(dut) -> None:
     ck = await setup(dut)
     f = await ck.exchange(pr.identify(7).encode(), "identify")
     ident = pr.Identity.unpack(f[0].payload)
-    assert (ident.version, ident.n, ident.k, ident.window) == (pr.PROTOCOL_VERSION, ck.model.p.n, ck.model.p.k, 4)
+    assert (ident.version, ident.n, ident.k, ident.window) == (pr.PROTOCOL_VERSION, ck.model.p.n, ck.model.p.k,
+                                                               param("WINDOW"))
     run = await configure_and_start(ck, steps=4)
     for t, m in enumerate(run):
-        f = await ck.exchange(pr.step(10 + t, m.z, m.ugv_x, m.ugv_y, m.heading).encode(), f"step {t}")
+        f = await ck.exchange(pr.step(10 + t, t, m.z, m.ugv_x, m.ugv_y, m.heading).encode(), f"step {t}")
         run.steer(step_report(f[0]))
     m = ck.model.m
     await ck.exchange(pr.read(20, ck.model.p.k - 1, m - 8, 8).encode(), "read 8 particles")
@@ -62,14 +66,14 @@ async def every_request_type(dut) -> None:
     await ck.exchange(pr.stats(22).encode(), "stats")
     await ck.exchange(pr.reset(23).encode(), "reset")
     await ck.exchange(pr.stats(24).encode(), "stats after reset")
-    await ck.exchange(pr.step(25, 0, 0, 0, 0).encode(), "step after reset is refused")
+    await ck.exchange(pr.step(25, 0, 0, 0, 0, 0).encode(), "step after reset is refused")
 
 
 @cocotb.test()
 async def every_error_code(dut) -> None:
     ck = await setup(dut)
     m, k = ck.model.m, ck.model.p.k
-    await ck.exchange(pr.step(1, 0, 0, 0, 0).encode(), "NOT_STARTED: step before start")
+    await ck.exchange(pr.step(1, 0, 0, 0, 0, 0).encode(), "NOT_STARTED: step before start")
     bad = bytearray(pr.identify(2).encode())
     bad[2] ^= 0x40                                                      # corrupt the sequence byte
     f = await ck.exchange(bytes(bad), "BAD_CRC")
@@ -81,44 +85,131 @@ async def every_error_code(dut) -> None:
     body = body[:-2] + pr.crc16(bytes(body[:-2])).to_bytes(2, "big")
     await ck.exchange(bytes([pr.FLAG]) + pr.stuff(bytes(body)) + bytes([pr.FLAG]), "BAD_LENGTH: LEN field")
     await ck.exchange(pr.Frame(pr.T.CONFIGURE, 6, bytes(30)).encode(), "BAD_LENGTH: overlong frame")
+    for w0, w1 in [(0, 65535), (2, 1), (0, 0)]:
+        await ck.exchange(pr.configure(6, w0, w1, 128, 12288, 1).encode(), f"BAD_ARGUMENT: W0 {w0} W1 {w1}")
     run = await configure_and_start(ck, steps=6)
     await ck.exchange(pr.read(7, 0, 0, 1).encode(), "NOT_STARTED: read before the first step")
+    reqs = []
     for t, ms in enumerate(run):
-        f = await ck.exchange(pr.step(100 + t, ms.z, ms.ugv_x, ms.ugv_y, ms.heading).encode(), f"step {t}")
+        reqs.append((ms.z, ms.ugv_x, ms.ugv_y, ms.heading))
+        f = await ck.exchange(pr.step(100 + t, t, *reqs[-1]).encode(), f"step {t}")
         run.steer(step_report(f[0]))
-    await ck.exchange(pr.step(100, 0, 0, 0, 0).encode(), "STALE_SEQ: older than the window")
-    await ck.exchange(pr.step(103, 0, 0, 0, 0).encode(), "STALE_SEQ: just outside the window of 4")
+    await ck.exchange(pr.step(9, 8, 0, 0, 0, 0).encode(), "OUT_OF_ORDER: step 7 is missing")
+    await ck.exchange(pr.step(9, 0, *reqs[0]).encode(), "STALE_STEP: older than the window")
+    await ck.exchange(pr.step(9, 1, *reqs[1]).encode(), "STALE_STEP: just outside the window of 4")
+    f = await ck.exchange(pr.step(9, 2, *reqs[2]).encode(), "replay: the oldest step inside the window")
+    assert f[0].type == pr.T.STEP | pr.RESPONSE and pr.step_number(f[0]) == 2
+    z, x, y, hd = reqs[2]
+    await ck.exchange(pr.step(9, 2, z ^ 1, x, y, hd).encode(), "STEP_MISMATCH: number 2 with another z")
+    await ck.exchange(pr.step(9, 5, z, x, y, hd ^ 0x100).encode(), "STEP_MISMATCH: number 5 with another heading")
     for args in [(k, 0, 1), (0, 0, 0), (0, 0, 9), (0, m - 2, 3)]:
         await ck.exchange(pr.read(8, *args).encode(), f"BAD_ARGUMENT: read {args}")
     await ck.exchange(pr.stats(9).encode(), "stats count the errors")
 
 
+async def fill_behind_a_blocked_answer(ck: Checker) -> tuple[int, bytes, int]:
+    """The host stops reading; a STEP runs and its answer waits; an IDENTIFY waits in the frame decoder; from
+    here on nothing leaves the receive FIFO.  Returns the FIFO's depth, the model's answers so far and where
+    the device's answers to them begin."""
+    port = ck.port
+    run = await configure_and_start(ck, steps=1)
+    start = len(port.rx)
+    m = next(iter(run))
+    await port.hold_output(True)
+    out = await port.offer(pr.step(3, 0, m.z, m.ugv_x, m.ugv_y, m.heading).encode() + pr.identify(4).encode(),
+                           ck.model)
+    return pr.rx_fifo_bytes(param("WINDOW")), out, start
+
+
 @cocotb.test()
 async def overflow_of_the_receive_fifo(dut) -> None:
-    """Bytes offered while the FIFO is full are lost: NACK RX_OVERFLOW and the overrun counter."""
-    port = ByteStream(dut)
-    await port.reset()
-    dec = pr.Decoder()
-    blob = b"".join(pr.read(i, 0, 0, 8).encode() for i in range(30))   # 30 requests, ~11 bytes each
-    await port.send(pr.configure(1, 15123, 65535, 128, 12288, 1).encode() + pr.start(2, 0, 0).encode()
-                    + pr.step(3, 1, 0, 0, 0).encode())
+    """Bytes offered while the FIFO is full are lost: the frame they belonged to is answered RX_OVERFLOW with
+    its own TYPE and SEQ, and the overrun counter counts them, byte for byte the golden model's answer."""
+    ck = await setup(dut)
+    port = ck.port
+    depth, exp, start = await fill_behind_a_blocked_answer(ck)
+    exp += await port.offer(bytes((pr.FLAG, pr.T.READ, 5, 3)) + bytes(range(1, 0x71)) * (depth // 0x70 + 1),
+                            ck.model)
+    assert ck.model.overruns > 0, "the FIFO never filled: the test does not reach the overrun path"
+    await port.hold_output(False)
     await port.wait_idle()
-    start = len(port.rx)
-    await port.send(blob, honour_ready=False)                           # ignore s_rx_ready
+    exp += await port.offer(bytes((pr.FLAG,)) + pr.stats(6).encode(), ck.model)
+    await port.wait_for(start + len(exp))
     await port.wait_idle()
-    got = dec.feed(bytes(port.rx[start:]))
-    codes = [f.payload[0] for f in got if f.type == pr.T.NACK]
-    assert pr.E.RX_OVERFLOW in codes, f"no RX_OVERFLOW among {[hex(f.type) for f in got]}"
-    s0 = len(port.rx)
-    await port.send(pr.stats(99).encode())
-    await port.wait_idle()
-    # The blob's last frame lost its closing bytes: the stats request's leading FLAG ends it,
-    # so its RX_OVERFLOW answer may come first.
-    frames = pr.Decoder().feed(bytes(port.rx[s0:]))
-    assert frames and frames[-1].type == pr.T.STATS | pr.RESPONSE, [(hex(f.type), f.payload.hex()) for f in frames]
-    assert all(f.type == pr.T.NACK and f.payload[0] == pr.E.RX_OVERFLOW for f in frames[:-1])
+    got = bytes(port.rx[start:])
+    ck.check(got, exp, "overrun")
+    frames = pr.Decoder().feed(got)
+    assert [(f.type, f.seq) for f in frames[:3]] == [(pr.T.STEP | pr.RESPONSE, 3), (pr.T.IDENTIFY | pr.RESPONSE, 4),
+                                                      (pr.T.NACK, 5)], frames
+    assert frames[2].payload == bytes((pr.E.RX_OVERFLOW, pr.T.READ))
     st = pr.Stats.unpack(frames[-1].payload)
-    assert st.overruns > 0 and st.nacks >= codes.count(pr.E.RX_OVERFLOW), st
+    assert st.overruns == ck.model.overruns > 0 and st.steps_run == 1, st
+
+
+@cocotb.test()
+async def a_fragment_carries_no_stale_fields(dut) -> None:
+    """A frame of which only TYPE arrived (the rest lost at the full FIFO) is answered RX_OVERFLOW with SEQ 0,
+    not the SEQ of the frame before it."""
+    ck = await setup(dut)
+    port = ck.port
+    depth, exp, start = await fill_behind_a_blocked_answer(ck)
+    filler = bytes((pr.FLAG,)) + bytes((0x31,)) * (depth - 3) + bytes((pr.FLAG,))   # one slot left after it
+    exp += await port.offer(filler + pr.stats(0x43).encode()[1:], ck.model)        # STATS' TYPE fits, no more
+    await port.hold_output(False)
+    await port.wait_idle()
+    exp += await port.offer(bytes((pr.FLAG,)), ck.model)
+    await port.wait_for(start + len(exp))
+    await port.wait_idle()
+    got = bytes(port.rx[start:])
+    ck.check(got, exp, "fragment")
+    last = pr.Decoder().feed(got)[-1]
+    assert (last.type, last.seq, last.payload) == (pr.T.NACK, 0, bytes((pr.E.RX_OVERFLOW, pr.T.STATS))), last
+
+
+@cocotb.test()
+async def window_edge_and_wrap(dut) -> None:
+    """The step window of the build's W at its true edge (W back is answered, W + 1 back is stale), again and
+    again, over a run whose 32-bit step numbers wrap from 2^32 - 1 to 0 (START says where they begin) and
+    whose 8-bit frame SEQ wraps too."""
+    ck = await setup(dut)
+    w = param("WINDOW")
+    first = pr.STEP_NUMBER_MOD - 150
+    run = await configure_and_start(ck, steps=w + 300, first=first)
+    reqs = []
+
+    def num(t: int) -> int:
+        return (first + t) % pr.STEP_NUMBER_MOD
+
+    for t, m in enumerate(run):
+        reqs.append((m.z, m.ugv_x, m.ugv_y, m.heading))
+        f = await ck.exchange(pr.step(t & 0xFF, num(t), *reqs[-1]).encode(), f"step {t}")
+        assert pr.step_number(f[0]) == num(t)
+        run.steer(step_report(f[0]))
+        if t >= w and (t % 37 == 0 or 148 <= t <= 152):
+            await ck.exchange(pr.step(1, num(t - w + 1), *reqs[t - w + 1]).encode(), f"replay of step {t - w + 1}")
+            await ck.exchange(pr.step(2, num(t - w), *reqs[t - w]).encode(), f"STALE_STEP {t - w}")
+            await ck.exchange(pr.step(3, num(t + 2), *reqs[t]).encode(), f"OUT_OF_ORDER {t + 2}")
+    st = answer(await ck.exchange(pr.stats(3).encode(), "stats"), pr.T.STATS)
+    assert pr.Stats.unpack(st.payload).steps_run == w + 300
+
+
+@cocotb.test()
+async def reset_aborts_a_running_step(dut) -> None:
+    """A RESET that arrives while the bank is busy aborts the iteration: only the RESET is answered."""
+    ck = await setup(dut)
+    run = await configure_and_start(ck, steps=1)
+    m = next(iter(run))
+    start = len(ck.port.rx)
+    step = pr.step(3, 0, m.z, m.ugv_x, m.ugv_y, m.heading).encode()
+    await ck.port.send(step + pr.reset(4).encode(), honour_ready=False)   # the RESET is in before the bank ends
+    await ck.port.wait_idle()
+    ck.model.feed(step)                                  # the model runs the step; the device must not answer it
+    ck.check(bytes(ck.port.rx[start:]), ck.model.feed(pr.reset(4).encode()), "reset during a step")
+    await ck.exchange(pr.stats(5).encode(), "stats after the abort")
+    run = await configure_and_start(ck, steps=2)
+    for t, m in enumerate(run):
+        f = await ck.exchange(pr.step(10 + t, t, m.z, m.ugv_x, m.ugv_y, m.heading).encode(), f"step {t} after it")
+        run.steer(step_report(f[0]))
 
 
 @cocotb.test()
@@ -128,7 +219,7 @@ async def retried_step_and_garbage(dut) -> None:
     rng = np.random.default_rng(4)
     seq = 40
     for t, m in enumerate(run):
-        req = pr.step(seq, m.z, m.ugv_x, m.ugv_y, m.heading).encode()
+        req = pr.step(seq, t, m.z, m.ugv_x, m.ugv_y, m.heading).encode()
         f = answer(await ck.exchange(req, f"step {t}"), pr.T.STEP)
         if t % 3 == 1:   # the host lost the response: the same request again returns the same bytes
             g = answer(await ck.exchange(req, f"retry of step {t}"), pr.T.STEP)
@@ -150,8 +241,17 @@ async def closed_loop_paper_2d(dut) -> None:
     ck = await setup(dut)
     run = await configure_and_start(ck, seed=int(os.environ.get("PF_SEED", "1")), steps=steps)
     for t, m in enumerate(run):
-        f = await ck.exchange(pr.step(t & 0xFF, m.z, m.ugv_x, m.ugv_y, m.heading).encode(), f"paper-2d step {t}")
+        f = await ck.exchange(pr.step(t & 0xFF, t, m.z, m.ugv_x, m.ugv_y, m.heading).encode(), f"paper-2d step {t}")
         rep = step_report(f[0])
         assert rep.cycles is not None and rep.cycles <= paper_cycles(ck.model.m)
         run.steer(rep)
     dut._log.info(f"paper-2d: {steps} steps, every response equal to the model's; final error {run.final_error:.3f}")
+
+
+@cocotb.test()
+async def protocol_examples(dut) -> None:
+    """docs/protocol.md's example session (pfhost.link.examples), answered byte for byte as the model does."""
+    from pfhost.link.examples import session
+    ck = await setup(dut)
+    for title, req in session():
+        await ck.exchange(req, title)

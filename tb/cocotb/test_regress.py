@@ -48,7 +48,7 @@ async def replay_traces(dut) -> None:
         await exchange(port, dec, pr.start(252, *tr.start), f"{name}: start")
         steps = tr.steps[:limit] if limit else tr.steps
         for s in steps:
-            f = await exchange(port, dec, pr.step(s.t & 0xFF, s.meas.z, s.meas.ugv_x, s.meas.ugv_y, s.meas.heading),
+            f = await exchange(port, dec, pr.step(s.t & 0xFF, s.t, s.meas.z, s.meas.ugv_x, s.meas.ugv_y, s.meas.heading),
                                f"{name}: step {s.t}")
             r = pr.StepResponse.unpack(f.payload)
             got = {"est_x": r.est_x, "est_y": r.est_y, "max_sector": r.max_sector, "counts": r.counts}

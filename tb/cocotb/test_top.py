@@ -41,7 +41,7 @@ async def requests_over_the_pins(dut) -> None:
     await ck.exchange(pr.start(3, *run.start).encode(), "start")
     rng = np.random.default_rng(8)
     for t, m in enumerate(run):
-        req = pr.step(10 + t, m.z, m.ugv_x, m.ugv_y, m.heading).encode()
+        req = pr.step(10 + t, t, m.z, m.ugv_x, m.ugv_y, m.heading).encode()
         f = answer(await ck.exchange(req, f"step {t}"), pr.T.STEP)
         if t == 1:
             g = answer(await ck.exchange(req, "retried step"), pr.T.STEP)
@@ -61,11 +61,13 @@ async def overrun_over_the_pins(dut) -> None:
     port = UartPins(dut, p.clks_per_bit)
     await port.reset()
     await port.send(pr.configure(1, 15123, 65535, 128, 12288, 1).encode() + pr.start(2, 0, 0).encode()
-                    + pr.step(3, 1, 0, 0, 0).encode())
-    await port.wait_for(3 * 5 + 24)
+                    + pr.step(3, 0, 1, 0, 0, 0).encode())
+    await port.wait_for(3 * 5 + pr.STEP_RESPONSE_LEN)
     await port.wait_idle()
     s = len(port.rx)
-    await port.send(b"".join(pr.read(10 + i, 0, 0, 8).encode() for i in range(14)))
+    # more than the FIFO holds (a window of the longest requests, stuffed): the host ignores the window
+    n = pr.rx_fifo_bytes(4) // len(pr.read(0, 0, 0, 8).encode()) * 2
+    await port.send(b"".join(pr.read((10 + i) & 0xFF, 0, 0, 8).encode() for i in range(n)))
     await port.wait_idle()
     await port.send(pr.stats(99).encode())
     await port.wait_idle()

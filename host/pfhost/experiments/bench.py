@@ -123,8 +123,8 @@ def bench_link(link: Link, sc: Scenario, seed: int, steps: int, window: int,
     ident = link.expect(sc.n, sc.k)
     stream = _stream(sc.replace(steps=steps), seed)
     st = sc.settings(seed)
-    req_bytes = len(pr.step(0, 0x7E, -1, -1, 0xFFF).encode())
-    resp_bytes = len(pr.Frame(0x84, 0, bytes(24)).encode())
+    req_bytes = len(pr.step(0, 0, 0x7E, -1, -1, 0xFFF).encode())
+    resp_bytes = len(pr.Frame(0x84, 0, bytes(pr.STEP_RESPONSE_LEN)).encode())
     frame = max(req_bytes, resp_bytes)
     baud = ident.clock_hz / ident.clks_per_bit if status else link.baud
     limit = baud / 10.0 / frame
@@ -132,7 +132,7 @@ def bench_link(link: Link, sc: Scenario, seed: int, steps: int, window: int,
     for w in (1, window):
         link.configure(st.w0, st.w1, st.noise, st.init_spread, st.seed)
         link.start(stream[0].ugv_x, stream[0].ugv_y)
-        reqs = [pr.step(link.next_seq(), m.z, m.ugv_x, m.ugv_y, m.heading) for m in stream]
+        reqs = [pr.step(link.next_seq(), i, m.z, m.ugv_x, m.ugv_y, m.heading) for i, m in enumerate(stream)]
         b0 = link.counters.bytes_in
         s0 = _sim_ns(status, b0)
         t0 = time.perf_counter()

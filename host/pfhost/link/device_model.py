@@ -45,22 +45,32 @@ class DeviceModel:
         self.bank = FilterBank(self.p.n, self.p.k, self.settings)
         self.started = False
         self.stepped = False
-        self.cache: list[tuple[int, bytes]] = []
-        self.last: int | None = None
+        self.cache: dict[int, tuple[bytes, bytes]] = {}    # step number -> (request payload, response payload)
+        self.next_number = 0
         self.frames_good = self.crc_errors = self.framing_errors = self.overruns = self.nacks = 0
+        self.steps_replayed = 0
         self.buf = bytearray()
         self.esc = False
         self.long = False
         self.nbytes = 0
         self.crc = 0xFFFF
+        self.lost = False
         self.steps_run = 0
 
     # ------------------------------------------------------------ bytes ----
+    def lose(self, n: int = 1) -> None:
+        """n bytes were lost at the full receive FIFO here (the channel's doing, observed by a testbench):
+        counted as overruns, and the frame they belonged to is answered RX_OVERFLOW."""
+        self.overruns = (self.overruns + n) & 0xFFFFFFFF
+        self.lost = True
+
     def feed(self, data: bytes) -> bytes:
         """Bytes in, the device's answer bytes out (every complete frame answered in order)."""
         out = bytearray()
         for b in data:
             if b == pr.FLAG:
+                if self.lost and not (self.nbytes or self.esc):
+                    self.lost = False                      # bytes lost between frames spoil nothing
                 if self.nbytes or self.esc:
                     f = self._end_of_frame()
                     if f is not None:
@@ -87,9 +97,14 @@ class DeviceModel:
         self.long = False
         self.nbytes = 0
         self.crc = 0xFFFF
+        self.lost = False
 
     def _end_of_frame(self) -> pr.Frame | None:
         body = bytes(self.buf)
+        if self.lost:
+            # the fields the device did not receive read 0 (its receive buffer is cleared per frame)
+            head = body + bytes(2)
+            return self._nack(head[1], pr.E.RX_OVERFLOW, head[0])
         if self.esc or self.nbytes < 5:
             self.framing_errors = (self.framing_errors + 1) & 0xFFFFFFFF
             return None
@@ -124,34 +139,38 @@ class DeviceModel:
             return self._ok(typ, seq, self.p.identity().pack())
         if typ == pr.T.CONFIGURE:
             w0, w1, noise, init, seed = struct.unpack(">HHHHI", p)
+            if not pr.configure_allowed(w0, w1):
+                return self._nack(seq, pr.E.BAD_ARGUMENT, typ)
             self.settings = Settings(w0, w1, noise, init, seed)
             self.bank.configure(self.settings)
             return self._ok(typ, seq)
         if typ == pr.T.START:
-            x, y = struct.unpack(">hh", p)
+            x, y, first = struct.unpack(">hhI", p)
             self.bank.start(x, y)
             self.started, self.stepped = True, False
             self.cache.clear()
-            self.last = None
+            self.next_number = first
             return self._ok(typ, seq)
         if typ == pr.T.STEP:
             if not self.started:
                 return self._nack(seq, pr.E.NOT_STARTED, typ)
-            rel = pr.seq_relation(seq, [s for s, _ in self.cache], self.last)
+            number, req = struct.unpack(">I", p[:4])[0], p[4:]
+            rel = pr.step_relation(number, {n: r for n, (r, _) in self.cache.items()}, self.next_number, req)
             if rel == "replay":
-                return self._ok(typ, seq, dict(self.cache)[seq])
-            if rel == "stale":
-                return self._nack(seq, pr.E.STALE_SEQ, typ)
-            z, x, y, hd = struct.unpack(">BhhH", p)
+                self.steps_replayed = (self.steps_replayed + 1) & 0xFFFFFFFF
+                return self._ok(typ, seq, self.cache[number][1])
+            if rel != "run":
+                code = {"stale": pr.E.STALE_STEP, "mismatch": pr.E.STEP_MISMATCH, "ahead": pr.E.OUT_OF_ORDER}[rel]
+                return self._nack(seq, code, typ)
+            z, x, y, hd = struct.unpack(">BhhH", req)
             init = self.bank.init_pending
             o = self.bank.step(Measurement(z, x, y, hd & fx.ANGLE_MASK))
-            self.steps_run += 1
-            payload = pr.StepResponse(o.est_x, o.est_y, o.max_sector, [int(c) for c in o.counts],
+            self.steps_run = (self.steps_run + 1) & 0xFFFFFFFF
+            payload = pr.StepResponse(number, o.est_x, o.est_y, o.max_sector, [int(c) for c in o.counts],
                                       design_cycles(self.m), pr.STATUS_INIT if init else 0).pack()
-            self.cache.append((seq, payload))
-            if len(self.cache) > self.p.window:
-                self.cache.pop(0)
-            self.last = seq
+            self.cache[number] = (req, payload)
+            self.cache.pop((number - self.p.window) % pr.STEP_NUMBER_MOD, None)
+            self.next_number = (number + 1) % pr.STEP_NUMBER_MOD
             self.stepped = True
             return self._ok(typ, seq, payload)
         if typ == pr.T.READ:
@@ -165,7 +184,8 @@ class DeviceModel:
             return self._ok(typ, seq, pr.Particles(k, addr, xyw).pack())
         if typ == pr.T.STATS:
             return self._ok(typ, seq, pr.Stats(self.frames_good, self.crc_errors, self.framing_errors,
-                                               self.overruns, self.nacks).pack())
+                                               self.overruns, self.nacks, self.steps_run,
+                                               self.steps_replayed).pack())
         # RESET: back to the power-on state, then the acknowledgement.
         self._power_on()
         return self._ok(typ, seq)

@@ -2,18 +2,23 @@
 
 `/dev/ttyUSB1` for the Artix-7 board, `socket://127.0.0.1:PORT` for the
 simulation behind `pfhost sim-server`, `loop://` for tests.  The link speaks
-docs/protocol.md through pfhost.protocol: it numbers requests, waits for the
-matching response, retries a lost one with the same sequence number (so a
-lost response costs a retry, never a doubled step), resynchronises after
-garbage, checks that responses come in order, and can keep up to W requests
-in flight for open-loop work.  It knows nothing of particles.
+docs/protocol.md (version 2) through pfhost.link.protocol: it numbers frames
+and steps, waits for the matching response, and sends a request again when
+its answer is lost or damaged or the device says it did not run (BAD_CRC,
+RX_OVERFLOW, OUT_OF_ORDER), with a wait that adapts to the measured round
+trip, doubles on every silence and ends at a total deadline (`RetryPolicy`).
+A STEP sent again carries its own step number, so the device answers it from
+its cache and never runs it twice.  Up to W requests can be in flight
+(`pipeline`); after any loss the window goes back to the oldest unanswered
+request and the answers still come out in request order.  It knows nothing
+of particles.
 """
 from __future__ import annotations
 
 import errno
 import time
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Callable, Iterable
 
 from . import protocol as pr
@@ -26,12 +31,59 @@ class LinkError(RuntimeError):
 @dataclass
 class LinkCounters:
     requests: int = 0
-    retries: int = 0
-    timeouts: int = 0
-    nacks: int = 0
-    discarded: int = 0          # responses that matched no outstanding request (late duplicates)
+    retries: int = 0            # requests sent again, for any reason
+    timeouts: int = 0           # waits that ended in silence
+    damaged: int = 0            # frames that arrived with a bad CRC or broken framing
+    nacks: int = 0              # NACKs received, by code name in nack_codes
+    nack_codes: dict[str, int] = field(default_factory=dict)
+    discarded: int = 0          # good frames that matched no outstanding request (late duplicates)
     bytes_out: int = 0
     bytes_in: int = 0
+
+    def summary(self) -> dict[str, Any]:
+        return {"requests": self.requests, "retries": self.retries, "timeouts": self.timeouts,
+                "damaged_frames": self.damaged, "nacks": dict(self.nack_codes), "discarded": self.discarded}
+
+
+@dataclass
+class RetryPolicy:
+    """When to send a request again, and when to give up.
+
+    The first wait for an answer is `timeout` until round trips have been
+    measured, then `rto_factor` × the smoothed round trip of that request type
+    (plus four deviations, RFC 6298 style), at least `min_timeout` and at most
+    `timeout`.  Every silence doubles the wait (up to `max_timeout`); a damaged
+    answer or a did-not-run NACK sends the request again at once.  A request
+    fails when `deadline` seconds have passed since it was first sent.
+    """
+
+    timeout: float = 1.0
+    min_timeout: float = 0.05
+    max_timeout: float = 8.0
+    backoff: float = 2.0
+    deadline: float = 60.0
+    rto_factor: float = 2.0
+
+
+class _RoundTrips:
+    """Smoothed round trip per request type (Karn: only answers to a request sent once are measured)."""
+
+    def __init__(self) -> None:
+        self.srtt: dict[int, float] = {}
+        self.var: dict[int, float] = {}
+
+    def add(self, typ: int, rtt: float) -> None:
+        if typ not in self.srtt:
+            self.srtt[typ], self.var[typ] = rtt, rtt / 2
+        else:
+            self.var[typ] = 0.75 * self.var[typ] + 0.25 * abs(self.srtt[typ] - rtt)
+            self.srtt[typ] = 0.875 * self.srtt[typ] + 0.125 * rtt
+
+    def wait(self, typ: int, p: RetryPolicy) -> float:
+        if typ not in self.srtt:
+            return p.timeout
+        rto = p.rto_factor * self.srtt[typ] + 4 * self.var[typ]
+        return min(p.timeout, max(p.min_timeout, rto))
 
 
 def open_port(url: str, baud: int, timeout: float) -> Any:
@@ -66,20 +118,26 @@ def open_port(url: str, baud: int, timeout: float) -> Any:
 class Link:
     """Requests and responses over one serial URL."""
 
-    def __init__(self, url: str, baud: int = 115200, timeout: float = 1.0, retries: int = 3,
-                 port: Any | None = None) -> None:
+    def __init__(self, url: str, baud: int = 115200, timeout: float = 1.0, deadline: float = 60.0,
+                 port: Any | None = None, policy: RetryPolicy | None = None, window: int = 1) -> None:
         self.url = url
         self.baud = baud
-        self.timeout = timeout
-        self.retries = retries
-        self.ser = port if port is not None else open_port(url, baud, timeout)
+        self.policy = policy or RetryPolicy(timeout=timeout, deadline=deadline)
+        self.window = window                         # requests in flight for independent requests (READs)
+        self.ser = port if port is not None else open_port(url, baud, self.policy.timeout)
         self.dec = pr.Decoder()
         self.pending: deque[pr.Frame] = deque()   # decoded, not yet claimed
         self.seq = 0
+        self.step_number = 0                      # the number of the run's next step
         self.counters = LinkCounters()
+        self.rtt = _RoundTrips()
         self.identity: pr.Identity | None = None
-        # Called with (request, response) for every answered request of call(): the lockstep check's tap.
+        # Called with (request, response) for every answered request, in request order: the lockstep check's tap.
         self.tap: Callable[[pr.Frame, pr.Frame], None] | None = None
+
+    @property
+    def timeout(self) -> float:
+        return self.policy.timeout
 
     # ---------------------------------------------------------------- bytes
     def close(self) -> None:
@@ -106,9 +164,11 @@ class Link:
             raise self._gone(e) from None
         self.counters.bytes_out += len(data)
 
-    def _read_frames(self, deadline: float) -> bool:
-        """Read what arrives until a frame is decoded or the deadline passes; True if any frame came."""
+    def _read_frames(self, deadline: float) -> str:
+        """Read until a frame is decoded ('frame'), a damaged one arrives ('damaged') or the deadline passes
+        ('silence')."""
         import serial
+        bad0 = self.dec.crc_errors + self.dec.framing_errors
         while time.monotonic() < deadline:
             try:
                 n = max(1, getattr(self.ser, "in_waiting", 0) or 1)
@@ -118,10 +178,14 @@ class Link:
             if data:
                 self.counters.bytes_in += len(data)
                 frames = self.dec.feed(data)
+                bad = self.dec.crc_errors + self.dec.framing_errors - bad0
+                self.counters.damaged += bad
                 if frames:
                     self.pending.extend(frames)
-                    return True
-        return False
+                    return "frame"
+                if bad:
+                    return "damaged"
+        return "silence"
 
     def next_seq(self) -> int:
         s = self.seq
@@ -129,83 +193,163 @@ class Link:
         return s
 
     # ------------------------------------------------------------- requests
-    def _claim(self, req: pr.Frame) -> pr.Frame | None:
-        """Take the response to `req` from the decoded frames; drop older ones (late duplicates)."""
-        while self.pending:
-            f = self.pending.popleft()
-            if f.seq == req.seq and (f.type == req.type | pr.RESPONSE or f.type == pr.T.NACK):
-                return f
-            self.counters.discarded += 1
-        return None
+    @staticmethod
+    def _answers(req: pr.Frame, f: pr.Frame) -> bool:
+        if f.seq != req.seq or f.type not in (req.type | pr.RESPONSE, pr.T.NACK):
+            return False
+        if f.type == pr.T.STEP | pr.RESPONSE:          # a late answer to an older frame with this SEQ is not it
+            return pr.step_number(f) == pr.step_number(req)
+        return True
+
+    def _nack_code(self, f: pr.Frame) -> int | None:
+        return f.payload[0] if f.type == pr.T.NACK and f.payload else None
+
+    def _count_nack(self, f: pr.Frame) -> None:
+        code = self._nack_code(f)
+        if code is not None:
+            self.counters.nacks += 1
+            name = pr.E(code).name if code in pr.E._value2member_map_ else f"code {code}"
+            self.counters.nack_codes[name] = self.counters.nack_codes.get(name, 0) + 1
+
+    def _did_not_run(self, f: pr.Frame) -> bool:
+        return self._nack_code(f) in pr.DID_NOT_RUN
+
+    def _give_up(self, req: pr.Frame, tries: int, seen: dict[str, int]) -> LinkError:
+        """The sentence for a request that got no usable answer: what arrived says what is wrong."""
+        what = pr.T(req.type).name if req.type in pr.T._value2member_map_ else f"type {req.type:#x}"
+        p = self.policy
+        answered = {k: n for k, n in seen.items() if n and k != "silences"}
+        if not answered:
+            return LinkError(f"no answer from {self.url} to {what} in {p.deadline:g} s ({tries} tries): wrong port, "
+                             f"board not programmed, or wrong baud (this side uses {self.baud})")
+        parts = ", ".join(f"{n} {k}" for k, n in answered.items())
+        return LinkError(f"no usable answer from {self.url} to {what} in {p.deadline:g} s ({tries} tries), "
+                         f"although the device does answer ({parts}, {seen.get('silences', 0)} silences): the line "
+                         f"loses or damages bytes, or the baud rates differ slightly; check the cable and the "
+                         f"baud, or allow more time (--deadline)")
 
     def request(self, req: pr.Frame) -> pr.Frame:
-        """Send one request and return its response (a NACK is returned, not raised)."""
+        """Send one request until it is answered (a NACK that means it ran, or was refused, is returned)."""
         self.counters.requests += 1
+        return self._resolve(req, resend=False)
+
+    def _resolve(self, req: pr.Frame, resend: bool) -> pr.Frame:
+        """Send `req` until it has an answer the policy accepts; `resend`: it was sent before (by pipeline),
+        so this sending is already a retry."""
+        p = self.policy
         wire = req.encode()
-        for attempt in range(self.retries + 1):
-            if attempt:
+        t_first = time.monotonic()
+        wait = self.rtt.wait(req.type, p)
+        seen = {"damaged frames": 0, "silences": 0}
+        tries = 0
+        while True:
+            if tries or resend:
                 self.counters.retries += 1
             self._write(wire)
-            deadline = time.monotonic() + self.timeout
-            while True:
-                got = self._claim(req)
-                if got is not None:
-                    if got.type == pr.T.NACK:
-                        self.counters.nacks += 1
-                        if got.payload[:1] == bytes((pr.E.BAD_CRC,)) and attempt < self.retries:
-                            break                      # the request was damaged on the way: send it again
+            tries += 1
+            t_sent = time.monotonic()
+            until = min(t_sent + wait, t_first + p.deadline)
+            got: pr.Frame | None = None
+            why = ""
+            while got is None and not why:
+                while self.pending and got is None:
+                    f = self.pending.popleft()
+                    if self._answers(req, f):
+                        got = f
+                    else:
+                        self.counters.discarded += 1
+                if got is None:
+                    r = self._read_frames(until)
+                    if r != "frame":
+                        why = r
+            if got is not None:
+                self._count_nack(got)
+                if not self._did_not_run(got):
+                    if tries == 1 and not resend:
+                        self.rtt.add(req.type, time.monotonic() - t_sent)
                     return got
-                if not self._read_frames(deadline):
-                    self.counters.timeouts += 1
-                    break
-        raise LinkError(f"no answer from {self.url} after {self.retries + 1} tries of {self.timeout:g} s: "
-                        f"wrong port, board not programmed, or wrong baud (this side uses {self.baud})")
+                name = f"NACK {pr.E(self._nack_code(got)).name}"
+                seen[name] = seen.get(name, 0) + 1
+            elif why == "damaged":
+                seen["damaged frames"] += 1
+            else:
+                self.counters.timeouts += 1
+                seen["silences"] += 1
+                wait = min(wait * p.backoff, p.max_timeout)
+            if time.monotonic() >= t_first + p.deadline:
+                raise self._give_up(req, tries, seen)
 
     def pipeline(self, reqs: Iterable[pr.Frame], window: int) -> list[pr.Frame]:
-        """Send requests keeping up to `window` in flight; responses in request order.
+        """Send requests keeping up to `window` in flight; their answers in request order.
 
-        The device answers in order, so a response that arrives before an
-        earlier request's means that one was lost: the earlier request is
-        retried alone with its own sequence number (a STEP is then answered
-        from the device's cache, not run again).  `window` must not exceed
-        the device's W.
+        The device answers in order.  When the oldest request's answer does not
+        come (lost, damaged, a did-not-run NACK, or a later request answered
+        first), it is resolved alone under the retry policy, and every later
+        request in flight is sent again unless its good answer is already in
+        hand (go-back-N): a STEP that did run is answered from the device's
+        cache, one that did not (OUT_OF_ORDER) runs now, in its turn.  `window`
+        must not exceed the device's W.
         """
         out: list[pr.Frame] = []
         todo = deque(reqs)
         flight: deque[pr.Frame] = deque()
-        early: dict[int, pr.Frame] = {}
+        early: dict[tuple[int, int], pr.Frame] = {}
+        key = (lambda r: (r.seq, r.type))
         while todo or flight:
             while todo and len(flight) < max(1, window):
                 r = todo.popleft()
-                self.counters.requests += 1
-                self._write(r.encode())
+                if key(r) not in early:
+                    self.counters.requests += 1
+                    self._write(r.encode())
                 flight.append(r)
             head = flight[0]
-            later = {r.seq for r in list(flight)[1:]}
-            deadline = time.monotonic() + self.timeout
-            got = early.pop(head.seq, None)
-            lost = False
-            while got is None and not lost:
-                while self.pending and got is None:
+            got = early.pop(key(head), None)
+            trouble = False
+            until = time.monotonic() + self.rtt.wait(head.type, self.policy)
+            while got is None and not trouble:
+                while self.pending and got is None and not trouble:
                     f = self.pending.popleft()
-                    if f.seq == head.seq:
+                    if self._answers(head, f):
                         got = f
-                    elif f.seq in later:
-                        early[f.seq] = f                 # out of turn: head's answer was lost
-                        lost = True
-                    else:
+                        continue
+                    later = next((r for r in list(flight)[1:] if self._answers(r, f)), None)
+                    if later is None:
                         self.counters.discarded += 1
-                if got is None and not lost and not self._read_frames(deadline):
-                    self.counters.timeouts += 1
-                    lost = True
+                    elif self._did_not_run(f):
+                        self._count_nack(f)
+                        trouble = True                   # a later one did not run: head is missing
+                    else:
+                        early[key(later)] = f            # out of turn: head's answer was lost
+                        trouble = True
+                if got is None and not trouble:
+                    r = self._read_frames(until)
+                    if r == "silence":
+                        self.counters.timeouts += 1
+                        trouble = True
+                    elif r == "damaged":
+                        trouble = True
+            if got is not None:
+                self._count_nack(got)
+                if not self._did_not_run(got):
+                    flight.popleft()
+                    self._tapped(head, got)
+                    out.append(got)
+                    continue
             flight.popleft()
-            if got is None:
-                self.counters.requests -= 1              # counted again by request()
-                got = self.request(head)
-            elif got.type == pr.T.NACK:
-                self.counters.nacks += 1
+            got = self._resolve(head, resend=True)
+            self._tapped(head, got)
             out.append(got)
+            for r in reversed(flight):                   # go back: the rest of the window again
+                if key(r) not in early:
+                    self.counters.retries += 1
+                    self.counters.requests -= 1          # counted again when sent
+                todo.appendleft(r)
+            flight.clear()
         return out
+
+    def _tapped(self, req: pr.Frame, resp: pr.Frame) -> None:
+        if self.tap is not None:
+            self.tap(req, resp)
 
     # ------------------------------------------------------------ commands
     def check(self, resp: pr.Frame, what: str) -> pr.Frame:
@@ -239,19 +383,33 @@ class Link:
         if (ident.n, ident.k) != (n, k):
             raise LinkError(f"the design at {self.url} is built for N={ident.n}, K={ident.k}; the run needs "
                             f"N={n}, K={k} (pass --n {ident.n} --k {ident.k}, or build the bitstream for N={n} K={k})")
+        if self.window > ident.window:
+            raise LinkError(f"--window {self.window} is more than the device at {self.url} keeps (W = {ident.window}): "
+                            f"a request sent again could miss its cache; pass --window {ident.window} or less")
         return ident
 
     def configure(self, w0: int, w1: int, noise: int, init_spread: int, seed: int) -> None:
         self.call(pr.configure(self.next_seq(), w0, w1, noise, init_spread, seed), "CONFIGURE")
 
-    def start(self, x: int, y: int) -> None:
-        self.call(pr.start(self.next_seq(), x, y), "START")
+    def start(self, x: int, y: int, first: int = 0) -> None:
+        self.call(pr.start(self.next_seq(), x, y, first), "START")
+        self.step_number = first % pr.STEP_NUMBER_MOD
 
     def step(self, z: int, x: int, y: int, heading: int) -> pr.StepResponse:
-        return pr.StepResponse.unpack(self.call(pr.step(self.next_seq(), z, x, y, heading), "STEP").payload)
+        """The run's next step (numbered from 0 after START)."""
+        r = pr.StepResponse.unpack(self.call(pr.step(self.next_seq(), self.step_number, z, x, y, heading),
+                                             "STEP").payload)
+        self.step_number = (self.step_number + 1) % pr.STEP_NUMBER_MOD
+        return r
 
     def read(self, k: int, addr: int, count: int) -> pr.Particles:
         return pr.Particles.unpack(self.call(pr.read(self.next_seq(), k, addr, count), "READ").payload)
+
+    def read_many(self, blocks: list[tuple[int, int, int]]) -> list[pr.Particles]:
+        """READs of (k, address, count), up to `window` in flight; a NACK is a LinkError."""
+        reqs = [pr.read(self.next_seq(), *b) for b in blocks]
+        got = self.pipeline(reqs, self.window)
+        return [pr.Particles.unpack(self.check(r, "READ").payload) for r in got]
 
     def stats(self) -> pr.Stats:
         return pr.Stats.unpack(self.call(pr.stats(self.next_seq()), "STATS").payload)

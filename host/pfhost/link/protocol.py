@@ -1,4 +1,4 @@
-"""The framed serial protocol of docs/protocol.md (version 1): one codec for the host and the testbenches.
+"""The framed serial protocol of docs/protocol.md (version 2): one codec for the host and the testbenches.
 
 Frames are byte-stuffed between FLAG bytes (HDLC style), and carry
 TYPE, SEQ, LEN, PAYLOAD and a CRC-16/CCITT-FALSE.  This module knows nothing
@@ -12,15 +12,17 @@ import struct
 from dataclasses import dataclass, field
 from enum import IntEnum
 
-PROTOCOL_VERSION = 1
+PROTOCOL_VERSION = 2
 
 FLAG = 0x7E
 ESC = 0x7D
 ESC_XOR = 0x20
 
 MAX_REQUEST_PAYLOAD = 16      # the device refuses longer requests (BAD_LENGTH)
+MAX_STUFFED_REQUEST = 2 * (3 + MAX_REQUEST_PAYLOAD + 2) + 2   # every body byte stuffed, and two FLAGs
 READ_MAX = 8                  # particles per READ request
-STEP_RESPONSE_LEN = 24
+STEP_RESPONSE_LEN = 28
+STEP_NUMBER_MOD = 1 << 32   # step numbers are u32; a run of 2^32 steps would wrap
 
 
 class T(IntEnum):
@@ -47,13 +49,26 @@ class E(IntEnum):
     BAD_LENGTH = 0x03
     NOT_STARTED = 0x04
     RX_OVERFLOW = 0x05
-    STALE_SEQ = 0x06
+    STALE_STEP = 0x06
     BAD_ARGUMENT = 0x07
+    STEP_MISMATCH = 0x08
+    OUT_OF_ORDER = 0x09
 
 
-REQUEST_LEN = {T.IDENTIFY: 0, T.CONFIGURE: 12, T.START: 4, T.STEP: 7, T.READ: 3, T.STATS: 0, T.RESET: 0}
+# NACKs after which the request did not run: sending it again is safe (and is what the host does).
+DID_NOT_RUN = frozenset({E.BAD_CRC, E.RX_OVERFLOW, E.OUT_OF_ORDER})
+
+
+REQUEST_LEN = {T.IDENTIFY: 0, T.CONFIGURE: 12, T.START: 8, T.STEP: 11, T.READ: 3, T.STATS: 0, T.RESET: 0}
 
 STATUS_INIT = 0x01            # STEP response status: this was the initialisation iteration
+
+
+def rx_fifo_bytes(window: int) -> int:
+    """The device's receive FIFO: a window of the longest request with every byte stuffed, to a power of two
+    (rtl/pf_link.v computes the same), so a host with at most W requests in flight never loses a byte."""
+    need = window * MAX_STUFFED_REQUEST
+    return 1 << (need - 1).bit_length()
 
 
 def crc16(data: bytes, crc: int = 0xFFFF) -> int:
@@ -152,16 +167,29 @@ def identify(seq: int) -> Frame:
     return Frame(T.IDENTIFY, seq)
 
 
+def configure_allowed(w0: int, w1: int) -> bool:
+    """CONFIGURE's check (BAD_ARGUMENT otherwise): docs/spec.md section 7 makes both weights at least 1
+    and W1 the larger (r(1) > 1 > r(0)); NOISE, INIT and SEED take any value."""
+    return 1 <= w0 <= w1
+
+
 def configure(seq: int, w0: int, w1: int, noise: int, init_spread: int, seed: int) -> Frame:
     return Frame(T.CONFIGURE, seq, struct.pack(">HHHHI", w0, w1, noise, init_spread, seed & 0xFFFFFFFF))
 
 
-def start(seq: int, x: int, y: int) -> Frame:
-    return Frame(T.START, seq, struct.pack(">hh", x, y))
+def start(seq: int, x: int, y: int, first: int = 0) -> Frame:
+    """START at (x, y) Q8.7; the run's first step will carry number `first` (0 unless testing the wrap)."""
+    return Frame(T.START, seq, struct.pack(">hhI", x, y, first % STEP_NUMBER_MOD))
 
 
-def step(seq: int, z: int, x: int, y: int, heading: int) -> Frame:
-    return Frame(T.STEP, seq, struct.pack(">BhhH", z, x, y, heading))
+def step(seq: int, number: int, z: int, x: int, y: int, heading: int) -> Frame:
+    """STEP number `number` of the run (0 for the first after START), in a frame with sequence byte `seq`."""
+    return Frame(T.STEP, seq, struct.pack(">IBhhH", number % STEP_NUMBER_MOD, z, x, y, heading))
+
+
+def step_number(req: Frame) -> int:
+    """The step number a STEP request (or response) carries."""
+    return int(struct.unpack(">I", req.payload[:4])[0])
 
 
 def read(seq: int, k: int, addr: int, count: int) -> Frame:
@@ -210,6 +238,7 @@ IDENTIFY_RESPONSE_LEN = struct.calcsize(Identity.FMT)
 
 @dataclass
 class StepResponse:
+    number: int
     est_x: int
     est_y: int
     max_sector: int
@@ -218,13 +247,15 @@ class StepResponse:
     status: int
 
     def pack(self) -> bytes:
-        return struct.pack(">hhB8HHB", self.est_x, self.est_y, self.max_sector, *self.counts, self.cycles,
-                           self.status)
+        return struct.pack(self.FMT, self.number, self.est_x, self.est_y, self.max_sector, *self.counts,
+                           self.cycles, self.status)
+
+    FMT = ">IhhB8HHB"
 
     @classmethod
     def unpack(cls, p: bytes) -> "StepResponse":
-        v = struct.unpack(">hhB8HHB", p)
-        return cls(v[0], v[1], v[2], list(v[3:11]), v[11], v[12])
+        v = struct.unpack(cls.FMT, p)
+        return cls(v[0], v[1], v[2], v[3], list(v[4:12]), v[12], v[13])
 
 
 @dataclass
@@ -234,13 +265,18 @@ class Stats:
     framing_errors: int
     overruns: int
     nacks: int
+    steps_run: int
+    steps_replayed: int
+
+    FMT = ">7I"
 
     def pack(self) -> bytes:
-        return struct.pack(">5I", self.frames_good, self.crc_errors, self.framing_errors, self.overruns, self.nacks)
+        return struct.pack(self.FMT, self.frames_good, self.crc_errors, self.framing_errors, self.overruns,
+                           self.nacks, self.steps_run, self.steps_replayed)
 
     @classmethod
     def unpack(cls, p: bytes) -> "Stats":
-        return cls(*struct.unpack(">5I", p))
+        return cls(*struct.unpack(cls.FMT, p))
 
 
 @dataclass
@@ -279,14 +315,19 @@ def nack(seq: int, code: int, req_type: int) -> Frame:
     return Frame(T.NACK, seq, Nack(code, req_type).pack())
 
 
-def seq_relation(seq: int, cached: list[int], last: int | None) -> str:
-    """'replay', 'new' or 'stale' for a STEP with `seq` (docs/protocol.md, exactly-once steps).
+def step_relation(number: int, cached: dict[int, bytes], next_number: int, request: bytes) -> str:
+    """What the device does with STEP number `number` (docs/protocol.md, exactly-once steps).
 
-    cached: the sequence numbers of the last (up to W) steps executed since the
-    start; last: the most recent of them, None before the first step.
+    cached: the request payloads of the last (up to W) steps run since START, by
+    step number; next_number: the number the next new step must carry.
+    'run', 'replay' (the same request: its response again), 'mismatch' (that
+    number ran with another request), 'stale' (it ran, its response is gone) or
+    'ahead' (an earlier step is missing).
     """
-    if seq in cached:
-        return "replay"
-    if last is None or 1 <= ((seq - last) & 0xFF) <= 127:
-        return "new"
+    if number == next_number:
+        return "run"
+    if number in cached:
+        return "replay" if cached[number] == request else "mismatch"
+    if ((number - next_number) % STEP_NUMBER_MOD) < STEP_NUMBER_MOD // 2:
+        return "ahead"
     return "stale"

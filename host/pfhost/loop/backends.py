@@ -24,7 +24,8 @@ if TYPE_CHECKING:
 
 # The figures every backend reports, and so every run's summary and JSON line holds (None where a
 # backend has no such figure).
-FIGURE_KEYS = ("cycles_per_iteration", "port", "requests", "retries", "timeouts", "checked_responses",
+FIGURE_KEYS = ("cycles_per_iteration", "port", "requests", "retries", "timeouts", "damaged_frames", "nacks",
+               "steps_run_on_device", "checked_responses",
                "simulator", "sim_cycles", "sim_wall_s", "sim_cycles_per_wall_s", "waves")
 
 
@@ -97,6 +98,7 @@ class DeviceBackend:
         self.settings = sc.settings(seed)
         self.link = link
         self.cycles = 0
+        self.device_steps_at_end: int | None = None
 
     def start(self, pose_q: Sequence[int]) -> None:
         s = self.settings
@@ -109,9 +111,26 @@ class DeviceBackend:
         return Report.from_q((r.est_x, r.est_y), r.max_sector, r.counts, r.cycles)
 
     def figures(self) -> dict[str, Any]:
-        c = self.link.counters
+        c = self.link.counters.summary()
         return {**no_figures(), "cycles_per_iteration": self.cycles, "port": self.link.url,
-                "requests": c.requests, "retries": c.retries, "timeouts": c.timeouts}
+                **{k: c[k] for k in ("requests", "retries", "timeouts", "damaged_frames", "nacks")},
+                "steps_run_on_device": self.device_steps_at_end}
+
+    def device_steps(self) -> int | None:
+        """Steps the device ran since power-on or RESET (its STATS), or None if it cannot say now."""
+        from ..link.host import LinkError
+        tap, self.link.tap = self.link.tap, None     # a summary's STATS is not part of the checked run
+        try:
+            return self.link.stats().steps_run
+        except LinkError:
+            return None
+        finally:
+            self.link.tap = tap
+
+    def settle(self) -> None:
+        """At the end of the run, before the link closes: what the device says it ran."""
+        self.device_steps_at_end = self.device_steps()
 
     def close(self) -> None:
+        self.settle()
         self.link.close()

@@ -90,9 +90,8 @@ class Lockstep(DeviceBackend):
         if self.deep_every and self.t % self.deep_every == 0:
             self.deep_checks += 1
             m = self.sc.m
-            for j in range(self.sc.k):
-                for a0 in range(0, m, pr.READ_MAX):
-                    self.link.read(j, a0, min(pr.READ_MAX, m - a0))
+            self.link.read_many([(j, a0, min(pr.READ_MAX, m - a0))
+                                 for j in range(self.sc.k) for a0 in range(0, m, pr.READ_MAX)])
         self.t += 1
         return rep
 

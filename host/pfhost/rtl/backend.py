@@ -14,7 +14,7 @@ import tempfile
 import time
 from typing import Any, Callable, Sequence
 
-from ..link.host import Link
+from ..link.host import Link, RetryPolicy
 from ..loop.closed_loop import Report
 from ..loop.lockstep import Lockstep
 from ..model.bank import Measurement
@@ -39,7 +39,8 @@ class SimDevice:
         try:
             if on_build is not None:
                 on_build(f"building top N={n} K={k} in {self.sim} ({self.server.log.parent})")
-            self.link = Link(self.server.wait_ready(), timeout=LINK_TIMEOUT_S, retries=1)
+            self.link = Link(self.server.wait_ready(), policy=RetryPolicy(
+                timeout=LINK_TIMEOUT_S, min_timeout=LINK_TIMEOUT_S, deadline=3 * LINK_TIMEOUT_S))
             self.link.expect(n, k)
         except BaseException:
             self.close()
@@ -99,4 +100,6 @@ class RtlBackend:
         return {**self.lockstep.figures(), "port": None, **self.device.figures()}
 
     def close(self) -> None:
+        if self.device.link is not None:
+            self.lockstep.settle()
         self.device.close()
