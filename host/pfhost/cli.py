@@ -234,13 +234,91 @@ def cmd_sim_server(a: argparse.Namespace) -> int:
     from .rtl.runner import SimError
     from .rtl.simserver import serve
     _shape(a.n, a.k)
-    if a.host not in ("127.0.0.1", "localhost", "::1") and not a.allow_remote:
-        raise UserError(f"--host {a.host} would accept connections from other machines; add --allow-remote if you mean it")
+    _check_loopback(a.host, a.allow_remote)
     try:
         return serve(a.n, a.k, a.port, a.host, status=a.status, accept_timeout=a.accept_timeout, sim=a.sim,
-                     announce=lambda s: print(s, flush=True))
+                     announce=lambda s: print(s, flush=True), idle_timeout=a.idle_timeout, window=a.window)
     except SimError as e:
         raise UserError(str(e)) from None
+
+
+def _check_loopback(host: str, allow_remote: bool) -> None:
+    import socket
+    if host not in ("127.0.0.1", "localhost", "::1") and not allow_remote:
+        raise UserError(f"--host {host} would accept connections from other machines; add --allow-remote if you mean it")
+    if ":" in host and not socket.has_ipv6:
+        raise UserError(f"--host {host} is IPv6, which this machine's Python cannot use; use 127.0.0.1")
+
+
+def cmd_fuzz(a: argparse.Namespace) -> int:
+    from .experiments.fuzz import FULL_FRAMES, QUICK_FRAMES, run_fuzz
+    from .rtl.runner import SimError
+    _shape(a.n, a.k)
+    frames = a.frames or (QUICK_FRAMES if a.quick else FULL_FRAMES)
+    try:
+        r = run_fuzz(frames, a.seed, a.n, a.k, a.window, a.sim, progress=not a.quiet)
+    except SimError as e:
+        raise UserError(str(e)) from None
+    if r.get("mismatches") == 0 and r["passed"]:
+        print(f"pfhost fuzz: {r['frames']} frames in {r['bursts']} bursts into top (N={a.n} K={a.k} W={a.window}, "
+              f"{a.sim}): 0 mismatches with the golden model, 0 hangs; worst wait for a burst's answers "
+              f"{r['worst_answer_cycles']} cycles (bound {r['bound_cycles']}); {r['wall_s']} s")
+    elif "first_divergence" in r:
+        d = r["first_divergence"]
+        print(f"pfhost fuzz: burst {d['burst']} ({', '.join(d['kinds'])}) differs from the golden model: {d['what']}"
+              f"\n  sent: {d['sent']}\n  log: {r['log']}")
+    else:
+        print(f"pfhost fuzz: the campaign failed: {r.get('error', 'see ' + r['log'])}")
+    if a.json:
+        print(json.dumps(r))
+    return 0 if r.get("mismatches") == 0 and r["passed"] else 1
+
+
+def cmd_chaos_proxy(a: argparse.Namespace) -> int:
+    import os
+
+    from .link.chaos import ChaosProxy, FaultSpec
+    _check_loopback(a.host, False)
+    try:
+        spec = FaultSpec(a.loss, a.flip, a.dup, a.reorder, a.burst, a.burst_len, a.delay, a.jitter)
+    except ValueError as e:
+        raise UserError(str(e)) from None
+    clean = FaultSpec(delay_ms=a.delay, jitter_ms=a.jitter)
+    up = spec if a.direction in ("both", "to-device") else clean
+    down = spec if a.direction in ("both", "from-device") else clean
+    try:
+        px = ChaosProxy(a.listen, a.to, up, down, seed=a.seed, host=a.host, baud=a.baud, report_every=a.report_every)
+    except OSError as e:
+        raise UserError(f"cannot listen on {a.host}:{a.listen}: {e.strerror}") from None
+    where = f"[{a.host}]" if ":" in a.host else a.host
+    print(f"pfhost chaos-proxy: listening on socket://{where}:{px.port}, relaying to {a.to} "
+          f"(faults {a.direction}: loss {a.loss}, flip {a.flip}, dup {a.dup}, reorder {a.reorder}, "
+          f"burst {a.burst} x {a.burst_len}, delay {a.delay} ms + {a.jitter} ms; seed {a.seed})", flush=True)
+    if a.announce:
+        with open(a.announce + ".tmp", "w") as f:
+            f.write(str(px.port))
+        os.replace(a.announce + ".tmp", a.announce)
+    totals: dict[str, Any] = {}
+    served = 0
+    try:
+        while not a.clients or served < a.clients:
+            try:
+                t = px.serve_one()
+            except OSError as e:
+                raise UserError(f"cannot reach the device at {a.to}: {e.strerror or e}") from None
+            served += 1
+            for d, c in t.items():
+                acc = totals.setdefault(d, {})
+                for k, v in c.__dict__.items():
+                    acc[k] = acc.get(k, 0) + v
+    except KeyboardInterrupt:
+        print("pfhost chaos-proxy: interrupted", flush=True)
+        return 130
+    finally:
+        px.close()
+    if a.json:
+        print(json.dumps({"clients": served, **totals}))
+    return 0
 
 
 def cmd_bench_link(a: argparse.Namespace) -> int:
@@ -414,6 +492,7 @@ def cmd_trace_record(a: argparse.Namespace) -> int:
 
 
 COMMANDS = {"run": cmd_run, "compare": cmd_compare, "info": cmd_info, "sim-server": cmd_sim_server,
+            "chaos-proxy": cmd_chaos_proxy, "fuzz": cmd_fuzz,
             "trace record": cmd_trace_record, "bench model": cmd_bench_model, "bench link": cmd_bench_link,
             "bench montecarlo": cmd_bench_montecarlo, "bench cycles": cmd_bench_cycles, "sweep": cmd_sweep,
             "gatesim": cmd_gatesim, "bitstream": cmd_bitstream}

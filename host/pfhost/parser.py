@@ -145,14 +145,56 @@ def build_parser() -> argparse.ArgumentParser:
 
     ss = sub.add_parser("sim-server", help="rtl/top.v in a simulator behind a TCP socket (one client)")
     ss.add_argument("--port", type=int, default=0, help="TCP port (default: any free one, announced)")
-    ss.add_argument("--host", default="127.0.0.1")
+    ss.add_argument("--host", default="127.0.0.1", help="127.0.0.1 (default), ::1, or with --allow-remote any")
     ss.add_argument("--allow-remote", action="store_true")
     ss.add_argument("--n", type=int, default=256)
     ss.add_argument("--k", type=int, default=8)
     ss.add_argument("--status", metavar="FILE", help="keep the simulated time in this JSON file")
-    ss.add_argument("--accept-timeout", type=float, default=600.0)
+    ss.add_argument("--accept-timeout", type=float, default=600.0, help="seconds to wait for the client")
+    ss.add_argument("--idle-timeout", type=float, default=600.0,
+                    help="end when the client has sent nothing this long (seconds)")
+    ss.add_argument("--window", type=int, default=4, choices=range(4, 17), metavar="W",
+                    help="the design's step window W, 4 to 16 (default 4)")
     add_sim_arg(ss)
     ss.set_defaults(command="sim-server")
+
+    fz = sub.add_parser("fuzz", help="the link's fuzz campaign: adversarial frames into top, every answer "
+                        "compared with the golden model, no hang allowed")
+    fz.add_argument("--frames", type=int, help="frames to send (default 100000; --quick: 4000)")
+    fz.add_argument("--quick", action="store_true", help="the size make test runs")
+    fz.add_argument("--seed", type=int, default=1)
+    fz.add_argument("--n", type=int, default=64)
+    fz.add_argument("--k", type=int, default=2)
+    fz.add_argument("--window", type=int, default=4, choices=range(4, 17), metavar="W", help="the design's W")
+    add_sim_arg(fz, default="verilator")
+    fz.add_argument("--json", action="store_true")
+    fz.add_argument("--quiet", action="store_true", help="no progress bar")
+    fz.set_defaults(command="fuzz")
+
+    cp = sub.add_parser("chaos-proxy", help="a TCP port in front of a device or sim-server that loses, flips, "
+                        "duplicates, reorders and delays bytes (seeded), and says what it did",
+                        description="Relay every client of --listen to the device at --to with faults in each "
+                                    "direction. Probabilities are per byte. Put it between pfhost and a "
+                                    "sim-server (--to socket://127.0.0.1:PORT) or a board (--to /dev/ttyUSB1).")
+    cp.add_argument("--listen", type=int, default=0, metavar="PORT", help="TCP port (default: any free one, announced)")
+    cp.add_argument("--host", default="127.0.0.1", help="where to listen: 127.0.0.1 (default) or ::1")
+    cp.add_argument("--to", required=True, metavar="URL", help="the device: socket://HOST:PORT or a serial port")
+    cp.add_argument("--baud", type=int, default=115200, help="for a serial --to")
+    for name, what in [("loss", "a byte is lost"), ("flip", "a bit of a byte is flipped"),
+                       ("dup", "a byte arrives twice"), ("reorder", "a byte swaps with the next"),
+                       ("burst", "a burst of --burst-len bytes is lost")]:
+        cp.add_argument(f"--{name}", type=float, default=0.0, metavar="P", help=f"probability per byte that {what}")
+    cp.add_argument("--burst-len", type=int, default=16)
+    cp.add_argument("--delay", type=float, default=0.0, metavar="MS", help="every chunk held this long")
+    cp.add_argument("--jitter", type=float, default=0.0, metavar="MS", help="plus up to this much at random")
+    cp.add_argument("--direction", choices=("both", "to-device", "from-device"), default="both",
+                    help="where the faults apply (default both)")
+    cp.add_argument("--seed", type=int, default=1)
+    cp.add_argument("--clients", type=int, default=0, help="serve this many clients, then exit (default: until Ctrl-C)")
+    cp.add_argument("--announce", metavar="FILE", help="write the listening port to FILE once listening")
+    cp.add_argument("--report-every", type=float, default=10.0, metavar="S", help="a line of counts every S seconds")
+    cp.add_argument("--json", action="store_true", help="print the totals as one JSON line at the end")
+    cp.set_defaults(command="chaos-proxy")
 
     t = sub.add_parser("trace", help="golden traces")
     tsub = t.add_subparsers(dest="what", required=True)

@@ -24,6 +24,9 @@ from typing import Any, Callable, Iterable
 from . import protocol as pr
 
 
+READ_GRAIN_S = 0.02           # a read returns after this long without a byte, so the link's own deadlines rule
+
+
 class LinkError(RuntimeError):
     """A failure a user can meet; the message is one sentence saying what to do."""
 
@@ -80,9 +83,12 @@ class _RoundTrips:
             self.srtt[typ] = 0.875 * self.srtt[typ] + 0.125 * rtt
 
     def wait(self, typ: int, p: RetryPolicy) -> float:
-        if typ not in self.srtt:
+        """The first wait for an answer to a request of this type: from its own round trips, else from the
+        slowest type measured (a new type on a known line), else the policy's timeout."""
+        if not self.srtt:
             return p.timeout
-        rto = p.rto_factor * self.srtt[typ] + 4 * self.var[typ]
+        known = [typ] if typ in self.srtt else list(self.srtt)
+        rto = max(p.rto_factor * self.srtt[t] + 4 * self.var[t] for t in known)
         return min(p.timeout, max(p.min_timeout, rto))
 
 
@@ -91,7 +97,7 @@ def open_port(url: str, baud: int, timeout: float) -> Any:
     import serial
 
     try:
-        port = serial.serial_for_url(url, baudrate=baud, timeout=timeout, write_timeout=max(1.0, timeout))
+        port = serial.serial_for_url(url, baudrate=baud, timeout=timeout, write_timeout=max(5.0, timeout))
         sock = getattr(port, "_socket", None)        # socket://: a request goes out now, not after an ACK
         if sock is not None:
             import socket
@@ -124,7 +130,8 @@ class Link:
         self.baud = baud
         self.policy = policy or RetryPolicy(timeout=timeout, deadline=deadline)
         self.window = window                         # requests in flight for independent requests (READs)
-        self.ser = port if port is not None else open_port(url, baud, self.policy.timeout)
+        # The port's own read timeout is only the grain of the waits; the policy decides how long they last.
+        self.ser = port if port is not None else open_port(url, baud, READ_GRAIN_S)
         self.dec = pr.Decoder()
         self.pending: deque[pr.Frame] = deque()   # decoded, not yet claimed
         self.seq = 0

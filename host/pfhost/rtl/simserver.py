@@ -26,23 +26,35 @@ class SimServer:
 
     def __init__(self, n: int, k: int, port: int = 0, host: str = "127.0.0.1", cpb: int = SIM_CLKS_PER_BIT,
                  status: str | None = None, accept_timeout: float = 600.0, waves: bool = False,
-                 sim: str | None = None) -> None:
+                 sim: str | None = None, idle_timeout: float = 600.0, window: int = 4,
+                 out_limit: int | None = None) -> None:
         self.n, self.k, self.host, self.cpb, self.sim = n, k, host, cpb, sim
         fd, self._ann = tempfile.mkstemp(prefix="pfhost-port-")
         os.close(fd)
         os.unlink(self._ann)
+        self._own_status = status is None            # why it ended is read from the status file
+        if status is None:
+            fd, status = tempfile.mkstemp(prefix="pfhost-sim-status-", suffix=".json")
+            os.close(fd)
         self.status = status
         env = {"PF_HOST": host, "PF_PORT": str(port), "PF_ANNOUNCE": self._ann,
-               "PF_ACCEPT_TIMEOUT": str(accept_timeout), **({"PF_STATUS": status} if status else {})}
-        self.tag = f"server_N{n}_K{k}_CPB{cpb}" + ("_waves" if waves else "") + f"_{os.getpid()}"
+               "PF_ACCEPT_TIMEOUT": str(accept_timeout), "PF_IDLE_TIMEOUT": str(idle_timeout),
+               "PF_STATUS": status, **({"PF_OUT_LIMIT": str(out_limit)} if out_limit else {})}
+        self.tag = f"server_N{n}_K{k}_W{window}_CPB{cpb}" + ("_waves" if waves else "") + f"_{os.getpid()}"
         self.waves = waves
-        self.proc = SimProcess("tb_top", "test_server", {"N": n, "K": k, "CLKS_PER_BIT": cpb}, self.tag, env,
-                               waves=waves, sim=sim, wrapper=TOP_WRAPPER)
+        self.proc = SimProcess("tb_top", "test_server", {"N": n, "K": k, "CLKS_PER_BIT": cpb, "WINDOW": window},
+                               self.tag, env, waves=waves, sim=sim, wrapper=TOP_WRAPPER)
         self.port = 0
 
     @property
     def url(self) -> str:
-        return f"socket://{self.host}:{self.port}"
+        host = f"[{self.host}]" if ":" in self.host else self.host
+        return f"socket://{host}:{self.port}"
+
+    @property
+    def ended(self) -> str:
+        """Why the simulation ended (its status file), or '' while it runs."""
+        return str(self.read_status().get("ended", ""))
 
     @property
     def log(self) -> Path:
@@ -79,6 +91,8 @@ class SimServer:
         self.proc.stop()
         if os.path.exists(self._ann):
             os.unlink(self._ann)
+        if self._own_status and os.path.exists(self.status):
+            os.unlink(self.status)
 
     def __enter__(self) -> "SimServer":
         return self
@@ -88,21 +102,24 @@ class SimServer:
 
 
 def serve(n: int, k: int, port: int = 0, host: str = "127.0.0.1", status: str | None = None,
-          accept_timeout: float = 600.0, sim: str | None = None, announce: Callable[[str], None] = print) -> int:
+          accept_timeout: float = 600.0, sim: str | None = None, announce: Callable[[str], None] = print,
+          idle_timeout: float = 600.0, window: int = 4) -> int:
     """`pfhost sim-server`: build top for N, K and serve one client; 0 when the client has gone,
     130 on Ctrl-C or SIGTERM (the caller turns SIGTERM into KeyboardInterrupt)."""
-    srv = SimServer(n, k, port, host, status=status, accept_timeout=accept_timeout, sim=sim)
+    srv = SimServer(n, k, port, host, status=status, accept_timeout=accept_timeout, sim=sim,
+                    idle_timeout=idle_timeout, window=window)
     try:
         announce(f"pfhost sim-server: building top N={n} K={k} ({sim}) in {srv.log.parent}")
         url = srv.wait_ready()
         announce(f"pfhost sim-server: top N={n} K={k} ready on {url} "
                  f"(UART at {srv.cpb} clocks per bit); waiting for one client")
         srv.wait()
+        why = srv.ended or "the client went away"
     except KeyboardInterrupt:
         srv.stop()
         announce("pfhost sim-server: interrupted, simulation stopped")
         return 130
     finally:
         srv.stop()
-    announce("pfhost sim-server: the client went away; simulation ended")
+    announce(f"pfhost sim-server: {why}; simulation ended")
     return 0
