@@ -269,3 +269,21 @@ def test_the_protocol_document_shows_what_the_code_does() -> None:
     assert EXAMPLES_MARK in doc, "docs/protocol.md lost its examples marker"
     assert doc.split(EXAMPLES_MARK)[1] == markdown()[len(EXAMPLES_MARK):], \
         "docs/protocol.md's examples are stale: python -m pfhost.link.examples --write docs/protocol.md"
+
+
+def test_a_refusal_of_a_frame_never_sent_is_retried() -> None:
+    """BAD_LENGTH for a well-formed STEP means the device saw a damaged copy that passed the CRC (the LEN check
+    caught it): the host sends the STEP again instead of giving up."""
+    link, port = fake()
+    started(link)
+    real = port.write
+    calls = []
+
+    def damage_first(data: bytes) -> int:
+        calls.append(1)
+        if len(calls) == 1:                          # the device gets a 2-byte STEP with a good CRC
+            return real(pr.Frame(pr.T.STEP, data[2], b"\x01\x02").encode())
+        return real(data)
+    port.write = damage_first                        # type: ignore[method-assign]
+    r = link.step(1, 2, 3, 4)
+    assert r.number == 0 and port.model.steps_run == 1 and link.counters.nack_codes == {"BAD_LENGTH": 1}

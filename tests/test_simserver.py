@@ -238,3 +238,91 @@ def test_rtl_backend_writes_an_fst_waveform_file(sim: str) -> None:
             "--json", "--quiet")
     fst = Path(s["waves"])
     assert fst.suffix == ".fst" and fst.read_bytes()[:1] and fst.stat().st_size > 10_000, s
+
+
+# ------------------------------------------------------------ clients that misbehave (issue: the link under faults)
+
+def start_server(tmp: Path, *extra: str, env: dict[str, str] | None = None) -> tuple[subprocess.Popen, str]:
+    """`pfhost sim-server` with extra arguments; (process, its URL) once it listens."""
+    proc = subprocess.Popen(pfhost_cmd() + ["sim-server", "--n", str(N), "--k", str(K), *extra],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True,
+                            preexec_fn=as_foreground_job, env={**os.environ, **(env or {})})
+    assert proc.stdout is not None
+    for line in proc.stdout:
+        if "ready on " in line:
+            return proc, line.split("ready on ")[1].split()[0]
+    raise AssertionError(f"the sim-server never listened: {proc.communicate()[0]}")
+
+
+def ended(proc: subprocess.Popen) -> str:
+    """The rest of the server's output once it has ended by itself (a ceiling for a busy machine)."""
+    try:
+        out, _ = proc.communicate(timeout=300)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        raise AssertionError("the sim-server did not end")
+    assert proc.returncode == 0, out
+    return out
+
+
+def connect(url: str, **opts: int) -> socket.socket:
+    host, port = url[len("socket://"):].rsplit(":", 1)
+    fam = socket.AF_INET6 if host.startswith("[") else socket.AF_INET
+    s = socket.socket(fam, socket.SOCK_STREAM)
+    for k, v in opts.items():
+        s.setsockopt(socket.SOL_SOCKET, getattr(socket, k), v)
+    s.connect((host.strip("[]"), int(port)))
+    return s
+
+
+def test_a_client_that_never_reads_is_dropped_not_a_crash(tmp_path: Path) -> None:
+    from pfhost.link import protocol as pr
+    proc, url = start_server(tmp_path, "--sim", "verilator", env={"PF_OUT_LIMIT": "1024"})
+    c = connect(url, SO_RCVBUF=4096)
+    c.sendall(b"".join(pr.stats(i & 0xFF).encode() for i in range(4000)))   # and never read the answers
+    out = ended(proc)
+    c.close()
+    assert "the client stopped reading" in out and "simulation ended" in out, out
+
+
+def test_a_silent_client_is_let_go_after_the_idle_timeout(tmp_path: Path) -> None:
+    proc, url = start_server(tmp_path, "--idle-timeout", "2")
+    c = connect(url)
+    out = ended(proc)                                # it sent nothing at all
+    c.close()
+    assert "no byte from the client for 2 s" in out, out
+
+
+def test_a_second_client_is_told_the_server_is_busy(tmp_path: Path) -> None:
+    from pfhost.link.host import Link, LinkError
+    proc, url = start_server(tmp_path, "--idle-timeout", "60")
+    first = Link(url, timeout=20.0)
+    first.identify()
+    with pytest.raises(LinkError, match="refused this client: pfhost sim-server: busy with another client"):
+        Link(url, timeout=20.0, deadline=60.0).identify()
+    assert first.identify().n == N                   # the first client is served on
+    first.close()
+    out = ended(proc)
+    assert "the client went away" in out, out
+
+
+def test_a_client_that_hangs_up_mid_frame_ends_the_simulation(tmp_path: Path) -> None:
+    from pfhost.link import protocol as pr
+    proc, url = start_server(tmp_path)
+    c = connect(url)
+    c.sendall(pr.identify(1).encode()[:3])
+    c.close()
+    assert "the client went away" in ended(proc)
+
+
+@pytest.mark.skipif(not socket.has_ipv6, reason="no IPv6 in this Python")
+def test_ipv6_loopback(tmp_path: Path) -> None:
+    try:
+        socket.socket(socket.AF_INET6).bind(("::1", 0))
+    except OSError:
+        pytest.skip("this machine has no ::1")
+    proc, url = start_server(tmp_path, "--host", "::1")
+    assert url.startswith("socket://[::1]:"), url
+    r = cli("info", "--port", url, "--json")
+    assert r["identity"]["n"] == N
+    ended(proc)

@@ -90,7 +90,7 @@ async def serve(dut) -> None:
     why = "the client went away"
     tick = 0
     out_limit = int(env.get("PF_OUT_LIMIT", str(OUT_LIMIT)))
-    conn.setsockopt(socket.SOL_SOCKET, socket.SO_SNDBUF, 16384)   # a client that stops reading shows soon
+    conn.setsockopt(socket.SOL_SOCKET, socket.SO_SNDBUF, 4096)    # a client that stops reading shows soon
 
     def refuse_others() -> None:
         try:

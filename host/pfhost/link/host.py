@@ -138,6 +138,7 @@ class Link:
         self.step_number = 0                      # the number of the run's next step
         self.counters = LinkCounters()
         self.rtt = _RoundTrips()
+        self._recent = bytearray()                   # the last bytes read, for the sentence when the line dies
         self.identity: pr.Identity | None = None
         # Called with (request, response) for every answered request, in request order: the lockstep check's tap.
         self.tap: Callable[[pr.Frame, pr.Frame], None] | None = None
@@ -160,6 +161,11 @@ class Link:
         self.close()
 
     def _gone(self, e: Exception) -> LinkError:
+        said = bytes(self._recent)
+        i = said.find(b"pfhost sim-server:")
+        if i >= 0:                                   # the sim-server's own sentence, e.g. busy with another client
+            text = said[i:].split(b"\n")[0].decode("ascii", "replace")
+            return LinkError(f"{self.url} refused this client: {text}")
         return LinkError(f"the connection to {self.url} broke ({e}): the device was unplugged, "
                          f"or the sim-server stopped (see its log)")
 
@@ -184,6 +190,8 @@ class Link:
                 raise self._gone(e) from None
             if data:
                 self.counters.bytes_in += len(data)
+                self._recent += data
+                del self._recent[:-256]
                 frames = self.dec.feed(data)
                 bad = self.dec.crc_errors + self.dec.framing_errors - bad0
                 self.counters.damaged += bad
@@ -218,8 +226,15 @@ class Link:
             name = pr.E(code).name if code in pr.E._value2member_map_ else f"code {code}"
             self.counters.nack_codes[name] = self.counters.nack_codes.get(name, 0) + 1
 
-    def _did_not_run(self, f: pr.Frame) -> bool:
-        return self._nack_code(f) in pr.DID_NOT_RUN
+    def _did_not_run(self, req: pr.Frame, f: pr.Frame) -> bool:
+        """A NACK after which sending the same request again can succeed: the line lost or damaged it, or
+        (OUT_OF_ORDER) an earlier step must run first.  BAD_LENGTH and UNKNOWN_TYPE for a request that is
+        well formed mean the device saw another frame than the one sent (damage the CRC let through, the
+        LEN check caught): sent again too."""
+        code = self._nack_code(f)
+        if code in pr.DID_NOT_RUN:
+            return True
+        return code in (pr.E.BAD_LENGTH, pr.E.UNKNOWN_TYPE) and pr.well_formed(req)
 
     def _give_up(self, req: pr.Frame, tries: int, seen: dict[str, int]) -> LinkError:
         """The sentence for a request that got no usable answer: what arrived says what is wrong."""
@@ -271,7 +286,7 @@ class Link:
                         why = r
             if got is not None:
                 self._count_nack(got)
-                if not self._did_not_run(got):
+                if not self._did_not_run(req, got):
                     if tries == 1 and not resend:
                         self.rtt.add(req.type, time.monotonic() - t_sent)
                     return got
@@ -322,7 +337,7 @@ class Link:
                     later = next((r for r in list(flight)[1:] if self._answers(r, f)), None)
                     if later is None:
                         self.counters.discarded += 1
-                    elif self._did_not_run(f):
+                    elif self._did_not_run(later, f):
                         self._count_nack(f)
                         trouble = True                   # a later one did not run: head is missing
                     else:
@@ -337,7 +352,7 @@ class Link:
                         trouble = True
             if got is not None:
                 self._count_nack(got)
-                if not self._did_not_run(got):
+                if not self._did_not_run(head, got):
                     flight.popleft()
                     self._tapped(head, got)
                     out.append(got)

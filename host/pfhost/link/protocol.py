@@ -187,6 +187,11 @@ def step(seq: int, number: int, z: int, x: int, y: int, heading: int) -> Frame:
     return Frame(T.STEP, seq, struct.pack(">IBhhH", number % STEP_NUMBER_MOD, z, x, y, heading))
 
 
+def well_formed(req: Frame) -> bool:
+    """A request of a known type with its type's payload length (what this codec makes)."""
+    return req.type in REQUEST_LEN and len(req.payload) == REQUEST_LEN[T(req.type)]
+
+
 def step_number(req: Frame) -> int:
     """The step number a STEP request (or response) carries."""
     return int(struct.unpack(">I", req.payload[:4])[0])
