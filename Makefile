@@ -99,7 +99,16 @@ endef
 tools-yosys:
 	$(call need_tool,yosys,yosys)
 
-test: $(STAMP) tools tools-yosys lint
+tools-formal: tools-yosys
+	$(call need_tool,yosys-smtbmc,yosys)
+	$(call need_tool,z3,z3)
+
+# Bounded proofs of the link blocks (tb/formal/, yosys-smtbmc with z3): FORMAL_JOBS= picks some.
+FORMAL_JOBS ?=
+formal: $(STAMP) tools-formal
+	$(VENV)/bin/pfhost formal $(FORMAL_JOBS)
+
+test: $(STAMP) tools tools-formal lint
 	$(VENV)/bin/pytest -q tests --ignore=tests/regress $(PYTEST_ARGS)
 
 # Every RTL test of make test, under Verilator (make test runs them under Icarus, and a few under both).
@@ -235,6 +244,10 @@ program:
 # The Arty top as yosys maps it, simulated from yosys's cell models through its UART pins (pfhost gatesim).
 gatesim: $(STAMP) tools tools-yosys
 	$(VENV)/bin/pfhost gatesim
+
+# The link's fuzz campaign at full size (100,000 frames into top, Verilator) and the soak benchmark.
+fuzz: $(STAMP) tools
+	$(VENV)/bin/pfhost fuzz
 
 # Open-source synthesis estimates with Debian's yosys: the bank per K and the whole board tops, docs/resources.md.
 SYNTH_K ?= 1 2 4 8 16

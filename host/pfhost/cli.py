@@ -250,6 +250,42 @@ def _check_loopback(host: str, allow_remote: bool) -> None:
         raise UserError(f"--host {host} is IPv6, which this machine's Python cannot use; use 127.0.0.1")
 
 
+def cmd_bench_soak(a: argparse.Namespace) -> int:
+    from .experiments.soak import LinkError, SoakMismatch, bench_soak
+    from .rtl.runner import SimError
+    _shape(a.n, a.k)
+    try:
+        r = bench_soak(a.steps, a.n, a.k, a.window, a.loss, a.flip, a.seed, a.sim, progress=not a.quiet)
+    except (SoakMismatch, LinkError, SimError) as e:
+        raise UserError(str(e)) from None
+    h = r["host"]
+    print(f"pfhost bench soak: {r['steps']} steps through {a.loss:.0%} loss and {a.flip:.0%} bit flips both ways, "
+          f"W={r['window']}, {r['checked_responses']} answers equal to the golden model; the device ran "
+          f"{r['device_steps_run']} steps ({'exactly once each' if r['exactly_once'] else 'NOT exactly once'}), "
+          f"{r['device_steps_replayed']} answered from its cache; {r['wall_s']} s ({r['steps_per_s']} steps/s); "
+          f"host: {h['retries']} retries, {h['timeouts']} timeouts, {h['damaged_frames']} damaged answers, "
+          f"NACKs {h['nacks']}")
+    if a.json:
+        print(json.dumps(r))
+    return 0 if r["exactly_once"] else 1
+
+
+def cmd_formal(a: argparse.Namespace) -> int:
+    from .rtl.formal import run_all
+    from .rtl.runner import SimError
+
+    def show(r) -> None:  # type: ignore[no-untyped-def]
+        print(f"{r.job:<12} {'PROVED' if r.passed else 'FAILED'} to depth {r.depth} in {r.seconds} s: {r.detail}",
+              flush=True)
+    try:
+        results = run_all(a.jobs or None, Path(a.rtl) if a.rtl else None, show)
+    except SimError as e:
+        raise UserError(str(e)) from None
+    if a.json:
+        print(json.dumps([r.__dict__ for r in results]))
+    return 0 if all(r.passed for r in results) else 1
+
+
 def cmd_fuzz(a: argparse.Namespace) -> int:
     from .experiments.fuzz import FULL_FRAMES, QUICK_FRAMES, run_fuzz
     from .rtl.runner import SimError
@@ -492,8 +528,8 @@ def cmd_trace_record(a: argparse.Namespace) -> int:
 
 
 COMMANDS = {"run": cmd_run, "compare": cmd_compare, "info": cmd_info, "sim-server": cmd_sim_server,
-            "chaos-proxy": cmd_chaos_proxy, "fuzz": cmd_fuzz,
-            "trace record": cmd_trace_record, "bench model": cmd_bench_model, "bench link": cmd_bench_link,
+            "chaos-proxy": cmd_chaos_proxy, "fuzz": cmd_fuzz, "formal": cmd_formal,
+            "trace record": cmd_trace_record, "bench model": cmd_bench_model, "bench link": cmd_bench_link, "bench soak": cmd_bench_soak,
             "bench montecarlo": cmd_bench_montecarlo, "bench cycles": cmd_bench_cycles, "sweep": cmd_sweep,
             "gatesim": cmd_gatesim, "bitstream": cmd_bitstream}
 

@@ -93,6 +93,19 @@ def _bench_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     bl.add_argument("--sim-status", metavar="FILE", help="the sim-server's --status file: measure in simulated time")
     bl.add_argument("--json", action="store_true")
     bl.set_defaults(command="bench link")
+    bs = bsub.add_parser("soak", help="a long run of steps through the chaos proxy into the RTL's sim-server, "
+                         "every answer checked")
+    bs.add_argument("--steps", type=int, default=100_000)
+    bs.add_argument("--n", type=int, default=256)
+    bs.add_argument("--k", type=int, default=8)
+    bs.add_argument("--window", type=int, default=4, choices=range(1, 17), metavar="W")
+    bs.add_argument("--loss", type=float, default=0.01, help="per byte, both ways (default 0.01)")
+    bs.add_argument("--flip", type=float, default=0.01, help="per byte, both ways (default 0.01)")
+    bs.add_argument("--seed", type=int, default=1)
+    add_sim_arg(bs, default="verilator")
+    bs.add_argument("--json", action="store_true")
+    bs.add_argument("--quiet", action="store_true")
+    bs.set_defaults(command="bench soak")
     bmc = bsub.add_parser("montecarlo", help="the sweeps' batched closed loop beside runs one at a time")
     bmc.add_argument("--n", type=int, nargs="+", default=[256, 1024])
     bmc.add_argument("--k", type=int, default=8)
@@ -157,6 +170,12 @@ def build_parser() -> argparse.ArgumentParser:
                     help="the design's step window W, 4 to 16 (default 4)")
     add_sim_arg(ss)
     ss.set_defaults(command="sim-server")
+
+    fm = sub.add_parser("formal", help="bounded proofs of the link blocks (yosys-smtbmc, z3)")
+    fm.add_argument("jobs", nargs="*", help="which (default: all): pf_fifo, uart, pf_frame_rx")
+    fm.add_argument("--rtl", metavar="DIR", help="prove this copy of rtl/ instead")
+    fm.add_argument("--json", action="store_true")
+    fm.set_defaults(command="formal")
 
     fz = sub.add_parser("fuzz", help="the link's fuzz campaign: adversarial frames into top, every answer "
                         "compared with the golden model, no hang allowed")

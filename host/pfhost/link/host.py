@@ -304,44 +304,43 @@ class Link:
     def pipeline(self, reqs: Iterable[pr.Frame], window: int) -> list[pr.Frame]:
         """Send requests keeping up to `window` in flight; their answers in request order.
 
-        The device answers in order.  When the oldest request's answer does not
-        come (lost, damaged, a did-not-run NACK, or a later request answered
-        first), it is resolved alone under the retry policy, and every later
-        request in flight is sent again unless its good answer is already in
-        hand (go-back-N): a STEP that did run is answered from the device's
-        cache, one that did not (OUT_OF_ORDER) runs now, in its turn.  `window`
-        must not exceed the device's W.
+        The device answers in order.  The oldest request in flight waits for
+        its answer as long as the policy's first wait; when the answer is
+        lost, damaged, a did-not-run NACK, or a later request is answered
+        first, the oldest is resolved alone under the retry policy (selective
+        repeat).  Later requests keep the answers already in hand: a STEP that
+        ran behind a lost one is answered from the device's cache when sent
+        again, one that did not (OUT_OF_ORDER) runs then, in its turn.
+        `window` must not exceed the device's W.
         """
         out: list[pr.Frame] = []
         todo = deque(reqs)
         flight: deque[pr.Frame] = deque()
         early: dict[tuple[int, int], pr.Frame] = {}
-        key = (lambda r: (r.seq, r.type))
+
+        def key(r: pr.Frame) -> tuple[int, int]:
+            return (r.seq, r.type)
         while todo or flight:
             while todo and len(flight) < max(1, window):
                 r = todo.popleft()
-                if key(r) not in early:
-                    self.counters.requests += 1
-                    self._write(r.encode())
+                self.counters.requests += 1
+                self._write(r.encode())
                 flight.append(r)
-            head = flight[0]
+            head = flight.popleft()
             got = early.pop(key(head), None)
             trouble = False
             until = time.monotonic() + self.rtt.wait(head.type, self.policy)
             while got is None and not trouble:
-                while self.pending and got is None and not trouble:
+                while self.pending and got is None:
                     f = self.pending.popleft()
                     if self._answers(head, f):
                         got = f
                         continue
-                    later = next((r for r in list(flight)[1:] if self._answers(r, f)), None)
+                    later = next((r for r in flight if self._answers(r, f)), None)
                     if later is None:
                         self.counters.discarded += 1
-                    elif self._did_not_run(later, f):
-                        self._count_nack(f)
-                        trouble = True                   # a later one did not run: head is missing
                     else:
-                        early[key(later)] = f            # out of turn: head's answer was lost
+                        early[key(later)] = f            # out of turn: head's request or answer was lost
                         trouble = True
                 if got is None and not trouble:
                     r = self._read_frames(until)
@@ -352,21 +351,12 @@ class Link:
                         trouble = True
             if got is not None:
                 self._count_nack(got)
-                if not self._did_not_run(head, got):
-                    flight.popleft()
-                    self._tapped(head, got)
-                    out.append(got)
-                    continue
-            flight.popleft()
-            got = self._resolve(head, resend=True)
+                if self._did_not_run(head, got):
+                    got = self._resolve(head, resend=True)
+            else:
+                got = self._resolve(head, resend=True)
             self._tapped(head, got)
             out.append(got)
-            for r in reversed(flight):                   # go back: the rest of the window again
-                if key(r) not in early:
-                    self.counters.retries += 1
-                    self.counters.requests -= 1          # counted again when sent
-                todo.appendleft(r)
-            flight.clear()
         return out
 
     def _tapped(self, req: pr.Frame, resp: pr.Frame) -> None:

@@ -1,0 +1,109 @@
+"""`make formal` / `pfhost formal`: bounded proofs of the link blocks with yosys and yosys-smtbmc (z3).
+
+Each job reads one harness of tb/formal/ (assumptions and assertions around
+the unchanged RTL) with the RTL it needs, flattens memories to flip-flops,
+and asks yosys-smtbmc whether any assertion can fail within `depth` cycles
+from reset (bounded model check), and, where it holds, whether the
+assertions are inductive.  `rtl` can point at another copy of rtl/ (the
+tests give it deliberately broken blocks and expect a failure).
+"""
+from __future__ import annotations
+
+import shutil
+import subprocess
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+from .runner import SimError, repo_root
+
+
+@dataclass(frozen=True)
+class FormalJob:
+    name: str
+    harness: str                   # tb/formal/<harness>.v, its top module is the file's name
+    rtl: tuple[str, ...]           # modules of rtl/ it instantiates
+    depth: int                     # cycles of the bounded proof
+    what: str
+    induction: bool = False        # also try k-induction at `depth`
+
+
+JOBS = (
+    FormalJob("pf_fifo", "formal_pf_fifo", ("pf_fifo",), 24,
+              "no word lost or duplicated, order kept; valid/ready exactly as full/empty say (D = 4, 6 times round)"),
+    FormalJob("uart", "formal_uart", ("uart_tx", "uart_rx"), 50,
+              "a byte sent is the byte received at the configured rate, nothing extra, ready again one frame later"),
+    FormalJob("pf_frame_rx", "formal_pf_frame_rx", ("pf_frame_rx", "pf_crc16"), 22,
+              "after any input the next complete frame is received intact (plain and stuffed)"),
+)
+
+
+@dataclass
+class FormalResult:
+    job: str
+    passed: bool
+    depth: int
+    seconds: float
+    detail: str
+    induction: bool | None = None
+
+
+def tools_problem() -> str | None:
+    for tool, pkg in (("yosys", "yosys"), ("yosys-smtbmc", "yosys"), ("z3", "z3")):
+        if shutil.which(tool) is None:
+            return f"{tool} is missing: sudo apt-get install {pkg} (make formal installs it when run as root)"
+    return None
+
+
+def run_job(job: FormalJob, rtl: Path | None = None, out: Path | None = None,
+            depth: int | None = None) -> FormalResult:
+    problem = tools_problem()
+    if problem:
+        raise SimError(problem)
+    root = repo_root()
+    rtl = rtl or root / "rtl"
+    out = out or root / "build" / "formal"
+    out.mkdir(parents=True, exist_ok=True)
+    depth = depth or job.depth
+    files = " ".join(str(rtl / f"{m}.v") for m in job.rtl)
+    smt2 = out / f"{job.name}.smt2"
+    script = (f"read_verilog -formal {root / 'tb' / 'formal' / (job.harness + '.v')} {files}; "
+              f"prep -top {job.harness}; memory_map; opt -fast; async2sync; dffunmap; write_smt2 -wires {smt2}")
+    t0 = time.perf_counter()
+    y = subprocess.run(["yosys", "-q", "-p", script], capture_output=True, text=True)
+    if y.returncode != 0:
+        return FormalResult(job.name, False, depth, 0.0, "yosys: " + (y.stderr or y.stdout).strip()[-400:])
+    log = out / f"{job.name}.log"
+
+    def smtbmc(*extra: str) -> tuple[bool, str]:
+        p = subprocess.run(["yosys-smtbmc", "-s", "z3", *extra, "-t", str(depth), str(smt2)],
+                           capture_output=True, text=True)
+        text = p.stdout.replace("\r", "\n")
+        with open(log, "a") as f:
+            f.write(text)
+        lines = [ln.strip() for ln in text.splitlines() if ln.strip().startswith("##")]
+        fail = next((ln for ln in lines if "Assert failed" in ln), "")
+        return p.returncode == 0 and any("PASSED" in ln for ln in lines), fail
+    log.write_text("")
+    ok, fail = smtbmc()
+    ind = None
+    if ok and job.induction:
+        ind, _ = smtbmc("-i")
+    detail = job.what if ok else (fail.split("##", 1)[-1].strip() or f"see {log}")
+    return FormalResult(job.name, ok, depth, round(time.perf_counter() - t0, 1), detail, ind)
+
+
+def run_all(names: list[str] | None = None, rtl: Path | None = None,
+            on_result: Callable[[FormalResult], None] | None = None) -> list[FormalResult]:
+    jobs = [j for j in JOBS if not names or j.name in names]
+    unknown = set(names or []) - {j.name for j in JOBS}
+    if unknown:
+        raise SimError(f"no formal job {', '.join(sorted(unknown))}; there are {', '.join(j.name for j in JOBS)}")
+    results = []
+    for j in jobs:
+        r = run_job(j, rtl)
+        results.append(r)
+        if on_result:
+            on_result(r)
+    return results
