@@ -107,6 +107,7 @@ tools-formal: tools-yosys
 FORMAL_JOBS ?=
 formal: $(STAMP) tools-formal
 	$(VENV)/bin/pfhost formal $(FORMAL_JOBS)
+	PFHOST_FORMAL_SLOW=1 $(VENV)/bin/pytest -q tests/test_formal.py $(PYTEST_ARGS)
 
 test: $(STAMP) tools tools-formal lint
 	$(VENV)/bin/pytest -q tests --ignore=tests/regress $(PYTEST_ARGS)

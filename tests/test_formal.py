@@ -1,0 +1,47 @@
+"""The formal jobs can fail: each proves its properties on the real block and finds a deliberately broken copy.
+
+The proofs themselves run in `make formal` (several minutes); here each harness
+meets a copy of rtl/ with one block broken, and yosys-smtbmc must report an
+assertion failure.  The UART's breakage needs a whole frame (about 45 cycles)
+to show and takes minutes: it runs with `make formal` (PFHOST_FORMAL_SLOW=1).
+"""
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+import pytest
+
+from pfhost.rtl.formal import JOBS, run_job
+from pfhost.rtl.runner import repo_root
+
+BREAKAGES = {
+    # the read pointer skips a word: a word is lost
+    "pf_fifo": ("pf_fifo", "rp <= rp + 1'b1;", "rp <= rp + 2'd2;", 8),
+    # the CRC is not restarted for the next frame: a good frame after any other is refused
+    "pf_frame_rx": ("pf_frame_rx", "                ovf_q   <= 1'b0;\n                crc_q   <= 16'hFFFF;",
+                    "                ovf_q   <= 1'b0;", 22),
+    # the transmitter sends the bits one place off
+    "uart": ("uart_tx", "txd  <= sh[0];", "txd  <= sh[1];", 50),
+}
+
+
+def broken_copy(tmp: Path, module: str, old: str, new: str) -> Path:
+    rtl = tmp / "rtl"
+    shutil.copytree(repo_root() / "rtl", rtl)
+    f = rtl / f"{module}.v"
+    text = f.read_text()
+    assert old in text, f"the breakage of {module} no longer applies: rtl/{module}.v changed"
+    f.write_text(text.replace(old, new, 1))
+    return rtl
+
+
+@pytest.mark.parametrize("job", [j.name for j in JOBS])
+def test_a_broken_block_fails_its_proof(tmp_path: Path, job: str) -> None:
+    if job == "uart" and not os.environ.get("PFHOST_FORMAL_SLOW"):
+        pytest.skip("minutes long: make formal runs it")
+    module, old, new, depth = BREAKAGES[job]
+    j = next(x for x in JOBS if x.name == job)
+    r = run_job(j, broken_copy(tmp_path, module, old, new), tmp_path / "out", depth=depth)
+    assert not r.passed and "Assert failed" in (tmp_path / "out" / f"{job}.log").read_text(), r

@@ -1,0 +1,35 @@
+"""Each link block in its own cocotb test module (tb/cocotb/test_uart.py, test_link_blocks.py), against the
+codec: the UART at the clocks per bit of make sim's neighbourhood and the board's, with the far end ±3 % off;
+the FIFO at several depths; the CRC; the frame decoder and encoder.  (pf_cmd is checked through pf_link,
+byte for byte against the device model, in tests/test_rtl_link.py.)"""
+from __future__ import annotations
+
+import pytest
+
+from rtl import run_cocotb
+
+
+@pytest.mark.parametrize("cpb", [16, 868])
+@pytest.mark.parametrize("ppm", [-30000, 0, 30000])
+@pytest.mark.parametrize("side", ["rx", "tx"])
+def test_uart_at_a_rate_error(side: str, cpb: int, ppm: int) -> None:
+    case = "uart_rx_receives_bytes_at_the_far_ends_rate" if side == "rx" else "uart_tx_sends_8n1_at_its_rate"
+    run_cocotb(f"uart_{side}", "test_uart", {"CLKS_PER_BIT": cpb}, tag=f"uart_{side}_cpb{cpb}_ppm{ppm}",
+               testcase=case, extra_env={"PF_RATE_PPM": str(ppm)})
+
+
+@pytest.mark.parametrize("depth", [2, 4, 64])
+def test_pf_fifo(depth: int) -> None:
+    run_cocotb("pf_fifo", "test_link_blocks", {"W": 9, "D": depth}, testcase="pf_fifo_keeps_every_word_in_order")
+
+
+def test_pf_crc16() -> None:
+    run_cocotb("pf_crc16", "test_link_blocks", {}, testcase="pf_crc16_is_the_codecs_crc")
+
+
+def test_pf_frame_rx() -> None:
+    run_cocotb("pf_frame_rx", "test_link_blocks", {"MAXP": 16}, testcase="pf_frame_rx_decodes_as_the_codec_does")
+
+
+def test_pf_frame_tx() -> None:
+    run_cocotb("pf_frame_tx", "test_link_blocks", {}, testcase="pf_frame_tx_encodes_as_the_codec_does")
