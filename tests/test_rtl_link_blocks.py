@@ -1,7 +1,7 @@
 """Each link block in its own cocotb test module (tb/cocotb/test_uart.py, test_link_blocks.py), against the
 codec: the UART at the clocks per bit of make sim's neighbourhood and the board's, with the far end ±3 % off;
-the FIFO at several depths; the CRC; the frame decoder and encoder.  (pf_cmd is checked through pf_link,
-byte for byte against the device model, in tests/test_rtl_link.py.)"""
+the FIFO at several depths; the CRC; the frame decoder and encoder; the command handler (tb/cocotb/test_pf_cmd.py)
+with the bank replaced by the golden model's behind random-latency handshakes, at W = 4, 8 and 16."""
 from __future__ import annotations
 
 import pytest
@@ -33,3 +33,9 @@ def test_pf_frame_rx() -> None:
 
 def test_pf_frame_tx() -> None:
     run_cocotb("pf_frame_tx", "test_link_blocks", {}, testcase="pf_frame_tx_encodes_as_the_codec_does")
+
+
+@pytest.mark.parametrize("window", [4, 8, 16])
+def test_pf_cmd(window: int) -> None:
+    run_cocotb("pf_cmd", "test_pf_cmd", {"N": 64, "K": 2, "WINDOW": window, "CLKS_PER_BIT": 868},
+               testcase="pf_cmd_answers_as_the_device_model")

@@ -1,0 +1,215 @@
+"""pf_cmd on its own: decoded frames in (as pf_frame_rx hands them over), response bodies out, and the bank
+replaced by a stub that runs the golden model's bank (pfhost.model.bank.FilterBank) behind the same
+valid/ready handshakes with a random latency.  Every response body must be the device model's
+(pfhost.link.device_model), byte for byte: every request type and error code, the step window of the build's
+W at its edge, the same step number with a new request, a wrap of the step number, a RESET that aborts a
+step the stub holds busy, and the overrun and CRC paths."""
+from __future__ import annotations
+
+import os
+import struct
+
+import cocotb
+import numpy as np
+from cocotb.triggers import ReadOnly, RisingEdge
+
+from pfhost.link import protocol as pr
+from pfhost.link.device_model import DeviceModel, DeviceParams
+from pfhost.model.bank import FilterBank, Measurement, Settings
+from pfhost.model.cycles import design_cycles
+from tbutil import param, start_clock_and_reset
+
+K_GOOD, K_CRC, K_FRAMING, K_OVERFLOW = 0, 1, 2, 3
+
+
+class BankStub:
+    """The bank's ports driven from the golden model's bank; `hold` keeps the next result back."""
+
+    def __init__(self, dut, n: int, k: int, rng: np.random.Generator) -> None:
+        self.dut, self.n, self.k, self.rng = dut, n, k, rng
+        self.bank = FilterBank(n, k, Settings(0, 0, 0, 0, 0))
+        self.hold = False
+        self.steps = 0
+
+    async def run(self) -> None:
+        d = self.dut
+        d.b_s_ready.value = 0
+        d.b_m_valid.value = 0
+        while True:
+            await RisingEdge(d.clk)
+            if int(d.bank_rst.value):
+                self.bank = FilterBank(self.n, self.k, Settings(0, 0, 0, 0, 0))
+                d.b_m_valid.value = 0
+                d.b_s_ready.value = 0
+                continue
+            if int(d.b_start.value):
+                s = Settings(int(d.cfg_w0.value), int(d.cfg_w1.value), int(d.cfg_noise.value),
+                             int(d.cfg_init.value), int(d.cfg_seed.value))
+                self.bank.configure(s)
+                self.bank.start(_s16(int(d.b_start_x.value)), _s16(int(d.b_start_y.value)))
+            m = self.bank.m
+            if d.dbg_k.value.is_resolvable and d.dbg_addr.value.is_resolvable and \
+                    int(d.dbg_addr.value) < m and int(d.dbg_k.value) < self.k:
+                dbg_k, dbg_a = int(d.dbg_k.value), int(d.dbg_addr.value)
+                d.dbg_x.value = int(self.bank.mem[dbg_k, dbg_a, 0]) & 0xFFFF
+                d.dbg_y.value = int(self.bank.mem[dbg_k, dbg_a, 1]) & 0xFFFF
+                d.dbg_w.value = int(self.bank.last_weights[dbg_k, dbg_a]) & 0xFFFF
+            if int(d.b_s_valid.value) and not int(d.b_s_ready.value):
+                d.b_s_ready.value = int(self.rng.random() < 0.5)
+                continue
+            if int(d.b_s_valid.value) and int(d.b_s_ready.value):
+                d.b_s_ready.value = 0
+                meas = Measurement(int(d.b_s_z.value), _s16(int(d.b_s_x.value)), _s16(int(d.b_s_y.value)),
+                                   int(d.b_s_heading.value))
+                o = self.bank.step(meas)
+                self.steps += 1
+                for _ in range(int(self.rng.integers(1, 40))):
+                    await RisingEdge(d.clk)
+                    if int(d.bank_rst.value):
+                        break
+                while self.hold and not int(d.bank_rst.value):
+                    await RisingEdge(d.clk)
+                if int(d.bank_rst.value):
+                    continue
+                counts = 0
+                for i, c in enumerate(o.counts):
+                    counts |= int(c) << (16 * i)
+                d.b_m_est_x.value = o.est_x & 0xFFFF
+                d.b_m_est_y.value = o.est_y & 0xFFFF
+                d.b_m_max_sector.value = o.max_sector
+                d.b_m_counts.value = counts
+                d.b_m_cycles.value = design_cycles(m)
+                d.b_m_valid.value = 1
+                while True:
+                    await ReadOnly()
+                    took = int(d.b_m_ready.value)
+                    await RisingEdge(d.clk)
+                    if took or int(d.bank_rst.value):
+                        break
+                d.b_m_valid.value = 0
+
+
+def _s16(v: int) -> int:
+    return v - 0x10000 if v & 0x8000 else v
+
+
+class Cmd:
+    """Frames into pf_cmd's frame port; the response bodies out, compared with the device model's."""
+
+    def __init__(self, dut, model: DeviceModel) -> None:
+        self.dut, self.model = dut, model
+        self.bodies: list[bytes] = []
+        self.cur = bytearray()
+
+    async def monitor(self) -> None:
+        d = self.dut
+        while True:
+            await ReadOnly()
+            if int(d.t_valid.value) and int(d.t_ready.value):
+                self.cur.append(int(d.t_data.value))
+                if int(d.t_last.value):
+                    self.bodies.append(bytes(self.cur))
+                    self.cur = bytearray()
+            await RisingEdge(d.clk)
+
+    async def offer(self, kind: int, body: bytes) -> None:
+        """One decoded frame as pf_frame_rx presents it (fields the frame lacks read 0)."""
+        d = self.dut
+        b = body + bytes(max(0, 19 - len(body)))
+        payload = int.from_bytes(b[3:19][::-1], "big")
+        d.f_kind.value, d.f_type.value, d.f_seq.value, d.f_len.value = kind, b[0], b[1], b[2]
+        d.f_nbytes.value = min(255, len(body))
+        d.f_payload.value = payload
+        d.f_valid.value = 1
+        while True:
+            await ReadOnly()
+            ok = int(d.f_ready.value)
+            await RisingEdge(d.clk)
+            if ok:
+                break
+        d.f_valid.value = 0
+
+    def expect(self, raw: bytes, lose_after: int | None = None) -> list[bytes]:
+        """The model's response bodies (without CRC) to raw bytes (bytes lost after the first lose_after)."""
+        if lose_after is None:
+            out = self.model.feed(raw)
+        else:
+            out = self.model.feed(raw[:lose_after])
+            self.model.lose()
+            out += self.model.feed(raw[lose_after:])
+        return [bytes((f.type, f.seq, len(f.payload))) + f.payload for f in pr.Decoder().feed(out)]
+
+    async def exchange(self, frame: pr.Frame, what: str, kind: int = K_GOOD, raw: bytes | None = None,
+                       lose_after: int | None = None) -> None:
+        n0 = len(self.bodies)
+        exp = self.expect(raw if raw is not None else frame.encode(), lose_after)
+        body = frame.body() if kind != K_FRAMING else (raw or b"")[1:-1]
+        await self.offer(kind, body)
+        for _ in range(5000):
+            if len(self.bodies) >= n0 + len(exp) and not int(self.dut.t_valid.value):
+                break
+            await RisingEdge(self.dut.clk)
+        for _ in range(20):
+            await RisingEdge(self.dut.clk)
+        got = self.bodies[n0:]
+        assert got == exp, f"{what}: expected {[e.hex() for e in exp]}, got {[g.hex() for g in got]}"
+
+
+@cocotb.test()
+async def pf_cmd_answers_as_the_device_model(dut) -> None:
+    n, k, w = param("N"), param("K"), param("WINDOW")
+    rng = np.random.default_rng(int(os.environ.get("PF_SEED", "1")))
+    await start_clock_and_reset(dut, {"f_valid": 0, "f_kind": 0, "f_type": 0, "f_seq": 0, "f_len": 0, "f_nbytes": 0,
+                                      "f_payload": 0, "overrun": 0, "t_ready": 1, "b_s_ready": 0, "b_m_valid": 0,
+                                      "b_m_est_x": 0, "b_m_est_y": 0, "b_m_max_sector": 0, "b_m_counts": 0,
+                                      "b_m_cycles": 0, "dbg_x": 0, "dbg_y": 0, "dbg_w": 0})
+    model = DeviceModel(DeviceParams(n=n, k=k, window=w, clks_per_bit=param("CLKS_PER_BIT")))
+    stub = BankStub(dut, n, k, rng)
+    cmd = Cmd(dut, model)
+    cocotb.start_soon(stub.run())
+    cocotb.start_soon(cmd.monitor())
+    await cmd.exchange(pr.identify(1), "IDENTIFY")
+    await cmd.exchange(pr.step(2, 0, 1, 2, 3, 4), "NOT_STARTED")
+    await cmd.exchange(pr.configure(3, 0, 100, 1, 1, 1), "BAD_ARGUMENT: W0 0")
+    await cmd.exchange(pr.configure(3, 200, 100, 1, 1, 1), "BAD_ARGUMENT: W0 > W1")
+    await cmd.exchange(pr.configure(4, 15123, 65535, 128, 12288, 7), "CONFIGURE")
+    first = pr.STEP_NUMBER_MOD - w - 2
+    await cmd.exchange(pr.start(5, 100, -200, first), "START near the wrap")
+    reqs = []
+    for t in range(3 * w + 4):
+        meas = (int(rng.integers(0, 256)), int(rng.integers(-3000, 3000)), int(rng.integers(-3000, 3000)),
+                int(rng.integers(0, 4096)))
+        reqs.append(meas)
+        num = (first + t) % pr.STEP_NUMBER_MOD
+        await cmd.exchange(pr.step(t & 0xFF, num, *meas), f"step {t}")
+        if t >= w:
+            await cmd.exchange(pr.step(9, (num - w + 1) % pr.STEP_NUMBER_MOD, *reqs[t - w + 1]), "replay at the edge")
+            await cmd.exchange(pr.step(9, (num - w) % pr.STEP_NUMBER_MOD, *reqs[t - w]), "STALE_STEP past the edge")
+            z, x, y, hd = reqs[t]
+            await cmd.exchange(pr.step(9, num, z ^ 0x80, x, y, hd), "STEP_MISMATCH")
+            await cmd.exchange(pr.step(9, (num + 2) % pr.STEP_NUMBER_MOD, *reqs[t]), "OUT_OF_ORDER")
+    await cmd.exchange(pr.read(10, k - 1, 0, 8), "READ")
+    await cmd.exchange(pr.read(11, k, 0, 8), "BAD_ARGUMENT: READ k")
+    await cmd.exchange(pr.Frame(0x42, 12), "UNKNOWN_TYPE")
+    await cmd.exchange(pr.Frame(pr.T.STEP, 13, b"\x01"), "BAD_LENGTH")
+    bad = pr.identify(14)
+    raw = bytearray(bad.encode())
+    raw[-2] ^= 1                                              # a CRC byte damaged
+    await cmd.exchange(bad, "BAD_CRC", kind=K_CRC, raw=bytes(raw))
+    dut.overrun.value = 1                                     # pf_link's pulse for the byte lost
+    await RisingEdge(dut.clk)
+    dut.overrun.value = 0
+    await cmd.exchange(pr.stats(15), "RX_OVERFLOW", kind=K_OVERFLOW, lose_after=3)
+    await cmd.exchange(pr.stats(16), "STATS")
+    # RESET while the stub holds the bank busy: the step is aborted, only the RESET is answered
+    stub.hold = True
+    n0 = len(cmd.bodies)
+    number = (first + 3 * w + 4) % pr.STEP_NUMBER_MOD
+    model.feed(pr.step(17, number, 1, 2, 3, 4).encode())       # the model runs it; the device must not answer
+    await cmd.offer(K_GOOD, pr.step(17, number, 1, 2, 3, 4).body())
+    for _ in range(60):
+        await RisingEdge(dut.clk)
+    assert len(cmd.bodies) == n0, "the held step was answered"
+    await cmd.exchange(pr.reset(18), "RESET aborts the held step")
+    stub.hold = False
+    await cmd.exchange(pr.stats(19), "STATS after the abort")
