@@ -12,7 +12,7 @@ import socket
 import sys
 import threading
 import time
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from typing import Any, Callable, TextIO
 
 import numpy as np
@@ -38,9 +38,6 @@ class FaultSpec:
                 raise ValueError(f"the {f} probability must lie in [0, 1], got {v}")
         if self.burst_len < 1 or self.delay_ms < 0 or self.jitter_ms < 0:
             raise ValueError("burst length must be at least 1 and delays not negative")
-
-    def active(self) -> bool:
-        return any(getattr(self, f.name) for f in fields(self) if f.name != "burst_len")
 
 
 @dataclass
