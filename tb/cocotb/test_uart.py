@@ -20,8 +20,11 @@ def far_bit_ns() -> float:
 
 
 def test_bytes() -> bytes:
+    """The edge patterns, then random bytes: 64 in all at a fast bit rate, 12 at the board's (a second of
+    simulation per few bytes at 868 clocks per bit)."""
     rng = np.random.default_rng(int(os.environ.get("PF_SEED", "1")))
-    return bytes([0x00, 0xFF, 0x55, 0xAA, 0x7E, 0x7D, 0x01, 0x80]) + bytes(rng.integers(0, 256, 56, dtype=np.uint8))
+    n = 56 if param("CLKS_PER_BIT") <= 64 else 4
+    return bytes([0x00, 0xFF, 0x55, 0xAA, 0x7E, 0x7D, 0x01, 0x80]) + bytes(rng.integers(0, 256, n, dtype=np.uint8))
 
 
 @cocotb.test()
