@@ -15,7 +15,7 @@ FPGA_STAMP  := $(VENV)/.fpga-installed
 PYTEST_ARGS ?=
 
 .PHONY: help venv tools tools-lint tools-yosys test test-verilator regress sim sim-server sim-model lock clean \
-        bench-model figures fpga-tools gatesim
+        bench-model figures fpga-tools gatesim formal fuzz tools-formal
 
 help:
 	@echo "make venv         create .venv/ from pinned versions (done by every target on first use)"
@@ -34,6 +34,8 @@ help:
 	@echo "make bitstream BOARD=ulx3s [N= K= MHZ=]   open flow: yosys, nextpnr-ecp5, ecppack (runs here; 75 MHz by default)"
 	@echo "make program BOARD=...   program the board with openFPGALoader"
 	@echo "make gatesim      the Arty top's netlist (yosys) through its UART pins against the golden model"
+	@echo "make formal       bounded proofs of the link blocks (yosys-smtbmc), and each failing on a broken copy"
+	@echo "make fuzz         100,000 adversarial frames into top beside the golden model (Verilator)"
 	@echo "make fpga-tools   install the open ECP5 flow's tools into .venv/ (make bitstream BOARD=ulx3s does)"
 	@echo "make tools        check (and as root on Debian, install) iverilog"
 	@echo "make clean        remove build outputs (keeps .venv/)"
@@ -103,11 +105,12 @@ tools-formal: tools-yosys
 	$(call need_tool,yosys-smtbmc,yosys)
 	$(call need_tool,z3,z3)
 
-# Bounded proofs of the link blocks (tb/formal/, yosys-smtbmc with z3): FORMAL_JOBS= picks some.
+# Bounded proofs of the link blocks (tb/formal/, yosys-smtbmc with Yices; SOLVER_FORMAL=z3 for Debian's z3): FORMAL_JOBS= picks some.
 FORMAL_JOBS ?=
+SOLVER_FORMAL ?= yices
 formal: $(STAMP) tools-formal
-	$(VENV)/bin/pfhost formal $(FORMAL_JOBS)
-	PFHOST_FORMAL_SLOW=1 $(VENV)/bin/pytest -q tests/test_formal.py $(PYTEST_ARGS)
+	$(VENV)/bin/pfhost formal --solver $(SOLVER_FORMAL) $(FORMAL_JOBS)
+	$(VENV)/bin/pytest -q tests/test_formal.py $(PYTEST_ARGS)
 
 test: $(STAMP) tools tools-formal lint
 	$(VENV)/bin/pytest -q tests --ignore=tests/regress $(PYTEST_ARGS)

@@ -216,12 +216,13 @@ module pf_cmd #(
                          q_len_ok;
     assign b_start_x   = {pbyte(pl, 0), pbyte(pl, 1)};
     assign b_start_y   = {pbyte(pl, 2), pbyte(pl, 3)};
-    assign b_s_valid   = (st == S_STEP_RUN);
+    // Not while a RESET's abort is under way: no handshake with a bank in reset (the formal harness)
+    assign b_s_valid   = (st == S_STEP_RUN) && !soft_rst;
     assign b_s_z       = pbyte(pl, 4);
     assign b_s_x       = {pbyte(pl, 5), pbyte(pl, 6)};
     assign b_s_y       = {pbyte(pl, 7), pbyte(pl, 8)};
     assign b_s_heading = {pl[8*9 +: 4], pl[8*10 +: 8]};      // the low 12 bits of the big-endian u16
-    assign b_m_ready   = (st == S_STEP_WAIT);
+    assign b_m_ready   = (st == S_STEP_WAIT) && !soft_rst;
 
     // The step response payload from the bank's result (24 bytes after the step number).
     wire [RSW-1:0] step_pay = {b_m_est_x, b_m_est_y, 5'd0, b_m_max_sector,
@@ -286,8 +287,9 @@ module pf_cmd #(
             n_steps    <= 32'd0;
             n_replay   <= 32'd0;
             last_max_sector <= 3'd0;
-            if (soft_rst) begin
-                // the RESET acknowledgement, sent after the state is cleared
+            if (soft_rst && !rst) begin
+                // the RESET acknowledgement, sent after the state is cleared (a hard reset answers
+                // nothing, whatever soft_rst powered up as: found by the formal harness)
                 st <= S_SEND;
             end
         end else begin

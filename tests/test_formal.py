@@ -1,13 +1,11 @@
 """The formal jobs can fail: each proves its properties on the real block and finds a deliberately broken copy.
 
-The proofs themselves run in `make formal` (several minutes); here each harness
-meets a copy of rtl/ with one block broken, and yosys-smtbmc must report an
-assertion failure.  The UART's breakage needs a whole frame (about 45 cycles)
-to show and takes minutes: it runs with `make formal` (PFHOST_FORMAL_SLOW=1).
+The proofs themselves run in `make formal` (about 3 minutes, most of it pf_cmd);
+here each harness meets a copy of rtl/ with one block broken, and yosys-smtbmc
+(Yices) must report an assertion failure, in seconds.
 """
 from __future__ import annotations
 
-import os
 import shutil
 from pathlib import Path
 
@@ -24,6 +22,8 @@ BREAKAGES = {
                     "                ovf_q   <= 1'b0;", 22),
     # the transmitter sends the bits one place off
     "uart": ("uart_tx", "txd  <= sh[0];", "txd  <= sh[1];", 50),
+    # a STEP runs whatever its number: a retried one would run twice
+    "pf_cmd": ("pf_cmd", "q_run     <= (ahead == {SNW{1'b0}});", "q_run     <= 1'b1;", 24),
 }
 
 
@@ -39,8 +39,6 @@ def broken_copy(tmp: Path, module: str, old: str, new: str) -> Path:
 
 @pytest.mark.parametrize("job", [j.name for j in JOBS])
 def test_a_broken_block_fails_its_proof(tmp_path: Path, job: str) -> None:
-    if job == "uart" and not os.environ.get("PFHOST_FORMAL_SLOW"):
-        pytest.skip("minutes long: make formal runs it")
     module, old, new, depth = BREAKAGES[job]
     j = next(x for x in JOBS if x.name == job)
     r = run_job(j, broken_copy(tmp_path, module, old, new), tmp_path / "out", depth=depth)

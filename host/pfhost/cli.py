@@ -46,7 +46,7 @@ def _scenario_from_args(a: argparse.Namespace) -> Scenario:
 
 def _open_link(a: argparse.Namespace):  # type: ignore[no-untyped-def]
     from .link.host import Link, LinkError
-    timeout = a.timeout if a.timeout is not None else (20.0 if a.port.startswith("socket://") else 1.0)
+    timeout = a.timeout if a.timeout is not None else (5.0 if a.port.startswith("socket://") else 1.0)
     try:
         link = Link(a.port, baud=a.baud, timeout=timeout, deadline=a.deadline, window=a.window)
     except LinkError as e:
@@ -278,7 +278,7 @@ def cmd_formal(a: argparse.Namespace) -> int:
         print(f"{r.job:<12} {'PROVED' if r.passed else 'FAILED'} to depth {r.depth} in {r.seconds} s: {r.detail}",
               flush=True)
     try:
-        results = run_all(a.jobs or None, Path(a.rtl) if a.rtl else None, show)
+        results = run_all(a.jobs or None, Path(a.rtl) if a.rtl else None, show, a.solver)
     except SimError as e:
         raise UserError(str(e)) from None
     if a.json:

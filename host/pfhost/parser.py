@@ -16,7 +16,7 @@ def add_link_args(p: argparse.ArgumentParser, required: bool) -> None:
                    help="the device: a serial port (/dev/ttyUSB1) or any pyserial URL (socket://127.0.0.1:PORT)")
     p.add_argument("--baud", type=int, default=115200)
     p.add_argument("--timeout", type=float, help="seconds to wait for an answer before sending the request again, "
-                   "until round trips are measured (default 1, 20 for socket://); every silence doubles it")
+                   "until round trips are measured (default 1, 5 for socket://); every silence doubles it")
     p.add_argument("--deadline", type=float, default=60.0,
                    help="seconds a request may take in all, retries included, before the link gives up "
                         "(default %(default)s)")
@@ -172,7 +172,8 @@ def build_parser() -> argparse.ArgumentParser:
     ss.set_defaults(command="sim-server")
 
     fm = sub.add_parser("formal", help="bounded proofs of the link blocks (yosys-smtbmc, z3)")
-    fm.add_argument("jobs", nargs="*", help="which (default: all): pf_fifo, uart, pf_frame_rx")
+    fm.add_argument("jobs", nargs="*", help="which (default: all): pf_fifo, uart, pf_frame_rx, pf_cmd")
+    fm.add_argument("--solver", choices=("yices", "z3"), default="yices")
     fm.add_argument("--rtl", metavar="DIR", help="prove this copy of rtl/ instead")
     fm.add_argument("--json", action="store_true")
     fm.set_defaults(command="formal")
