@@ -24,7 +24,9 @@ module pf_fifo #(
         end
     endgenerate
 
-    reg [W-1:0] mem [0:D-1];
+    // Read without a clock (first word falls through): distributed RAM on every vendor, the block RAMs
+    // stay the bank's (a 256-deep receive FIFO would otherwise take one on the ECP5).
+    (* ram_style = "distributed" *) reg [W-1:0] mem [0:D-1];
     reg [AW:0]  wp, rp;
 
     wire empty = (wp == rp);

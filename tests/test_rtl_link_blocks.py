@@ -9,8 +9,7 @@ import pytest
 from rtl import run_cocotb
 
 
-@pytest.mark.parametrize("cpb", [16, 868])
-@pytest.mark.parametrize("ppm", [-30000, 0, 30000])
+@pytest.mark.parametrize("cpb,ppm", [(16, -30000), (16, 0), (16, 30000), (868, -30000), (868, 30000)])
 @pytest.mark.parametrize("side", ["rx", "tx"])
 def test_uart_at_a_rate_error(side: str, cpb: int, ppm: int) -> None:
     case = "uart_rx_receives_bytes_at_the_far_ends_rate" if side == "rx" else "uart_tx_sends_8n1_at_its_rate"

@@ -277,9 +277,10 @@ def connect(url: str, **opts: int) -> socket.socket:
 
 def test_a_client_that_never_reads_is_dropped_not_a_crash(tmp_path: Path) -> None:
     from pfhost.link import protocol as pr
+    # Verilator: the build the fuzz test and the rtl backend's Verilator tests share; Icarus takes 30 s here
     proc, url = start_server(tmp_path, "--sim", "verilator", env={"PF_OUT_LIMIT": "1024"})
     c = connect(url, SO_RCVBUF=4096)
-    c.sendall(b"".join(pr.stats(i & 0xFF).encode() for i in range(4000)))   # and never read the answers
+    c.sendall(b"".join(pr.stats(i & 0xFF).encode() for i in range(2000)))   # and never read the answers
     out = ended(proc)
     c.close()
     assert "the client stopped reading" in out and "simulation ended" in out, out

@@ -180,7 +180,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     fz = sub.add_parser("fuzz", help="the link's fuzz campaign: adversarial frames into top, every answer "
                         "compared with the golden model, no hang allowed")
-    fz.add_argument("--frames", type=int, help="frames to send (default 100000; --quick: 4000)")
+    fz.add_argument("--frames", type=int, help="frames to send (default 100000; --quick: 2500)")
     fz.add_argument("--quick", action="store_true", help="the size make test runs")
     fz.add_argument("--seed", type=int, default=1)
     fz.add_argument("--n", type=int, default=64)

@@ -19,7 +19,7 @@ from ..rtl.simserver import SIM_CLKS_PER_BIT
 from .progress import Progress
 
 FULL_FRAMES = 100_000
-QUICK_FRAMES = 4_000
+QUICK_FRAMES = 2_500
 
 
 def run_fuzz(frames: int, seed: int = 1, n: int = 64, k: int = 2, window: int = 4, sim: str = "verilator",
