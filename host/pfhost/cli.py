@@ -251,7 +251,8 @@ def _check_loopback(host: str, allow_remote: bool) -> None:
 
 
 def cmd_bench_soak(a: argparse.Namespace) -> int:
-    from .experiments.soak import LinkError, SoakMismatch, bench_soak
+    from .experiments.soak import SoakMismatch, bench_soak
+    from .link.host import LinkError
     from .rtl.runner import SimError
     _shape(a.n, a.k)
     try:

@@ -8,7 +8,7 @@ from cocotb.triggers import Event, First, ReadOnly, RisingEdge, Timer
 from pfhost.link import protocol as pr
 from pfhost.link.device_model import DeviceModel
 from pfhost.loop.closed_loop import Report
-from tbutil import CLOCK_NS, start_clock_and_reset
+from tbutil import CLOCK_NS, start_clock_and_reset, until_taken
 
 
 def step_report(f: pr.Frame) -> Report:
@@ -77,12 +77,7 @@ class ByteStream:
             d.s_rx_valid.value = 1
             d.s_rx_data.value = b
             if honour_ready:
-                while True:
-                    await ReadOnly()
-                    ok = int(d.s_rx_ready.value)
-                    await RisingEdge(d.clk)
-                    if ok:
-                        break
+                await until_taken(d.clk, d.s_rx_ready)
                 d.s_rx_valid.value = 0
             else:
                 await RisingEdge(d.clk)
@@ -145,12 +140,7 @@ class UartPins:
         for b in data:
             d.h_tx_data.value = b
             d.h_tx_valid.value = 1
-            while True:                        # held until the FIFO takes it
-                await ReadOnly()
-                ok = int(d.h_tx_ready.value)
-                await RisingEdge(d.clk)
-                if ok:
-                    break
+            await until_taken(d.clk, d.h_tx_ready)
         d.h_tx_valid.value = 0
 
     async def send(self, data: bytes, honour_ready: bool = True) -> None:

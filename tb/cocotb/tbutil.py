@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import cocotb
 from cocotb.clock import Clock
-from cocotb.triggers import RisingEdge
+from cocotb.triggers import ReadOnly, RisingEdge
 
 from pfhost.rtl.runner import CLOCK_NS
 
@@ -19,6 +19,17 @@ async def start_clock_and_reset(dut, inputs: dict[str, int] | None = None, rst_c
         await RisingEdge(dut.clk)
     dut.rst.value = 0
     await RisingEdge(dut.clk)
+
+
+async def until_taken(clk, ready) -> None:
+    """With valid (and data) driven, wait through clock edges until one at which `ready` was high: the
+    valid/ready handshake of every testbench driver.  Returns just after that edge."""
+    while True:
+        await ReadOnly()
+        ok = int(ready.value)
+        await RisingEdge(clk)
+        if ok:
+            return
 
 
 def to_signed(v: int, width: int) -> int:

@@ -11,7 +11,7 @@ import numpy as np
 from cocotb.triggers import ReadOnly, RisingEdge, Timer
 
 from pfhost.link import protocol as pr
-from tbutil import param, start_clock_and_reset
+from tbutil import param, start_clock_and_reset, until_taken
 
 
 def rng() -> np.random.Generator:
@@ -114,12 +114,7 @@ async def pf_frame_rx_decodes_as_the_codec_does(dut) -> None:
     cocotb.start_soon(handler())
     for b in stream:
         dut.s_valid.value, dut.s_data.value = 1, b
-        while True:
-            await ReadOnly()
-            ok = int(dut.s_ready.value)
-            await RisingEdge(dut.clk)
-            if ok:
-                break
+        await until_taken(dut.clk, dut.s_ready)
     dut.s_valid.value = 0
     for _ in range(50):
         await RisingEdge(dut.clk)
@@ -152,12 +147,7 @@ async def pf_frame_tx_encodes_as_the_codec_does(dut) -> None:
         head = bytes((f.type, f.seq, len(f.payload))) + f.payload     # the body without its CRC: tx adds it
         for i, b in enumerate(head):
             dut.s_valid.value, dut.s_data.value, dut.s_last.value = 1, b, int(i == len(head) - 1)
-            while True:
-                await ReadOnly()
-                ok = int(dut.s_ready.value)
-                await RisingEdge(dut.clk)
-                if ok:
-                    break
+            await until_taken(dut.clk, dut.s_ready)
         dut.s_valid.value = 0
     want = b"".join(f.encode() for f in frames)
     for _ in range(20000):

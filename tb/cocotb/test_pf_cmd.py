@@ -7,7 +7,6 @@ step the stub holds busy, and the overrun and CRC paths."""
 from __future__ import annotations
 
 import os
-import struct
 
 import cocotb
 import numpy as np
@@ -17,7 +16,7 @@ from pfhost.link import protocol as pr
 from pfhost.link.device_model import DeviceModel, DeviceParams
 from pfhost.model.bank import FilterBank, Measurement, Settings
 from pfhost.model.cycles import design_cycles
-from tbutil import param, start_clock_and_reset
+from tbutil import param, start_clock_and_reset, until_taken
 
 K_GOOD, K_CRC, K_FRAMING, K_OVERFLOW = 0, 1, 2, 3
 
@@ -121,12 +120,7 @@ class Cmd:
         d.f_nbytes.value = min(255, len(body))
         d.f_payload.value = payload
         d.f_valid.value = 1
-        while True:
-            await ReadOnly()
-            ok = int(d.f_ready.value)
-            await RisingEdge(d.clk)
-            if ok:
-                break
+        await until_taken(d.clk, d.f_ready)
         d.f_valid.value = 0
 
     def expect(self, raw: bytes, lose_after: int | None = None) -> list[bytes]:

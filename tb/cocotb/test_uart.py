@@ -10,7 +10,7 @@ import numpy as np
 from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge, Timer
 from cocotb.utils import get_sim_time
 
-from tbutil import CLOCK_NS, param, start_clock_and_reset
+from tbutil import CLOCK_NS, param, start_clock_and_reset, until_taken
 
 
 def far_bit_ns() -> float:
@@ -78,12 +78,7 @@ async def uart_tx_sends_8n1_at_its_rate(dut) -> None:
     for b in data:
         dut.s_data.value = b
         dut.s_valid.value = 1
-        while True:
-            await ReadOnly()
-            ok = int(dut.s_ready.value)
-            await RisingEdge(dut.clk)
-            if ok:
-                break
+        await until_taken(dut.clk, dut.s_ready)
         dut.s_valid.value = 0
     await Timer(12 * cpb * CLOCK_NS, "ns")
     assert bytes(got) == data, f"sent {data.hex()} got {bytes(got).hex()}"

@@ -11,12 +11,13 @@ from __future__ import annotations
 import io
 import threading
 import time
+from dataclasses import asdict
 from typing import Any
 
 from ..link import protocol as pr
-from ..link.chaos import ChaosProxy, FaultSpec, counts_dict
+from ..link.chaos import ChaosProxy, FaultSpec
 from ..link.device_model import DeviceModel, DeviceParams
-from ..link.host import Link, LinkError
+from ..link.host import Link
 from ..loop.backends import ModelBackend
 from ..loop.closed_loop import run_closed_loop
 from ..rtl.simserver import SIM_CLKS_PER_BIT, SimServer
@@ -84,8 +85,6 @@ def bench_soak(steps: int, n: int = 256, k: int = 8, window: int = 4, loss: floa
             "simulator": sim, "wall_s": round(wall, 1), "steps_per_s": round(steps / wall, 1),
             "checked_responses": checked, "device_steps_run": dev.steps_run,
             "device_steps_replayed": dev.steps_replayed, "exactly_once": dev.steps_run == steps,
-            "host": c, "channel": {d: counts_dict(v) for d, v in px.totals.items()},
+            "host": c, "channel": {d: asdict(v) for d, v in px.totals.items()},
             "device_stats": dev.__dict__}
 
-
-__all__ = ["bench_soak", "SoakMismatch", "LinkError"]

@@ -13,7 +13,7 @@ import sys
 import threading
 import time
 from dataclasses import dataclass, field
-from typing import Any, Callable, TextIO
+from typing import Callable, TextIO
 
 import numpy as np
 
@@ -264,7 +264,3 @@ class ChaosProxy:
 
     def close(self) -> None:
         self.srv.close()
-
-
-def counts_dict(c: FaultCounts) -> dict[str, Any]:
-    return dict(c.__dict__)

@@ -70,9 +70,6 @@ class FuzzGenerator:
     def _any_valid(self) -> bytes:
         return pr.step(self._seq(), self.model.next_number, *self._meas()).encode()
 
-    def _stuffless(self, f: pr.Frame) -> bytes:
-        return f.body()
-
     # ----------------------------------------------------------------- frames
     def valid_step(self) -> tuple[str, bytes]:
         return "step", self._step_frame(self.model.next_number, self._meas())
@@ -138,8 +135,7 @@ class FuzzGenerator:
         return "start near the wrap", pr.start(self._seq(), 0, 0, first).encode()
 
     def flipped(self) -> tuple[str, bytes]:
-        body = bytearray(self._stuffless(pr.Frame(pr.T.STEP, self._seq(), pr.step(0, self.model.next_number,
-                                                                                    *self._meas()).payload)))
+        body = bytearray(pr.step(self._seq(), self.model.next_number, *self._meas()).body())
         body[int(self.rng.integers(0, len(body)))] ^= 1 << int(self.rng.integers(0, 8))
         return "bit flip", bytes((pr.FLAG,)) + pr.stuff(bytes(body)) + bytes((pr.FLAG,))
 

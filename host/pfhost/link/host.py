@@ -143,10 +143,6 @@ class Link:
         # Called with (request, response) for every answered request, in request order: the lockstep check's tap.
         self.tap: Callable[[pr.Frame, pr.Frame], None] | None = None
 
-    @property
-    def timeout(self) -> float:
-        return self.policy.timeout
-
     # ---------------------------------------------------------------- bytes
     def close(self) -> None:
         try:

@@ -8,8 +8,9 @@ pf_cmd harness in minutes).
 Each job reads one harness of tb/formal/ (assumptions and assertions around
 the unchanged RTL) with the RTL it needs, flattens memories to flip-flops,
 and asks yosys-smtbmc whether any assertion can fail within `depth` cycles
-from reset (bounded model check), and, where it holds, whether the
-assertions are inductive.  `rtl` can point at another copy of rtl/ (the
+from reset (bounded model check).  k-induction (yosys-smtbmc -i) closes for
+none of them from the harness alone (it would need invariants on the blocks'
+inner state), so there is no induction step.  `rtl` can point at another copy of rtl/ (the
 tests give it deliberately broken blocks and expect a failure).
 """
 from __future__ import annotations
@@ -33,7 +34,6 @@ class FormalJob:
     rtl: tuple[str, ...]           # modules of rtl/ it instantiates
     depth: int                     # cycles of the bounded proof
     what: str
-    induction: bool = False        # also try k-induction at `depth`
 
 
 JOBS = (
@@ -57,7 +57,6 @@ class FormalResult:
     depth: int
     seconds: float
     detail: str
-    induction: bool | None = None
 
 
 def _path() -> str:
@@ -94,22 +93,15 @@ def run_job(job: FormalJob, rtl: Path | None = None, out: Path | None = None,
         return FormalResult(job.name, False, depth, 0.0, "yosys: " + (y.stderr or y.stdout).strip()[-400:])
     log = out / f"{job.name}.log"
 
-    def smtbmc(*extra: str) -> tuple[bool, str]:
-        p = subprocess.run(["yosys-smtbmc", "-s", solver, *extra, "-t", str(depth), str(smt2)],
-                           capture_output=True, text=True, env={**os.environ, "PATH": _path()})
-        text = p.stdout.replace("\r", "\n")
-        with open(log, "a") as f:
-            f.write(text)
-        lines = [ln.strip() for ln in text.splitlines() if ln.strip().startswith("##")]
-        fail = next((ln for ln in lines if "Assert failed" in ln), "")
-        return p.returncode == 0 and any("PASSED" in ln for ln in lines), fail
-    log.write_text("")
-    ok, fail = smtbmc()
-    ind = None
-    if ok and job.induction:
-        ind, _ = smtbmc("-i")
+    p = subprocess.run(["yosys-smtbmc", "-s", solver, "-t", str(depth), str(smt2)],
+                       capture_output=True, text=True, env={**os.environ, "PATH": _path()})
+    text = p.stdout.replace("\r", "\n")
+    log.write_text(text)
+    lines = [ln.strip() for ln in text.splitlines() if ln.strip().startswith("##")]
+    fail = next((ln for ln in lines if "Assert failed" in ln), "")
+    ok = p.returncode == 0 and any("PASSED" in ln for ln in lines)
     detail = job.what if ok else (fail.split("##", 1)[-1].strip() or f"see {log}")
-    return FormalResult(job.name, ok, depth, round(time.perf_counter() - t0, 1), detail, ind)
+    return FormalResult(job.name, ok, depth, round(time.perf_counter() - t0, 1), detail)
 
 
 def run_all(names: list[str] | None = None, rtl: Path | None = None,
