@@ -147,7 +147,9 @@ module pf_cmd #(
     wire busy     = (st == S_STEP_RUN) || (st == S_STEP_WAIT);
     wire f_reset  = f_valid && (f_kind == K_GOOD) && (f_type == T_RESET) && (f_len == 8'd0) && (f_nbytes == 8'd5);
     assign bank_rst = rst | soft_rst;
-    assign f_ready  = (st == S_IDLE) || (busy && f_reset);
+    // Nothing is taken in the cycle a RESET's abort clears the state: a second RESET arriving then
+    // waits for the first one's answer and gets its own (found by the formal harness's induction).
+    assign f_ready  = !soft_rst && ((st == S_IDLE) || (busy && f_reset));
 
     // The STEP being decided: its number and its request.
     wire [SNW-1:0] s_num = {pbyte(pl, 0), pbyte(pl, 1), pbyte(pl, 2), pbyte(pl, 3)};
@@ -454,6 +456,105 @@ module pf_cmd #(
             endcase
         end
     end
+
+`ifdef FORMAL
+    // ------------------------------------------------------------------ formal properties
+    // Checked by tb/formal/formal_pf_cmd.v (make formal), which drives the ports with any frames, bank
+    // answers and sink stalls.  A shadow of the protocol kept from this block's ports alone says what must
+    // hold: the bank is only ever started for the run's next step number (so a STEP whose request is cached
+    // or stale, or one ahead, never runs); every frame taken gets exactly one answer, but a framing error
+    // (none), and a STEP aborted by a RESET before its answer began (the RESET's answer only); no answer
+    // nobody asked for.  The invariants after them tie the shadow to the state above, so that the proof
+    // closes by induction for any run length, not only within the bounded depth.
+    wire        fv_take  = f_valid && f_ready;
+    wire        fv_good  = (f_kind == K_GOOD) && (f_nbytes == f_len + 8'd5) && (f_nbytes <= MAXBODY);
+    wire        fv_start = fv_take && fv_good && (f_type == T_START) && (f_len == 8'd8);
+    wire        fv_reset = fv_take && fv_good && (f_type == T_RESET) && (f_len == 8'd0);
+    wire        fv_isstep = fv_good && (f_type == T_STEP) && (f_len == 8'd11);
+    wire [31:0] fv_num   = {f_payload[7:0], f_payload[15:8], f_payload[23:16], f_payload[31:24]};
+    wire [31:0] fv_first = {f_payload[39:32], f_payload[47:40], f_payload[55:48], f_payload[63:56]};
+    wire        fv_done  = t_valid && t_ready && t_last;
+    reg         fv_run;                  // a START was taken since the last RESET
+    reg  [31:0] fv_next;                 // the run's next step number, counted from the bank's answers
+    reg  [31:0] fv_cur;                  // the step number of the frame taken last
+    reg         fv_step;                 // the frame taken last is a STEP
+    reg         fv_began;                // an answer's first byte has gone out, not yet its last
+    reg  [1:0]  fv_owed;                 // answers due for frames taken
+    always @(posedge clk) begin
+        if (rst) begin
+            fv_run   <= 1'b0;
+            fv_owed  <= 2'd0;
+            fv_began <= 1'b0;
+            fv_step  <= 1'b0;
+        end else begin
+            if (fv_take) begin
+                fv_cur  <= fv_num;
+                fv_step <= fv_isstep;
+            end
+            if (fv_start) begin
+                fv_run  <= 1'b1;
+                fv_next <= fv_first;
+            end
+            if (fv_reset) fv_run <= 1'b0;
+            if (b_m_valid && b_m_ready) fv_next <= fv_next + 1'b1;
+            if (t_valid && t_ready) fv_began <= !t_last;
+            fv_owed <= fv_owed + ((fv_take && f_kind != K_FRAMING && !(fv_reset && fv_owed != 2'd0)) ? 2'd1 : 2'd0)
+                               - (fv_done ? 2'd1 : 2'd0);
+        end
+    end
+    wire fv_chk     = (st == S_CHECK) || (st == S_DECIDE);
+    wire fv_p_start = fv_chk && (kind == K_GOOD) && (typ == T_START) && (len == 8'd8) && (nbytes == 8'd13);
+    wire fv_p_reset = fv_chk && (kind == K_GOOD) && (typ == T_RESET) && (len == 8'd0) && (nbytes == 8'd5);
+    wire fv_p_step  = (kind == K_GOOD) && (typ == T_STEP) && (len == 8'd11) && (nbytes == 8'd16);
+    always @* begin
+        if (!rst) begin
+            // the properties
+            if (b_s_valid && b_s_ready) begin
+                assert(fv_run && fv_cur == fv_next);       // the bank runs the run's next step only
+            end
+            assert(fv_owed <= 2'd1);                       // one answer at a time, exactly one per frame
+            if (fv_take && fv_owed != 2'd0) begin
+                assert(fv_reset && fv_step && !fv_began);  // nothing is taken while an answer is due, but a
+            end                                            // RESET aborting a STEP not yet answered
+            if (fv_done) begin
+                assert(fv_owed == 2'd1);                   // no answer that nobody asked for
+            end
+            // the induction invariants
+            assert(st <= S_CHECK);
+            if (st != S_SEND) begin
+                assert(!fv_began);
+            end
+            if (soft_rst) begin
+                assert(fv_owed == 2'd1 && !fv_run);
+            end else begin
+                if (st == S_IDLE) begin
+                    assert(fv_owed == 2'd0);
+                end else if (fv_chk) begin
+                    assert(fv_owed == ((kind != K_FRAMING) ? 2'd1 : 2'd0));
+                end else begin
+                    assert(fv_owed == 2'd1);
+                end
+                if (fv_p_start) begin
+                    assert(fv_run && fv_next == {pbyte(pl, 4), pbyte(pl, 5), pbyte(pl, 6), pbyte(pl, 7)});
+                end else if (fv_p_reset) begin
+                    assert(!fv_run);
+                end else begin
+                    assert(fv_run == started && (!started || fv_next == next_num));
+                end
+                if (fv_chk || busy) begin
+                    assert(fv_cur == s_num && fv_step == fv_p_step);
+                end
+                if (busy) begin
+                    assert(fv_p_step && started && s_num == next_num);
+                end
+                if (st == S_DECIDE) begin
+                    assert(q_len_bad == ((nbytes > MAXBODY) || (len != nbytes - 8'd5)));
+                    assert(q_known == known && q_len_ok == (len == need_len) && q_run == (ahead == {SNW{1'b0}}));
+                end
+            end
+        end
+    end
+`endif
 
 endmodule
 

@@ -56,6 +56,55 @@ module pf_fifo #(
         end
     end
 
+`ifdef FORMAL
+    // ------------------------------------------------------------------ formal properties
+    // Checked by tb/formal/formal_pf_fifo.v (make formal), which drives both sides freely.  The solver
+    // picks any position fv_pick in the stream of accepted writes (counted modulo 2D, as the pointers
+    // are): the word written there is the word read there, so none is lost, duplicated or reordered;
+    // valid/ready say exactly what is held.  The invariants after them make the proof inductive: any
+    // length of traffic, not only the bounded depth.
+    (* anyconst *) reg [AW:0] fv_pick;
+    reg  [AW:0]  fv_nw, fv_nr;               // words accepted and taken
+    reg  [W-1:0] fv_pdata;                   // the word written at fv_pick
+    reg          fv_pwritten;
+    wire [AW:0]  fv_fill = fv_nw - fv_nr;
+    always @(posedge clk) begin
+        if (rst) begin
+            fv_nw       <= {(AW+1){1'b0}};
+            fv_nr       <= {(AW+1){1'b0}};
+            fv_pwritten <= 1'b0;
+        end else begin
+            if (s_valid && s_ready) begin
+                fv_nw <= fv_nw + 1'b1;
+                if (fv_nw == fv_pick) begin
+                    fv_pdata    <= s_data;
+                    fv_pwritten <= 1'b1;
+                end
+            end
+            if (m_valid && m_ready) begin
+                fv_nr <= fv_nr + 1'b1;
+            end
+        end
+    end
+    localparam [AW:0] FV_D = D;
+    always @* begin
+        if (!rst) begin
+            // the properties
+            assert(fv_fill <= FV_D);                          // never more than D held
+            assert(m_valid == (fv_fill != {(AW+1){1'b0}}));   // a word is offered exactly when one is held
+            assert(s_ready == (fv_fill != FV_D));             // and taken exactly when there is room
+            if (m_valid && fv_nr == fv_pick) begin
+                assert(fv_pwritten && m_data == fv_pdata);    // the pick-th word out is the pick-th word in
+            end
+            // the induction invariants
+            assert(wp == fv_nw && rp == fv_nr);
+            if (fv_pick - fv_nr < fv_fill) begin
+                assert(fv_pwritten && mem[fv_pick[AW-1:0]] == fv_pdata);
+            end
+        end
+    end
+`endif
+
 endmodule
 
 `resetall

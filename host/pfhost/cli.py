@@ -272,12 +272,12 @@ def cmd_bench_soak(a: argparse.Namespace) -> int:
 
 
 def cmd_formal(a: argparse.Namespace) -> int:
-    from .rtl.formal import run_all
+    from .rtl.formal import FormalResult, run_all
     from .rtl.runner import SimError
 
-    def show(r) -> None:  # type: ignore[no-untyped-def]
-        print(f"{r.job:<12} {'PROVED' if r.passed else 'FAILED'} to depth {r.depth} in {r.seconds} s: {r.detail}",
-              flush=True)
+    def show(r: FormalResult) -> None:
+        how = f"to depth {r.depth}" + (f" and by induction (k = {r.induction})" if r.induction else "")
+        print(f"{r.job:<12} {'PROVED' if r.passed else 'FAILED'} {how} in {r.seconds} s: {r.detail}", flush=True)
     try:
         results = run_all(a.jobs or None, Path(a.rtl) if a.rtl else None, show, a.solver)
     except SimError as e:

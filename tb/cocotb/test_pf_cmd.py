@@ -207,3 +207,25 @@ async def pf_cmd_answers_as_the_device_model(dut) -> None:
     await cmd.exchange(pr.reset(18), "RESET aborts the held step")
     stub.hold = False
     await cmd.exchange(pr.stats(19), "STATS after the abort")
+    # Two RESETs back to back while the bank is busy: each one is answered, the second after the first's
+    # answer (it used to be taken in the cycle the abort cleared the state, and never answered).
+    await cmd.exchange(pr.configure(20, 15123, 65535, 128, 12288, 7), "CONFIGURE after the abort")
+    await cmd.exchange(pr.start(21, 0, 0, 0), "START after the abort")
+    stub.hold = True
+    n0 = len(cmd.bodies)
+    model.feed(pr.step(22, 0, 1, 2, 3, 4).encode())
+    await cmd.offer(K_GOOD, pr.step(22, 0, 1, 2, 3, 4).body())
+    for _ in range(60):
+        await RisingEdge(dut.clk)
+    exp = cmd.expect(pr.reset(23).encode() + pr.reset(24).encode())
+    await cmd.offer(K_GOOD, pr.reset(23).body())
+    await cmd.offer(K_GOOD, pr.reset(24).body())              # offered in the abort's cycle
+    stub.hold = False
+    for _ in range(5000):
+        if len(cmd.bodies) >= n0 + len(exp):
+            break
+        await RisingEdge(dut.clk)
+    for _ in range(20):
+        await RisingEdge(dut.clk)
+    got = cmd.bodies[n0:]
+    assert got == exp, f"two RESETs while busy: expected {[e.hex() for e in exp]}, got {[g.hex() for g in got]}"

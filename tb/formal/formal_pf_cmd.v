@@ -1,14 +1,16 @@
 // Formal harness: the step-window logic of pf_cmd (N = 16, K = 2, W = 4), with the frames, the bank's
-// answers and the response sink all free for the solver.
+// answers and the response sink all free for the solver.  The properties and the invariants that make
+// them inductive live in rtl/pf_cmd.v (`ifdef FORMAL, from its ports alone); this file is their
+// environment: a reset first, then frames held until taken as pf_frame_rx holds them.
 //  - The bank is only ever started for the run's next step number: a STEP whose number was run before
 //    (cached or stale), or one ahead of the next, never starts it; so no step runs twice or out of order.
 //  - Every frame taken gets exactly one response, but a framing error (none) and a STEP aborted by a
-//    RESET (the RESET's answer only); no frame is taken while an answer is due, but such a RESET.
-// make formal checks it to depth 24 (START, a first STEP, refusals, an abort; 3 min with Yices).  A
-// replayed STEP needs a whole 31-byte answer first, about 50 cycles: at that depth the solver did not
-// finish in half an hour, so the cached path is tested (tb/cocotb/test_pf_cmd.py, pfhost fuzz), not proved.
-// It found two defects: a hard reset could send a RESET answer (soft_rst powered up set), and the bank
-// saw a step handshake in the cycle a RESET's abort reset it.
+//    RESET before its answer began (the RESET's answer only); no frame is taken while an answer is due,
+//    but such a RESET.
+// make formal checks it to depth 24 from reset and by induction (any run length, cached and replayed
+// STEPs included).  It found three defects: a hard reset could send a RESET answer (soft_rst powered up
+// set), the bank saw a step handshake in the cycle a RESET's abort reset it, and a second RESET taken
+// in that cycle was never answered.
 `default_nettype none
 module formal_pf_cmd (
     input wire         clk,
@@ -68,47 +70,4 @@ module formal_pf_cmd (
     end
     always @* if (pv) assume(f_valid && f_kind == pk && f_type == pt && f_len == pl);
 
-    wire take = f_valid && f_ready;
-    wire good = (f_kind == 2'd0) && (f_nbytes == f_len + 8'd5) && (f_nbytes <= 8'd21);
-    wire is_start = take && good && f_type == 8'h03 && f_len == 8'd8;
-    wire is_reset = take && good && f_type == 8'h07 && f_len == 8'd0;
-    wire [31:0] pay_num = {f_payload[7:0], f_payload[15:8], f_payload[23:16], f_payload[31:24]};
-    wire [31:0] start_first = {f_payload[39:32], f_payload[47:40], f_payload[55:48], f_payload[63:56]};
-
-    reg        run;                        // a START was taken since the last RESET
-    reg [31:0] hnext;                      // the run's next step number, from the harness's own count
-    reg [31:0] cur_num;                    // the step number of the frame being handled
-    reg [7:0]  owed;                       // answers due for frames taken
-    wire       done = t_valid && t_ready && t_last;
-    always @(posedge clk) begin
-        if (rst) begin
-            run   <= 1'b0;
-            owed  <= 8'd0;
-        end else begin
-            if (take) cur_num <= pay_num;
-            if (is_start) begin
-                run   <= 1'b1;
-                hnext <= start_first;
-            end
-            if (is_reset) run <= 1'b0;
-            if (b_m_valid && b_m_ready) hnext <= hnext + 1'b1;
-            // a framing error is owed nothing; a RESET taken while an answer is due aborts that one
-            owed <= owed + ((take && f_kind != 2'd2 && !(is_reset && owed != 8'd0)) ? 8'd1 : 8'd0)
-                         - (done ? 8'd1 : 8'd0);
-        end
-    end
-    always @* begin
-        if (!init && !rst) begin
-            if (b_s_valid && b_s_ready) begin
-                assert(run && cur_num == hnext);      // the bank runs the next step only
-            end
-            assert(owed <= 8'd1);                      // one answer at a time, exactly one per frame
-            if (take && owed != 8'd0) begin
-                assert(is_reset);                      // nothing is taken while an answer is due, but RESET
-            end
-            if (done) begin
-                assert(owed == 8'd1);                  // no answer that nobody asked for
-            end
-        end
-    end
 endmodule

@@ -8,10 +8,14 @@ pf_cmd harness in minutes).
 Each job reads one harness of tb/formal/ (assumptions and assertions around
 the unchanged RTL) with the RTL it needs, flattens memories to flip-flops,
 and asks yosys-smtbmc whether any assertion can fail within `depth` cycles
-from reset (bounded model check).  k-induction (yosys-smtbmc -i) closes for
-none of them from the harness alone (it would need invariants on the blocks'
-inner state), so there is no induction step.  `rtl` can point at another copy of rtl/ (the
-tests give it deliberately broken blocks and expect a failure).
+from reset (bounded model check).  Where a job has `induction` > 0, a k-induction
+step follows (yosys-smtbmc -i, k = induction): every run of k + 1 cycles whose
+first k satisfy the assertions satisfies them in the last, so with the bounded
+check as its base the properties hold however long the run.  That needs
+invariants on the block's inner state beside the properties; pf_fifo and
+pf_cmd keep both in an `ifdef FORMAL section of their own (uart and
+pf_frame_rx are bounded only).  `rtl` can point at another copy
+of rtl/ (the tests give it deliberately broken blocks and expect a failure).
 """
 from __future__ import annotations
 
@@ -34,18 +38,20 @@ class FormalJob:
     rtl: tuple[str, ...]           # modules of rtl/ it instantiates
     depth: int                     # cycles of the bounded proof
     what: str
+    induction: int = 0             # k of the induction step after it (0: bounded only)
 
 
 JOBS = (
     FormalJob("pf_fifo", "formal_pf_fifo", ("pf_fifo",), 24,
-              "no word lost or duplicated, order kept; valid/ready exactly as full/empty say (D = 4, 6 times round)"),
+              "no word lost or duplicated, order kept; valid/ready exactly as full/empty say (D = 4); for any "
+              "length of traffic", induction=2),
     FormalJob("uart", "formal_uart", ("uart_tx", "uart_rx"), 50,
               "a byte sent is the byte received at the configured rate, nothing extra, ready again one frame later"),
     FormalJob("pf_frame_rx", "formal_pf_frame_rx", ("pf_frame_rx", "pf_crc16"), 22,
               "after any input the next complete frame is received intact (plain and stuffed)"),
     FormalJob("pf_cmd", "formal_pf_cmd", ("pf_cmd",), 24,
-              "the bank starts only for the run's next step number; one answer per frame taken (but a STEP a "
-              "RESET aborts), none unasked"),
+              "the bank starts only for the run's next step number (a cached or stale STEP never); one answer "
+              "per frame taken (but a STEP a RESET aborts), none unasked; for any run length", induction=4),
 )
 SOLVERS = {"yices": "yices-smt2", "z3": "z3"}
 
@@ -57,6 +63,7 @@ class FormalResult:
     depth: int
     seconds: float
     detail: str
+    induction: int = 0             # k of a passed induction step (0: bounded only)
 
 
 def _path() -> str:
@@ -93,15 +100,24 @@ def run_job(job: FormalJob, rtl: Path | None = None, out: Path | None = None,
         return FormalResult(job.name, False, depth, 0.0, "yosys: " + (y.stderr or y.stdout).strip()[-400:])
     log = out / f"{job.name}.log"
 
-    p = subprocess.run(["yosys-smtbmc", "-s", solver, "-t", str(depth), str(smt2)],
-                       capture_output=True, text=True, env={**os.environ, "PATH": _path()})
-    text = p.stdout.replace("\r", "\n")
+    def smtbmc(*args: str) -> tuple[bool, str, str]:
+        """(passed, the solver's log, its failed assertion or '')"""
+        p = subprocess.run(["yosys-smtbmc", "-s", solver, *args, str(smt2)],
+                           capture_output=True, text=True, env={**os.environ, "PATH": _path()})
+        text = p.stdout.replace("\r", "\n")
+        lines = [ln.strip() for ln in text.splitlines() if ln.strip().startswith("##")]
+        fail = next((ln.split("##", 1)[-1].strip() for ln in lines if "Assert failed" in ln), "")
+        return p.returncode == 0 and any("PASSED" in ln for ln in lines), text, fail
+
+    ok, text, fail = smtbmc("-t", str(depth))
+    if ok and job.induction:
+        ok, itext, fail = smtbmc("-i", "-t", str(job.induction))
+        text += "\n## induction, k = %d\n" % job.induction + itext
+        fail = fail and "induction: " + fail
     log.write_text(text)
-    lines = [ln.strip() for ln in text.splitlines() if ln.strip().startswith("##")]
-    fail = next((ln for ln in lines if "Assert failed" in ln), "")
-    ok = p.returncode == 0 and any("PASSED" in ln for ln in lines)
-    detail = job.what if ok else (fail.split("##", 1)[-1].strip() or f"see {log}")
-    return FormalResult(job.name, ok, depth, round(time.perf_counter() - t0, 1), detail)
+    detail = job.what if ok else (fail or f"see {log}")
+    return FormalResult(job.name, ok, depth, round(time.perf_counter() - t0, 1), detail,
+                        job.induction if ok else 0)
 
 
 def run_all(names: list[str] | None = None, rtl: Path | None = None,
