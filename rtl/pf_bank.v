@@ -13,8 +13,9 @@
 `default_nettype none
 
 module pf_bank #(
-    parameter N  = 256,
-    parameter K  = 8,
+    parameter N     = 256,
+    parameter K     = 8,
+    parameter MERGE = 1,            // the resampler's merge steps a cycle: 1 (fewer LUTs) or 2 (M fewer cycles)
     parameter M  = N / K,
     parameter AW = $clog2(M),
     parameter KW = (K > 1) ? $clog2(K) : 1
@@ -117,7 +118,7 @@ module pf_bank #(
     generate
         for (k = 0; k < K; k = k + 1) begin : g_sf
             localparam PREV = (k + K - 1) % K;
-            subfilter #(.M(M), .AW(AW)) u_sf (
+            subfilter #(.M(M), .AW(AW), .MERGE(MERGE)) u_sf (
                 .clk(clk), .rst(rst),
                 .a_valid(issue), .a_slot(slot[AW-1:0]), .a_last(slot == M_SLOTS - 1'b1),
                 .init(init_flag), .init_x(init_x), .init_y(init_y),

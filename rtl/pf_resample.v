@@ -2,45 +2,63 @@
 // weights (docs/spec.md section 8), with the IndR and IndD memories.
 //
 //   A_w = Sum_w >> log2(M);  U = ((U0 * A_w) >> 16) + 1
-//   merge: each cycle either adds the next weight to the running sum s
+//   merge: each step either adds the next weight to the running sum s
 //   (recording a discard when s stays below U) or emits IndR[i] and raises
 //   U by A_w; then the tail addresses that were never walked past go to IndD.
+//   There are always 2M steps: M entries of IndR and M weights added or left
+//   to the tail.
 //
-// Cycles from start to done: 3 + 2M at most (1 for U, 2 to prime the weight
-// read, one per weight added, one per IndR entry, one per tail discard).
-// The weight memory has a registered read port; the merge keeps w[p+1] in a
-// register and w[p+2] in flight, so a weight can be added every cycle.
+// MERGE = 1 takes one step a cycle, MERGE = 2 two (the second step from the
+// first one's s, U and address), the same IndR and IndD in every case.  The
+// weight memory and IndR/IndD then sit in MERGE banks (entry a in bank a %
+// MERGE), so that two neighbouring weights are read, and two entries written,
+// in a cycle.  Cycles from start to done: 3 + 2M / MERGE (1 for U, 2 to prime
+// the weight reads, then the 2M steps, MERGE a cycle; resample_cycles in
+// host/pfhost/model/cycles.py).  The weight memory has a registered read
+// port; the merge keeps the next MERGE weights w[pc..] in registers and the
+// MERGE after them in flight, so it never waits for a read.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
 
 module pf_resample #(
-    parameter M  = 32,
-    parameter AW = $clog2(M)
+    parameter M     = 32,
+    parameter AW    = $clog2(M),
+    parameter MERGE = 1                  // merge steps a cycle: 1 or 2
 ) (
-    input  wire            clk,
-    input  wire            rst,
-    input  wire            start,        // pulse; sum_w and u0 stable from here to done
-    input  wire [AW+15:0]  sum_w,
-    input  wire [15:0]     u0,
-    // weight memory read port
-    output reg  [AW-1:0]   w_raddr,
-    input  wire [15:0]     w_rdata,
+    input  wire                         clk,
+    input  wire                         rst,
+    input  wire                         start,     // pulse; sum_w and u0 stable from here to done
+    input  wire [AW+15:0]               sum_w,
+    input  wire [15:0]                  u0,
+    // weight memory read ports, one per bank (pf_wram): bank b's address at [BW*b +: BW]
+    output wire [MERGE*(AW-MERGE+1)-1:0] w_raddr,
+    input  wire [MERGE*16-1:0]          w_rdata,
     // IndR / IndD read ports for the sampling unit (registered)
-    input  wire [AW-1:0]   ir_raddr,
-    output wire [AW-1:0]   ir_rdata,
-    input  wire [AW-1:0]   id_raddr,
-    output wire [AW-1:0]   id_rdata,
-    output reg             done          // high from the end of resampling to the next start
+    input  wire [AW-1:0]                ir_raddr,
+    output wire [AW-1:0]                ir_rdata,
+    input  wire [AW-1:0]                id_raddr,
+    output wire [AW-1:0]                id_rdata,
+    output reg                          done       // high from the end of resampling to the next start
 );
 
+    generate
+        if (MERGE != 1 && MERGE != 2) begin : g_bad_merge
+            pf_resample_parameter_error_MERGE_must_be_1_or_2 u_err ();
+        end
+    endgenerate
+
+    localparam NB = MERGE;               // banks
+    localparam LB = NB - 1;              // address bits that pick a bank
+    localparam BW = AW - LB;             // address width inside a bank
     localparam SW = AW + 16;             // Sum_w, A_w, s
     localparam UW = SW + 1;              // U can pass Sum_w by A_w after the last entry
+    localparam TWO = (MERGE == 2);
 
-    localparam [AW-1:0] A_ONE = 1;
-    localparam [AW-1:0] A_TWO = 2;
     localparam [AW:0]   P_M   = M[AW:0];
     localparam [AW:0]   P_MM1 = P_M - 1'b1;
+    localparam [AW:0]   P_NB  = NB[AW:0];
+    localparam [AW:0]   P_TL  = P_M - P_NB;        // the last tail cycle starts here
 
     localparam [2:0] S_IDLE   = 3'd0,
                      S_U      = 3'd1,
@@ -49,14 +67,14 @@ module pf_resample #(
                      S_MERGE  = 3'd4,
                      S_TAIL   = 3'd5;
 
-    reg  [2:0]    state;
-    reg  [SW-1:0] a_w;
-    reg  [UW-1:0] u;
-    reg  [SW-1:0] s;
-    reg  [AW:0]   pc;                    // address of w_next, 0..M
-    reg  [15:0]   w_next;                // w[pc]
-    reg  [AW:0]   i;                     // IndR entries emitted
-    reg  [AW-1:0] m;                     // IndD entries written
+    reg  [2:0]       state;
+    reg  [SW-1:0]    a_w;
+    reg  [UW-1:0]    u;
+    reg  [SW-1:0]    s;
+    reg  [AW:0]      pc;                 // address of the next weight, 0..M
+    reg  [16*NB-1:0] rw;                 // w[pc], w[pc+1] (MERGE = 2)
+    reg  [AW:0]      i;                  // IndR entries emitted
+    reg  [AW-1:0]    m;                  // IndD entries written
 
     wire [SW-1:0] a_w_in  = sum_w >> AW;
     // U = (U0 * A_w >> 16) + 1 over two cycles (timing): S_U registers the two partial products
@@ -69,36 +87,151 @@ module pf_resample #(
     wire [31:0]    p_lo_in = u0 * a_w[15:0];      // the low 16 bits are the fraction U drops
     /* verilator lint_on UNUSEDSIGNAL */
     wire [AW+15:0] p_hi_in = u0 * a_w[SW-1:16];
+
+    // ------------------------------------------------------------ the weights ahead: w[pc] ... w[pc+3]
+    wire [15:0] win0, win1, win2, win3;
+    generate
+        if (NB == 1) begin : g_win1
+            assign win0 = rw;                                   // registered
+            assign win1 = w_rdata;                              // in flight
+            assign win2 = 16'd0;
+            assign win3 = 16'd0;
+        end else begin : g_win2
+            assign win0 = rw[15:0];
+            assign win1 = rw[31:16];
+            assign win2 = pc[0] ? w_rdata[31:16] : w_rdata[15:0];    // w[pc+2] is in bank (pc+2) % 2
+            assign win3 = pc[0] ? w_rdata[15:0] : w_rdata[31:16];
+        end
+    endgenerate
+
+    // ------------------------------------------------------------ the merge's steps in this cycle
     // s + w never passes Sum_w < 2^SW, so SW bits hold it.
-    wire [SW-1:0] s_add   = s + {{(SW-16){1'b0}}, w_next};
-    wire          need    = ({1'b0, s} < u);          // s < U: take the next weight
-    wire          discard = ({1'b0, s_add} < u);
+    // Step 1, from the registers.
+    wire          need1  = ({1'b0, s} < u);             // s < U: take the next weight
+    wire [SW-1:0] s_add1 = s + {{(SW-16){1'b0}}, win0};
+    wire          disc1  = need1 && ({1'b0, s_add1} < u);
+    wire          emit1  = !need1;
+    wire          last1  = emit1 && (i == P_MM1);       // the last IndR entry
+    wire [SW-1:0] s1     = need1 ? s_add1 : s;
+    wire [UW-1:0] u1     = need1 ? u : u + {1'b0, a_w};
+    wire [AW:0]   pc1    = pc + {{AW{1'b0}}, need1};
+    wire [AW:0]   i1     = i + {{AW{1'b0}}, emit1};
+    wire [AW-1:0] m1     = m + {{(AW-1){1'b0}}, disc1};
+    // Step 2 (MERGE = 2), from step 1's results: the next merge step, or, after the last IndR entry, the
+    // first tail discard (there is one: M + pc steps are done after an even number of them).
+    wire [15:0]   wv2    = need1 ? win1 : win0;         // w[pc1]
+    wire          step2  = TWO && !last1;
+    wire          need2  = ({1'b0, s1} < u1);
+    wire [SW-1:0] s_add2 = s1 + {{(SW-16){1'b0}}, wv2};
+    wire          add2   = step2 && need2;
+    wire          disc2  = add2 && ({1'b0, s_add2} < u1);
+    wire          emit2  = step2 && !need2;
+    wire          tail2  = TWO && last1;
+    wire          last2  = emit2 && (i1 == P_MM1);
+    wire [AW:0]   pc_n   = pc1 + {{AW{1'b0}}, add2 || tail2};
+    wire          fin    = last1 || last2;              // the merge is over: the tail, or done
+    wire [1:0]    adv    = {1'b0, need1} + {1'b0, add2 || tail2};   // weights taken: pc_n - pc
 
-    // IndR / IndD memories
-    reg           ir_we, id_we;
-    reg  [AW-1:0] ir_waddr, id_waddr;
-    reg  [AW-1:0] ir_wdata, id_wdata;
-
-    pf_ram_dp #(.W(AW), .D(M), .AW(AW)) u_indr (
-        .clk(clk), .we(ir_we), .waddr(ir_waddr), .wdata(ir_wdata),
-        .re(1'b1), .raddr(ir_raddr), .rdata(ir_rdata));
-    pf_ram_dp #(.W(AW), .D(M), .AW(AW)) u_indd (
-        .clk(clk), .we(id_we), .waddr(id_waddr), .wdata(id_wdata),
-        .re(1'b1), .raddr(id_raddr), .rdata(id_rdata));
-
-    // Weight read address: hold w[pc+1] on the RAM output, or move to w[pc+2].
+    // ------------------------------------------------------------ weight reads
+    // The next MERGE weights past the registers are read for the next cycle: from w[p], p = pc_n + NB.
+    // (Modulo M: an address past the last weight reads one that is never used.)
+    reg  [AW-1:0] p_rd;
     always @* begin
         case (state)
-            S_PRIME0: w_raddr = {AW{1'b0}};
-            S_PRIME1: w_raddr = A_ONE;
-            S_MERGE:  w_raddr = need ? pc[AW-1:0] + A_TWO : pc[AW-1:0] + A_ONE;
-            default:  w_raddr = {AW{1'b0}};
+            S_PRIME1: p_rd = P_NB[AW-1:0];
+            S_MERGE:  p_rd = pc_n[AW-1:0] + P_NB[AW-1:0];
+            default:  p_rd = {AW{1'b0}};
         endcase
     end
+    generate
+        if (NB == 1) begin : g_rd1
+            assign w_raddr = p_rd;
+        end else begin : g_rd2
+            /* verilator lint_off UNUSEDSIGNAL */
+            wire [AW-1:0] p_e = p_rd + 1'b1;            // the even one of w[p], w[p+1] is in bank 0
+            /* verilator lint_on UNUSEDSIGNAL */
+            assign w_raddr = {p_rd[AW-1:1], p_e[AW-1:1]};
+        end
+    endgenerate
 
+    // ------------------------------------------------------------ IndR / IndD in NB banks
+    // Up to NB writes each a cycle, to neighbouring entries, so never two to one bank.
+    reg           ra_v, rb_v, da_v, db_v;
+    reg  [AW-1:0] ra_a, rb_a, da_a, db_a, ra_d, rb_d, da_d, db_d;
+    always @* begin
+        ra_v = 1'b0; ra_a = i[AW-1:0];  ra_d = pc[AW-1:0] - 1'b1;
+        rb_v = 1'b0; rb_a = i1[AW-1:0]; rb_d = pc1[AW-1:0] - 1'b1;
+        da_v = 1'b0; da_a = m;          da_d = pc[AW-1:0];
+        db_v = 1'b0; db_a = m1;         db_d = pc1[AW-1:0];
+        if (state == S_MERGE) begin
+            ra_v = emit1;
+            rb_v = emit2;
+            da_v = disc1;
+            db_v = disc2 || tail2;
+        end else if (state == S_TAIL) begin
+            da_v = 1'b1;
+            db_v = TWO;
+            db_a = m + 1'b1;
+            db_d = pc[AW-1:0] + 1'b1;
+        end
+    end
+
+    reg  [NB-1:0]    ir_we, id_we;
+    reg  [NB*BW-1:0] ir_waddr, id_waddr;
+    reg  [NB*AW-1:0] ir_wdata, id_wdata;
+    wire [NB*AW-1:0] ir_q, id_q;
+    integer          b;
     always @(posedge clk) begin
-        ir_we <= 1'b0;
-        id_we <= 1'b0;
+        for (b = 0; b < NB; b = b + 1) begin
+            ir_we[b] <= 1'b0;
+            id_we[b] <= 1'b0;
+            if (ra_v && (NB == 1 || ra_a[0] == b[0])) begin
+                ir_we[b] <= 1'b1;
+                ir_waddr[BW*b +: BW] <= ra_a[AW-1:LB];
+                ir_wdata[AW*b +: AW] <= ra_d;
+            end else if (rb_v && (NB == 1 || rb_a[0] == b[0])) begin
+                ir_we[b] <= 1'b1;
+                ir_waddr[BW*b +: BW] <= rb_a[AW-1:LB];
+                ir_wdata[AW*b +: AW] <= rb_d;
+            end
+            if (da_v && (NB == 1 || da_a[0] == b[0])) begin
+                id_we[b] <= 1'b1;
+                id_waddr[BW*b +: BW] <= da_a[AW-1:LB];
+                id_wdata[AW*b +: AW] <= da_d;
+            end else if (db_v && (NB == 1 || db_a[0] == b[0])) begin
+                id_we[b] <= 1'b1;
+                id_waddr[BW*b +: BW] <= db_a[AW-1:LB];
+                id_wdata[AW*b +: AW] <= db_d;
+            end
+        end
+    end
+
+    genvar g;
+    generate
+        for (g = 0; g < NB; g = g + 1) begin : g_bank
+            pf_ram_dp #(.W(AW), .D(M / NB), .AW(BW)) u_indr (
+                .clk(clk), .we(ir_we[g]), .waddr(ir_waddr[BW*g +: BW]), .wdata(ir_wdata[AW*g +: AW]),
+                .re(1'b1), .raddr(ir_raddr[AW-1:LB]), .rdata(ir_q[AW*g +: AW]));
+            pf_ram_dp #(.W(AW), .D(M / NB), .AW(BW)) u_indd (
+                .clk(clk), .we(id_we[g]), .waddr(id_waddr[BW*g +: BW]), .wdata(id_wdata[AW*g +: AW]),
+                .re(1'b1), .raddr(id_raddr[AW-1:LB]), .rdata(id_q[AW*g +: AW]));
+        end
+        if (NB == 1) begin : g_q1
+            assign ir_rdata = ir_q;
+            assign id_rdata = id_q;
+        end else begin : g_q2
+            reg ir_sel, id_sel;          // the bank of the entry being read
+            always @(posedge clk) begin
+                ir_sel <= ir_raddr[0];
+                id_sel <= id_raddr[0];
+            end
+            assign ir_rdata = ir_sel ? ir_q[AW +: AW] : ir_q[0 +: AW];
+            assign id_rdata = id_sel ? id_q[AW +: AW] : id_q[0 +: AW];
+        end
+    endgenerate
+
+    // ------------------------------------------------------------ control
+    always @(posedge clk) begin
         if (rst) begin
             state <= S_IDLE;
             done  <= 1'b0;
@@ -124,44 +257,35 @@ module pf_resample #(
                     state <= S_PRIME1;
                 end
                 S_PRIME1: begin
-                    w_next <= w_rdata;           // w[0]
-                    pc     <= {(AW+1){1'b0}};
-                    state  <= S_MERGE;
+                    rw    <= w_rdata;            // w[0] (and w[1], one from each bank)
+                    pc    <= {(AW+1){1'b0}};
+                    state <= S_MERGE;
                 end
                 S_MERGE: begin
-                    if (need) begin
-                        s      <= s_add;
-                        w_next <= w_rdata;       // w[pc+1]
-                        pc     <= pc + 1'b1;
-                        if (discard) begin
-                            id_we    <= 1'b1;
-                            id_waddr <= m;
-                            id_wdata <= pc[AW-1:0];
-                            m        <= m + 1'b1;
-                        end
-                    end else begin
-                        ir_we    <= 1'b1;
-                        ir_waddr <= i[AW-1:0];
-                        ir_wdata <= pc[AW-1:0] - 1'b1;
-                        u        <= u + {1'b0, a_w};
-                        i        <= i + 1'b1;
-                        if (i == P_MM1) begin
-                            if (pc == P_M) begin
-                                done  <= 1'b1;
-                                state <= S_IDLE;
-                            end else begin
-                                state <= S_TAIL;
-                            end
+                    s  <= add2 ? s_add2 : s1;
+                    u  <= emit2 ? u1 + {1'b0, a_w} : u1;
+                    i  <= i1 + {{AW{1'b0}}, emit2};
+                    m  <= m1 + {{(AW-1){1'b0}}, disc2 || tail2};
+                    pc <= pc_n;
+                    if (NB == 1) begin
+                        rw[15:0] <= need1 ? win1 : win0;
+                    end else begin                     // the window moves on by the weights taken
+                        rw[15:0]          <= (adv == 2'd0) ? win0 : (adv == 2'd1) ? win1 : win2;
+                        rw[16*NB-1 -: 16] <= (adv == 2'd0) ? win1 : (adv == 2'd1) ? win2 : win3;
+                    end
+                    if (fin) begin
+                        if (pc_n == P_M) begin
+                            done  <= 1'b1;
+                            state <= S_IDLE;
+                        end else begin
+                            state <= S_TAIL;
                         end
                     end
                 end
                 S_TAIL: begin
-                    id_we    <= 1'b1;
-                    id_waddr <= m;
-                    id_wdata <= pc[AW-1:0];
-                    m        <= m + 1'b1;
-                    pc       <= pc + 1'b1;
-                    if (pc == P_MM1) begin
+                    m  <= m + P_NB[AW-1:0];
+                    pc <= pc + P_NB;
+                    if (pc == P_TL) begin
                         done  <= 1'b1;
                         state <= S_IDLE;
                     end

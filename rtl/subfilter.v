@@ -6,8 +6,9 @@
 `default_nettype none
 
 module subfilter #(
-    parameter M  = 32,
-    parameter AW = $clog2(M)
+    parameter M     = 32,
+    parameter AW    = $clog2(M),
+    parameter MERGE = 1             // the resampler's merge steps a cycle (pf_resample)
 ) (
     input  wire                clk,
     input  wire                rst,
@@ -79,14 +80,26 @@ module subfilter #(
         .sum_w(sum_w), .counts(counts), .done(imp_done)
     );
 
-    // Weight memory: written by the importance unit, read by the resampler.
-    wire [AW-1:0] rs_raddr;
-    wire [15:0]   w_rdata;
-    pf_ram_dp #(.W(16), .D(M), .AW(AW), .BLOCK(1)) u_wram (
+    // Weight memory: written by the importance unit, read by the resampler (MERGE banks), and by the
+    // debug port while idle.
+    localparam BW = AW - MERGE + 1;
+    wire [MERGE*BW-1:0] rs_raddr;
+    wire [MERGE*16-1:0] w_rdata;
+    pf_wram #(.M(M), .NB(MERGE)) u_wram (
         .clk(clk), .we(w_we), .waddr(w_waddr), .wdata(w_wdata),
-        .re(1'b1), .raddr(dbg_sel ? dbg_addr : rs_raddr), .rdata(w_rdata)
+        .raddr(dbg_sel ? {MERGE{dbg_addr[AW-1:MERGE-1]}} : rs_raddr), .rdata(w_rdata)
     );
-    assign dbg_w = w_rdata;
+    generate
+        if (MERGE == 1) begin : g_dbg1
+            assign dbg_w = w_rdata;
+        end else begin : g_dbg2
+            reg dbg_bank;                            // the bank of the weight being read
+            always @(posedge clk) begin
+                dbg_bank <= dbg_addr[0];
+            end
+            assign dbg_w = w_rdata[16*dbg_bank +: 16];
+        end
+    endgenerate
 
     reg [15:0] u0;
     always @(posedge clk) begin
@@ -95,7 +108,7 @@ module subfilter #(
         end
     end
 
-    pf_resample #(.M(M), .AW(AW)) u_resample (
+    pf_resample #(.M(M), .AW(AW), .MERGE(MERGE)) u_resample (
         .clk(clk), .rst(rst),
         .start(rs_start), .sum_w(sum_w), .u0(u0),
         .w_raddr(rs_raddr), .w_rdata(w_rdata),

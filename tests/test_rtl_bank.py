@@ -8,21 +8,25 @@ import pytest
 from rtl import ROOT, run_cocotb
 
 
-@pytest.mark.parametrize("n,k", [(64, 1), (256, 2), (1024, 8)])
-def test_bank_closed_loop_250_iterations(n: int, k: int) -> None:
-    run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k}, extra_env={"PF_STEPS": "250", "PF_SEED": "1"})
+@pytest.mark.parametrize("n,k,merge", [(64, 1, 1), (256, 2, 1), (1024, 8, 1), (64, 1, 2), (1024, 8, 2)])
+def test_bank_closed_loop_250_iterations(n: int, k: int, merge: int) -> None:
+    run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k, "MERGE": merge},
+               extra_env={"PF_STEPS": "250", "PF_SEED": "1"})
 
 
 @pytest.mark.both_simulators
 def test_bank_closed_loop_250_iterations_at_the_papers_shape(sim: str) -> None:
     """N = 256, K = 8 under both simulators (the other shapes under the suite's)."""
-    run_cocotb("pf_bank", "test_pf_bank", {"N": 256, "K": 8}, extra_env={"PF_STEPS": "250", "PF_SEED": "1"}, sim=sim)
+    run_cocotb("pf_bank", "test_pf_bank", {"N": 256, "K": 8, "MERGE": 1}, extra_env={"PF_STEPS": "250", "PF_SEED": "1"},
+               sim=sim)
 
 
 def test_bank_debug_port() -> None:
-    """A few iterations with every particle and weight read through the bank's own debug port."""
-    run_cocotb("pf_bank", "test_pf_bank", {"N": 64, "K": 2}, tag="bank_debug_port",
-               extra_env={"PF_STEPS": "8", "PF_PORT": "1", "PF_SEED": "3"})
+    """A few iterations with every particle and weight read through the bank's own debug port (both merges:
+    the two-step one banks the weights)."""
+    for merge in (1, 2):
+        run_cocotb("pf_bank", "test_pf_bank", {"N": 64, "K": 2, "MERGE": merge}, tag=f"bank_debug_port_m{merge}",
+                   extra_env={"PF_STEPS": "8", "PF_PORT": "1", "PF_SEED": "3"})
 
 
 @pytest.mark.parametrize("n,k,words", [

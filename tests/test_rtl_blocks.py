@@ -16,9 +16,10 @@ def test_pf_lfsr(k: int) -> None:
 
 
 
+@pytest.mark.parametrize("merge", [1, 2])
 @pytest.mark.parametrize("m", [8, 32, 256])
-def test_pf_resample(m: int) -> None:
-    run_cocotb("tb_pf_resample", "test_pf_resample", {"M": m}, wrapper="tb_pf_resample")
+def test_pf_resample(m: int, merge: int) -> None:
+    run_cocotb("tb_pf_resample", "test_pf_resample", {"M": m, "MERGE": merge}, wrapper="tb_pf_resample")
 
 
 @pytest.mark.parametrize("m", [8, 32, 256])

@@ -425,10 +425,11 @@ def cmd_bench_cycles(a: argparse.Namespace) -> int:
     from .rtl.runner import SimError
     _shape(a.n, a.k)
     try:
-        r = bench_cycles(a.n, a.k, a.iterations, a.seed, sim=a.sim)
+        r = bench_cycles(a.n, a.k, a.iterations, a.seed, sim=a.sim, merge=a.merge)
     except SimError as e:
         raise UserError(str(e)) from None
-    print(f"N={r['n']} K={r['k']} M={r['m']}: {r['iterations']} iterations in {a.sim}, bit-exact against the model")
+    print(f"N={r['n']} K={r['k']} M={r['m']} MERGE={r['merge']}: {r['iterations']} iterations in {r['sim']}, "
+          f"bit-exact against the model")
     print(f"  cycles per iteration  {r['cycles_per_iteration']} (largest seen; smallest {r['cycles_min']})")
     print(f"  paper's budget        {r['paper_cycles']} (4M + 50)")
     print(f"  at 100 MHz            {r['us_at_100mhz']} us per iteration")

@@ -118,6 +118,8 @@ def _bench_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     bc.add_argument("--k", type=int, default=8)
     bc.add_argument("--iterations", type=int, default=20)
     bc.add_argument("--seed", type=int, default=1)
+    bc.add_argument("--merge", type=int, choices=(1, 2), default=1,
+                    help="the resampler's merge steps a cycle (the bank's MERGE build parameter; default 1)")
     add_sim_arg(bc)
     bc.add_argument("--json", action="store_true")
     bc.set_defaults(command="bench cycles")

@@ -29,9 +29,23 @@ def pm_reversed(mem) -> bool:  # type: ignore[no-untyped-def]
     return lo > hi
 
 
+def mem_words(mem) -> list[int]:  # type: ignore[no-untyped-def]
+    """A memory array's words from index 0 up, whichever way the simulator lists them."""
+    v = [int(x) for x in mem.value]
+    return v[::-1] if pm_reversed(mem) else v
+
+
+def weight_words(wram, merge: int) -> list[int]:  # type: ignore[no-untyped-def]
+    """A sub-filter's M weights from its pf_wram, whose weight a sits in bank a % merge at a // merge."""
+    if merge == 1:
+        return mem_words(wram.g_one.u_ram.g_block.mem)
+    banks = [mem_words(wram.g_banks.g_bank[b].u_ram.g_block.mem) for b in range(merge)]
+    return [banks[a % merge][a // merge] for a in range(merge * len(banks[0]))]
+
+
 class BankDriver:
-    def __init__(self, dut, n: int, k: int) -> None:
-        self.dut, self.n, self.k, self.m = dut, n, k, n // k
+    def __init__(self, dut, n: int, k: int, merge: int = 1) -> None:
+        self.dut, self.n, self.k, self.m, self.merge = dut, n, k, n // k, merge
         self._mems: list | None = None
 
     async def reset(self) -> None:
@@ -86,12 +100,10 @@ class BankDriver:
         """Particles [K, M, 2] and weights [K, M] read from the RAM arrays through the hierarchy
         (no clock cycles spent; a test-only view, the debug port is what a user has)."""
         if self._mems is None:                     # the handles, found once
-            self._mems = [(self.dut.g_sf[j].u_sf.u_sampling.u_pram.g_block.mem,
-                           self.dut.g_sf[j].u_sf.u_wram.g_block.mem) for j in range(self.k)]
-        pv = np.array([[int(v) for v in pm.value] for pm, _ in self._mems], dtype=np.int64)
-        wv = np.array([[int(v) for v in wm.value] for _, wm in self._mems], dtype=np.int64)
-        if pm_reversed(self._mems[0][0]):
-            pv, wv = pv[:, ::-1], wv[:, ::-1]
+            self._mems = [(self.dut.g_sf[j].u_sf.u_sampling.u_pram.g_block.mem, self.dut.g_sf[j].u_sf.u_wram)
+                          for j in range(self.k)]
+        pv = np.array([mem_words(pm) for pm, _ in self._mems], dtype=np.int64)
+        wv = np.array([weight_words(wm, self.merge) for _, wm in self._mems], dtype=np.int64)
         p = np.stack([pv >> 16, pv & 0xFFFF], axis=-1)
         return np.where(p >= 32768, p - 65536, p), wv
 

@@ -38,7 +38,7 @@ def first_particle_divergence(it: int, want_p: np.ndarray, got_p: np.ndarray,
 
 @cocotb.test()
 async def closed_loop_paper_2d(dut) -> None:
-    n, k = param("N"), param("K")
+    n, k, merge = param("N"), param("K"), param("MERGE")
     steps = int(os.environ.get("PF_STEPS", "250"))
     seed = int(os.environ.get("PF_SEED", "1"))
     via_port = os.environ.get("PF_PORT", "0") == "1"
@@ -47,7 +47,7 @@ async def closed_loop_paper_2d(dut) -> None:
     run = Run(sc, seed)
     model = FilterBank(n, k, st)
 
-    drv = BankDriver(dut, n, k)
+    drv = BankDriver(dut, n, k, merge)
     await drv.reset()
     await drv.configure_and_start(st, *run.start)
     model.start(*run.start)
@@ -57,7 +57,7 @@ async def closed_loop_paper_2d(dut) -> None:
         got = await drv.step(meas)
         for field, w, g in (("est_x", want.est_x, got.est_x), ("est_y", want.est_y, got.est_y),
                             ("max_sector", want.max_sector, got.max_sector),
-                            ("cycles", design_cycles(sc.m), got.cycles)):
+                            ("cycles", design_cycles(sc.m, merge), got.cycles)):
             assert w == g, f"iteration {it}: first divergence in {field}: expected {w} got {g}"
         for j in range(8):
             assert int(want.counts[j]) == got.counts[j], \
@@ -69,6 +69,6 @@ async def closed_loop_paper_2d(dut) -> None:
         run.steer(Report.from_q((got.est_x, got.est_y), got.max_sector, got.counts, got.cycles))
     if os.environ.get("PF_RESULT"):
         with open(os.environ["PF_RESULT"], "w") as f:
-            json.dump({"n": n, "k": k, "iterations": steps, "cycles": cycles, "final_error": run.final_error}, f)
-    dut._log.info(f"N={n} K={k}: {steps} iterations bit-exact, final error {run.final_error:.3f}, "
-                  f"cycles per iteration {max(cycles)} (this design's {design_cycles(sc.m)})")
+            json.dump({"n": n, "k": k, "merge": merge, "iterations": steps, "cycles": cycles, "final_error": run.final_error}, f)
+    dut._log.info(f"N={n} K={k} MERGE={merge}: {steps} iterations bit-exact, final error {run.final_error:.3f}, "
+                  f"cycles per iteration {max(cycles)} (this design's {design_cycles(sc.m, merge)})")

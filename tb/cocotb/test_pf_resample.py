@@ -1,4 +1,5 @@
-"""pf_resample against pfhost.model.systematic_resample_alg4: IndR, IndD (tail included) and the cycle bound."""
+"""pf_resample against pfhost.model.systematic_resample_alg4: IndR, IndD (tail included) and its cycles, with the
+one-step and the two-step merge (MERGE)."""
 from __future__ import annotations
 
 import cocotb
@@ -6,7 +7,8 @@ import numpy as np
 from cocotb.triggers import ReadOnly, RisingEdge
 
 from pfhost.model import blocks as md
-from tbutil import start_clock_and_reset
+from pfhost.model.cycles import resample_cycles
+from tbutil import param, start_clock_and_reset
 
 IDLE = {"w_we": 0, "w_waddr": 0, "w_wdata": 0, "start": 0, "sum_w": 0, "u0": 0, "ir_raddr": 0, "id_raddr": 0}
 
@@ -29,7 +31,7 @@ async def resample(dut, w: list[int], u0: int, what: str) -> None:
     dut.start.value = 1
     await RisingEdge(dut.clk)
     dut.start.value = 0
-    cycles = 1
+    cycles = 0                                          # clock edges after the one that took start
     while True:
         await RisingEdge(dut.clk)
         cycles += 1
@@ -37,7 +39,8 @@ async def resample(dut, w: list[int], u0: int, what: str) -> None:
         if int(dut.done.value):
             break
         assert cycles < 4 * m + 10, f"{what}: no done after {cycles} cycles"
-    assert cycles <= 2 * m + 4, f"{what}: {cycles} cycles, the bound is 2M + 4 = {2 * m + 4}"
+    want = resample_cycles(m, param("MERGE"))
+    assert cycles == want, f"{what}: done after {cycles} cycles, the design's count is {want}"
     ind_r, ind_d = md.systematic_resample_alg4(w, u0)
     got_r, got_d = [], []
     for a in range(m + 1):

@@ -65,8 +65,10 @@ def bench_model(sc: Scenario, ns: list[int], k: int, seed: int = 1, repeat: int 
     return rows
 
 
-def bench_cycles(n: int, k: int, iterations: int = 20, seed: int = 1, sim: str | None = None) -> dict[str, Any]:
-    """Run the bank in the simulator (closed-loop paper-2d, bit-exact against the model) and report its cycles."""
+def bench_cycles(n: int, k: int, iterations: int = 20, seed: int = 1, sim: str | None = None,
+                 merge: int = 1) -> dict[str, Any]:
+    """Run the bank in the simulator (closed-loop paper-2d, bit-exact against the model) and report its cycles;
+    `merge` is the bank's MERGE (the resampler's merge steps a cycle)."""
     import json
     import os
     import tempfile
@@ -75,20 +77,21 @@ def bench_cycles(n: int, k: int, iterations: int = 20, seed: int = 1, sim: str |
 
     m = n // k
     sim = sim or default_simulator()
-    tag = f"bench_cycles_N{n}_K{k}"
+    tag = f"bench_cycles_N{n}_K{k}_MERGE{merge}"
     with tempfile.TemporaryDirectory() as td:
         out = os.path.join(td, "result.json")
         t0 = time.perf_counter()
-        total, failed = run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k}, tag=tag, quiet=True, sim=sim,
+        total, failed = run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k, "MERGE": merge}, tag=tag, quiet=True, sim=sim,
                                    extra_env={"PF_STEPS": str(iterations), "PF_SEED": str(seed), "PF_RESULT": out})
         wall = time.perf_counter() - t0
         if failed:
-            raise SimError(f"the bank diverged from the golden model or broke its cycle budget (N={n}, K={k}); "
+            raise SimError(f"the bank diverged from the golden model or broke its cycle budget (N={n}, K={k}, "
+                           f"MERGE={merge}); "
                            f"see {run_dir(tag, sim) / 'sim.log'}")
         with open(out) as f:
             r = json.load(f)
     cyc = r["cycles"]
-    return {"bench": "cycles", "sim": sim, "n": n, "k": k, "m": m, "iterations": len(cyc),
+    return {"bench": "cycles", "sim": sim, "n": n, "k": k, "m": m, "merge": merge, "iterations": len(cyc),
             "cycles_per_iteration": max(cyc), "cycles_min": min(cyc), "paper_cycles": paper_cycles(m),
             "us_at_100mhz": round(max(cyc) / 100.0, 2), "sim_wall_s": round(wall, 1)}
 

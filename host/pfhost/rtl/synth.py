@@ -18,7 +18,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-BANK_FILES = ["pf_ram_dp", "pf_lfsr", "pf_cordic", "pf_sampling", "pf_importance", "pf_resample", "subfilter",
+BANK_FILES = ["pf_ram_dp", "pf_lfsr", "pf_cordic", "pf_sampling", "pf_importance", "pf_wram", "pf_resample", "subfilter",
               "pf_sum_tree", "pf_mean", "pf_sector_check", "pf_bank"]
 # The paper's Table "Resource utilization on Artix-7 FPGA" (M = 32): K -> (slice LUTs, LUTRAM, registers, BRAM18)
 PAPER = {1: (1437, 51, 1735, 2), 2: (2847, 102, 3259, 4), 4: (5494, 204, 6297, 8), 8: (10973, 408, 12356, 16),
@@ -49,31 +49,34 @@ def cells_of(log: str) -> dict[str, int]:
     return {name: int(count) for name, count in re.findall(r"^\s+(\S+)\s+(\d+)\s*$", stat, flags=re.M)}
 
 
-def synth(k: int, m: int, outdir: Path) -> dict[str, object]:
-    """yosys synth_xilinx of pf_bank at K sub-filters of M particles: cells, LUT depth (cached by content)."""
+def synth(k: int, m: int, outdir: Path, merge: int = 1) -> dict[str, object]:
+    """yosys synth_xilinx of pf_bank at K sub-filters of M particles with the one- or two-step merge (MERGE):
+    cells, LUT depth (cached by content)."""
     n = k * m
     outdir.mkdir(parents=True, exist_ok=True)
-    ys = outdir / f"bank_K{k}.ys"
-    log = outdir / f"bank_K{k}.log"
+    name = f"bank_K{k}" if merge == 1 else f"bank_K{k}_merge{merge}"
+    ys = outdir / f"{name}.ys"
+    log = outdir / f"{name}.log"
     from .runner import repo_root
     files = [repo_root() / "rtl" / f"{f}.v" for f in BANK_FILES]
-    recipe = f"chparam -set N {n} -set K {k} pf_bank\nsynth_xilinx -family xc7 -top pf_bank -flatten -noiopad\n"
-    cache = cache_file(f"bank_K{k}_M{m}", recipe, files)
+    recipe = (f"chparam -set N {n} -set K {k} -set MERGE {merge} pf_bank\n"
+              "synth_xilinx -family xc7 -top pf_bank -flatten -noiopad\n")
+    cache = cache_file(f"{name}_M{m}", recipe, files)
     if cache.exists():
         return dict(json.loads(cache.read_text()))
     ys.write_text(f"read_verilog -defer {' '.join(map(str, files))}\n{recipe}"
-                  f"stat\nwrite_json {outdir / f'bank_K{k}.json'}\n")
+                  f"stat\nwrite_json {outdir / f'{name}.json'}\n")
     t0 = time.perf_counter()
     p = subprocess.run(["yosys", "-q", "-l", str(log), str(ys)], capture_output=True, text=True)
     wall = time.perf_counter() - t0
     if p.returncode != 0:
-        raise RuntimeError(f"yosys failed for K={k}; see {log}")
+        raise RuntimeError(f"yosys failed for K={k}, MERGE={merge}; see {log}")
     cells = cells_of(log.read_text())
     luts = sum(v for c, v in cells.items() if re.fullmatch(r"LUT[1-6]", c))
     ffs = sum(v for c, v in cells.items() if re.fullmatch(r"FD[CPRS]E?(_1)?", c))
     lutram = sum(v for c, v in cells.items() if c.startswith("RAM") and not c.startswith("RAMB"))
-    depth = lut_depth(outdir / f"bank_K{k}.json")
-    r = {"k": k, "n": n, "m": m, "luts": luts, "inv": cells.get("INV", 0), "ffs": ffs,
+    depth = lut_depth(outdir / f"{name}.json")
+    r = {"k": k, "n": n, "m": m, "merge": merge, "luts": luts, "inv": cells.get("INV", 0), "ffs": ffs,
          "ramb18": cells.get("RAMB18E1", 0), "ramb36": cells.get("RAMB36E1", 0), "lutram_cells": lutram,
          "dsp": cells.get("DSP48E1", 0), "carry4": cells.get("CARRY4", 0), "ltp": depth, "wall_s": round(wall, 1)}
     store(cache, r)

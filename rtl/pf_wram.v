@@ -1,0 +1,45 @@
+// A sub-filter's weight memory: M weights in NB banks (weight a in bank a % NB at a / NB), one write port
+// (the importance unit writes one weight a cycle), one registered read port per bank (the resampler's
+// two-step merge reads two neighbouring weights a cycle, one from each of two banks).  NB = 1 is one
+// block RAM, as before the banks.
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module pf_wram #(
+    parameter M  = 32,
+    parameter NB = 1                        // banks: 1 or 2
+) (
+    input  wire                          clk,
+    input  wire                          we,
+    input  wire [$clog2(M)-1:0]          waddr,
+    input  wire [15:0]                   wdata,
+    input  wire [NB*($clog2(M)-NB+1)-1:0] raddr,   // bank b's address at [BW*b +: BW]
+    output wire [NB*16-1:0]              rdata     // bank b's word at [16*b +: 16], one cycle later
+);
+
+    localparam AW = $clog2(M);                     // address of a weight
+    localparam LB = NB - 1;                        // its bits that pick the bank (NB is 1 or 2)
+    localparam BW = AW - LB;                       // address width inside a bank
+    localparam BD = M / NB;                        // depth of a bank
+
+    generate
+        if (NB != 1 && NB != 2) begin : g_bad_nb
+            pf_wram_parameter_error_NB_must_be_1_or_2 u_err ();
+        end
+        if (NB == 1) begin : g_one
+            pf_ram_dp #(.W(16), .D(M), .AW(AW), .BLOCK(1)) u_ram (
+                .clk(clk), .we(we), .waddr(waddr), .wdata(wdata), .re(1'b1), .raddr(raddr), .rdata(rdata));
+        end else begin : g_banks
+            genvar b;
+            for (b = 0; b < NB; b = b + 1) begin : g_bank
+                pf_ram_dp #(.W(16), .D(BD), .AW(BW), .BLOCK(1)) u_ram (
+                    .clk(clk), .we(we && waddr[LB-1:0] == b), .waddr(waddr[AW-1:LB]), .wdata(wdata),
+                    .re(1'b1), .raddr(raddr[BW*b +: BW]), .rdata(rdata[16*b +: 16]));
+            end
+        end
+    endgenerate
+
+endmodule
+
+`resetall
