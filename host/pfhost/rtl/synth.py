@@ -188,7 +188,7 @@ ECP5_LIMITS = [
 
 
 def write_md(rows: list[dict[str, object]], out: Path, cmd: str, tops: list[dict[str, object]] | None = None,
-             ecp5: list[dict[str, str]] | None = None) -> None:
+             ecp5: list[dict[str, str]] | None = None, merge2: list[dict[str, object]] | None = None) -> None:
     lines = [
         "# Resources: yosys estimates beside the paper's table, nextpnr's Fmax of the ECP5 flow",
         "",
@@ -235,6 +235,36 @@ def write_md(rows: list[dict[str, object]], out: Path, cmd: str, tops: list[dict
         "  timing report (`make bitstream`) says whether 100 MHz is met.",
         "",
     ]
+    if merge2:
+        one = {int(r["k"]): r for r in rows}  # type: ignore[call-overload]
+        lines += [
+            "## The two-step merge (MERGE = 2) beside the one-step one",
+            "",
+            "The same synthesis with pf_bank's MERGE = 2 (docs/architecture.md, \"The two-step merge\"):",
+            "2M + 27 cycles an iteration instead of 3M + 27, the same IndR and IndD. Its price, per K:",
+            "",
+            "| K | LUTs, MERGE = 1 | LUTs, MERGE = 2 | flip-flops, 1 | flip-flops, 2 | BRAM18, 1 | BRAM18, 2 | "
+            "LUTRAM cells, 1 | LUTRAM cells, 2 | longest path, 1 | longest path, 2 | yosys time, 2 |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        ]
+        for r in merge2:
+            k = int(r["k"])  # type: ignore[call-overload]
+            o = one.get(k)
+            if o is None:
+                continue
+            bram = [int(x["ramb18"]) + 2 * int(x["ramb36"]) for x in (o, r)]  # type: ignore[call-overload]
+            lines.append(f"| {k} | {o['luts']} | {r['luts']} | {o['ffs']} | {r['ffs']} | {bram[0]} | {bram[1]} | "
+                         f"{o['lutram_cells']} | {r['lutram_cells']} | {o['ltp']} | {r['ltp']} | {r['wall_s']} s |")
+        lines += [
+            "",
+            "The weights of a sub-filter sit in two banks (even and odd) so that the merge reads two a",
+            "cycle: two block RAMs instead of one, 3K in all. The importance unit writes and the",
+            "resampler reads the weight memory in different phases, so one true dual-port block RAM",
+            "with both ports reading during resampling would do; pf_ram_dp has one write and one read",
+            "port, and that saving is not taken. IndR and IndD in two banks each double the LUT RAM",
+            "cells; the second step's comparisons and adders lengthen the longest path.",
+            "",
+        ]
     if tops:
         n, k = BOARD_SHAPE
         lines += [
@@ -278,6 +308,7 @@ def main() -> int:
     ap.add_argument("--m", type=int, default=32)
     ap.add_argument("--out", type=Path, default=repo_root() / "docs" / "resources.md")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--merge-k", type=int, nargs="*", default=[8], help="the K to synthesize with MERGE = 2 too")
     a = ap.parse_args()
     outdir = repo_root() / "build" / "synth"
     t0 = time.perf_counter()
@@ -290,12 +321,18 @@ def main() -> int:
                   f"BRAM18 {r['ramb18']:>3}  DSP {r['dsp']:>3}  longest path {r['ltp']} LUT levels  "
                   f"({r['wall_s']} s)", flush=True)
             rows.append(r)
+    merge2 = []
+    for k in a.merge_k:
+        r = synth(k, a.m, outdir, merge=2)
+        print(f"K={k:<3} MERGE=2 LUTs {r['luts']:>6}  FFs {r['ffs']:>6}  BRAM18 {r['ramb18']:>3}  "
+              f"longest path {r['ltp']} LUT levels  ({r['wall_s']} s)", flush=True)
+        merge2.append(r)
     print(f"the whole board tops at N={BOARD_SHAPE[0]} K={BOARD_SHAPE[1]} (a few minutes) ...", flush=True)
     tops = board_tops(outdir)
     for t in tops:
         print(f"{t['board']:<13} LUTs {t['luts']:>6}  FFs {t['ffs']:>6}  BRAM18 {t['block_rams']:>3}  "
               f"DSP {t['dsps']:>3}  problems: {'; '.join(t['problems']) or 'none'}  ({t['wall_s']} s)", flush=True)  # type: ignore[arg-type]
     write_md(rows, a.out, "make synth SYNTH_K=\"" + " ".join(map(str, a.k)) + "\"", tops,
-             ecp5_rows(repo_root() / "docs" / "results" / "fmax-vs-k.csv"))
+             ecp5_rows(repo_root() / "docs" / "results" / "fmax-vs-k.csv"), merge2)
     print(f"wrote {a.out} ({time.perf_counter() - t0:.0f} s)")
     return 0
