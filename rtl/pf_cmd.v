@@ -44,7 +44,8 @@ module pf_cmd #(
     output reg  [15:0]       cfg_noise,
     output reg  [15:0]       cfg_init,
     output reg  [31:0]       cfg_seed,
-    output wire              b_start,
+    output wire              b_start,        // valid/ready with b_start_ready: START's settings for the bank
+    input  wire              b_start_ready,
     output wire [15:0]       b_start_x,
     output wire [15:0]       b_start_y,
     output wire              b_s_valid,
@@ -108,7 +109,7 @@ module pf_cmd #(
     wire [8:0]   k9     = K32[8:0];
 
     localparam [3:0] S_IDLE = 4'd0, S_DECIDE = 4'd1, S_STEP_RUN = 4'd2, S_STEP_WAIT = 4'd3,
-                     S_READ = 4'd4, S_READ_DONE = 4'd5, S_SEND = 4'd6, S_CHECK = 4'd7;
+                     S_READ = 4'd4, S_READ_DONE = 4'd5, S_SEND = 4'd6, S_CHECK = 4'd7, S_START = 4'd8;
 
     reg  [3:0]        st;
     reg  [1:0]        kind;
@@ -214,8 +215,8 @@ module pf_cmd #(
     end
 
     // Bank handshakes
-    assign b_start     = (st == S_DECIDE) && (kind == K_GOOD) && (typ == T_START) && !q_len_bad && q_known &&
-                         q_len_ok;
+    // START waits in S_START until the bank takes it (it takes a start only while idle)
+    assign b_start     = (st == S_START);
     assign b_start_x   = {pbyte(pl, 0), pbyte(pl, 1)};
     assign b_start_y   = {pbyte(pl, 2), pbyte(pl, 3)};
     // Not while a RESET's abort is under way: no handshake with a bank in reset (the formal harness)
@@ -343,14 +344,7 @@ module pf_cmd #(
                                         cfg_seed  <= {pbyte(pl, 8), pbyte(pl, 9), pbyte(pl, 10), pbyte(pl, 11)};
                                         respond(T_CONFIGURE | 8'h80, 8'd0, {PLW{1'b0}});
                                     end
-                                    T_START: begin               // b_start pulses in this cycle
-                                        started    <= 1'b1;
-                                        stepped    <= 1'b0;
-                                        first_step <= 1'b1;
-                                        next_num   <= {pbyte(pl, 4), pbyte(pl, 5), pbyte(pl, 6), pbyte(pl, 7)};
-                                        c_val      <= {WINDOW{1'b0}};
-                                        respond(T_START | 8'h80, 8'd0, {PLW{1'b0}});
-                                    end
+                                    T_START: st <= S_START;      // handed to the bank there
                                     T_STEP: begin
                                         if (!started) begin
                                             nack(E_NOT_STARTED);
@@ -441,6 +435,16 @@ module pf_cmd #(
                         end
                     end
                 end
+                S_START: begin
+                    if (b_start_ready) begin                 // the bank takes the start in this cycle
+                        started    <= 1'b1;
+                        stepped    <= 1'b0;
+                        first_step <= 1'b1;
+                        next_num   <= {pbyte(pl, 4), pbyte(pl, 5), pbyte(pl, 6), pbyte(pl, 7)};
+                        c_val      <= {WINDOW{1'b0}};
+                        respond(T_START | 8'h80, 8'd0, {PLW{1'b0}});
+                    end
+                end
                 S_READ_DONE: respond(T_READ | 8'h80, 8'd3 + 8'd6 * rd_count, {rd_k, rd_addr, rd_count, rd_acc});
                 default: begin                               // S_SEND
                     if (t_ready) begin
@@ -480,12 +484,14 @@ module pf_cmd #(
     reg         fv_step;                 // the frame taken last is a STEP
     reg         fv_began;                // an answer's first byte has gone out, not yet its last
     reg  [1:0]  fv_owed;                 // answers due for frames taken
+    reg         fv_start_held;           // a START offered to the bank last cycle was not taken
     always @(posedge clk) begin
         if (rst) begin
             fv_run   <= 1'b0;
             fv_owed  <= 2'd0;
             fv_began <= 1'b0;
             fv_step  <= 1'b0;
+            fv_start_held <= 1'b0;
         end else begin
             if (fv_take) begin
                 fv_cur  <= fv_num;
@@ -498,12 +504,13 @@ module pf_cmd #(
             if (fv_reset) fv_run <= 1'b0;
             if (b_m_valid && b_m_ready) fv_next <= fv_next + 1'b1;
             if (t_valid && t_ready) fv_began <= !t_last;
+            fv_start_held <= b_start && !b_start_ready;
             fv_owed <= fv_owed + ((fv_take && f_kind != K_FRAMING && !(fv_reset && fv_owed != 2'd0)) ? 2'd1 : 2'd0)
                                - (fv_done ? 2'd1 : 2'd0);
         end
     end
     wire fv_chk     = (st == S_CHECK) || (st == S_DECIDE);
-    wire fv_p_start = fv_chk && (kind == K_GOOD) && (typ == T_START) && (len == 8'd8) && (nbytes == 8'd13);
+    wire fv_p_start = (fv_chk || st == S_START) && (kind == K_GOOD) && (typ == T_START) && (len == 8'd8) && (nbytes == 8'd13);
     wire fv_p_reset = fv_chk && (kind == K_GOOD) && (typ == T_RESET) && (len == 8'd0) && (nbytes == 8'd5);
     wire fv_p_step  = (kind == K_GOOD) && (typ == T_STEP) && (len == 8'd11) && (nbytes == 8'd16);
     always @* begin
@@ -519,8 +526,11 @@ module pf_cmd #(
             if (fv_done) begin
                 assert(fv_owed == 2'd1);                   // no answer that nobody asked for
             end
+            if (fv_start_held) begin
+                assert(b_start);                           // a START offered stays offered until taken
+            end
             // the induction invariants
-            assert(st <= S_CHECK);
+            assert(st <= S_START);
             if (st != S_SEND) begin
                 assert(!fv_began);
             end
@@ -540,6 +550,9 @@ module pf_cmd #(
                     assert(!fv_run);
                 end else begin
                     assert(fv_run == started && (!started || fv_next == next_num));
+                end
+                if (st == S_START) begin
+                    assert(fv_p_start);                    // only a good START waits for the bank
                 end
                 if (fv_chk || busy) begin
                     assert(fv_cur == s_num && fv_step == fv_p_step);

@@ -92,7 +92,8 @@ module pf_link #(
         .f_nbytes(f_nbytes), .f_payload(f_payload), .overrun(overrun),
         .t_valid(t_valid), .t_ready(t_ready), .t_data(t_data), .t_last(t_last),
         .bank_rst(bank_rst), .cfg_w0(cfg_w0), .cfg_w1(cfg_w1), .cfg_noise(cfg_noise), .cfg_init(cfg_init),
-        .cfg_seed(cfg_seed), .b_start(b_start), .b_start_x(b_start_x), .b_start_y(b_start_y),
+        .cfg_seed(cfg_seed), .b_start(b_start), .b_start_ready(b_start_ready),
+        .b_start_x(b_start_x), .b_start_y(b_start_y),
         .b_s_valid(b_s_valid), .b_s_ready(b_s_ready), .b_s_z(b_s_z), .b_s_x(b_s_x), .b_s_y(b_s_y),
         .b_s_heading(b_s_heading), .b_m_valid(b_m_valid), .b_m_ready(b_m_ready), .b_m_est_x(b_m_est_x),
         .b_m_est_y(b_m_est_y), .b_m_max_sector(b_m_max_sector), .b_m_counts(b_m_counts), .b_m_cycles(b_m_cycles),
@@ -113,8 +114,8 @@ module pf_link #(
         .clk(clk), .rst(rst), .s_valid(t_valid), .s_ready(t_ready), .s_data(t_data), .s_last(t_last),
         .m_valid(m_tx_valid), .m_ready(m_tx_ready), .m_data(m_tx_data));
 
-    // The handler tracks the run itself; these two are for waveforms only.
-    wire unused_ok = &{1'b0, b_start_ready, b_started};
+    // The handler tracks the run itself; this one is for waveforms only.
+    wire unused_ok = &{1'b0, b_started};
 
 endmodule
 

@@ -41,7 +41,7 @@ class BankStub:
                 d.b_m_valid.value = 0
                 d.b_s_ready.value = 0
                 continue
-            if int(d.b_start.value):
+            if int(d.b_start.value) and int(d.b_start_ready.value):
                 s = Settings(int(d.cfg_w0.value), int(d.cfg_w1.value), int(d.cfg_noise.value),
                              int(d.cfg_init.value), int(d.cfg_seed.value))
                 self.bank.configure(s)
@@ -155,6 +155,7 @@ async def pf_cmd_answers_as_the_device_model(dut) -> None:
     rng = np.random.default_rng(int(os.environ.get("PF_SEED", "1")))
     await start_clock_and_reset(dut, {"f_valid": 0, "f_kind": 0, "f_type": 0, "f_seq": 0, "f_len": 0, "f_nbytes": 0,
                                       "f_payload": 0, "overrun": 0, "t_ready": 1, "b_s_ready": 0, "b_m_valid": 0,
+                                      "b_start_ready": 1,
                                       "b_m_est_x": 0, "b_m_est_y": 0, "b_m_max_sector": 0, "b_m_counts": 0,
                                       "b_m_cycles": 0, "dbg_x": 0, "dbg_y": 0, "dbg_w": 0})
     model = DeviceModel(DeviceParams(n=n, k=k, window=w, clks_per_bit=param("CLKS_PER_BIT")))
@@ -168,7 +169,20 @@ async def pf_cmd_answers_as_the_device_model(dut) -> None:
     await cmd.exchange(pr.configure(3, 200, 100, 1, 1, 1), "BAD_ARGUMENT: W0 > W1")
     await cmd.exchange(pr.configure(4, 15123, 65535, 128, 12288, 7), "CONFIGURE")
     first = pr.STEP_NUMBER_MOD - w - 2
-    await cmd.exchange(pr.start(5, 100, -200, first), "START near the wrap")
+    # START is a handshake: while the bank is not ready for it, it waits and nothing is answered
+    dut.b_start_ready.value = 0
+    n0 = len(cmd.bodies)
+    await cmd.offer(K_GOOD, pr.start(5, 100, -200, first).body())
+    for _ in range(40):
+        await RisingEdge(dut.clk)
+    assert int(dut.b_start.value) == 1 and len(cmd.bodies) == n0, "START did not wait for the bank's start_ready"
+    exp = cmd.expect(pr.start(5, 100, -200, first).encode())
+    dut.b_start_ready.value = 1
+    for _ in range(200):
+        if len(cmd.bodies) >= n0 + len(exp):
+            break
+        await RisingEdge(dut.clk)
+    assert cmd.bodies[n0:] == exp, f"START near the wrap: expected {[e.hex() for e in exp]}, got {cmd.bodies[n0:]}"
     reqs = []
     for t in range(3 * w + 4):
         meas = (int(rng.integers(0, 256)), int(rng.integers(-3000, 3000)), int(rng.integers(-3000, 3000)),

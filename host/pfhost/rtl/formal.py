@@ -51,7 +51,8 @@ JOBS = (
               "after any input the next complete frame is received intact (plain and stuffed)"),
     FormalJob("pf_cmd", "formal_pf_cmd", ("pf_cmd",), 24,
               "the bank starts only for the run's next step number (a cached or stale STEP never); one answer "
-              "per frame taken (but a STEP a RESET aborts), none unasked; for any run length", induction=4),
+              "per frame taken (but a STEP a RESET aborts), none unasked; a START waits for the bank's start_ready; "
+              "for any run length", induction=4),
 )
 SOLVERS = {"yices": "yices-smt2", "z3": "z3"}
 
