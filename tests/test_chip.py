@@ -20,7 +20,7 @@ import pytest
 from rtl import ROOT
 
 from pfhost.rtl.boards import BOARDS, get_board
-from pfhost.rtl.chip import sources, synth_chip
+from pfhost.rtl.chip import ChipReport, sources, synth_chip
 
 OUT = ROOT / "build" / "chip-test"
 
@@ -55,25 +55,44 @@ def broken(tmp_path: Path, name: str, old: str, new: str) -> list[Path]:
     return out
 
 
+# The deliberately broken copies: (name, board, file, old text, new text, level).  They are synthesized two at
+# a time on first use (each takes about half a minute), and each test reads its own report.
+BREAKAGES = {
+    # uart_rx as it was: the reset branch of the receiver's always block also drove sync1 and sync2
+    **{f"second-driver-{b}": (b, "uart_rx.v", "            state <= S_IDLE;\n",
+                              "            state <= S_IDLE;\n            sync1 <= 1'b1;\n            sync2 <= 1'b1;\n",
+                              "check") for b in ("arty-a7-100t", "ulx3s")},
+    # pf_frame_tx's output mux without its default data: m_data holds its value, a latch
+    "latch": ("arty-a7-100t", "pf_frame_tx.v", "                m_data  = 8'h00;\n", "", "check"),
+    "lut-memory": ("arty-a7-100t", "pf_ram_dp.v", '(* ram_style = "block" *)', '(* ram_style = "distributed" *)',
+                   "memory"),
+}
+
+
+@pytest.fixture(scope="module")
+def broken_reports(tmp_path_factory: pytest.TempPathFactory) -> dict[str, ChipReport]:
+    def one(name: str) -> ChipReport:
+        board, f, old, new, level = BREAKAGES[name]
+        tmp = tmp_path_factory.mktemp(name)
+        return synth_chip(get_board(board), 16, 2, tmp / "out", files=broken(tmp, f, old, new), level=level)
+    with ThreadPoolExecutor(max_workers=2) as ex:
+        return dict(zip(BREAKAGES, ex.map(one, BREAKAGES)))
+
+
 @pytest.mark.parametrize("board", ["arty-a7-100t", "ulx3s"])
-def test_a_second_driver_of_the_uart_synchroniser_fails_the_check(tmp_path: Path, board: str) -> None:
-    """uart_rx as it was: the reset branch of the receiver's always block also drove sync1 and sync2."""
-    files = broken(tmp_path, "uart_rx.v", "            state <= S_IDLE;\n",
-                   "            state <= S_IDLE;\n            sync1 <= 1'b1;\n            sync2 <= 1'b1;\n")
-    r = synth_chip(get_board(board), 16, 2, tmp_path / "out", files=files, level="check")
+def test_a_second_driver_of_the_uart_synchroniser_fails_the_check(broken_reports: dict[str, ChipReport],
+                                                                  board: str) -> None:
+    r = broken_reports[f"second-driver-{board}"]
     assert any("multiple conflicting drivers" in p and "sync1" in p for p in r.problems), r.problems
 
 
-def test_a_latch_fails_the_check(tmp_path: Path) -> None:
-    """pf_frame_tx's output mux without its default data: m_data holds its value, a latch."""
-    files = broken(tmp_path, "pf_frame_tx.v", "                m_data  = 8'h00;\n", "")
-    r = synth_chip(get_board("arty-a7-100t"), 16, 2, tmp_path / "out", files=files, level="check")
+def test_a_latch_fails_the_check(broken_reports: dict[str, ChipReport]) -> None:
+    r = broken_reports["latch"]
     assert any("latch" in p and "m_data" in p for p in r.problems), r.problems
 
 
-def test_a_particle_memory_outside_block_ram_fails_the_check(tmp_path: Path) -> None:
-    files = broken(tmp_path, "pf_ram_dp.v", '(* ram_style = "block" *)', '(* ram_style = "distributed" *)')
-    r = synth_chip(get_board("arty-a7-100t"), 16, 2, tmp_path / "out", files=files, level="memory")
+def test_a_particle_memory_outside_block_ram_fails_the_check(broken_reports: dict[str, ChipReport]) -> None:
+    r = broken_reports["lut-memory"]
     assert any("RAMB18E1 cells where the K = 2 particle and weight memories need 4" in p for p in r.problems), \
         r.problems
 
