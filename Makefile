@@ -112,8 +112,10 @@ formal: $(STAMP) tools-formal
 	$(VENV)/bin/pfhost formal --solver $(SOLVER_FORMAL) $(FORMAL_JOBS)
 	$(VENV)/bin/pytest -q tests/test_formal.py $(PYTEST_ARGS)
 
+# The suite on TEST_JOBS processes (pytest-xdist), each test file kept in one of them.
+TEST_JOBS ?= 2
 test: $(STAMP) tools tools-formal lint
-	$(VENV)/bin/pytest -q tests --ignore=tests/regress $(PYTEST_ARGS)
+	$(VENV)/bin/pytest -q -n $(TEST_JOBS) --dist loadfile tests --ignore=tests/regress $(PYTEST_ARGS)
 
 # Every RTL test of make test, under Verilator (make test runs them under Icarus, and a few under both).
 RTL_TESTS := tests/test_rtl_bank.py tests/test_rtl_blocks.py tests/test_rtl_link.py tests/test_regress_smoke.py \

@@ -1,7 +1,8 @@
-// A sub-filter's weight memory: M weights in NB banks (weight a in bank a % NB at a / NB), one write port
-// (the importance unit writes one weight a cycle), one registered read port per bank (the resampler's
-// two-step merge reads two neighbouring weights a cycle, one from each of two banks).  NB = 1 is one
-// block RAM, as before the banks.
+// A sub-filter's weight memory: M weights seen as NB banks (weight a in bank a % NB at a / NB), one write
+// port (the importance unit writes one weight a cycle), one registered read port per bank (the
+// resampler's two-step merge reads two neighbouring weights a cycle, one from each bank).  Either way it
+// is one block RAM: NB = 1 a write and a read port (pf_ram_dp), NB = 2 a write-or-read port and a read
+// port (pf_ram_tdp), the writes and the two-step reads falling in different phases of an iteration.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -21,7 +22,6 @@ module pf_wram #(
     localparam AW = $clog2(M);                     // address of a weight
     localparam LB = NB - 1;                        // its bits that pick the bank (NB is 1 or 2)
     localparam BW = AW - LB;                       // address width inside a bank
-    localparam BD = M / NB;                        // depth of a bank
 
     generate
         if (NB != 1 && NB != 2) begin : g_bad_nb
@@ -30,13 +30,12 @@ module pf_wram #(
         if (NB == 1) begin : g_one
             pf_ram_dp #(.W(16), .D(M), .AW(AW), .BLOCK(1)) u_ram (
                 .clk(clk), .we(we), .waddr(waddr), .wdata(wdata), .re(1'b1), .raddr(raddr), .rdata(rdata));
-        end else begin : g_banks
-            genvar b;
-            for (b = 0; b < NB; b = b + 1) begin : g_bank
-                pf_ram_dp #(.W(16), .D(BD), .AW(BW), .BLOCK(1)) u_ram (
-                    .clk(clk), .we(we && waddr[LB-1:0] == b), .waddr(waddr[AW-1:LB]), .wdata(wdata),
-                    .re(1'b1), .raddr(raddr[BW*b +: BW]), .rdata(rdata[16*b +: 16]));
-            end
+        end else begin : g_two
+            // Both "banks" are one two-port block RAM: port A writes, or reads the even word of the pair,
+            // port B reads the odd one (the importance unit and the resampler never use it in one phase).
+            pf_ram_tdp #(.W(16), .D(M)) u_ram (
+                .clk(clk), .a_we(we), .a_addr(we ? waddr : {raddr[0 +: BW], 1'b0}), .a_wdata(wdata),
+                .a_rdata(rdata[0 +: 16]), .b_addr({raddr[BW +: BW], 1'b1}), .b_rdata(rdata[16 +: 16]));
         end
     endgenerate
 

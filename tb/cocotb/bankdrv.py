@@ -36,11 +36,10 @@ def mem_words(mem) -> list[int]:  # type: ignore[no-untyped-def]
 
 
 def weight_words(wram, merge: int) -> list[int]:  # type: ignore[no-untyped-def]
-    """A sub-filter's M weights from its pf_wram, whose weight a sits in bank a % merge at a // merge."""
+    """A sub-filter's M weights from its pf_wram (one memory array whichever the merge)."""
     if merge == 1:
         return mem_words(wram.g_one.u_ram.g_block.mem)
-    banks = [mem_words(wram.g_banks.g_bank[b].u_ram.g_block.mem) for b in range(merge)]
-    return [banks[a % merge][a // merge] for a in range(merge * len(banks[0]))]
+    return mem_words(wram.g_two.u_ram.mem)
 
 
 class BankDriver:

@@ -18,7 +18,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-BANK_FILES = ["pf_ram_dp", "pf_lfsr", "pf_cordic", "pf_sampling", "pf_importance", "pf_wram", "pf_resample", "subfilter",
+BANK_FILES = ["pf_ram_dp", "pf_ram_tdp", "pf_lfsr", "pf_cordic", "pf_sampling", "pf_importance", "pf_wram", "pf_resample", "subfilter",
               "pf_sum_tree", "pf_mean", "pf_sector_check", "pf_bank"]
 # The paper's Table "Resource utilization on Artix-7 FPGA" (M = 32): K -> (slice LUTs, LUTRAM, registers, BRAM18)
 PAPER = {1: (1437, 51, 1735, 2), 2: (2847, 102, 3259, 4), 4: (5494, 204, 6297, 8), 8: (10973, 408, 12356, 16),
@@ -257,12 +257,11 @@ def write_md(rows: list[dict[str, object]], out: Path, cmd: str, tops: list[dict
                          f"{o['lutram_cells']} | {r['lutram_cells']} | {o['ltp']} | {r['ltp']} | {r['wall_s']} s |")
         lines += [
             "",
-            "The weights of a sub-filter sit in two banks (even and odd) so that the merge reads two a",
-            "cycle: two block RAMs instead of one, 3K in all. The importance unit writes and the",
-            "resampler reads the weight memory in different phases, so one true dual-port block RAM",
-            "with both ports reading during resampling would do; pf_ram_dp has one write and one read",
-            "port, and that saving is not taken. IndR and IndD in two banks each double the LUT RAM",
-            "cells; the second step's comparisons and adders lengthen the longest path.",
+            "The merge reads two weights a cycle from one two-port block RAM (pf_ram_tdp: the importance",
+            "unit writes through port A in phase A, the resampler reads through both in phase B), so the",
+            "block RAMs stay 2K. IndR and IndD in two banks each (even and odd entries, written two a",
+            "cycle) double the LUT RAM cells; the second step's comparisons and adders lengthen the",
+            "longest path.",
             "",
         ]
     if tops:
