@@ -9,10 +9,11 @@
 //   to the tail.
 //
 // MERGE = 1 takes one step a cycle, MERGE = 2 two (the second step from the
-// first one's s, U and address), the same IndR and IndD in every case.  The
-// weight memory and IndR/IndD then sit in MERGE banks (entry a in bank a %
-// MERGE), so that two neighbouring weights are read, and two entries written,
-// in a cycle.  Cycles from start to done: 3 + 2M / MERGE (1 for U, 2 to prime
+// first one's s, U and address), the same IndR and IndD in every case.  With
+// MERGE = 2 the weight memory has two read ports (pf_wram) and IndR/IndD sit
+// in two banks each (entry a in bank a % 2, pf_ram_banked), so that two
+// weights are read, and two neighbouring entries written, in a cycle.
+// Cycles from start to done: 3 + 2M / MERGE (1 for U, 2 to prime
 // the weight reads, then the 2M steps, MERGE a cycle; resample_cycles in
 // host/pfhost/model/cycles.py).  The weight memory has a registered read
 // port; the merge keeps the next MERGE weights w[pc..] in registers and the
@@ -31,8 +32,8 @@ module pf_resample #(
     input  wire                         start,     // pulse; sum_w and u0 stable from here to done
     input  wire [AW+15:0]               sum_w,
     input  wire [15:0]                  u0,
-    // weight memory read ports, one per bank (pf_wram): bank b's address at [BW*b +: BW]
-    output wire [MERGE*(AW-MERGE+1)-1:0] w_raddr,
+    // weight memory read ports (pf_wram): port r's address at [AW*r +: AW]
+    output wire [MERGE*AW-1:0]          w_raddr,
     input  wire [MERGE*16-1:0]          w_rdata,
     // IndR / IndD read ports for the sampling unit (registered)
     input  wire [AW-1:0]                ir_raddr,
@@ -48,9 +49,7 @@ module pf_resample #(
         end
     endgenerate
 
-    localparam NB = MERGE;               // banks
-    localparam LB = NB - 1;              // address bits that pick a bank
-    localparam BW = AW - LB;             // address width inside a bank
+    localparam NB = MERGE;               // weight read ports, IndR/IndD banks
     localparam SW = AW + 16;             // Sum_w, A_w, s
     localparam UW = SW + 1;              // U can pass Sum_w by A_w after the last entry
     localparam TWO = (MERGE == 2);
@@ -99,8 +98,8 @@ module pf_resample #(
         end else begin : g_win2
             assign win0 = rw[15:0];
             assign win1 = rw[31:16];
-            assign win2 = pc[0] ? w_rdata[31:16] : w_rdata[15:0];    // w[pc+2] is in bank (pc+2) % 2
-            assign win3 = pc[0] ? w_rdata[15:0] : w_rdata[31:16];
+            assign win2 = w_rdata[15:0];                        // in flight on read port 0
+            assign win3 = w_rdata[31:16];                       // and 1
         end
     endgenerate
 
@@ -133,7 +132,7 @@ module pf_resample #(
     wire [1:0]    adv    = {1'b0, need1} + {1'b0, add2 || tail2};   // weights taken: pc_n - pc
 
     // ------------------------------------------------------------ weight reads
-    // The next MERGE weights past the registers are read for the next cycle: from w[p], p = pc_n + NB.
+    // The next MERGE weights past the registers are read for the next cycle: w[p] (and w[p+1]), p = pc_n + NB.
     // (Modulo M: an address past the last weight reads one that is never used.)
     reg  [AW-1:0] p_rd;
     always @* begin
@@ -147,15 +146,12 @@ module pf_resample #(
         if (NB == 1) begin : g_rd1
             assign w_raddr = p_rd;
         end else begin : g_rd2
-            /* verilator lint_off UNUSEDSIGNAL */
-            wire [AW-1:0] p_e = p_rd + 1'b1;            // the even one of w[p], w[p+1] is in bank 0
-            /* verilator lint_on UNUSEDSIGNAL */
-            assign w_raddr = {p_rd[AW-1:1], p_e[AW-1:1]};
+            assign w_raddr = {p_rd + 1'b1, p_rd};
         end
     endgenerate
 
     // ------------------------------------------------------------ IndR / IndD in NB banks
-    // Up to NB writes each a cycle, to neighbouring entries, so never two to one bank.
+    // Up to NB writes each a cycle (a, then b), to neighbouring entries, so never two to one bank.
     reg           ra_v, rb_v, da_v, db_v;
     reg  [AW-1:0] ra_a, rb_a, da_a, db_a, ra_d, rb_d, da_d, db_d;
     always @* begin
@@ -176,59 +172,12 @@ module pf_resample #(
         end
     end
 
-    reg  [NB-1:0]    ir_we, id_we;
-    reg  [NB*BW-1:0] ir_waddr, id_waddr;
-    reg  [NB*AW-1:0] ir_wdata, id_wdata;
-    wire [NB*AW-1:0] ir_q, id_q;
-    integer          b;
-    always @(posedge clk) begin
-        for (b = 0; b < NB; b = b + 1) begin
-            ir_we[b] <= 1'b0;
-            id_we[b] <= 1'b0;
-            if (ra_v && (NB == 1 || ra_a[0] == b[0])) begin
-                ir_we[b] <= 1'b1;
-                ir_waddr[BW*b +: BW] <= ra_a[AW-1:LB];
-                ir_wdata[AW*b +: AW] <= ra_d;
-            end else if (rb_v && (NB == 1 || rb_a[0] == b[0])) begin
-                ir_we[b] <= 1'b1;
-                ir_waddr[BW*b +: BW] <= rb_a[AW-1:LB];
-                ir_wdata[AW*b +: AW] <= rb_d;
-            end
-            if (da_v && (NB == 1 || da_a[0] == b[0])) begin
-                id_we[b] <= 1'b1;
-                id_waddr[BW*b +: BW] <= da_a[AW-1:LB];
-                id_wdata[AW*b +: AW] <= da_d;
-            end else if (db_v && (NB == 1 || db_a[0] == b[0])) begin
-                id_we[b] <= 1'b1;
-                id_waddr[BW*b +: BW] <= db_a[AW-1:LB];
-                id_wdata[AW*b +: AW] <= db_d;
-            end
-        end
-    end
-
-    genvar g;
-    generate
-        for (g = 0; g < NB; g = g + 1) begin : g_bank
-            pf_ram_dp #(.W(AW), .D(M / NB), .AW(BW)) u_indr (
-                .clk(clk), .we(ir_we[g]), .waddr(ir_waddr[BW*g +: BW]), .wdata(ir_wdata[AW*g +: AW]),
-                .re(1'b1), .raddr(ir_raddr[AW-1:LB]), .rdata(ir_q[AW*g +: AW]));
-            pf_ram_dp #(.W(AW), .D(M / NB), .AW(BW)) u_indd (
-                .clk(clk), .we(id_we[g]), .waddr(id_waddr[BW*g +: BW]), .wdata(id_wdata[AW*g +: AW]),
-                .re(1'b1), .raddr(id_raddr[AW-1:LB]), .rdata(id_q[AW*g +: AW]));
-        end
-        if (NB == 1) begin : g_q1
-            assign ir_rdata = ir_q;
-            assign id_rdata = id_q;
-        end else begin : g_q2
-            reg ir_sel, id_sel;          // the bank of the entry being read
-            always @(posedge clk) begin
-                ir_sel <= ir_raddr[0];
-                id_sel <= id_raddr[0];
-            end
-            assign ir_rdata = ir_sel ? ir_q[AW +: AW] : ir_q[0 +: AW];
-            assign id_rdata = id_sel ? id_q[AW +: AW] : id_q[0 +: AW];
-        end
-    endgenerate
+    pf_ram_banked #(.W(AW), .D(M), .NB(NB)) u_indr (
+        .clk(clk), .a_we(ra_v), .a_addr(ra_a), .a_wdata(ra_d), .b_we(rb_v), .b_addr(rb_a), .b_wdata(rb_d),
+        .raddr(ir_raddr), .rdata(ir_rdata));
+    pf_ram_banked #(.W(AW), .D(M), .NB(NB)) u_indd (
+        .clk(clk), .a_we(da_v), .a_addr(da_a), .a_wdata(da_d), .b_we(db_v), .b_addr(db_a), .b_wdata(db_d),
+        .raddr(id_raddr), .rdata(id_rdata));
 
     // ------------------------------------------------------------ control
     always @(posedge clk) begin
@@ -267,10 +216,9 @@ module pf_resample #(
                     i  <= i1 + {{AW{1'b0}}, emit2};
                     m  <= m1 + {{(AW-1){1'b0}}, disc2 || tail2};
                     pc <= pc_n;
-                    if (NB == 1) begin
-                        rw[15:0] <= need1 ? win1 : win0;
-                    end else begin                     // the window moves on by the weights taken
-                        rw[15:0]          <= (adv == 2'd0) ? win0 : (adv == 2'd1) ? win1 : win2;
+                    // the window moves on by the weights taken
+                    rw[15:0] <= (adv == 2'd0) ? win0 : (adv == 2'd1) ? win1 : win2;
+                    if (NB == 2) begin
                         rw[16*NB-1 -: 16] <= (adv == 2'd0) ? win1 : (adv == 2'd1) ? win2 : win3;
                     end
                     if (fin) begin

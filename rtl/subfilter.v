@@ -80,26 +80,15 @@ module subfilter #(
         .sum_w(sum_w), .counts(counts), .done(imp_done)
     );
 
-    // Weight memory: written by the importance unit, read by the resampler (MERGE banks), and by the
-    // debug port while idle.
-    localparam BW = AW - MERGE + 1;
-    wire [MERGE*BW-1:0] rs_raddr;
+    // Weight memory: written by the importance unit, read by the resampler (MERGE read ports), and
+    // through read port 0 by the debug port while idle.
+    wire [MERGE*AW-1:0] rs_raddr;
     wire [MERGE*16-1:0] w_rdata;
     pf_wram #(.M(M), .NB(MERGE)) u_wram (
         .clk(clk), .we(w_we), .waddr(w_waddr), .wdata(w_wdata),
-        .raddr(dbg_sel ? {MERGE{dbg_addr[AW-1:MERGE-1]}} : rs_raddr), .rdata(w_rdata)
+        .raddr(dbg_sel ? {MERGE{dbg_addr}} : rs_raddr), .rdata(w_rdata)
     );
-    generate
-        if (MERGE == 1) begin : g_dbg1
-            assign dbg_w = w_rdata;
-        end else begin : g_dbg2
-            reg dbg_bank;                            // the bank of the weight being read
-            always @(posedge clk) begin
-                dbg_bank <= dbg_addr[0];
-            end
-            assign dbg_w = w_rdata[16*dbg_bank +: 16];
-        end
-    endgenerate
+    assign dbg_w = w_rdata[15:0];
 
     reg [15:0] u0;
     always @(posedge clk) begin

@@ -81,13 +81,13 @@ def bench_cycles(n: int, k: int, iterations: int = 20, seed: int = 1, sim: str |
     with tempfile.TemporaryDirectory() as td:
         out = os.path.join(td, "result.json")
         t0 = time.perf_counter()
-        total, failed = run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k, "MERGE": merge}, tag=tag, quiet=True, sim=sim,
+        total, failed = run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k, "MERGE": merge}, tag=tag, quiet=True,
+                                   sim=sim,
                                    extra_env={"PF_STEPS": str(iterations), "PF_SEED": str(seed), "PF_RESULT": out})
         wall = time.perf_counter() - t0
         if failed:
             raise SimError(f"the bank diverged from the golden model or broke its cycle budget (N={n}, K={k}, "
-                           f"MERGE={merge}); "
-                           f"see {run_dir(tag, sim) / 'sim.log'}")
+                           f"MERGE={merge}); see {run_dir(tag, sim) / 'sim.log'}")
         with open(out) as f:
             r = json.load(f)
     cyc = r["cycles"]

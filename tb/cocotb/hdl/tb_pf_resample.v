@@ -1,4 +1,4 @@
-// Test wrapper: pf_resample with its weight memory (pf_wram, MERGE banks), which the test fills.
+// Test wrapper: pf_resample with its weight memory (pf_wram, MERGE read ports), which the test fills.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -22,8 +22,7 @@ module tb_pf_resample #(
     output wire                  done
 );
     localparam AW = $clog2(M);
-    localparam BW = AW - MERGE + 1;
-    wire [MERGE*BW-1:0] w_raddr;
+    wire [MERGE*AW-1:0] w_raddr;
     wire [MERGE*16-1:0] w_rdata;
     pf_wram #(.M(M), .NB(MERGE)) u_wram (
         .clk(clk), .we(w_we), .waddr(w_waddr), .wdata(w_wdata), .raddr(w_raddr), .rdata(w_rdata));
