@@ -6,8 +6,10 @@
 //   settings  cfg_*: held stable by the owner while the bank runs
 //   start     pulse in IDLE: reload the LFSR from cfg_seed, arm initialisation at (start_x, start_y)
 //   step in   s_valid/s_ready: photodiode byte, UGV X, Y (Q8.7), heading (12-bit BAU)
-//   result    m_valid/m_ready: estimate, max sector, the 8 counts, cycles of the iteration
-//   debug     while idle: particle X, Y and weight of sub-filter dbg_k at dbg_addr, 2 cycles later
+//   result    m_valid/m_ready: estimate, max sector, the 8 counts, the step's latency and the period
+//             of the iteration before it; raised while the resampling runs on (docs/spec.md section 14)
+//   debug     dbg_valid/dbg_ready while idle: particle X, Y and weight of sub-filter dbg_k at dbg_addr,
+//             answered with a dbg_rvalid pulse
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -15,10 +17,7 @@
 module pf_bank #(
     parameter N     = 256,
     parameter K     = 8,
-    parameter MERGE = 1,            // the resampler's merge steps a cycle: 1 (fewer LUTs) or 2 (M fewer cycles)
-    parameter M  = N / K,
-    parameter AW = $clog2(M),
-    parameter KW = (K > 1) ? $clog2(K) : 1
+    parameter MERGE = 1             // the resampler's merge steps a cycle: 1 (fewer LUTs) or 2 (M fewer cycles)
 ) (
     input  wire            clk,
     input  wire            rst,
@@ -48,14 +47,25 @@ module pf_bank #(
     output wire [15:0]     m_est_y,
     output wire [2:0]      m_max_sector,
     output wire [8*16-1:0] m_counts,
-    output reg  [15:0]     m_cycles,
+    output reg  [15:0]     m_latency,     // edges from the one that took the step to the one raising m_valid
+    output reg  [15:0]     m_period,      // the iteration before: edges from its start to the first that could
+                                          // take the next step (0 on the first step after a start)
     // debug read of the memories while idle
-    input  wire [KW-1:0]   dbg_k,
-    input  wire [AW-1:0]   dbg_addr,
+    input  wire            dbg_valid,
+    output wire            dbg_ready,
+    input  wire [((K > 1) ? $clog2(K) : 1)-1:0] dbg_k,
+    input  wire [$clog2(N / K)-1:0]             dbg_addr,
+    output reg             dbg_rvalid,    // a pulse: dbg_x, dbg_y, dbg_w hold the word asked for
     output reg  [15:0]     dbg_x,
     output reg  [15:0]     dbg_y,
     output reg  [15:0]     dbg_w
 );
+
+    localparam M  = N / K;                  // particles per sub-filter
+    localparam AW = $clog2(M);              // particle address
+    localparam KW = (K > 1) ? $clog2(K) : 1;    // sub-filter number
+    localparam CW = AW + 1;                 // one sub-filter's sector count, 0..M
+    localparam TW = 16;                     // cycle counters
 
     // ------------------------------------------------------------ checks
     generate
@@ -73,33 +83,36 @@ module pf_bank #(
         end
     endgenerate
 
-    localparam CW = AW + 1;
     localparam [AW:0] M_SLOTS = M[AW:0];
 
-    localparam [2:0] S_IDLE   = 3'd0,
-                     S_ISSUE  = 3'd1,
-                     S_WAIT_A = 3'd2,
-                     S_RESAMP = 3'd3,
-                     S_RESULT = 3'd4;
+    localparam [1:0] S_IDLE   = 2'd0,       // waiting for a step (the resampling of the last one is done)
+                     S_ISSUE  = 2'd1,       // M slots to the sub-filters, then the U0 draw
+                     S_WAIT_A = 2'd2,       // until every sub-filter wrote its last weight
+                     S_RESAMP = 2'd3;       // the resampling; the result leaves as soon as the trees have it
 
-    reg  [2:0]  state;
+    reg  [1:0]  state;
     reg  [AW:0] slot;                       // 0..M: M slots, then the U0 draw
     reg         init_flag;
     reg  [15:0] init_x, init_y;
     reg  [7:0]  z_q;
     reg  [15:0] ugv_x_q, ugv_y_q;
     reg  [11:0] heading_q;
-    reg  [15:0] cycles;
+    reg  [TW-1:0] cycles;                   // edges since the step was taken
     reg         u0_load;
     reg         rs_start;
-    reg         have_mean, have_sect;
+    reg         res_due;                    // the step's result is not yet raised
+    reg         have_mean, have_sect;       // the trees' results, caught whenever they pulse
+    reg  [1:0]  dbg_pipe;                   // debug reads in flight: RAM read, output register
 
-    assign start_ready = (state == S_IDLE);
-    assign s_ready     = (state == S_IDLE) && started && !start;
+    wire        idle    = (state == S_IDLE);
+    wire        dbg_sel = idle;             // the debug address drives the memories only while idle
+    wire        rs_fin  = (state == S_RESAMP) && (&rs_done) && !rs_start;
+    assign start_ready = idle;
+    assign dbg_ready   = idle;
+    assign s_ready     = idle && started && !start && !m_valid && !res_due && !dbg_valid && (dbg_pipe == 2'b00);
 
     wire        issue   = (state == S_ISSUE) && (slot < M_SLOTS);
     wire        draw    = (state == S_ISSUE);           // M noise draws, then the U0 draw
-    wire        dbg_sel = (state == S_IDLE) || (state == S_RESULT);
 
     // ------------------------------------------------------------ LFSR
     wire [16*K-1:0] words;
@@ -131,7 +144,7 @@ module pf_bank #(
                 .sum_x(sum_x[(AW+16)*k +: AW+16]), .sum_y(sum_y[(AW+16)*k +: AW+16]),
                 .counts(counts[8*CW*k +: 8*CW]),
                 .imp_done(imp_done[k]), .rs_done(rs_done[k]),
-                .dbg_sel(dbg_sel), .dbg_addr(dbg_addr),
+                .dbg_sel(dbg_sel), .dbg_addr(dbg_addr_q),
                 .dbg_x(dx[16*k +: 16]), .dbg_y(dy[16*k +: 16]), .dbg_w(dw[16*k +: 16])
             );
         end
@@ -166,8 +179,29 @@ module pf_bank #(
             started   <= 1'b0;
             init_flag <= 1'b0;
             m_valid   <= 1'b0;
+            res_due   <= 1'b0;
+            have_mean <= 1'b0;
+            have_sect <= 1'b0;
+            m_period  <= {TW{1'b0}};
             slot      <= {(AW+1){1'b0}};
         end else begin
+            if (state != S_IDLE || res_due) begin
+                cycles <= cycles + 1'b1;
+            end
+            // the result: raised as the later of the two trees answers for this step, whatever the phase
+            if (mean_valid) begin
+                have_mean <= 1'b1;
+            end
+            if (sect_valid) begin
+                have_sect <= 1'b1;
+            end
+            if (res_due && (have_mean || mean_valid) && (have_sect || sect_valid)) begin
+                m_valid   <= 1'b1;
+                m_latency <= cycles;
+                res_due   <= 1'b0;
+            end else if (m_valid && m_ready) begin
+                m_valid <= 1'b0;
+            end
             case (state)
                 S_IDLE: begin
                     if (start) begin
@@ -175,66 +209,60 @@ module pf_bank #(
                         init_flag <= 1'b1;
                         init_x    <= start_x;
                         init_y    <= start_y;
+                        m_period  <= {TW{1'b0}};
                     end else if (s_valid && s_ready) begin
                         z_q       <= s_z;
                         ugv_x_q   <= s_x;
                         ugv_y_q   <= s_y;
                         heading_q <= s_heading;
                         slot      <= {(AW+1){1'b0}};
-                        cycles    <= 16'd1;
+                        cycles    <= {{(TW-1){1'b0}}, 1'b1};
+                        res_due   <= 1'b1;
                         have_mean <= 1'b0;
                         have_sect <= 1'b0;
                         state     <= S_ISSUE;
                     end
                 end
                 S_ISSUE: begin
-                    cycles <= cycles + 1'b1;
-                    slot   <= slot + 1'b1;
+                    slot <= slot + 1'b1;
                     if (slot == M_SLOTS) begin
                         state <= S_WAIT_A;
                     end
                 end
                 S_WAIT_A: begin
-                    cycles <= cycles + 1'b1;
                     if (a_done) begin
-                        rs_start <= 1'b1;
-                        state    <= S_RESAMP;
+                        rs_start  <= 1'b1;
+                        init_flag <= 1'b0;          // sampling is over; the next step moves the particles
+                        state     <= S_RESAMP;
                     end
                 end
-                S_RESAMP: begin
-                    cycles <= cycles + 1'b1;
-                    if (mean_valid) begin
-                        have_mean <= 1'b1;
-                    end
-                    if (sect_valid) begin
-                        have_sect <= 1'b1;
-                    end
-                    if (&rs_done && !rs_start && have_mean && have_sect) begin
-                        m_valid   <= 1'b1;
-                        m_cycles  <= cycles;
-                        init_flag <= 1'b0;
-                        state     <= S_RESULT;
+                default: begin                       // S_RESAMP
+                    if (rs_fin) begin
+                        m_period <= cycles + 1'b1;   // the next step can be taken at the following edge
+                        state    <= S_IDLE;
                     end
                 end
-                S_RESULT: begin
-                    if (m_ready) begin
-                        m_valid <= 1'b0;
-                        state   <= S_IDLE;
-                    end
-                end
-                default: state <= S_IDLE;
             endcase
         end
     end
 
     // ------------------------------------------------------------ debug read
-    reg [KW-1:0] dbg_k_q;
+    // Taken while idle (no step can start until it has been answered): the address is registered, the
+    // memories read it, and the chosen sub-filter's word is registered for the answer.
+    reg [KW-1:0] dbg_k_q, dbg_k_qq;
+    reg [AW-1:0] dbg_addr_q;
     always @(posedge clk) begin
-        if (dbg_sel) begin
-            dbg_k_q <= dbg_k;
-            dbg_x   <= dx[16*dbg_k_q +: 16];
-            dbg_y   <= dy[16*dbg_k_q +: 16];
-            dbg_w   <= dw[16*dbg_k_q +: 16];
+        dbg_pipe   <= rst ? 2'b00 : {dbg_pipe[0], dbg_valid && dbg_ready};
+        dbg_rvalid <= rst ? 1'b0 : dbg_pipe[1];
+        if (dbg_valid && dbg_ready) begin
+            dbg_k_q    <= dbg_k;
+            dbg_addr_q <= dbg_addr;
+        end
+        dbg_k_qq <= dbg_k_q;
+        if (dbg_pipe[1]) begin
+            dbg_x <= dx[16*dbg_k_qq +: 16];
+            dbg_y <= dy[16*dbg_k_qq +: 16];
+            dbg_w <= dw[16*dbg_k_qq +: 16];
         end
     end
 

@@ -11,9 +11,7 @@
 module pf_cmd #(
     parameter N            = 256,
     parameter K            = 8,
-    parameter M            = N / K,
-    parameter AW           = $clog2(M),
-    parameter KW           = (K > 1) ? $clog2(K) : 1,
+    parameter MERGE        = 1,             // the bank's merge steps a cycle, reported by IDENTIFY
     parameter WINDOW       = 4,
     parameter CLOCK_HZ     = 100000000,
     parameter CLKS_PER_BIT = 868,
@@ -60,9 +58,13 @@ module pf_cmd #(
     input  wire [15:0]       b_m_est_y,
     input  wire [2:0]        b_m_max_sector,
     input  wire [8*16-1:0]   b_m_counts,
-    input  wire [15:0]       b_m_cycles,
-    output reg  [KW-1:0]     dbg_k,
-    output reg  [AW-1:0]     dbg_addr,
+    input  wire [15:0]       b_m_latency,
+    input  wire [15:0]       b_m_period,
+    output wire              dbg_valid,      // valid/ready: read sub-filter dbg_k at dbg_addr
+    input  wire              dbg_ready,
+    output reg  [((K > 1) ? $clog2(K) : 1)-1:0] dbg_k,
+    output reg  [$clog2(N / K)-1:0]             dbg_addr,
+    input  wire              dbg_rvalid,     // the answer: dbg_x, dbg_y, dbg_w
     input  wire [15:0]       dbg_x,
     input  wire [15:0]       dbg_y,
     input  wire [15:0]       dbg_w,
@@ -78,6 +80,9 @@ module pf_cmd #(
     endgenerate
 
     // ----------------------------------------------------------- constants
+    localparam M  = N / K;
+    localparam AW = $clog2(M);
+    localparam KW = (K > 1) ? $clog2(K) : 1;
     localparam [7:0] T_IDENTIFY = 8'h01, T_CONFIGURE = 8'h02, T_START = 8'h03, T_STEP = 8'h04,
                      T_READ = 8'h05, T_STATS = 8'h06, T_RESET = 8'h07, T_NACK = 8'h7F;
     localparam [7:0] E_BAD_CRC = 8'h01, E_UNKNOWN_TYPE = 8'h02, E_BAD_LENGTH = 8'h03, E_NOT_STARTED = 8'h04,
@@ -85,7 +90,7 @@ module pf_cmd #(
                      E_STEP_MISMATCH = 8'h08, E_OUT_OF_ORDER = 8'h09;
     localparam SNW = 32;                    // step number width
     localparam RQW = 56;                    // a STEP's request after its number: z, X, Y, heading
-    localparam RSW = 192;                   // a STEP's response after its number
+    localparam RSW = 208;                   // a STEP's response after its number
     localparam [1:0] K_GOOD = 2'd0, K_CRC = 2'd1, K_FRAMING = 2'd2, K_OVERFLOW = 2'd3;
     localparam PLW = 8 * (3 + 6 * 8);       // longest response payload: READ of 8 particles, 51 bytes
     localparam [7:0] MAXBODY = 3 + MAXP + 2;
@@ -96,15 +101,17 @@ module pf_cmd #(
     localparam [31:0] CPB32 = CLKS_PER_BIT;
     localparam [31:0] BID32 = BUILD_ID;
     localparam [31:0] M32   = M;
-    // IDENTIFY payload, 20 bytes (protocol.Identity)
+    localparam [31:0] MG32  = MERGE;
+    // IDENTIFY payload, 21 bytes (protocol.Identity)
     wire [15:0]  id_n   = N32[15:0];
     wire [7:0]   id_k   = K32[7:0];
     wire [7:0]   id_w   = W32[7:0];
     wire [31:0]  id_clk = CLK32;
     wire [15:0]  id_cpb = CPB32[15:0];
     wire [31:0]  id_bid = BID32;
-    // protocol version 2, docs/spec.md version 2
-    wire [159:0] IDENT  = {8'd2, 8'd2, id_n, id_k, 8'd16, 8'd7, 8'd12, 8'd16, id_w, id_clk, id_cpb, id_bid};
+    wire [7:0]   id_mg  = MG32[7:0];
+    // protocol version 3, docs/spec.md version 3
+    wire [167:0] IDENT  = {8'd3, 8'd3, id_n, id_k, 8'd16, 8'd7, 8'd12, 8'd16, id_w, id_mg, id_clk, id_cpb, id_bid};
     wire [9:0]   m10    = M32[9:0];
     wire [8:0]   k9     = K32[8:0];
 
@@ -141,7 +148,8 @@ module pf_cmd #(
     reg  [WPW-1:0]     c_wp;
     reg  [31:0]        n_good, n_crc, n_framing, n_overrun, n_nack, n_steps, n_replay;
     reg                soft_rst;
-    reg  [3:0]         rd_i, rd_wait;
+    reg  [3:0]         rd_i;
+    reg                rd_pend;             // a debug read taken, its answer not yet back
     reg  [383:0]       rd_acc;
 
     // A good RESET waiting while the bank is busy aborts the iteration.
@@ -226,12 +234,13 @@ module pf_cmd #(
     assign b_s_y       = {pbyte(pl, 7), pbyte(pl, 8)};
     assign b_s_heading = {pl[8*9 +: 4], pl[8*10 +: 8]};      // the low 12 bits of the big-endian u16
     assign b_m_ready   = (st == S_STEP_WAIT) && !soft_rst;
+    assign dbg_valid   = (st == S_READ) && !rd_pend;
 
-    // The step response payload from the bank's result (24 bytes after the step number).
+    // The step response payload from the bank's result (26 bytes after the step number).
     wire [RSW-1:0] step_pay = {b_m_est_x, b_m_est_y, 5'd0, b_m_max_sector,
                              b_m_counts[0 +: 16], b_m_counts[16 +: 16], b_m_counts[32 +: 16], b_m_counts[48 +: 16],
                              b_m_counts[64 +: 16], b_m_counts[80 +: 16], b_m_counts[96 +: 16], b_m_counts[112 +: 16],
-                             b_m_cycles, 7'd0, first_step};
+                             b_m_latency, b_m_period, 7'd0, first_step};
 
     // Body byte j: type, seq, len, then the payload from the top of r_pl.
     assign t_valid = (st == S_SEND);
@@ -333,7 +342,7 @@ module pf_cmd #(
                                 nack(E_BAD_LENGTH);
                             end else begin
                                 case (typ)
-                                    T_IDENTIFY: respond(T_IDENTIFY | 8'h80, 8'd20, {IDENT, {(PLW-160){1'b0}}});
+                                    T_IDENTIFY: respond(T_IDENTIFY | 8'h80, 8'd21, {IDENT, {(PLW-168){1'b0}}});
                                     T_CONFIGURE: if (q_cfg_bad) begin
                                         nack(E_BAD_ARGUMENT);
                                     end else begin
@@ -352,7 +361,7 @@ module pf_cmd #(
                                             st <= S_STEP_RUN;
                                         end else if (q_hit && q_same) begin
                                             n_replay <= n_replay + 1'b1;
-                                            respond(T_STEP | 8'h80, 8'd28, {s_num, q_hit_pay, {(PLW-SNW-RSW){1'b0}}});
+                                            respond(T_STEP | 8'h80, 8'd30, {s_num, q_hit_pay, {(PLW-SNW-RSW){1'b0}}});
                                         end else if (q_hit) begin
                                             nack(E_STEP_MISMATCH);
                                         end else if (q_ahead) begin
@@ -368,7 +377,7 @@ module pf_cmd #(
                                             nack(E_BAD_ARGUMENT);
                                         end else begin
                                             rd_i     <= 4'd0;
-                                            rd_wait  <= 4'd0;
+                                            rd_pend  <= 1'b0;
                                             dbg_k    <= rd_k[KW-1:0];
                                             dbg_addr <= rd_addr[AW-1:0];
                                             rd_acc   <= 384'd0;
@@ -417,17 +426,18 @@ module pf_cmd #(
                         stepped              <= 1'b1;
                         first_step           <= 1'b0;
                         last_max_sector      <= b_m_max_sector;
-                        respond(T_STEP | 8'h80, 8'd28, {s_num, step_pay, {(PLW-SNW-RSW){1'b0}}});
+                        respond(T_STEP | 8'h80, 8'd30, {s_num, step_pay, {(PLW-SNW-RSW){1'b0}}});
                     end
                 end
                 S_READ: begin
-                    // Hold each address 3 cycles: RAM read, the bank's output register, capture.  The
-                    // particles shift in from the bottom, eight in all (zeros past the count), so that
-                    // the first read ends at the top, where the response sends it first.
-                    rd_wait <= rd_wait + 1'b1;
-                    if (rd_wait == 4'd3) begin
+                    // One particle at a time through the bank's debug handshake (the bank takes it once its
+                    // resampling is done).  The particles shift in from the bottom, eight in all (zeros past
+                    // the count), so that the first read ends at the top, where the response sends it first.
+                    if (!rd_pend) begin
+                        rd_pend <= dbg_ready;                // dbg_valid is high: taken in this cycle
+                    end else if (dbg_rvalid) begin
                         rd_acc   <= {rd_acc[335:0], ({4'd0, rd_i} < rd_count) ? {dbg_x, dbg_y, dbg_w} : 48'd0};
-                        rd_wait  <= 4'd0;
+                        rd_pend  <= 1'b0;
                         rd_i     <= rd_i + 1'b1;
                         dbg_addr <= dbg_addr + 1'b1;
                         if (rd_i == 4'd7) begin

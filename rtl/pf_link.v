@@ -11,6 +11,7 @@
 module pf_link #(
     parameter N            = 256,
     parameter K            = 8,
+    parameter MERGE        = 1,             // the resampler's merge steps a cycle (pf_bank)
     parameter WINDOW       = 4,
     parameter CLOCK_HZ     = 100000000,
     parameter CLKS_PER_BIT = 868,
@@ -76,7 +77,7 @@ module pf_link #(
     wire [15:0] cfg_w0, cfg_w1, cfg_noise, cfg_init;
     wire [31:0] cfg_seed;
     wire        b_start, b_s_valid, b_s_ready, b_m_valid, b_m_ready, b_start_ready, b_started;
-    wire [15:0] b_start_x, b_start_y, b_s_x, b_s_y, b_m_est_x, b_m_est_y, b_m_cycles;
+    wire [15:0] b_start_x, b_start_y, b_s_x, b_s_y, b_m_est_x, b_m_est_y, b_m_latency, b_m_period;
     wire [7:0]  b_s_z;
     wire [11:0] b_s_heading;
     wire [2:0]  b_m_max_sector;
@@ -84,8 +85,9 @@ module pf_link #(
     wire [KW-1:0] dbg_k;
     wire [AW-1:0] dbg_addr;
     wire [15:0] dbg_x, dbg_y, dbg_w;
+    wire        dbg_valid, dbg_ready, dbg_rvalid;
 
-    pf_cmd #(.N(N), .K(K), .WINDOW(WINDOW), .CLOCK_HZ(CLOCK_HZ), .CLKS_PER_BIT(CLKS_PER_BIT),
+    pf_cmd #(.N(N), .K(K), .MERGE(MERGE), .WINDOW(WINDOW), .CLOCK_HZ(CLOCK_HZ), .CLKS_PER_BIT(CLKS_PER_BIT),
              .BUILD_ID(BUILD_ID), .MAXP(MAXP)) u_cmd (
         .clk(clk), .rst(rst),
         .f_valid(f_valid), .f_ready(f_ready), .f_kind(f_kind), .f_type(f_type), .f_seq(f_seq), .f_len(f_len),
@@ -96,18 +98,22 @@ module pf_link #(
         .b_start_x(b_start_x), .b_start_y(b_start_y),
         .b_s_valid(b_s_valid), .b_s_ready(b_s_ready), .b_s_z(b_s_z), .b_s_x(b_s_x), .b_s_y(b_s_y),
         .b_s_heading(b_s_heading), .b_m_valid(b_m_valid), .b_m_ready(b_m_ready), .b_m_est_x(b_m_est_x),
-        .b_m_est_y(b_m_est_y), .b_m_max_sector(b_m_max_sector), .b_m_counts(b_m_counts), .b_m_cycles(b_m_cycles),
-        .dbg_k(dbg_k), .dbg_addr(dbg_addr), .dbg_x(dbg_x), .dbg_y(dbg_y), .dbg_w(dbg_w),
+        .b_m_est_y(b_m_est_y), .b_m_max_sector(b_m_max_sector), .b_m_counts(b_m_counts),
+        .b_m_latency(b_m_latency), .b_m_period(b_m_period),
+        .dbg_valid(dbg_valid), .dbg_ready(dbg_ready), .dbg_k(dbg_k), .dbg_addr(dbg_addr),
+        .dbg_rvalid(dbg_rvalid), .dbg_x(dbg_x), .dbg_y(dbg_y), .dbg_w(dbg_w),
         .started(started), .last_max_sector(max_sector));
 
-    pf_bank #(.N(N), .K(K)) u_bank (
+    pf_bank #(.N(N), .K(K), .MERGE(MERGE)) u_bank (
         .clk(clk), .rst(bank_rst),
         .cfg_w0(cfg_w0), .cfg_w1(cfg_w1), .cfg_noise(cfg_noise), .cfg_init(cfg_init), .cfg_seed(cfg_seed),
         .start(b_start), .start_x(b_start_x), .start_y(b_start_y), .start_ready(b_start_ready), .started(b_started),
         .s_valid(b_s_valid), .s_ready(b_s_ready), .s_z(b_s_z), .s_x(b_s_x), .s_y(b_s_y), .s_heading(b_s_heading),
         .m_valid(b_m_valid), .m_ready(b_m_ready), .m_est_x(b_m_est_x), .m_est_y(b_m_est_y),
-        .m_max_sector(b_m_max_sector), .m_counts(b_m_counts), .m_cycles(b_m_cycles),
-        .dbg_k(dbg_k), .dbg_addr(dbg_addr), .dbg_x(dbg_x), .dbg_y(dbg_y), .dbg_w(dbg_w));
+        .m_max_sector(b_m_max_sector), .m_counts(b_m_counts),
+        .m_latency(b_m_latency), .m_period(b_m_period),
+        .dbg_valid(dbg_valid), .dbg_ready(dbg_ready), .dbg_k(dbg_k), .dbg_addr(dbg_addr),
+        .dbg_rvalid(dbg_rvalid), .dbg_x(dbg_x), .dbg_y(dbg_y), .dbg_w(dbg_w));
 
     // -------------------------------------------------------- frames out
     pf_frame_tx u_tx (

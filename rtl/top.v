@@ -8,6 +8,7 @@
 module top #(
     parameter N            = 256,
     parameter K            = 8,
+    parameter MERGE        = 1,             // the resampler's merge steps a cycle: 1 or 2 (pf_bank)
     parameter CLOCK_HZ     = 100000000,
     parameter BAUD         = 115200,
     parameter CLKS_PER_BIT = CLOCK_HZ / BAUD,
@@ -28,7 +29,7 @@ module top #(
     uart_rx #(.CLKS_PER_BIT(CLKS_PER_BIT)) u_uart_rx (
         .clk(clk), .rst(rst), .rxd(uart_rxd), .m_valid(rx_valid), .m_data(rx_data));
 
-    pf_link #(.N(N), .K(K), .WINDOW(WINDOW), .CLOCK_HZ(CLOCK_HZ), .CLKS_PER_BIT(CLKS_PER_BIT),
+    pf_link #(.N(N), .K(K), .MERGE(MERGE), .WINDOW(WINDOW), .CLOCK_HZ(CLOCK_HZ), .CLKS_PER_BIT(CLKS_PER_BIT),
               .BUILD_ID(BUILD_ID)) u_link (
         .clk(clk), .rst(rst),
         .s_rx_valid(rx_valid), .s_rx_ready(rx_ready), .s_rx_data(rx_data),

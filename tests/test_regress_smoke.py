@@ -14,8 +14,9 @@ from pfhost.rtl.runner import run_dir
 TRACE = ROOT / "tests" / "golden" / "paper-2d_seed1.jsonl"
 
 
-def test_replay_of_a_golden_trace_prefix() -> None:
-    run_cocotb("pf_link", "test_regress", link_params(256, 8), tag="regress_smoke",
+@pytest.mark.parametrize("merge", [1, 2])
+def test_replay_of_a_golden_trace_prefix(merge: int) -> None:
+    run_cocotb("pf_link", "test_regress", link_params(256, 8, merge=merge), tag=f"regress_smoke_m{merge}",
                extra_env={"PF_TRACES": str(TRACE), "PF_MAX_STEPS": "15"})
 
 

@@ -34,7 +34,7 @@ def test_pf_frame_tx() -> None:
     run_cocotb("pf_frame_tx", "test_link_blocks", {}, testcase="pf_frame_tx_encodes_as_the_codec_does")
 
 
-@pytest.mark.parametrize("window", [4, 8, 16])
-def test_pf_cmd(window: int) -> None:
-    run_cocotb("pf_cmd", "test_pf_cmd", {"N": 64, "K": 2, "WINDOW": window, "CLKS_PER_BIT": 868},
+@pytest.mark.parametrize("window,merge", [(4, 1), (8, 1), (16, 2)])
+def test_pf_cmd(window: int, merge: int) -> None:
+    run_cocotb("pf_cmd", "test_pf_cmd", {"N": 64, "K": 2, "MERGE": merge, "WINDOW": window, "CLKS_PER_BIT": 868},
                testcase="pf_cmd_answers_as_the_device_model")

@@ -21,7 +21,7 @@ import pytest
 
 from conftest import as_foreground_job, pfhost_cmd
 from pfhost.link.protocol import PROTOCOL_VERSION
-from pfhost.model.cycles import design_cycles, paper_cycles
+from pfhost.model.cycles import latency_cycles, paper_cycles, period_cycles
 
 N, K = 64, 2
 
@@ -226,7 +226,8 @@ def test_rtl_backend_runs_top_over_its_uart_pins(sim: str) -> None:
     """`pfhost run --backend rtl`, what `make sim` runs, on a small shape."""
     s = cli("run", "--backend", "rtl", "--sim", sim, "--n", str(N), "--k", str(K), "--steps", "6", "--json", "--quiet")
     assert s["backend"] == "rtl" and s["steps"] == 6 and s["simulator"] == sim
-    assert s["cycles_per_iteration"] == design_cycles(N // K) and s["paper_cycles"] == paper_cycles(N // K)
+    assert s["cycles_per_iteration"] == period_cycles(N // K) and s["paper_cycles"] == paper_cycles(N // K)
+    assert s["latency_cycles"] == latency_cycles(N // K, K) and s["merge"] == 1
     assert s["checked_responses"] == 2 + 6 and s["sim_cycles"] > 0          # CONFIGURE, START, 6 STEPs
 
 

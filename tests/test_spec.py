@@ -399,15 +399,18 @@ def test_cordic_y_widths_hold_for_every_normalised_input() -> None:
 
 def test_cycle_budgets_are_the_papers_and_this_designs() -> None:
     """The paper's T_SIR = 4N/K + 50 at its headline shapes (178 cycles at N = 256, K = 8; 5.62 us at
-    100 MHz for N = 1024, K = 8), and this design's count (docs/architecture.md: 123 at M = 32, 91 with the
-    two-step merge)."""
-    from pfhost.model.cycles import design_cycles, paper_cycles
+    100 MHz for N = 1024, K = 8), and this design's schedule (docs/spec.md section 14): the latency
+    M + 25 + log2 K, the period 3M + 28, or 2M + 28 with the two-step merge."""
+    from pfhost.model.cycles import latency_cycles, paper_cycles, period_cycles
     assert paper_cycles(256 // 8) == 178 and paper_cycles(1024 // 8) == 562
-    assert [design_cycles(m) for m in (8, 32, 128, 256)] == [51, 123, 411, 795]
-    # the two-step merge (MERGE = 2): M cycles fewer, within the issue's 2M + 32 (96 at M = 32, 288 at M = 128)
-    assert [design_cycles(m, 2) for m in (8, 32, 128, 256)] == [43, 91, 283, 539]
+    assert [period_cycles(m) for m in (8, 32, 128, 256)] == [52, 124, 412, 796]
+    # the two-step merge (MERGE = 2): M cycles fewer, within 2M + 32 (96 at M = 32, 288 at M = 128)
+    assert [period_cycles(m, 2) for m in (8, 32, 128, 256)] == [44, 92, 284, 540]
+    # the result ahead of the resampling: within M + 32 up to K = 64 (64 at M = 32, 160 at M = 128)
+    assert [latency_cycles(m, 8) for m in (8, 32, 128, 256)] == [36, 60, 156, 284]
+    assert [latency_cycles(32, k) for k in (1, 2, 8, 32, 64)] == [57, 58, 60, 62, 63]
     with pytest.raises(ValueError):
-        design_cycles(32, 3)
+        period_cycles(32, 3)
 
 
 def test_a_missing_or_old_verilator_is_one_sentence(monkeypatch: pytest.MonkeyPatch) -> None:

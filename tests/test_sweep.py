@@ -140,17 +140,22 @@ def test_ctrl_c_keeps_finished_units_and_the_same_command_resumes(tmp_path: Path
 
 
 def test_time_vs_k_quick_reads_the_rtl_cycle_counter(tmp_path: Path) -> None:
-    """The RTL sweep: each shape built and run in Icarus, bit-exact against the model, its cycles read."""
+    """The RTL sweep: each shape and merge built and run in Icarus, bit-exact against the model, its latency
+    and period counted by the testbench."""
     r = last_json(sweep("time-vs-k", "--quick", "--out", str(tmp_path / "tvk"), "--json", "--quiet"))
     check_files(r)
-    rows = {x["k"]: x for x in r["rows"]}
-    assert sorted(rows) == r["config"]["ks"] and len(rows) >= 2
-    for k, x in rows.items():
+    rows = {(x["k"], x["merge"]): x for x in r["rows"]}
+    assert sorted(rows) == [(k, mg) for k in r["config"]["ks"] for mg in (1, 2)] and len(rows) >= 4
+    for (k, mg), x in rows.items():
         m = x["n"] // k
-        assert x["paper_cycles"] == paper_cycles(m) and x["us"] == x["cycles"] / 100.0
-        assert 2 * m < x["cycles"] < x["paper_cycles"]
-    ks = sorted(rows)
-    assert rows[ks[0]]["cycles"] > rows[ks[-1]]["cycles"]     # more sub-filters, fewer cycles at fixed N
+        assert x["paper_cycles"] == paper_cycles(m) and x["period_us"] == x["period_cycles"] / 100.0
+        assert m < x["latency_cycles"] <= m + 32 and 2 * m < x["period_cycles"] <= 2 * m // mg + m + 32
+        assert x["period_cycles"] < x["paper_cycles"]
+    for k in r["config"]["ks"]:
+        assert rows[(k, 2)]["period_cycles"] < rows[(k, 1)]["period_cycles"]
+        assert rows[(k, 2)]["latency_cycles"] == rows[(k, 1)]["latency_cycles"]
+    ks = sorted(r["config"]["ks"])
+    assert rows[(ks[0], 1)]["period_cycles"] > rows[(ks[-1], 1)]["period_cycles"]   # more sub-filters, fewer cycles
 
 
 def test_luts_vs_k_quick_synthesizes_each_k(tmp_path: Path) -> None:

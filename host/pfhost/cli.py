@@ -66,7 +66,8 @@ def print_summary(s: dict[str, Any]) -> None:
     print(f"  first localized  {'step ' + str(loc) if loc else 'never'}")
     print(f"  speed            {s['steps_per_s']} steps/s")
     if s["cycles_per_iteration"] is not None:
-        print(f"  cycles/iteration {s['cycles_per_iteration']} (paper's budget 4M + 50 = {s['paper_cycles']})")
+        print(f"  cycles/iteration {s['cycles_per_iteration']}, latency {s['latency_cycles']}, MERGE {s['merge']} "
+              f"(paper's budget 4M + 50 = {s['paper_cycles']})")
     if s["requests"] is not None:
         print(f"  link             {s['requests']} requests, {s['retries']} retries, {s['timeouts']} timeouts"
               + (f", {s['damaged_frames']} damaged answers" if s.get("damaged_frames") else "")
@@ -430,9 +431,13 @@ def cmd_bench_cycles(a: argparse.Namespace) -> int:
         raise UserError(str(e)) from None
     print(f"N={r['n']} K={r['k']} M={r['m']} MERGE={r['merge']}: {r['iterations']} iterations in {r['sim']}, "
           f"bit-exact against the model")
-    print(f"  cycles per iteration  {r['cycles_per_iteration']} (largest seen; smallest {r['cycles_min']})")
+    print(f"  latency               {r['latency_cycles']} cycles, a step taken to its result "
+          f"(largest seen; smallest {r['latency_min']}; schedule {r['latency_schedule']})")
+    print(f"  period                {r['period_cycles']} cycles, a step taken to the next "
+          f"(largest seen; smallest {r['period_min']}; schedule {r['period_schedule']})")
     print(f"  paper's budget        {r['paper_cycles']} (4M + 50)")
-    print(f"  at 100 MHz            {r['us_at_100mhz']} us per iteration")
+    print(f"  at 100 MHz            {r['latency_us_at_100mhz']} us latency, {r['period_us_at_100mhz']} us "
+          f"per iteration")
     print(f"  simulation            {r['sim_wall_s']} s wall, build included")
     _json(a, r)
     return 0

@@ -113,7 +113,7 @@ def _bench_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     bmc.add_argument("--steps", type=int, default=50)
     bmc.add_argument("--json", action="store_true")
     bmc.set_defaults(command="bench montecarlo")
-    bc = bsub.add_parser("cycles", help="the RTL bank's clock cycles per iteration, from the simulator")
+    bc = bsub.add_parser("cycles", help="the RTL bank's latency and period in clock cycles, from the simulator")
     bc.add_argument("--n", type=int, default=256)
     bc.add_argument("--k", type=int, default=8)
     bc.add_argument("--iterations", type=int, default=20)

@@ -5,13 +5,15 @@ from dataclasses import dataclass
 
 import numpy as np
 from cocotb.triggers import ReadOnly, RisingEdge
+from cocotb.utils import get_sim_time
 
 from pfhost.model.bank import Measurement, Settings
-from tbutil import start_clock_and_reset, to_signed
+from pfhost.rtl.runner import CLOCK_NS
+from tbutil import start_clock_and_reset, to_signed, until_taken
 
 IDLE_INPUTS = {"cfg_w0": 0, "cfg_w1": 0, "cfg_noise": 0, "cfg_init": 0, "cfg_seed": 0, "start": 0,
                "start_x": 0, "start_y": 0, "s_valid": 0, "s_z": 0, "s_x": 0, "s_y": 0, "s_heading": 0,
-               "m_ready": 1, "dbg_k": 0, "dbg_addr": 0}
+               "m_ready": 1, "dbg_valid": 0, "dbg_k": 0, "dbg_addr": 0}
 
 
 @dataclass
@@ -20,7 +22,11 @@ class BankResult:
     est_y: int
     max_sector: int
     counts: list[int]
-    cycles: int
+    latency: int          # m_latency: cycles from the step's start to its result, as the bank counted them
+    period: int           # m_period: the iteration before this one, as the bank counted it
+    offered: int          # clock edges (from time 0) at which the step was offered, taken, and its result raised
+    taken: int
+    raised: int
 
 
 def pm_reversed(mem) -> bool:  # type: ignore[no-untyped-def]
@@ -73,27 +79,31 @@ class BankDriver:
             await RisingEdge(self.dut.clk)
         await RisingEdge(self.dut.clk)        # leave the read-only phase; still idle
 
+    def edge(self) -> int:
+        """The clock edge now (the one just passed), counted from time 0."""
+        return int(get_sim_time("ns")) // CLOCK_NS
+
     async def step(self, meas: Measurement) -> BankResult:
+        """Offer a step at the next edge, hold it until the bank takes it, return its result as m_valid
+        rises (the resampling may still run; the next step() waits for it through s_ready)."""
         d = self.dut
         await RisingEdge(d.clk)
+        offered = self.edge()
         d.s_z.value = meas.z
         d.s_x.value = meas.ugv_x & 0xFFFF
         d.s_y.value = meas.ugv_y & 0xFFFF
         d.s_heading.value = meas.heading
         d.s_valid.value = 1
-        while True:                       # hold valid until the handshake
-            await ReadOnly()
-            ready = int(d.s_ready.value)
-            await RisingEdge(d.clk)
-            if ready:
-                break
+        await until_taken(d.clk, d.s_ready)
+        taken = self.edge()
         d.s_valid.value = 0
         await RisingEdge(d.m_valid)
+        raised = self.edge()
         await ReadOnly()
         c = int(d.m_counts.value)
         return BankResult(to_signed(int(d.m_est_x.value), 16), to_signed(int(d.m_est_y.value), 16),
                           int(d.m_max_sector.value), [(c >> (16 * j)) & 0xFFFF for j in range(8)],
-                          int(d.m_cycles.value))
+                          int(d.m_latency.value), int(d.m_period.value), offered, taken, raised)
 
     def peek_memories(self) -> tuple[np.ndarray, np.ndarray]:
         """Particles [K, M, 2] and weights [K, M] read from the RAM arrays through the hierarchy
@@ -106,19 +116,27 @@ class BankDriver:
         p = np.stack([pv >> 16, pv & 0xFFFF], axis=-1)
         return np.where(p >= 32768, p - 65536, p), wv
 
-    async def read_memories(self) -> tuple[np.ndarray, np.ndarray]:
-        """Particles [K, M, 2] and weights [K, M] through the debug port (2-cycle latency)."""
+    async def read_word(self, k: int, addr: int) -> tuple[int, int, int]:
+        """One particle's X, Y and weight through the debug port's handshake (raw 16-bit words)."""
         d = self.dut
-        total = self.k * self.m
-        vals: list[tuple[int, int, int]] = []
-        for idx in range(total + 2):
-            await RisingEdge(d.clk)
-            if idx < total:
-                d.dbg_k.value = idx // self.m
-                d.dbg_addr.value = idx % self.m
+        await RisingEdge(d.clk)
+        d.dbg_k.value = k
+        d.dbg_addr.value = addr
+        d.dbg_valid.value = 1
+        await until_taken(d.clk, d.dbg_ready)
+        d.dbg_valid.value = 0
+        while True:
             await ReadOnly()
-            if idx >= 2:
-                vals.append((int(d.dbg_x.value), int(d.dbg_y.value), int(d.dbg_w.value)))
+            if int(d.dbg_rvalid.value):
+                break
+            await RisingEdge(d.clk)
+        got = (int(d.dbg_x.value), int(d.dbg_y.value), int(d.dbg_w.value))
+        await RisingEdge(d.clk)
+        return got
+
+    async def read_memories(self) -> tuple[np.ndarray, np.ndarray]:
+        """Particles [K, M, 2] and weights [K, M] through the debug port (it waits for the bank to be idle)."""
+        vals = [await self.read_word(i // self.m, i % self.m) for i in range(self.k * self.m)]
         a = np.array(vals, dtype=np.int64).reshape(self.k, self.m, 3)
         p = np.where(a[..., :2] >= 32768, a[..., :2] - 65536, a[..., :2])
         return p, a[..., 2]

@@ -37,13 +37,16 @@ def to_signed(v: int, width: int) -> int:
     return v - (1 << width) if v >> (width - 1) else v
 
 
-def param(name: str) -> int:
-    """An HDL parameter of this build, as the runner passed it (pfhost.rtl.runner derives the environment)."""
+def param(name: str, default: int | None = None) -> int:
+    """An HDL parameter of this build, as the runner passed it (pfhost.rtl.runner derives the environment);
+    `default` is the HDL's own default, for a parameter the build may leave out."""
     import json
     import os
 
     from pfhost.rtl.runner import PARAMS_ENV
     params = json.loads(os.environ.get(PARAMS_ENV, "{}"))
     if name not in params:
+        if default is not None:
+            return default
         raise RuntimeError(f"the testbench needs the HDL parameter {name}; pass it to run_cocotb (given: {sorted(params)})")
     return int(params[name])

@@ -17,7 +17,7 @@ from linkdrv import UartPins
 from pfhost.link import protocol as pr
 from pfhost.link.device_model import DeviceModel, DeviceParams
 from pfhost.link.fuzz import FuzzGenerator
-from pfhost.model.cycles import design_cycles
+from pfhost.model.cycles import period_cycles
 from tbutil import CLOCK_NS, param
 
 
@@ -43,12 +43,12 @@ async def fuzz(dut) -> None:
     target = int(env.get("PF_FUZZ_FRAMES", "1000"))
     seed = int(env.get("PF_FUZZ_SEED", "1"))
     cpb = param("CLKS_PER_BIT")
-    model = DeviceModel(DeviceParams(n=param("N"), k=param("K"), window=param("WINDOW"), clks_per_bit=cpb))
+    model = DeviceModel(DeviceParams(n=param("N"), k=param("K"), merge=param("MERGE", 1), window=param("WINDOW"), clks_per_bit=cpb))
     gen = FuzzGenerator(seed, model)
     # No byte for this long while answers are due is a hang: a FIFO's worth of requests to drain, a bank
     # iteration and a frame's answer, several times over.
     byte_cycles = 10 * cpb
-    bound = 4 * (design_cycles(model.m) + gen.fifo * byte_cycles + 64 * byte_cycles)
+    bound = 4 * (period_cycles(model.m, model.p.merge) + gen.fifo * byte_cycles + 64 * byte_cycles)
     uart = UartPins(dut, cpb, gap_limit=bound)
     await uart.reset()
     frames = bursts = sent = 0

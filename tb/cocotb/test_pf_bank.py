@@ -2,10 +2,13 @@
 
 The closed loop is pfhost.loop.closed_loop.Run, the same one every backend
 runs: the UGV is steered by the bank's own max sector and estimate.  Every
-iteration compares the estimate, the max sector, the 8 counts and the cycle
-count with the model, and every particle and weight of every sub-filter (read
-from the RAMs; with PF_PORT=1 through the bank's debug read port instead,
-which costs N cycles per iteration).
+iteration compares the estimate, the max sector, the 8 counts, and the
+latency and period the bank reports with the schedule (pfhost.model.cycles),
+and every particle and weight of every sub-filter (read from the RAMs; with
+PF_PORT=1 through the bank's debug read port instead, which costs N
+handshakes per iteration).  The testbench counts clock edges itself as well:
+the result rises `latency` edges after the step was taken, and a step that
+had to wait is taken `period` edges after the one before.
 Environment: PF_STEPS, PF_SEED, PF_PORT; PF_RESULT names a JSON file for the figures.  N and K: the build's.
 """
 from __future__ import annotations
@@ -19,7 +22,7 @@ import numpy as np
 from bankdrv import BankDriver
 from pfhost.loop.closed_loop import Report, Run
 from pfhost.model.bank import FilterBank
-from pfhost.model.cycles import design_cycles
+from pfhost.model.cycles import latency_cycles, period_cycles
 from pfhost.world.scenario import get_scenario
 from tbutil import param
 
@@ -51,24 +54,39 @@ async def closed_loop_paper_2d(dut) -> None:
     await drv.reset()
     await drv.configure_and_start(st, *run.start)
     model.start(*run.start)
-    cycles: list[int] = []
+    lat, per = latency_cycles(sc.m, k), period_cycles(sc.m, merge)
+    latencies: list[int] = []
+    periods: list[int] = []
+    prev_taken: int | None = None
     for it, meas in enumerate(run):
         want = model.step(meas)
         got = await drv.step(meas)
         for field, w, g in (("est_x", want.est_x, got.est_x), ("est_y", want.est_y, got.est_y),
                             ("max_sector", want.max_sector, got.max_sector),
-                            ("cycles", design_cycles(sc.m, merge), got.cycles)):
+                            ("latency", lat, got.latency), ("measured latency", lat, got.raised - got.taken),
+                            ("period", per if it else 0, got.period)):
             assert w == g, f"iteration {it}: first divergence in {field}: expected {w} got {g}"
         for j in range(8):
             assert int(want.counts[j]) == got.counts[j], \
                 f"iteration {it}: first divergence in count of sector {j}: expected {int(want.counts[j])} got {got.counts[j]}"
-        cycles.append(got.cycles)
+        if prev_taken is not None:
+            gap = got.taken - prev_taken
+            waited = got.taken > got.offered + 1          # offered before the bank could take it
+            assert (gap == per) if waited else (gap >= per), \
+                f"iteration {it}: step taken {gap} edges after the one before (period {per}, waited: {waited})"
+            if waited:
+                periods.append(gap)
+        prev_taken = got.taken
+        latencies.append(got.raised - got.taken)
         gp, gw = (await drv.read_memories()) if via_port else drv.peek_memories()
         msg = first_particle_divergence(it, want.particles, gp, want.weights, gw)
         assert msg is None, msg
-        run.steer(Report.from_q((got.est_x, got.est_y), got.max_sector, got.counts, got.cycles))
+        run.steer(Report.from_q((got.est_x, got.est_y), got.max_sector, got.counts, got.period))
+    if not via_port:
+        assert len(periods) == steps - 1, f"only {len(periods)} of {steps - 1} steps were offered back to back"
     if os.environ.get("PF_RESULT"):
         with open(os.environ["PF_RESULT"], "w") as f:
-            json.dump({"n": n, "k": k, "merge": merge, "iterations": steps, "cycles": cycles, "final_error": run.final_error}, f)
+            json.dump({"n": n, "k": k, "merge": merge, "iterations": steps, "latency": latencies,
+                       "period": periods, "final_error": run.final_error}, f)
     dut._log.info(f"N={n} K={k} MERGE={merge}: {steps} iterations bit-exact, final error {run.final_error:.3f}, "
-                  f"cycles per iteration {max(cycles)} (this design's {design_cycles(sc.m, merge)})")
+                  f"latency {max(latencies)} cycles, period {max(periods, default=0)} (schedule {lat} and {per})")

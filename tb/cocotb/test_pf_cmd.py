@@ -1,6 +1,7 @@
 """pf_cmd on its own: decoded frames in (as pf_frame_rx hands them over), response bodies out, and the bank
 replaced by a stub that runs the golden model's bank (pfhost.model.bank.FilterBank) behind the same
-valid/ready handshakes with a random latency.  Every response body must be the device model's
+valid/ready handshakes with a random latency, and stays busy a random while after each result (the
+resampling in the background), so a READ or the next STEP has to wait for it.  Every response body must be the device model's
 (pfhost.link.device_model), byte for byte: every request type and error code, the step window of the build's
 W at its edge, the same step number with a new request, a wrap of the step number, a RESET that aborts a
 step the stub holds busy, and the overrun and CRC paths."""
@@ -15,7 +16,7 @@ from cocotb.triggers import ReadOnly, RisingEdge
 from pfhost.link import protocol as pr
 from pfhost.link.device_model import DeviceModel, DeviceParams
 from pfhost.model.bank import FilterBank, Measurement, Settings
-from pfhost.model.cycles import design_cycles
+from pfhost.model.cycles import latency_cycles, period_cycles
 from tbutil import param, start_clock_and_reset, until_taken
 
 K_GOOD, K_CRC, K_FRAMING, K_OVERFLOW = 0, 1, 2, 3
@@ -24,11 +25,14 @@ K_GOOD, K_CRC, K_FRAMING, K_OVERFLOW = 0, 1, 2, 3
 class BankStub:
     """The bank's ports driven from the golden model's bank; `hold` keeps the next result back."""
 
-    def __init__(self, dut, n: int, k: int, rng: np.random.Generator) -> None:
-        self.dut, self.n, self.k, self.rng = dut, n, k, rng
+    def __init__(self, dut, n: int, k: int, merge: int, rng: np.random.Generator) -> None:
+        self.dut, self.n, self.k, self.merge, self.rng = dut, n, k, merge, rng
         self.bank = FilterBank(n, k, Settings(0, 0, 0, 0, 0))
         self.hold = False
+        self.hold_bg = False        # keeps the background resampling going after the result
         self.steps = 0
+        self.busy = False           # a step runs or resamples: no step, READ or START is taken
+        self.period = 0             # the bank's m_period: 0 after a start, then the schedule's
 
     async def run(self) -> None:
         d = self.dut
@@ -38,6 +42,7 @@ class BankStub:
             await RisingEdge(d.clk)
             if int(d.bank_rst.value):
                 self.bank = FilterBank(self.n, self.k, Settings(0, 0, 0, 0, 0))
+                self.period, self.busy = 0, False
                 d.b_m_valid.value = 0
                 d.b_s_ready.value = 0
                 continue
@@ -46,26 +51,19 @@ class BankStub:
                              int(d.cfg_init.value), int(d.cfg_seed.value))
                 self.bank.configure(s)
                 self.bank.start(_s16(int(d.b_start_x.value)), _s16(int(d.b_start_y.value)))
-            m = self.bank.m
-            if d.dbg_k.value.is_resolvable and d.dbg_addr.value.is_resolvable and \
-                    int(d.dbg_addr.value) < m and int(d.dbg_k.value) < self.k:
-                dbg_k, dbg_a = int(d.dbg_k.value), int(d.dbg_addr.value)
-                d.dbg_x.value = int(self.bank.mem[dbg_k, dbg_a, 0]) & 0xFFFF
-                d.dbg_y.value = int(self.bank.mem[dbg_k, dbg_a, 1]) & 0xFFFF
-                d.dbg_w.value = int(self.bank.last_weights[dbg_k, dbg_a]) & 0xFFFF
+                self.period = 0
             if int(d.b_s_valid.value) and not int(d.b_s_ready.value):
                 d.b_s_ready.value = int(self.rng.random() < 0.5)
                 continue
             if int(d.b_s_valid.value) and int(d.b_s_ready.value):
                 d.b_s_ready.value = 0
+                self.busy = True
                 meas = Measurement(int(d.b_s_z.value), _s16(int(d.b_s_x.value)), _s16(int(d.b_s_y.value)),
                                    int(d.b_s_heading.value))
                 o = self.bank.step(meas)
                 self.steps += 1
-                for _ in range(int(self.rng.integers(1, 40))):
-                    await RisingEdge(d.clk)
-                    if int(d.bank_rst.value):
-                        break
+                if not await self._edges(int(self.rng.integers(1, 40))):
+                    continue
                 while self.hold and not int(d.bank_rst.value):
                     await RisingEdge(d.clk)
                 if int(d.bank_rst.value):
@@ -77,7 +75,8 @@ class BankStub:
                 d.b_m_est_y.value = o.est_y & 0xFFFF
                 d.b_m_max_sector.value = o.max_sector
                 d.b_m_counts.value = counts
-                d.b_m_cycles.value = design_cycles(m)
+                d.b_m_latency.value = latency_cycles(self.bank.m, self.k)
+                d.b_m_period.value = self.period
                 d.b_m_valid.value = 1
                 while True:
                     await ReadOnly()
@@ -86,6 +85,42 @@ class BankStub:
                     if took or int(d.bank_rst.value):
                         break
                 d.b_m_valid.value = 0
+                if not await self._edges(int(self.rng.integers(1, 60))):   # resampling in the background
+                    continue
+                while self.hold_bg and not int(d.bank_rst.value):
+                    await RisingEdge(d.clk)
+                if int(d.bank_rst.value):
+                    continue
+                self.period = period_cycles(self.bank.m, self.merge)
+                self.busy = False
+
+    async def _edges(self, n: int) -> bool:
+        """n clock edges; False if a reset came in the meantime."""
+        for _ in range(n):
+            await RisingEdge(self.dut.clk)
+            if int(self.dut.bank_rst.value):
+                return False
+        return True
+
+    async def debug(self) -> None:
+        """The debug read port: taken (at random) only while not busy, answered 1 to 3 edges later."""
+        d = self.dut
+        d.dbg_ready.value = 0
+        d.dbg_rvalid.value = 0
+        while True:
+            await RisingEdge(d.clk)
+            d.dbg_rvalid.value = 0
+            if int(d.dbg_valid.value) and int(d.dbg_ready.value):
+                dk, da = int(d.dbg_k.value), int(d.dbg_addr.value)
+                d.dbg_ready.value = 0
+                for _ in range(int(self.rng.integers(0, 3))):
+                    await RisingEdge(d.clk)
+                d.dbg_x.value = int(self.bank.mem[dk, da, 0]) & 0xFFFF
+                d.dbg_y.value = int(self.bank.mem[dk, da, 1]) & 0xFFFF
+                d.dbg_w.value = int(self.bank.last_weights[dk, da]) & 0xFFFF
+                d.dbg_rvalid.value = 1
+                continue
+            d.dbg_ready.value = int(not self.busy and self.rng.random() < 0.5)
 
 
 def _s16(v: int) -> int:
@@ -157,11 +192,14 @@ async def pf_cmd_answers_as_the_device_model(dut) -> None:
                                       "f_payload": 0, "overrun": 0, "t_ready": 1, "b_s_ready": 0, "b_m_valid": 0,
                                       "b_start_ready": 1,
                                       "b_m_est_x": 0, "b_m_est_y": 0, "b_m_max_sector": 0, "b_m_counts": 0,
-                                      "b_m_cycles": 0, "dbg_x": 0, "dbg_y": 0, "dbg_w": 0})
-    model = DeviceModel(DeviceParams(n=n, k=k, window=w, clks_per_bit=param("CLKS_PER_BIT")))
-    stub = BankStub(dut, n, k, rng)
+                                      "b_m_latency": 0, "b_m_period": 0, "dbg_ready": 0, "dbg_rvalid": 0,
+                                      "dbg_x": 0, "dbg_y": 0, "dbg_w": 0})
+    merge = param("MERGE", 1)
+    model = DeviceModel(DeviceParams(n=n, k=k, merge=merge, window=w, clks_per_bit=param("CLKS_PER_BIT")))
+    stub = BankStub(dut, n, k, merge, rng)
     cmd = Cmd(dut, model)
     cocotb.start_soon(stub.run())
+    cocotb.start_soon(stub.debug())
     cocotb.start_soon(cmd.monitor())
     await cmd.exchange(pr.identify(1), "IDENTIFY")
     await cmd.exchange(pr.step(2, 0, 1, 2, 3, 4), "NOT_STARTED")
@@ -197,6 +235,23 @@ async def pf_cmd_answers_as_the_device_model(dut) -> None:
             await cmd.exchange(pr.step(9, num, z ^ 0x80, x, y, hd), "STEP_MISMATCH")
             await cmd.exchange(pr.step(9, (num + 2) % pr.STEP_NUMBER_MOD, *reqs[t]), "OUT_OF_ORDER")
     await cmd.exchange(pr.read(10, k - 1, 0, 8), "READ")
+    # A READ while the bank still resamples in the background waits for it (the particles it reads are the
+    # step's either way; the bank's weight memory is the resampler's until then)
+    stub.hold_bg = True
+    num = (first + 3 * w + 4) % pr.STEP_NUMBER_MOD
+    await cmd.exchange(pr.step(10, num, 7, 8, 9, 10), "step before the held READ")
+    n0 = len(cmd.bodies)
+    exp = cmd.expect(pr.read(10, 0, 1, 3).encode())
+    await cmd.offer(K_GOOD, pr.read(10, 0, 1, 3).body())
+    for _ in range(200):
+        await RisingEdge(dut.clk)
+    assert len(cmd.bodies) == n0 and int(dut.dbg_valid.value) == 1, "READ did not wait for the bank's dbg_ready"
+    stub.hold_bg = False
+    for _ in range(500):
+        if len(cmd.bodies) >= n0 + len(exp):
+            break
+        await RisingEdge(dut.clk)
+    assert cmd.bodies[n0:] == exp, f"READ after the wait: expected {[e.hex() for e in exp]}, got {cmd.bodies[n0:]}"
     await cmd.exchange(pr.read(11, k, 0, 8), "BAD_ARGUMENT: READ k")
     await cmd.exchange(pr.Frame(0x42, 12), "UNKNOWN_TYPE")
     await cmd.exchange(pr.Frame(pr.T.STEP, 13, b"\x01"), "BAD_LENGTH")
@@ -212,7 +267,7 @@ async def pf_cmd_answers_as_the_device_model(dut) -> None:
     # RESET while the stub holds the bank busy: the step is aborted, only the RESET is answered
     stub.hold = True
     n0 = len(cmd.bodies)
-    number = (first + 3 * w + 4) % pr.STEP_NUMBER_MOD
+    number = (first + 3 * w + 5) % pr.STEP_NUMBER_MOD
     model.feed(pr.step(17, number, 1, 2, 3, 4).encode())       # the model runs it; the device must not answer
     await cmd.offer(K_GOOD, pr.step(17, number, 1, 2, 3, 4).body())
     for _ in range(60):

@@ -30,7 +30,7 @@ def answer(frames: list[pr.Frame], req_type: int) -> pr.Frame:
 
 
 def params() -> DeviceParams:
-    return DeviceParams(n=param("N"), k=param("K"), window=param("WINDOW"), clks_per_bit=param("CLKS_PER_BIT"))
+    return DeviceParams(n=param("N"), k=param("K"), merge=param("MERGE", 1), window=param("WINDOW"), clks_per_bit=param("CLKS_PER_BIT"))
 
 
 async def setup(dut) -> Checker:
@@ -243,7 +243,7 @@ async def closed_loop_paper_2d(dut) -> None:
     for t, m in enumerate(run):
         f = await ck.exchange(pr.step(t & 0xFF, t, m.z, m.ugv_x, m.ugv_y, m.heading).encode(), f"paper-2d step {t}")
         rep = step_report(f[0])
-        assert rep.cycles is not None and rep.cycles <= paper_cycles(ck.model.m)
+        assert rep.latency is not None and rep.period is not None and rep.period <= paper_cycles(ck.model.m)
         run.steer(rep)
     dut._log.info(f"paper-2d: {steps} steps, every response equal to the model's; final error {run.final_error:.3f}")
 

@@ -2,7 +2,8 @@
 logic of rtl/top.v) and compare every response with the trace.
 
 Environment: PF_TRACES (paths joined by os.pathsep, all of this build's N and K), PF_MAX_STEPS (0: all).
-A mismatch fails naming the trace, the step and the field.
+A mismatch fails naming the trace, the step and the field.  The latency and period of every response are
+the schedule's (pfhost.model.cycles) for the build's MERGE.
 """
 from __future__ import annotations
 
@@ -14,6 +15,8 @@ import cocotb
 from linkdrv import ByteStream
 from pfhost.link import protocol as pr
 from pfhost.loop.trace import read_trace
+from pfhost.model.cycles import latency_cycles, period_cycles
+from tbutil import param
 
 
 async def exchange(port: ByteStream, dec: pr.Decoder, frame: pr.Frame, what: str) -> pr.Frame:
@@ -52,6 +55,10 @@ async def replay_traces(dut) -> None:
                                f"{name}: step {s.t}")
             r = pr.StepResponse.unpack(f.payload)
             got = {"est_x": r.est_x, "est_y": r.est_y, "max_sector": r.max_sector, "counts": r.counts}
+            m, k, merge = tr.header["n"] // tr.header["k"], tr.header["k"], param("MERGE", 1)
+            sched = (latency_cycles(m, k), period_cycles(m, merge) if s is not steps[0] else 0)
+            assert (r.latency, r.period) == sched, \
+                f"trace {name}: step {s.t}: latency and period {(r.latency, r.period)}, the schedule's {sched}"
             for field in ("est_x", "est_y", "max_sector", "counts"):
                 if field in s.out:
                     assert got[field] == s.out[field], \

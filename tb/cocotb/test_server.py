@@ -28,7 +28,7 @@ from cocotb.triggers import Timer
 from cocotb.utils import get_sim_time
 
 from linkdrv import UartPins
-from pfhost.model.cycles import design_cycles
+from pfhost.model.cycles import period_cycles
 from tbutil import CLOCK_NS, param
 
 OUT_LIMIT = 1 << 20            # answers a client may leave unread before it is dropped
@@ -57,7 +57,7 @@ async def serve(dut) -> None:
     byte_time = cpb * 10
     # Silent this long, the design has answered everything it was sent: the longest request is a
     # bank iteration plus a frame's worth of command handling.
-    quiet = 2 * design_cycles(param("N") // param("K")) + 64 * byte_time
+    quiet = 2 * period_cycles(param("N") // param("K"), param("MERGE", 1)) + 64 * byte_time
     uart = UartPins(dut, cpb)
     await uart.reset()
     host = env.get("PF_HOST", "127.0.0.1")

@@ -13,7 +13,7 @@ from tbutil import param
 
 
 def setup_params() -> DeviceParams:
-    return DeviceParams(n=param("N"), k=param("K"), clks_per_bit=param("CLKS_PER_BIT"))
+    return DeviceParams(n=param("N"), k=param("K"), merge=param("MERGE", 1), clks_per_bit=param("CLKS_PER_BIT"))
 
 
 async def setup(dut) -> Checker:

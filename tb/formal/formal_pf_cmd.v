@@ -31,12 +31,15 @@ module formal_pf_cmd (
     input wire [15:0]  b_m_est_y,
     input wire [2:0]   b_m_max_sector,
     input wire [127:0] b_m_counts,
-    input wire [15:0]  b_m_cycles,
+    input wire [15:0]  b_m_latency,
+    input wire [15:0]  b_m_period,
+    input wire         dbg_ready,
+    input wire         dbg_rvalid,
     input wire [15:0]  dbg_x,
     input wire [15:0]  dbg_y,
     input wire [15:0]  dbg_w
 );
-    wire        f_ready, t_valid, t_last, bank_rst, b_start, b_s_valid, b_m_ready, started;
+    wire        f_ready, t_valid, t_last, bank_rst, b_start, b_s_valid, b_m_ready, started, dbg_valid;
     wire [7:0]  t_data, b_s_z;
     wire [15:0] cfg_w0, cfg_w1, cfg_noise, cfg_init, b_start_x, b_start_y, b_s_x, b_s_y;
     wire [31:0] cfg_seed;
@@ -52,8 +55,9 @@ module formal_pf_cmd (
         .b_s_valid(b_s_valid),
         .b_s_ready(b_s_ready), .b_s_z(b_s_z), .b_s_x(b_s_x), .b_s_y(b_s_y), .b_s_heading(b_s_heading),
         .b_m_valid(b_m_valid), .b_m_ready(b_m_ready), .b_m_est_x(b_m_est_x), .b_m_est_y(b_m_est_y),
-        .b_m_max_sector(b_m_max_sector), .b_m_counts(b_m_counts), .b_m_cycles(b_m_cycles), .dbg_k(dbg_k),
-        .dbg_addr(dbg_addr), .dbg_x(dbg_x), .dbg_y(dbg_y), .dbg_w(dbg_w), .started(started),
+        .b_m_max_sector(b_m_max_sector), .b_m_counts(b_m_counts), .b_m_latency(b_m_latency),
+        .b_m_period(b_m_period), .dbg_valid(dbg_valid), .dbg_ready(dbg_ready), .dbg_k(dbg_k),
+        .dbg_addr(dbg_addr), .dbg_rvalid(dbg_rvalid), .dbg_x(dbg_x), .dbg_y(dbg_y), .dbg_w(dbg_w), .started(started),
         .last_max_sector(last_max_sector));
 
     reg init = 1'b1;

@@ -1,4 +1,5 @@
-"""`make regress`: every golden trace in tests/golden/ replayed through the RTL in Icarus."""
+"""`make regress`: every golden trace in tests/golden/ replayed through the RTL in Icarus, with both of the
+bank's merges (MERGE = 1 and 2 emit the same IndR and IndD, so the same trace holds for both)."""
 from __future__ import annotations
 
 import os
@@ -24,9 +25,10 @@ def groups() -> dict[tuple[int, int], list[Path]]:
     return dict(g)
 
 
+@pytest.mark.parametrize("merge", [1, 2], ids=lambda m: f"MERGE{m}")
 @pytest.mark.parametrize("shape", sorted(groups()), ids=lambda s: f"N{s[0]}_K{s[1]}")
-def test_golden_traces(shape: tuple[int, int]) -> None:
+def test_golden_traces(shape: tuple[int, int], merge: int) -> None:
     n, k = shape
     paths = groups()[shape]
-    run_cocotb("pf_link", "test_regress", link_params(n, k), tag=f"regress_N{n}_K{k}",
+    run_cocotb("pf_link", "test_regress", link_params(n, k, merge=merge), tag=f"regress_N{n}_K{k}_MERGE{merge}",
                extra_env={"PF_TRACES": os.pathsep.join(str(p) for p in paths)})

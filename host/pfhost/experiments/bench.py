@@ -13,7 +13,7 @@ from ..loop.batch import run_batch
 from ..loop.closed_loop import run_closed_loop
 from ..model import fixed as fx
 from ..model.bank import FilterBank, Measurement
-from ..model.cycles import paper_cycles
+from ..model.cycles import latency_cycles, paper_cycles, period_cycles
 from ..model.reference import FloatSIR
 from ..world.scenario import Scenario
 
@@ -67,8 +67,10 @@ def bench_model(sc: Scenario, ns: list[int], k: int, seed: int = 1, repeat: int 
 
 def bench_cycles(n: int, k: int, iterations: int = 20, seed: int = 1, sim: str | None = None,
                  merge: int = 1) -> dict[str, Any]:
-    """Run the bank in the simulator (closed-loop paper-2d, bit-exact against the model) and report its cycles;
-    `merge` is the bank's MERGE (the resampler's merge steps a cycle)."""
+    """Run the bank in the simulator (closed-loop paper-2d, bit-exact against the model) and report its cycles:
+    the latency (a step taken to its result) and the period (a step taken to the next, offered back to back),
+    each as the testbench counted the clock edges, which the bank's own counts and the schedule
+    (pfhost.model.cycles) must equal; `merge` is the bank's MERGE (the resampler's merge steps a cycle)."""
     import json
     import os
     import tempfile
@@ -90,10 +92,16 @@ def bench_cycles(n: int, k: int, iterations: int = 20, seed: int = 1, sim: str |
                            f"MERGE={merge}); see {run_dir(tag, sim) / 'sim.log'}")
         with open(out) as f:
             r = json.load(f)
-    cyc = r["cycles"]
-    return {"bench": "cycles", "sim": sim, "n": n, "k": k, "m": m, "merge": merge, "iterations": len(cyc),
-            "cycles_per_iteration": max(cyc), "cycles_min": min(cyc), "paper_cycles": paper_cycles(m),
-            "us_at_100mhz": round(max(cyc) / 100.0, 2), "sim_wall_s": round(wall, 1)}
+    lat, per = r["latency"], r["period"]
+    if not per:
+        raise SimError(f"bench cycles needs at least 2 iterations to see a period (N={n}, K={k})")
+    return {"bench": "cycles", "sim": sim, "n": n, "k": k, "m": m, "merge": merge, "iterations": len(lat),
+            "latency_cycles": max(lat), "period_cycles": max(per), "cycles_per_iteration": max(per),
+            "latency_min": min(lat), "period_min": min(per),
+            "latency_schedule": latency_cycles(m, k), "period_schedule": period_cycles(m, merge),
+            "paper_cycles": paper_cycles(m),
+            "latency_us_at_100mhz": round(max(lat) / 100.0, 2), "period_us_at_100mhz": round(max(per) / 100.0, 2),
+            "sim_wall_s": round(wall, 1)}
 
 
 def _sim_ns(status: str | None, bytes_in: int) -> int | None:

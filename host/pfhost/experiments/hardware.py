@@ -1,4 +1,4 @@
-"""The hardware sweeps: the RTL's cycle counter against K (`time-vs-k`), yosys's resources against K
+"""The hardware sweeps: the RTL's latency and period against K for both merges (`time-vs-k`), yosys's resources against K
 (`luts-vs-k`), nextpnr's Fmax of the ULX3S top against K (`fmax-vs-k`)."""
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ..model.blocks import ParamError, check_shape
-from ..model.cycles import design_cycles, paper_cycles
+from ..model.cycles import MERGES, paper_cycles, period_cycles
 from ..rtl.runner import default_simulator
 from ..rtl.synth import PAPER, synth
 from .bench import bench_cycles
@@ -17,14 +17,15 @@ from .runner import Row, SweepError, Unit
 
 
 def cycles_work(u: Unit) -> dict[str, Any]:
-    """One unit: one shape of the bank built and run in the simulator, its cycle counter read."""
+    """One unit: one shape and merge of the bank built and run in the simulator, its cycles counted."""
     t0 = time.perf_counter()
-    r = bench_cycles(u["n"], u["k"], iterations=u["iterations"], sim=u["sim"])
+    r = bench_cycles(u["n"], u["k"], iterations=u["iterations"], sim=u["sim"], merge=u["merge"])
     return {**r, "wall_s": round(time.perf_counter() - t0, 1)}
 
 
 class TimeVsK:
-    """Execution time per iteration against K, from the RTL's cycle counter in a simulator, at 100 MHz."""
+    """Time per iteration against K at 100 MHz, both merges: the latency (a step to its result) and the period
+    (a step to the next), counted in a simulator, beside the paper's 4M + 50."""
 
     name = "time-vs-k"
     title = "Execution time per SIR iteration against the number of sub-filters"
@@ -34,7 +35,7 @@ class TimeVsK:
         q = a.quick
         return {"sweep": self.name, "ns": a.ns or ([256] if q else [256, 512, 1024, 2048]),
                 "ks": a.ks or ([4, 8] if q else [1, 2, 4, 8, 16, 32, 64]),
-                "iterations": a.steps or 3, "clock_mhz": 100.0,
+                "merges": list(MERGES), "iterations": max(2, a.steps or 3), "clock_mhz": 100.0,
                 "sim": a.sim or default_simulator()}
 
     def units(self, c: dict[str, Any], out: Path) -> list[Unit]:
@@ -45,8 +46,10 @@ class TimeVsK:
                     check_shape(n, k)
                 except ParamError:
                     continue
-                units.append({"key": f"N{n}_K{k}", "n": n, "k": k, "iterations": c["iterations"], "sim": c["sim"],
-                              "cost": k * (design_cycles(n // k) + 60)})
+                for mg in c["merges"]:
+                    units.append({"key": f"N{n}_K{k}_MERGE{mg}", "n": n, "k": k, "merge": mg,
+                                  "iterations": c["iterations"], "sim": c["sim"],
+                                  "cost": k * (period_cycles(n // k, mg) + 60)})
         if not units:
             raise SweepError("no (N, K) of the sweep is a shape the RTL accepts (8 <= N/K <= 256)")
         return units
@@ -55,33 +58,41 @@ class TimeVsK:
         rows = []
         for u in units:
             r = res[u["key"]]
-            cyc = int(r["cycles_per_iteration"])
+            lat, per = int(r["latency_cycles"]), int(r["period_cycles"])
             paper = paper_cycles(u["n"] // u["k"])
-            rows.append({"n": u["n"], "k": u["k"], "m": u["n"] // u["k"], "cycles": cyc,
-                         "us": round(cyc / c["clock_mhz"], 3), "paper_cycles": paper,
-                         "paper_us": round(paper / c["clock_mhz"], 3), "ratio_to_paper": round(cyc / paper, 3),
-                         "sample_rate_khz": round(c["clock_mhz"] * 1e3 / cyc, 1), "sim_wall_s": r["wall_s"]})
+            mhz = c["clock_mhz"]
+            rows.append({"n": u["n"], "k": u["k"], "m": u["n"] // u["k"], "merge": u["merge"],
+                         "latency_cycles": lat, "period_cycles": per,
+                         "latency_us": round(lat / mhz, 3), "period_us": round(per / mhz, 3),
+                         "paper_cycles": paper, "paper_us": round(paper / mhz, 3),
+                         "period_to_paper": round(per / paper, 3), "latency_to_paper": round(lat / paper, 3),
+                         "sample_rate_khz": round(mhz * 1e3 / per, 1), "sim_wall_s": r["wall_s"]})
         return rows
 
     def plot(self, c: dict[str, Any], rows: list[Row], path: Path) -> None:
         plt = pyplot()
-        fig, ax = plt.subplots(figsize=(8, 5))
-        for n in c["ns"]:
-            rs = sorted((r for r in rows if r["n"] == n), key=lambda r: r["k"])
-            if not rs:
-                continue
-            ks = [r["k"] for r in rs]
-            line = ax.plot(ks, [r["us"] for r in rs], "o-", label=f"N = {n}, RTL ({c['sim']} cycle counter)")
-            ax.plot(ks, [r["paper_us"] for r in rs], "--", color=line[0].get_color(), lw=1,
-                    label=f"N = {n}, paper (4N/K + 50) cycles")
-        ax.set_xscale("log", base=2)
-        ax.set_yscale("log")
-        ax.set_xticks(c["ks"], [str(k) for k in c["ks"]])
-        ax.set_xlabel("sub-filters K")
-        ax.set_ylabel(f"time per iteration at {c['clock_mhz']:g} MHz (us)")
-        ax.grid(alpha=0.3, which="both")
-        ax.legend(fontsize=7, ncol=2)
-        ax.set_title(self.title, fontsize=10)
+        merges = c.get("merges", [1])
+        fig, axes = plt.subplots(1, len(merges), figsize=(6 * len(merges), 5), sharey=True, squeeze=False)
+        for ax, mg in zip(axes[0], merges):
+            for n in c["ns"]:
+                rs = sorted((r for r in rows if r["n"] == n and r.get("merge", 1) == mg), key=lambda r: r["k"])
+                if not rs:
+                    continue
+                ks = [r["k"] for r in rs]
+                line = ax.plot(ks, [r["period_us"] for r in rs], "o-", label=f"N = {n}, period")
+                col = line[0].get_color()
+                ax.plot(ks, [r["latency_us"] for r in rs], "s:", color=col, label=f"N = {n}, latency")
+                ax.plot(ks, [r["paper_us"] for r in rs], "--", color=col, lw=1, label=f"N = {n}, paper 4N/K + 50")
+            ax.set_xscale("log", base=2)
+            ax.set_yscale("log")
+            ax.set_xticks(c["ks"], [str(k) for k in c["ks"]])
+            ax.set_xlabel("sub-filters K")
+            ax.grid(alpha=0.3, which="both")
+            ax.legend(fontsize=7, ncol=2)
+            ax.set_title(f"MERGE = {mg} ({'one merge step' if mg == 1 else 'two merge steps'} a cycle; "
+                         f"{c['sim']})", fontsize=9)
+        axes[0][0].set_ylabel(f"time at {c['clock_mhz']:g} MHz (us)")
+        fig.suptitle(self.title, fontsize=10)
         save(fig, path)
 
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from ..model import fixed as fx
 from ..model.bank import FilterBank, Measurement, Settings
 from ..model.blocks import check_shape
-from ..model.cycles import design_cycles
+from ..model.cycles import check_merge, latency_cycles, period_cycles
 from . import protocol as pr
 
 MAX_BODY = 3 + pr.MAX_REQUEST_PAYLOAD + 2
@@ -24,6 +24,7 @@ MAX_BODY = 3 + pr.MAX_REQUEST_PAYLOAD + 2
 class DeviceParams:
     n: int = 256
     k: int = 8
+    merge: int = 1
     window: int = 4
     clock_hz: int = 100_000_000
     clks_per_bit: int = 868
@@ -31,13 +32,14 @@ class DeviceParams:
 
     def identity(self) -> pr.Identity:
         return pr.Identity(pr.PROTOCOL_VERSION, fx.SPEC_VERSION, self.n, self.k, fx.POS_W, fx.POS_FRAC,
-                           fx.ANGLE_W, fx.WEIGHT_W, self.window, self.clock_hz, self.clks_per_bit, self.build_id)
+                           fx.ANGLE_W, fx.WEIGHT_W, self.window, self.merge, self.clock_hz, self.clks_per_bit, self.build_id)
 
 
 class DeviceModel:
     def __init__(self, params: DeviceParams | None = None) -> None:
         self.p = params or DeviceParams()
         self.m = check_shape(self.p.n, self.p.k)
+        check_merge(self.p.merge)
         self._power_on()
 
     def _power_on(self) -> None:
@@ -56,6 +58,7 @@ class DeviceModel:
         self.crc = 0xFFFF
         self.lost = False
         self.steps_run = 0
+        self.period = 0             # the last iteration's period, reported by the next step (0 after START)
 
     # ------------------------------------------------------------ bytes ----
     def lose(self, n: int = 1) -> None:
@@ -148,6 +151,7 @@ class DeviceModel:
             x, y, first = struct.unpack(">hhI", p)
             self.bank.start(x, y)
             self.started, self.stepped = True, False
+            self.period = 0
             self.cache.clear()
             self.next_number = first
             return self._ok(typ, seq)
@@ -167,7 +171,9 @@ class DeviceModel:
             o = self.bank.step(Measurement(z, x, y, hd & fx.ANGLE_MASK))
             self.steps_run = (self.steps_run + 1) & 0xFFFFFFFF
             payload = pr.StepResponse(number, o.est_x, o.est_y, o.max_sector, [int(c) for c in o.counts],
-                                      design_cycles(self.m), pr.STATUS_INIT if init else 0).pack()
+                                      latency_cycles(self.m, self.p.k), self.period,
+                                      pr.STATUS_INIT if init else 0).pack()
+            self.period = period_cycles(self.m, self.p.merge)
             self.cache[number] = (req, payload)
             self.cache.pop((number - self.p.window) % pr.STEP_NUMBER_MOD, None)
             self.next_number = (number + 1) % pr.STEP_NUMBER_MOD

@@ -376,6 +376,9 @@ class Link:
 
     def identify(self) -> pr.Identity:
         r = self.call(pr.identify(self.next_seq()), "IDENTIFY")
+        if r.payload and r.payload[0] != pr.PROTOCOL_VERSION:
+            raise LinkError(f"the design at {self.url} speaks protocol version {r.payload[0]}, "
+                            f"this pfhost speaks {pr.PROTOCOL_VERSION}: rebuild one of them")
         if len(r.payload) < pr.IDENTIFY_RESPONSE_LEN:
             raise LinkError(f"the device at {self.url} answered IDENTIFY with {len(r.payload)} bytes: "
                             f"not this project's design, or another protocol version")

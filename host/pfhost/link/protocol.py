@@ -1,4 +1,4 @@
-"""The framed serial protocol of docs/protocol.md (version 2): one codec for the host and the testbenches.
+"""The framed serial protocol of docs/protocol.md (version 3): one codec for the host and the testbenches.
 
 Frames are byte-stuffed between FLAG bytes (HDLC style), and carry
 TYPE, SEQ, LEN, PAYLOAD and a CRC-16/CCITT-FALSE.  This module knows nothing
@@ -12,7 +12,7 @@ import struct
 from dataclasses import dataclass, field
 from enum import IntEnum
 
-PROTOCOL_VERSION = 2
+PROTOCOL_VERSION = 3
 
 FLAG = 0x7E
 ESC = 0x7D
@@ -21,7 +21,7 @@ ESC_XOR = 0x20
 MAX_REQUEST_PAYLOAD = 16      # the device refuses longer requests (BAD_LENGTH)
 MAX_STUFFED_REQUEST = 2 * (3 + MAX_REQUEST_PAYLOAD + 2) + 2   # every body byte stuffed, and two FLAGs
 READ_MAX = 8                  # particles per READ request
-STEP_RESPONSE_LEN = 28
+STEP_RESPONSE_LEN = 30
 STEP_NUMBER_MOD = 1 << 32   # step numbers are u32; a run of 2^32 steps would wrap
 
 
@@ -222,15 +222,16 @@ class Identity:
     angle_w: int
     weight_w: int
     window: int
+    merge: int
     clock_hz: int
     clks_per_bit: int
     build_id: int
 
-    FMT = ">BBHBBBBBBIHI"
+    FMT = ">BBHBBBBBBBIHI"
 
     def pack(self) -> bytes:
         return struct.pack(self.FMT, self.version, self.spec_version, self.n, self.k, self.pos_w, self.pos_frac,
-                           self.angle_w, self.weight_w, self.window, self.clock_hz, self.clks_per_bit,
+                           self.angle_w, self.weight_w, self.window, self.merge, self.clock_hz, self.clks_per_bit,
                            self.build_id)
 
     @classmethod
@@ -248,19 +249,21 @@ class StepResponse:
     est_y: int
     max_sector: int
     counts: list[int]
-    cycles: int
+    latency: int          # clock cycles from the step's start to its result
+    period: int           # the iteration before this one: cycles from its start to the first that could take
+                          # the next step (0 on the first step after START)
     status: int
 
     def pack(self) -> bytes:
         return struct.pack(self.FMT, self.number, self.est_x, self.est_y, self.max_sector, *self.counts,
-                           self.cycles, self.status)
+                           self.latency, self.period, self.status)
 
-    FMT = ">IhhB8HHB"
+    FMT = ">IhhB8HHHB"
 
     @classmethod
     def unpack(cls, p: bytes) -> "StepResponse":
         v = struct.unpack(cls.FMT, p)
-        return cls(v[0], v[1], v[2], v[3], list(v[4:12]), v[12], v[13])
+        return cls(v[0], v[1], v[2], v[3], list(v[4:12]), v[12], v[13], v[14])
 
 
 @dataclass

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..model import fixed as fx
 from ..model.bank import BankBatch, Measurement
-from ..model.cycles import design_cycles
+from ..model.cycles import latency_cycles, period_cycles
 from ..model.reference import FloatBatch
 from ..world.scenario import Scenario
 from .closed_loop import Measurements, Report
@@ -24,7 +24,7 @@ if TYPE_CHECKING:
 
 # The figures every backend reports, and so every run's summary and JSON line holds (None where a
 # backend has no such figure).
-FIGURE_KEYS = ("cycles_per_iteration", "port", "requests", "retries", "timeouts", "damaged_frames", "nacks",
+FIGURE_KEYS = ("cycles_per_iteration", "latency_cycles", "merge", "port", "requests", "retries", "timeouts", "damaged_frames", "nacks",
                "steps_run_on_device", "checked_responses",
                "simulator", "sim_cycles", "sim_wall_s", "sim_cycles_per_wall_s", "waves")
 
@@ -53,10 +53,12 @@ class ModelBackend:
     def step(self, meas: Measurement) -> Report:
         m = _batch_of_one(meas, self.sc.dims)
         o = self.bank.step(m.z, m.pose_q, m.heading)
-        return Report.from_q(o.est[0], int(o.max_sector[0]), o.counts[0], design_cycles(self.sc.m))
+        return Report.from_q(o.est[0], int(o.max_sector[0]), o.counts[0])
 
     def figures(self) -> dict[str, Any]:
-        return {**no_figures(), "cycles_per_iteration": design_cycles(self.sc.m)}
+        # the schedule of the default build (MERGE = 1); the model itself has no clock
+        return {**no_figures(), "cycles_per_iteration": period_cycles(self.sc.m), "merge": 1,
+                "latency_cycles": latency_cycles(self.sc.m, self.sc.k)}
 
     def close(self) -> None:
         pass
@@ -97,7 +99,8 @@ class DeviceBackend:
         self.sc = sc
         self.settings = sc.settings(seed)
         self.link = link
-        self.cycles = 0
+        self.period = 0
+        self.latency = 0
         self.device_steps_at_end: int | None = None
 
     def start(self, pose_q: Sequence[int]) -> None:
@@ -107,12 +110,15 @@ class DeviceBackend:
 
     def step(self, meas: Measurement) -> Report:
         r = self.link.step(meas.z, meas.ugv_x, meas.ugv_y, meas.heading)
-        self.cycles = max(self.cycles, r.cycles)
-        return Report.from_q((r.est_x, r.est_y), r.max_sector, r.counts, r.cycles)
+        self.period = max(self.period, r.period)
+        self.latency = max(self.latency, r.latency)
+        return Report.from_q((r.est_x, r.est_y), r.max_sector, r.counts, r.latency, r.period)
 
     def figures(self) -> dict[str, Any]:
         c = self.link.counters.summary()
-        return {**no_figures(), "cycles_per_iteration": self.cycles, "port": self.link.url,
+        ident = self.link.identity
+        return {**no_figures(), "cycles_per_iteration": self.period or None, "latency_cycles": self.latency or None,
+                "merge": ident.merge if ident else None, "port": self.link.url,
                 **{k: c[k] for k in ("requests", "retries", "timeouts", "damaged_frames", "nacks")},
                 "steps_run_on_device": self.device_steps_at_end}
 

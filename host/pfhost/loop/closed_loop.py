@@ -61,13 +61,15 @@ class Report:
     max_sector: int
     counts: list[int]
     est_q: tuple[int, ...] | None = None   # Q8.7, None for a float filter
-    cycles: int | None = None              # clock cycles of the iteration, where the filter reports them
+    latency: int | None = None             # clock cycles from the step's start to its result, where reported
+    period: int | None = None              # clock cycles of the iteration before (0 after START), where reported
 
     @classmethod
     def from_q(cls, est_q: Sequence[int], max_sector: int, counts: Sequence[int],
-               cycles: int | None = None) -> "Report":
+               latency: int | None = None, period: int | None = None) -> "Report":
         q = tuple(int(v) for v in est_q)
-        return cls(tuple(float(fx.q_to_pos(v)) for v in q), int(max_sector), [int(c) for c in counts], q, cycles)
+        return cls(tuple(float(fx.q_to_pos(v)) for v in q), int(max_sector), [int(c) for c in counts], q,
+                   latency, period)
 
 
 class Backend(Protocol):

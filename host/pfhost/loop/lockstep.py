@@ -40,7 +40,7 @@ class Diverged(Exception):
 
 
 def _diff_step(t: int, want: pr.StepResponse, got: pr.StepResponse) -> Divergence | None:
-    for name in ("est_x", "est_y", "max_sector", "counts", "cycles", "status"):
+    for name in ("est_x", "est_y", "max_sector", "counts", "latency", "period", "status"):
         w, g = getattr(want, name), getattr(got, name)
         if w != g:
             return Divergence(t, name, w, g)
@@ -62,7 +62,8 @@ class Lockstep(DeviceBackend):
 
     def __init__(self, sc: Scenario, seed: int, link: Link, deep_every: int = 0) -> None:
         super().__init__(sc, seed, link)
-        self.twin = DeviceModel(DeviceParams(n=sc.n, k=sc.k))
+        ident = link.identity or link.expect(sc.n, sc.k)      # the twin is built as the device is (its MERGE)
+        self.twin = DeviceModel(DeviceParams(n=sc.n, k=sc.k, merge=ident.merge))
         self.deep_every = deep_every
         self.t = 0
         self.deep_checks = 0
