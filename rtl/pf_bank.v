@@ -98,7 +98,6 @@ module pf_bank #(
     reg  [15:0] ugv_x_q, ugv_y_q;
     reg  [11:0] heading_q;
     reg  [TW-1:0] cycles;                   // edges since the step was taken
-    reg         u0_load;
     reg         rs_start;
     reg         res_due;                    // the step's result is not yet raised
     reg         have_mean, have_sect;       // the trees' results, caught whenever they pulse
@@ -116,9 +115,12 @@ module pf_bank #(
 
     // ------------------------------------------------------------ LFSR
     wire [16*K-1:0] words;
+    // Each draw is tagged: the M noise draws 0, the U0 draw after the last slot 1.
+    wire        words_valid, words_u0;
     pf_lfsr #(.K(K)) u_lfsr (
         .clk(clk), .rst(rst), .load(start && state == S_IDLE), .seed(cfg_seed),
-        .draw(draw), .words(words));
+        .draw(draw), .draw_tag(slot == M_SLOTS), .words(words), .words_valid(words_valid),
+        .words_tag(words_u0));
 
     // ------------------------------------------------------------ sub-filters
     wire [K*16-1:0]     route_x, route_y;
@@ -131,12 +133,12 @@ module pf_bank #(
     generate
         for (k = 0; k < K; k = k + 1) begin : g_sf
             localparam PREV = (k + K - 1) % K;
-            subfilter #(.M(M), .AW(AW), .MERGE(MERGE)) u_sf (
+            subfilter #(.M(M), .MERGE(MERGE)) u_sf (
                 .clk(clk), .rst(rst),
                 .a_valid(issue), .a_slot(slot[AW-1:0]), .a_last(slot == M_SLOTS - 1'b1),
                 .init(init_flag), .init_x(init_x), .init_y(init_y),
                 .scale(init_flag ? cfg_init : cfg_noise),
-                .word(words[16*k +: 16]), .u0_load(u0_load), .rs_start(rs_start),
+                .word(words[16*k +: 16]), .word_valid(words_valid), .word_u0(words_u0), .rs_start(rs_start),
                 .ugv_x(ugv_x_q), .ugv_y(ugv_y_q), .heading(heading_q), .z(z_q),
                 .w0(cfg_w0), .w1(cfg_w1),
                 .route_out_x(route_x[16*k +: 16]), .route_out_y(route_y[16*k +: 16]),
@@ -157,7 +159,7 @@ module pf_bank #(
     wire [2:0]  sect_max;
     wire        a_done = &imp_done;             // the sub-filters run in lockstep
 
-    pf_mean #(.K(K), .M(M), .AW(AW)) u_mean (
+    pf_mean #(.K(K), .M(M)) u_mean (
         .clk(clk), .rst(rst), .in_valid(a_done), .in_sum_x(sum_x), .in_sum_y(sum_y),
         .out_valid(mean_valid), .out_x(mean_x), .out_y(mean_y));
 
@@ -172,7 +174,6 @@ module pf_bank #(
 
     // ------------------------------------------------------------ controller
     always @(posedge clk) begin
-        u0_load  <= (state == S_ISSUE) && (slot == M_SLOTS);   // the U0 word is out next cycle
         rs_start <= 1'b0;
         if (rst) begin
             state     <= S_IDLE;

@@ -5,8 +5,7 @@
 
 module pf_fifo #(
     parameter W  = 9,
-    parameter D  = 64,                     // a power of two
-    parameter AW = $clog2(D)
+    parameter D  = 64                      // a power of two
 ) (
     input  wire         clk,
     input  wire         rst,
@@ -17,6 +16,8 @@ module pf_fifo #(
     input  wire         m_ready,
     output wire [W-1:0] m_data
 );
+
+    localparam AW = $clog2(D);
 
     generate
         if ((D & (D - 1)) != 0 || D < 2) begin : g_bad

@@ -12,8 +12,7 @@
 `default_nettype none
 
 module pf_importance #(
-    parameter M  = 32,
-    parameter AW = $clog2(M)
+    parameter M  = 32
 ) (
     input  wire               clk,
     input  wire               rst,
@@ -23,7 +22,7 @@ module pf_importance #(
     input  wire               in_last,
     input  wire [15:0]        in_x,
     input  wire [15:0]        in_y,
-    input  wire [AW-1:0]      in_waddr,
+    input  wire [$clog2(M)-1:0] in_waddr,
     // the step's measurement and the weight values
     input  wire [15:0]        ugv_x,
     input  wire [15:0]        ugv_y,
@@ -33,13 +32,15 @@ module pf_importance #(
     input  wire [15:0]        w1,
     // weight memory write port
     output reg                w_we,
-    output reg  [AW-1:0]      w_waddr,
+    output reg  [$clog2(M)-1:0] w_waddr,
     output reg  [15:0]        w_wdata,
     // results of the iteration
-    output reg  [AW+15:0]     sum_w,
-    output reg  [8*(AW+1)-1:0] counts,      // sector j in counts[j*(AW+1) +: AW+1]
+    output reg  [$clog2(M)+15:0] sum_w,
+    output reg  [8*($clog2(M)+1)-1:0] counts,      // sector j in counts[j*(AW+1) +: AW+1]
     output reg                done          // one-cycle pulse after the last particle
 );
+
+    localparam AW = $clog2(M);
 
     localparam CW = AW + 1;
 

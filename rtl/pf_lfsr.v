@@ -4,7 +4,9 @@
 // S = 16*K bits per draw: the XOR network below is the shift register
 // unrolled S times, so every output bit is an XOR of state bits.  Draw d
 // gives sub-filter k the word words[16k +: 16], first sequence bit in the LSB.
-// The register advances only when `draw` is high.
+// The register advances only when `draw` is high.  The words leave tagged: words_valid says a draw's
+// words are out (for one cycle), words_tag repeats the tag the draw was asked with, so a consumer takes
+// the word meant for it by its tag, not by counting cycles after the draw.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -17,7 +19,10 @@ module pf_lfsr #(
     input  wire            load,          // load the seed (spec 4.3)
     input  wire [31:0]     seed,
     input  wire            draw,          // advance by 16*K bits
-    output reg  [16*K-1:0] words          // the last draw's words, valid the cycle after `draw`
+    input  wire            draw_tag,      // carried to words_tag with the draw's words
+    output reg  [16*K-1:0] words,         // the last draw's words (held until the next draw)
+    output reg             words_valid,   // a pulse: `words` are a new draw's
+    output reg             words_tag
 );
 
     localparam S = 16 * K;
@@ -53,6 +58,10 @@ module pf_lfsr #(
     end
 
     always @(posedge clk) begin
+        words_valid <= !rst && !load && draw;
+        if (draw) begin
+            words_tag <= draw_tag;
+        end
         if (rst) begin
             state <= 32'd1;
             words <= {S{1'b0}};

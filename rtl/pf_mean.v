@@ -7,18 +7,19 @@
 
 module pf_mean #(
     parameter K  = 8,
-    parameter M  = 32,
-    parameter AW = $clog2(M)
+    parameter M  = 32
 ) (
     input  wire               clk,
     input  wire               rst,
     input  wire               in_valid,
-    input  wire [K*(AW+16)-1:0] in_sum_x,   // sub-filter k's sum in [k*(AW+16) +: AW+16]
-    input  wire [K*(AW+16)-1:0] in_sum_y,
+    input  wire [K*($clog2(M)+16)-1:0] in_sum_x,   // sub-filter k's sum in [k*(AW+16) +: AW+16]
+    input  wire [K*($clog2(M)+16)-1:0] in_sum_y,
     output wire               out_valid,    // $clog2(K) + 1 cycles after in_valid
     output wire [15:0]        out_x,
     output wire [15:0]        out_y
 );
+
+    localparam AW = $clog2(M);
 
     localparam LK = $clog2(K);
     localparam SW = AW + 16 + LK;          // 16 + log2(N)

@@ -56,7 +56,7 @@ module pf_ram_banked #(
     genvar g;
     generate
         for (g = 0; g < NB; g = g + 1) begin : g_bank
-            pf_ram_dp #(.W(W), .D(D / NB), .AW(BW)) u_ram (
+            pf_ram_dp #(.W(W), .D(D / NB)) u_ram (
                 .clk(clk), .we(we[g]), .waddr(waddr[BW*g +: BW]), .wdata(wdata[W*g +: W]),
                 .re(1'b1), .raddr(raddr[AW-1:LB]), .rdata(q[W*g +: W]));
         end

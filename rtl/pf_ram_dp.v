@@ -7,15 +7,14 @@
 module pf_ram_dp #(
     parameter W  = 16,          // data width
     parameter D  = 32,          // depth
-    parameter AW = $clog2(D),   // address width
     parameter BLOCK = 0         // 1: ask synthesis for block RAM (ram_style "block")
 ) (
     input  wire          clk,
     input  wire          we,
-    input  wire [AW-1:0] waddr,
+    input  wire [$clog2(D)-1:0] waddr,     // the address width follows from the depth
     input  wire [W-1:0]  wdata,
     input  wire          re,
-    input  wire [AW-1:0] raddr,
+    input  wire [$clog2(D)-1:0] raddr,
     output reg  [W-1:0]  rdata
 );
 

@@ -24,24 +24,25 @@
 
 module pf_resample #(
     parameter M     = 32,
-    parameter AW    = $clog2(M),
     parameter MERGE = 1                  // merge steps a cycle: 1 or 2
 ) (
     input  wire                         clk,
     input  wire                         rst,
     input  wire                         start,     // pulse; sum_w and u0 stable from here to done
-    input  wire [AW+15:0]               sum_w,
+    input  wire [$clog2(M)+15:0]        sum_w,
     input  wire [15:0]                  u0,
     // weight memory read ports (pf_wram): port r's address at [AW*r +: AW]
-    output wire [MERGE*AW-1:0]          w_raddr,
+    output wire [MERGE*$clog2(M)-1:0]   w_raddr,
     input  wire [MERGE*16-1:0]          w_rdata,
     // IndR / IndD read ports for the sampling unit (registered)
-    input  wire [AW-1:0]                ir_raddr,
-    output wire [AW-1:0]                ir_rdata,
-    input  wire [AW-1:0]                id_raddr,
-    output wire [AW-1:0]                id_rdata,
+    input  wire [$clog2(M)-1:0]         ir_raddr,
+    output wire [$clog2(M)-1:0]         ir_rdata,
+    input  wire [$clog2(M)-1:0]         id_raddr,
+    output wire [$clog2(M)-1:0]         id_rdata,
     output reg                          done       // high from the end of resampling to the next start
 );
+
+    localparam AW = $clog2(M);
 
     generate
         if (MERGE != 1 && MERGE != 2) begin : g_bad_merge

@@ -19,25 +19,25 @@
 `default_nettype none
 
 module pf_sampling #(
-    parameter M  = 32,
-    parameter AW = $clog2(M)
+    parameter M  = 32
 ) (
     input  wire              clk,
     input  wire              rst,
     // slot issue (A0)
     input  wire              a_valid,
-    input  wire [AW-1:0]     a_slot,
+    input  wire [$clog2(M)-1:0] a_slot,
     input  wire              a_last,
     input  wire              init,          // Sel Int: this iteration starts from the pose
     input  wire [15:0]       init_x,
     input  wire [15:0]       init_y,
     input  wire [15:0]       scale,         // noise scale of this iteration
-    input  wire [15:0]       word,          // this sub-filter's LFSR word, drawn at A0, valid at A1
+    input  wire [15:0]       word,          // this sub-filter's LFSR word, drawn at A0
+    input  wire              word_valid,    // a slot's noise word is out (at A1, where it is taken)
     // IndR / IndD memories of the resampling unit
-    output wire [AW-1:0]     ir_raddr,
-    input  wire [AW-1:0]     ir_rdata,
-    output wire [AW-1:0]     id_raddr,
-    input  wire [AW-1:0]     id_rdata,
+    output wire [$clog2(M)-1:0] ir_raddr,
+    input  wire [$clog2(M)-1:0] ir_rdata,
+    output wire [$clog2(M)-1:0] id_raddr,
+    input  wire [$clog2(M)-1:0] id_rdata,
     // ring routing: this sub-filter's source particle out, the previous one's in (A2)
     output wire [15:0]       route_out_x,
     output wire [15:0]       route_out_y,
@@ -48,16 +48,18 @@ module pf_sampling #(
     output reg               out_last,
     output reg  [15:0]       out_x,
     output reg  [15:0]       out_y,
-    output reg  [AW-1:0]     out_waddr,
+    output reg  [$clog2(M)-1:0] out_waddr,
     // position sums of this iteration, cleared at slot 0
-    output reg  [AW+15:0]    sum_x,
-    output reg  [AW+15:0]    sum_y,
+    output reg  [$clog2(M)+15:0] sum_x,
+    output reg  [$clog2(M)+15:0] sum_y,
     // debug read of the particle memory while the bank is idle
     input  wire              dbg_sel,
-    input  wire [AW-1:0]     dbg_addr,
+    input  wire [$clog2(M)-1:0] dbg_addr,
     output wire [15:0]       dbg_x,
     output wire [15:0]       dbg_y
 );
+
+    localparam AW = $clog2(M);
 
     generate
         if (M < 8 || M > 256 || (M & (M - 1)) != 0) begin : g_bad_m
@@ -115,6 +117,8 @@ module pf_sampling #(
             rep2  <= rep1;
             slot2 <= slot1;
             ir2   <= ir_rdata;
+        end
+        if (word_valid) begin                   // the noise word, taken by its own valid
             word2 <= word;
         end
     end
@@ -124,7 +128,7 @@ module pf_sampling #(
     wire        pram_we;
     wire [AW-1:0] pram_waddr;
     wire [31:0] pram_wdata;
-    pf_ram_dp #(.W(32), .D(M), .AW(AW), .BLOCK(1)) u_pram (
+    pf_ram_dp #(.W(32), .D(M), .BLOCK(1)) u_pram (
         .clk   (clk),
         .we    (pram_we),
         .waddr (pram_waddr),

@@ -9,8 +9,7 @@ module pf_sum_tree #(
     parameter K      = 8,              // inputs, a power of two
     parameter IW     = 16,             // input width
     parameter OW     = 19,             // output width, at least IW + log2(K)
-    parameter SIGNED = 1,
-    parameter LK     = $clog2(K)
+    parameter SIGNED = 1
 ) (
     input  wire          clk,
     input  wire          rst,
@@ -19,6 +18,8 @@ module pf_sum_tree #(
     output wire          out_valid,     // LK + 1 cycles after in_valid
     output wire [OW-1:0] out_sum
 );
+
+    localparam LK = $clog2(K);
 
     generate
         if ((K & (K - 1)) != 0 || K < 1) begin : g_bad_k

@@ -25,7 +25,7 @@ module pf_wram #(
             pf_wram_parameter_error_NB_must_be_1_or_2 u_err ();
         end
         if (NB == 1) begin : g_one
-            pf_ram_dp #(.W(16), .D(M), .AW(AW), .BLOCK(1)) u_ram (
+            pf_ram_dp #(.W(16), .D(M), .BLOCK(1)) u_ram (
                 .clk(clk), .we(we), .waddr(waddr), .wdata(wdata), .re(1'b1), .raddr(raddr), .rdata(rdata));
         end else begin : g_two
             // port A writes, or is read port 0; port B is read port 1

@@ -7,21 +7,21 @@
 
 module subfilter #(
     parameter M     = 32,
-    parameter AW    = $clog2(M),
     parameter MERGE = 1             // the resampler's merge steps a cycle (pf_resample)
 ) (
     input  wire                clk,
     input  wire                rst,
     // controller (shared by all sub-filters)
     input  wire                a_valid,
-    input  wire [AW-1:0]       a_slot,
+    input  wire [$clog2(M)-1:0] a_slot,
     input  wire                a_last,
     input  wire                init,
     input  wire [15:0]         init_x,
     input  wire [15:0]         init_y,
     input  wire [15:0]         scale,
-    input  wire [15:0]         word,        // LFSR word, valid the cycle after the draw
-    input  wire                u0_load,     // latch `word` as U0 (the draw after the last slot)
+    input  wire [15:0]         word,        // this sub-filter's LFSR word
+    input  wire                word_valid,  // a pulse: `word` is a new draw's
+    input  wire                word_u0,     // its tag: the U0 draw (after the last slot), else a slot's noise
     input  wire                rs_start,
     // measurement and weight values
     input  wire [15:0]         ugv_x,
@@ -36,28 +36,31 @@ module subfilter #(
     input  wire [15:0]         route_in_x,
     input  wire [15:0]         route_in_y,
     // results
-    output wire [AW+15:0]      sum_x,
-    output wire [AW+15:0]      sum_y,
-    output wire [8*(AW+1)-1:0] counts,
+    output wire [$clog2(M)+15:0] sum_x,
+    output wire [$clog2(M)+15:0] sum_y,
+    output wire [8*($clog2(M)+1)-1:0] counts,
     output wire                imp_done,    // pulse: the last weight is written
     output wire                rs_done,     // level: resampling finished
     // debug read while idle: particle and weight at dbg_addr, one cycle later
     input  wire                dbg_sel,
-    input  wire [AW-1:0]       dbg_addr,
+    input  wire [$clog2(M)-1:0] dbg_addr,
     output wire [15:0]         dbg_x,
     output wire [15:0]         dbg_y,
     output wire [15:0]         dbg_w
 );
+
+    localparam AW = $clog2(M);
 
     wire [AW-1:0] ir_raddr, ir_rdata, id_raddr, id_rdata;
     wire          s_valid, s_last;
     wire [15:0]   s_x, s_y;
     wire [AW-1:0] s_waddr;
 
-    pf_sampling #(.M(M), .AW(AW)) u_sampling (
+    pf_sampling #(.M(M)) u_sampling (
         .clk(clk), .rst(rst),
         .a_valid(a_valid), .a_slot(a_slot), .a_last(a_last),
         .init(init), .init_x(init_x), .init_y(init_y), .scale(scale), .word(word),
+        .word_valid(word_valid && !word_u0),
         .ir_raddr(ir_raddr), .ir_rdata(ir_rdata), .id_raddr(id_raddr), .id_rdata(id_rdata),
         .route_out_x(route_out_x), .route_out_y(route_out_y),
         .route_in_x(route_in_x), .route_in_y(route_in_y),
@@ -71,7 +74,7 @@ module subfilter #(
     wire [15:0]   w_wdata;
     wire [AW+15:0] sum_w;
 
-    pf_importance #(.M(M), .AW(AW)) u_importance (
+    pf_importance #(.M(M)) u_importance (
         .clk(clk), .rst(rst),
         .clear(a_valid && a_slot == {AW{1'b0}}),
         .in_valid(s_valid), .in_last(s_last), .in_x(s_x), .in_y(s_y), .in_waddr(s_waddr),
@@ -92,12 +95,12 @@ module subfilter #(
 
     reg [15:0] u0;
     always @(posedge clk) begin
-        if (u0_load) begin
+        if (word_valid && word_u0) begin
             u0 <= word;
         end
     end
 
-    pf_resample #(.M(M), .AW(AW), .MERGE(MERGE)) u_resample (
+    pf_resample #(.M(M), .MERGE(MERGE)) u_resample (
         .clk(clk), .rst(rst),
         .start(rs_start), .sum_w(sum_w), .u0(u0),
         .w_raddr(rs_raddr), .w_rdata(w_rdata),

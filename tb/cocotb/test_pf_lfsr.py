@@ -8,7 +8,7 @@ from cocotb.triggers import ReadOnly, RisingEdge
 from pfhost.model import lfsr
 from tbutil import start_clock_and_reset
 
-IDLE = {"load": 0, "seed": 0, "draw": 0}
+IDLE = {"load": 0, "seed": 0, "draw": 0, "draw_tag": 0}
 
 
 def k_of(dut) -> int:
@@ -27,15 +27,22 @@ async def check_draws(dut, ref: lfsr.ParallelLFSR, count: int, rng: np.random.Ge
     for d in range(count):
         for _ in range(int(rng.integers(0, 3))):        # idle cycles: the register must hold
             await RisingEdge(dut.clk)
+        tag = int(rng.integers(0, 2))
         dut.draw.value = 1
+        dut.draw_tag.value = tag
         await RisingEdge(dut.clk)
         dut.draw.value = 0
         await ReadOnly()
+        assert int(dut.words_valid.value) == 1 and int(dut.words_tag.value) == tag, \
+            f"{what}: draw {d}: words_valid {dut.words_valid.value}, words_tag {dut.words_tag.value} (tag {tag})"
         got = int(dut.words.value)
         want = ref.draws(1)[0]
         for j in range(k):
             g = (got >> (16 * j)) & 0xFFFF
             assert g == int(want[j]), f"{what}: first divergence at draw {d}, sub-filter {j}: expected {int(want[j]):#06x} got {g:#06x}"
+        await RisingEdge(dut.clk)
+        await ReadOnly()
+        assert int(dut.words_valid.value) == 0, f"{what}: draw {d}: words_valid longer than one cycle"
         await RisingEdge(dut.clk)
 
 

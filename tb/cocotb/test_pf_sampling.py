@@ -17,7 +17,7 @@ from pfhost.model import blocks as md
 from tbutil import start_clock_and_reset, to_signed
 
 IDLE = {"ir_we": 0, "id_we": 0, "ind_waddr": 0, "ind_wdata": 0, "a_valid": 0, "a_slot": 0, "a_last": 0,
-        "init": 0, "init_x": 0, "init_y": 0, "scale": 0, "word": 0}
+        "init": 0, "init_x": 0, "init_y": 0, "scale": 0, "word": 0, "word_valid": 0}
 
 
 class Harness:
@@ -74,8 +74,11 @@ class Harness:
             d.a_valid.value = 1 if i < m else 0
             d.a_slot.value = i % m
             d.a_last.value = 1 if i == m - 1 else 0
-            if i > 0:
-                d.word.value = int(words[i - 1])     # the LFSR word is valid the cycle after the draw
+            d.word_valid.value = 1 if i > 0 else 0   # the LFSR's word and its valid, the cycle after the draw
+            d.word.value = int(words[i - 1]) if i > 0 else 0xDEAD    # not taken without its valid
+        await RisingEdge(d.clk)
+        d.word_valid.value = 0
+        d.word.value = 0xBEEF                    # not taken: no valid
         await mon
         for i, (gx, gy, ga, gl) in enumerate(got):
             exp = (int(x[0, i]), int(y[0, i]), int(wseq[0, i]))

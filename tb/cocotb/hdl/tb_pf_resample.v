@@ -26,7 +26,7 @@ module tb_pf_resample #(
     wire [MERGE*16-1:0] w_rdata;
     pf_wram #(.M(M), .NB(MERGE)) u_wram (
         .clk(clk), .we(w_we), .waddr(w_waddr), .wdata(w_wdata), .raddr(w_raddr), .rdata(w_rdata));
-    pf_resample #(.M(M), .AW(AW), .MERGE(MERGE)) u_dut (
+    pf_resample #(.M(M), .MERGE(MERGE)) u_dut (
         .clk(clk), .rst(rst), .start(start), .sum_w(sum_w), .u0(u0), .w_raddr(w_raddr), .w_rdata(w_rdata),
         .ir_raddr(ir_raddr), .ir_rdata(ir_rdata), .id_raddr(id_raddr), .id_rdata(id_rdata), .done(done));
 endmodule

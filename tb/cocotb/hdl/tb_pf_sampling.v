@@ -22,6 +22,7 @@ module tb_pf_sampling #(
     input  wire [15:0]    init_y,
     input  wire [15:0]    scale,
     input  wire [15:0]    word,
+    input  wire           word_valid,
     output wire           out_valid,
     output wire           out_last,
     output wire [15:0]    out_x,
@@ -32,13 +33,13 @@ module tb_pf_sampling #(
 );
     wire [AW-1:0] ir_raddr, ir_rdata, id_raddr, id_rdata;
     wire [15:0]   rx, ry, dbg_x, dbg_y;
-    pf_ram_dp #(.W(AW), .D(M), .AW(AW)) u_indr (
+    pf_ram_dp #(.W(AW), .D(M)) u_indr (
         .clk(clk), .we(ir_we), .waddr(ind_waddr), .wdata(ind_wdata), .re(1'b1), .raddr(ir_raddr), .rdata(ir_rdata));
-    pf_ram_dp #(.W(AW), .D(M), .AW(AW)) u_indd (
+    pf_ram_dp #(.W(AW), .D(M)) u_indd (
         .clk(clk), .we(id_we), .waddr(ind_waddr), .wdata(ind_wdata), .re(1'b1), .raddr(id_raddr), .rdata(id_rdata));
-    pf_sampling #(.M(M), .AW(AW)) u_dut (
+    pf_sampling #(.M(M)) u_dut (
         .clk(clk), .rst(rst), .a_valid(a_valid), .a_slot(a_slot), .a_last(a_last),
-        .init(init), .init_x(init_x), .init_y(init_y), .scale(scale), .word(word),
+        .init(init), .init_x(init_x), .init_y(init_y), .scale(scale), .word(word), .word_valid(word_valid),
         .ir_raddr(ir_raddr), .ir_rdata(ir_rdata), .id_raddr(id_raddr), .id_rdata(id_rdata),
         .route_out_x(rx), .route_out_y(ry), .route_in_x(rx), .route_in_y(ry),
         .out_valid(out_valid), .out_last(out_last), .out_x(out_x), .out_y(out_y), .out_waddr(out_waddr),
