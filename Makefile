@@ -19,7 +19,7 @@ PYTEST_ARGS ?=
 
 help:
 	@echo "make venv         create .venv/ from pinned versions (done by every target on first use)"
-	@echo "make sim          the paper's experiment on rtl/top.v over UART (SIM=icarus|verilator SCENARIO SEED N K STEPS WAVES=1)"
+	@echo "make sim          the paper's experiment on rtl/top.v over UART (SIM=icarus|verilator SCENARIO SEED N K MERGE STEPS WAVES=1)"
 	@echo "make sim-server   rtl/top.v behind socket://127.0.0.1:PORT for pfhost run/compare/info --port (SIM=)"
 	@echo "make test         run the whole test suite (what CI runs)"
 	@echo "make test-verilator  every RTL test under Verilator"
@@ -30,8 +30,8 @@ help:
 	@echo "make lint         verilator --lint-only -Wall over rtl/: Debian's and the pinned one"
 	@echo "make bench-cycles the RTL bank's cycles per iteration (pfhost bench cycles, SIM=)"
 	@echo "make synth        yosys estimates: the bank per K and the whole board tops, docs/resources.md"
-	@echo "make bitstream BOARD=arty-a7-100t|nexys-video [N= K=]   Vivado batch flow"
-	@echo "make bitstream BOARD=ulx3s [N= K= MHZ=]   open flow: yosys, nextpnr-ecp5, ecppack (runs here; 75 MHz by default)"
+	@echo "make bitstream BOARD=arty-a7-100t|nexys-video [N= K= MERGE=]   Vivado batch flow"
+	@echo "make bitstream BOARD=ulx3s [N= K= MERGE= MHZ=]   open flow: yosys, nextpnr-ecp5, ecppack (runs here; 75 MHz by default)"
 	@echo "make program BOARD=...   program the board with openFPGALoader"
 	@echo "make gatesim      the Arty top's netlist (yosys) through its UART pins against the golden model"
 	@echo "make formal       bounded proofs of the link blocks (yosys-smtbmc), and each failing on a broken copy"
@@ -134,17 +134,20 @@ SEED     ?= 1
 N        ?=
 K        ?=
 STEPS    ?=
-# N, K and STEPS default to the scenario's own (paper-2d: 256, 8, 250; paper-3d: 512, 8, 350).
+MERGE    ?=
+# N, K and STEPS default to the scenario's own (paper-2d: 256, 8, 250; paper-3d: 512, 8, 350); MERGE=2 builds
+# the bank with the two-step merge (docs/architecture.md).
 SHAPE    = $(if $(N),--n $(N)) $(if $(K),--k $(K)) $(if $(STEPS),--steps $(STEPS))
 sim: $(STAMP) tools
 	@mkdir -p build
 	$(VENV)/bin/pfhost run --backend rtl --sim $(SIM) --scenario $(SCENARIO) --seed $(SEED) $(SHAPE) \
-	  --plot build/sim-$(SCENARIO)-seed$(SEED).png --json $(if $(WAVES),--waves)
+	  $(if $(MERGE),--merge $(MERGE)) --plot build/sim-$(SCENARIO)-seed$(SEED).png --json $(if $(WAVES),--waves)
 
 # rtl/top.v in Icarus behind a TCP socket on 127.0.0.1 (pfhost sim-server); PORT=0 picks a free one.
 PORT ?= 0
 sim-server: $(STAMP) tools
-	$(VENV)/bin/pfhost sim-server --sim $(SIM) --n $(or $(N),256) --k $(or $(K),8) --port $(PORT)
+	$(VENV)/bin/pfhost sim-server --sim $(SIM) --n $(or $(N),256) --k $(or $(K),8) --port $(PORT) \
+	  $(if $(MERGE),--merge $(MERGE))
 
 sim-model: $(STAMP)
 	$(VENV)/bin/pfhost run --backend model --scenario $(SCENARIO) --seed $(SEED) $(SHAPE) \
@@ -220,7 +223,7 @@ BOARD ?= arty-a7-100t
 BN = $(or $(N),256)
 BK = $(or $(K),8)
 MHZ ?=
-BOARD_DIR = build/$(BOARD)-N$(BN)-K$(BK)
+BOARD_DIR = build/$(BOARD)-N$(BN)-K$(BK)$(if $(filter 2,$(MERGE)),-MERGE2)
 BOARD_TOP = $(if $(filter nexys-video,$(BOARD)),nexys_video_top,$(if $(filter ulx3s,$(BOARD)),ulx3s_top,arty_a7_100t_top))
 OFL_BOARD = $(if $(filter nexys-video,$(BOARD)),nexysVideo,$(if $(filter ulx3s,$(BOARD)),ulx3s,arty_a7_100t))
 
@@ -230,14 +233,14 @@ bitstream: $(STAMP)
 	  *) echo "error: BOARD must be arty-a7-100t, nexys-video or ulx3s, not '$(BOARD)'"; exit 1;; esac
 ifeq ($(BOARD),ulx3s)
 	@$(MAKE) -s tools-yosys fpga-tools
-	$(VENV)/bin/pfhost bitstream --board ulx3s --n $(BN) --k $(BK) $(if $(MHZ),--mhz $(MHZ)) --out $(BOARD_DIR)
+	$(VENV)/bin/pfhost bitstream --board ulx3s --n $(BN) --k $(BK) $(if $(MHZ),--mhz $(MHZ)) $(if $(MERGE),--merge $(MERGE)) --out $(BOARD_DIR)
 else
 	@command -v vivado >/dev/null 2>&1 || { \
 	  echo "error: Vivado is not on PATH: install Vivado (with Artix-7 support) and source its settings64.sh, then run make bitstream again"; \
 	  exit 1; }
 	@mkdir -p $(BOARD_DIR)
 	vivado -mode batch -nojournal -log $(BOARD_DIR)/vivado.log -source scripts/vivado_build.tcl \
-	  -tclargs $(BOARD) $(BN) $(BK) $(BOARD_DIR)
+	  -tclargs $(BOARD) $(BN) $(BK) $(BOARD_DIR) $(or $(MERGE),1)
 	@echo "bitstream and reports in $(BOARD_DIR)/"
 endif
 

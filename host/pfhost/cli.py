@@ -96,7 +96,7 @@ def _backend(a: argparse.Namespace, sc: Scenario) -> Backend:
         return ReferenceBackend(sc, a.seed)
     from .rtl.backend import RtlBackend
     try:
-        return RtlBackend(sc, a.seed, sim=a.sim, waves=a.waves, on_build=None if a.quiet else
+        return RtlBackend(sc, a.seed, sim=a.sim, waves=a.waves, merge=a.merge, on_build=None if a.quiet else
                           (lambda s: print(f"pfhost: {s}", file=sys.stderr, flush=True)))
     except (SimError, LinkError) as e:
         raise UserError(str(e)) from None
@@ -238,7 +238,8 @@ def cmd_sim_server(a: argparse.Namespace) -> int:
     _check_loopback(a.host, a.allow_remote)
     try:
         return serve(a.n, a.k, a.port, a.host, status=a.status, accept_timeout=a.accept_timeout, sim=a.sim,
-                     announce=lambda s: print(s, flush=True), idle_timeout=a.idle_timeout, window=a.window)
+                     announce=lambda s: print(s, flush=True), idle_timeout=a.idle_timeout, window=a.window,
+                     merge=a.merge)
     except SimError as e:
         raise UserError(str(e)) from None
 
@@ -509,14 +510,14 @@ def cmd_bitstream(a: argparse.Namespace) -> int:
         a.mhz = a.mhz or get_board(a.board).design_mhz
     except ValueError as e:
         raise UserError(str(e)) from None
-    print(f"pfhost bitstream: {a.board} N={a.n} K={a.k} at {a.mhz:g} MHz: yosys, nextpnr-ecp5, ecppack "
+    print(f"pfhost bitstream: {a.board} N={a.n} K={a.k} MERGE={a.merge} at {a.mhz:g} MHz: yosys, nextpnr-ecp5, ecppack "
           f"(minutes at the paper's shape)", file=sys.stderr, flush=True)
     try:
-        r = bitstream(a.n, a.k, a.mhz, Path(a.out) if a.out else None, a.board, a.seed)
+        r = bitstream(a.n, a.k, a.mhz, Path(a.out) if a.out else None, a.board, a.seed, merge=a.merge)
     except (SimError, RuntimeError, ValueError) as e:
         raise UserError(str(e)) from None
     verdict = "meets" if r.met else "does NOT meet"
-    print(f"{a.board} N={r.n} K={r.k}: Fmax {r.fmax_mhz} MHz, {verdict} {r.target_mhz:g} MHz "
+    print(f"{a.board} N={r.n} K={r.k} MERGE={r.merge}: Fmax {r.fmax_mhz} MHz, {verdict} {r.target_mhz:g} MHz "
           f"(nextpnr, ECP5-85F speed grade 6, seed {r.seed})")
     print(f"  LUT4 {r.luts}, flip-flops {r.ffs}, DP16KD {r.block_rams}, MULT18X18D {r.dsps}; "
           f"yosys {r.synth_s} s, nextpnr {r.pnr_s} s")

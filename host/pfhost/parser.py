@@ -30,6 +30,11 @@ def add_sim_arg(p: argparse.ArgumentParser, default: str | None = None) -> None:
                    help="the simulator of the RTL (default: %(default)s; $PFHOST_SIM sets it)")
 
 
+def add_merge_arg(p: argparse.ArgumentParser, what: str = "") -> None:
+    p.add_argument("--merge", type=int, choices=(1, 2), default=1,
+                   help=f"{what}the resampler's merge steps a cycle (the bank's MERGE build parameter; default 1)")
+
+
 def add_scenario_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--scenario", default="paper-2d", help=f"one of: {', '.join(sorted(SCENARIOS))}")
     p.add_argument("--seed", type=int, default=1)
@@ -52,6 +57,8 @@ def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     sw.add_argument("--steps", type=int, help="time-steps per run (time-vs-k: RTL iterations per shape)")
     sw.add_argument("--ns", type=int, nargs="+", help="values of N")
     sw.add_argument("--ks", type=int, nargs="+", help="values of K (time-vs-k, luts-vs-k)")
+    sw.add_argument("--merges", type=int, nargs="+", choices=(1, 2),
+                    help="the bank's MERGE values (time-vs-k: 1 2 by default; fmax-vs-k: 1 by default)")
     sw.add_argument("--alphas", type=float, nargs="+", help="steps-vs-noise: alpha values")
     sw.add_argument("--betas", type=float, nargs="+", help="steps-vs-noise: beta values")
     sw.add_argument("--filters", nargs="+", choices=FILTERS,
@@ -118,8 +125,7 @@ def _bench_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     bc.add_argument("--k", type=int, default=8)
     bc.add_argument("--iterations", type=int, default=20)
     bc.add_argument("--seed", type=int, default=1)
-    bc.add_argument("--merge", type=int, choices=(1, 2), default=1,
-                    help="the resampler's merge steps a cycle (the bank's MERGE build parameter; default 1)")
+    add_merge_arg(bc)
     add_sim_arg(bc)
     bc.add_argument("--json", action="store_true")
     bc.set_defaults(command="bench cycles")
@@ -140,6 +146,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--json", action="store_true", help="end standard output with one JSON summary line")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.add_argument("--waves", action="store_true", help="rtl backend: also write an FST waveform file")
+    add_merge_arg(r, "rtl backend: ")
     add_sim_arg(r)
     add_link_args(r, required=False)
     r.set_defaults(command="run")
@@ -170,6 +177,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="end when the client has sent nothing this long (seconds)")
     ss.add_argument("--window", type=int, default=4, choices=range(4, 17), metavar="W",
                     help="the design's step window W, 4 to 16 (default 4)")
+    add_merge_arg(ss)
     add_sim_arg(ss)
     ss.set_defaults(command="sim-server")
 
@@ -242,7 +250,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help="the design's clock, which the PLL makes from 25 MHz (default: the board's, 75 MHz on "
                          "the ULX3S: what closes timing at N=256 K=8)")
     bs.add_argument("--seed", type=int, default=1, help="nextpnr's placement seed")
-    bs.add_argument("--out", help="folder (default build/BOARD-N<N>-K<K>)")
+    add_merge_arg(bs)
+    bs.add_argument("--out", help="folder (default build/BOARD-N<N>-K<K>, -MERGE2 added for --merge 2)")
     bs.add_argument("--json", action="store_true")
     bs.set_defaults(command="bitstream")
 

@@ -35,7 +35,7 @@ class TimeVsK:
         q = a.quick
         return {"sweep": self.name, "ns": a.ns or ([256] if q else [256, 512, 1024, 2048]),
                 "ks": a.ks or ([4, 8] if q else [1, 2, 4, 8, 16, 32, 64]),
-                "merges": list(MERGES), "iterations": max(2, a.steps or 3), "clock_mhz": 100.0,
+                "merges": a.merges or list(MERGES), "iterations": max(2, a.steps or 3), "clock_mhz": 100.0,
                 "sim": a.sim or default_simulator()}
 
     def units(self, c: dict[str, Any], out: Path) -> list[Unit]:
@@ -160,11 +160,11 @@ class LutsVsK:
 
 
 def fmax_work(u: Unit) -> dict[str, Any]:
-    """One unit: the ULX3S top at one K through the open ECP5 flow, nextpnr's Fmax read."""
+    """One unit: the ULX3S top at one K and MERGE through the open ECP5 flow, nextpnr's Fmax read."""
     from dataclasses import asdict
 
     from ..rtl.ecp5 import bitstream
-    r = bitstream(u["n"], u["k"], u["mhz"], Path(u["dir"]), pack=False, seed=u["seed"])
+    r = bitstream(u["n"], u["k"], u["mhz"], Path(u["dir"]), pack=False, seed=u["seed"], merge=u.get("merge", 1))
     return {**asdict(r), "wall_s": round(r.synth_s + r.pnr_s, 1)}
 
 
@@ -186,7 +186,8 @@ def path_ends(r: dict[str, Any]) -> str:
 
 
 class FmaxVsK:
-    """nextpnr-ecp5's Fmax of the whole ULX3S top (ECP5-85F, speed grade 6) against K, beside its resources."""
+    """nextpnr-ecp5's Fmax of the whole ULX3S top (ECP5-85F, speed grade 6) against K, beside its resources;
+    with --merges 1 2, for both of the bank's merges."""
 
     name = "fmax-vs-k"
     title = "Fmax and resources of the ULX3S top against the number of sub-filters (M = 32)"
@@ -195,7 +196,7 @@ class FmaxVsK:
     def config(self, a: Any) -> dict[str, Any]:
         q = a.quick
         c = {"sweep": self.name, "ks": a.ks or ([1] if q else [1, 2, 4, 8, 16]), "m": a.m or (8 if q else 32),
-             "mhz": 100.0, "seed": 1}
+             "mhz": 100.0, "seed": 1, "merges": a.merges or [1]}
         for k in c["ks"]:
             try:
                 check_shape(k * c["m"], k)
@@ -204,14 +205,19 @@ class FmaxVsK:
         return c
 
     def units(self, c: dict[str, Any], out: Path) -> list[Unit]:
-        return [{"key": f"K{k}", "k": k, "n": k * c["m"], "mhz": c["mhz"], "seed": c["seed"],
-                 "dir": str((out / "pnr" / f"K{k}").resolve()), "cost": k * k + 8} for k in c["ks"]]
+        units = []
+        for k in c["ks"]:
+            for mg in c.get("merges", [1]):
+                key = f"K{k}" + (f"_MERGE{mg}" if mg != 1 else "")
+                units.append({"key": key, "k": k, "n": k * c["m"], "merge": mg, "mhz": c["mhz"], "seed": c["seed"],
+                              "dir": str((out / "pnr" / key).resolve()), "cost": k * k + 8})
+        return units
 
     def summarize(self, c: dict[str, Any], units: list[Unit], res: dict[str, Any]) -> list[Row]:
         rows = []
         for u in units:
             r = res[u["key"]]
-            rows.append({"k": u["k"], "n": u["n"], "m": c["m"], "fmax_mhz": r["fmax_mhz"],
+            rows.append({"k": u["k"], "n": u["n"], "m": c["m"], "merge": u.get("merge", 1), "fmax_mhz": r["fmax_mhz"],
                          "meets_mhz": c["mhz"] if r["met"] else None, "lut4": r["luts"], "ffs": r["ffs"],
                          "dp16kd": r["block_rams"], "mult18": r["dsps"], "yosys_s": r["synth_s"],
                          "nextpnr_s": r["pnr_s"], "critical_path": path_ends(r)})
@@ -220,12 +226,17 @@ class FmaxVsK:
     def plot(self, c: dict[str, Any], rows: list[Row], path: Path) -> None:
         plt = pyplot()
         fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 5))
-        ks = [r["k"] for r in rows]
-        ax.plot(ks, [r["fmax_mhz"] for r in rows], "o-", label="nextpnr-ecp5, ECP5-85F speed 6")
+        merges = c.get("merges", [1])
+        for mg in merges:
+            rs = [r for r in rows if r.get("merge", 1) == mg]
+            ks = [r["k"] for r in rs]
+            tag = f", MERGE = {mg}" if len(merges) > 1 else ""
+            ax.plot(ks, [r["fmax_mhz"] for r in rs], "o-", label=f"nextpnr-ecp5, ECP5-85F speed 6{tag}")
+            ax2.plot(ks, [r["lut4"] for r in rs], "o-", label=f"LUT4{tag}")
+            ax2.plot(ks, [r["ffs"] for r in rs], "s-", label=f"flip-flops{tag}")
+        ks = sorted({r["k"] for r in rows})
         ax.axhline(c["mhz"], color="k", ls="--", lw=0.8, label=f"the clock asked for, {c['mhz']:g} MHz")
         ax.set_ylabel("Fmax (MHz)")
-        ax2.plot(ks, [r["lut4"] for r in rows], "o-", label="LUT4")
-        ax2.plot(ks, [r["ffs"] for r in rows], "s-", label="flip-flops")
         ax2.set_yscale("log")
         ax2.set_ylabel("cells")
         for a_ in (ax, ax2):

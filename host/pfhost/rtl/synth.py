@@ -241,7 +241,7 @@ def write_md(rows: list[dict[str, object]], out: Path, cmd: str, tops: list[dict
             "## The two-step merge (MERGE = 2) beside the one-step one",
             "",
             "The same synthesis with pf_bank's MERGE = 2 (docs/architecture.md, \"The two-step merge\"):",
-            "2M + 27 cycles an iteration instead of 3M + 27, the same IndR and IndD. Its price, per K:",
+            "a period of 2M + 28 cycles instead of 3M + 28, the same IndR and IndD. Its price, per K:",
             "",
             "| K | LUTs, MERGE = 1 | LUTs, MERGE = 2 | flip-flops, 1 | flip-flops, 2 | BRAM18, 1 | BRAM18, 2 | "
             "LUTRAM cells, 1 | LUTRAM cells, 2 | longest path, 1 | longest path, 2 | yosys time, 2 |",
@@ -284,16 +284,16 @@ def write_md(rows: list[dict[str, object]], out: Path, cmd: str, tops: list[dict
         lines += [
             "## The ULX3S top per K (ECP5-85F, yosys synth_ecp5 + nextpnr-ecp5)",
             "",
-            "Command: `pfhost sweep fmax-vs-k` (M = 32, N = 32K; the whole ULX3S top through",
+            "Command: `pfhost sweep fmax-vs-k --merges 1 2` (M = 32, N = 32K; the whole ULX3S top through",
             "`pfhost bitstream`'s flow without ecppack: nextpnr-ecp5 `--85k --package CABGA381 --speed 6",
-            "--freq 100 --seed 1`). Fmax is nextpnr's figure for the design's clock after routing;",
-            "LUT4, flip-flops, DP16KD and MULT18X18D are yosys's cells.",
+            "--freq 100 --seed 1`), with both of the bank's merges. Fmax is nextpnr's figure for the",
+            "design's clock after routing; LUT4, flip-flops, DP16KD and MULT18X18D are yosys's cells.",
             "",
-            "| K | N | Fmax (MHz) | meets 100 MHz | LUT4 | flip-flops | DP16KD | MULT18X18D | critical path (nextpnr) | yosys | nextpnr |",
-            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+            "| K | N | MERGE | Fmax (MHz) | meets 100 MHz | LUT4 | flip-flops | DP16KD | MULT18X18D | critical path (nextpnr) | yosys | nextpnr |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
         ]
-        for e in ecp5:
-            lines.append(f"| {e['k']} | {e['n']} | {e['fmax_mhz']} | {'yes' if e['meets_mhz'] else 'no'} | "
+        for e in sorted(ecp5, key=lambda e: (int(e["k"]), int(e.get("merge") or 1))):
+            lines.append(f"| {e['k']} | {e['n']} | {e.get('merge') or 1} | {e['fmax_mhz']} | {'yes' if e['meets_mhz'] else 'no'} | "
                          f"{e['lut4']} | {e['ffs']} | {e['dp16kd']} | {e['mult18']} | {e.get('critical_path', '')} | "
                          f"{e['yosys_s']} s | {e['nextpnr_s']} s |")
         lines += ["", *ECP5_LIMITS, ""]
