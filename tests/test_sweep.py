@@ -5,6 +5,7 @@ import json
 import os
 import signal
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -137,6 +138,31 @@ def test_ctrl_c_keeps_finished_units_and_the_same_command_resumes(tmp_path: Path
     assert r.returncode == 0, r.stderr
     res = last_json(r)
     assert res["resumed"] == kept < res["units"] == 12 and res["rows"][0]["runs"] == 192
+
+
+def test_a_failed_unit_stops_the_other_workers_without_a_traceback(tmp_path: Path) -> None:
+    """A unit that fails ends the sweep with its sentence; the workers stopped after it end quietly (they
+    were forked with the CLI's SIGTERM handler, and each printed a KeyboardInterrupt traceback)."""
+    script = tmp_path / "pool.py"
+    script.write_text(
+        "import signal, sys, time\n"
+        "from pfhost.experiments.runner import _process_pool\n"
+        "def on_term(*a):\n"
+        "    raise KeyboardInterrupt\n"
+        "signal.signal(signal.SIGTERM, on_term)\n"
+        "def work(u):\n"
+        "    if u['key'] == 'bad':\n"
+        "        raise RuntimeError('unit bad failed')\n"
+        "    time.sleep(60)\n"
+        "    return {}\n"
+        "try:\n"
+        "    for u, get in _process_pool([{'key': 'bad'}, {'key': 'slow'}], work, 2):\n"
+        "        get()\n"
+        "except RuntimeError as e:\n"
+        "    print(e)\n")
+    r = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=50)
+    assert r.stdout.strip() == "unit bad failed", r.stdout + r.stderr
+    assert "Traceback" not in r.stderr, r.stderr
 
 
 def test_time_vs_k_quick_reads_the_rtl_cycle_counter(tmp_path: Path) -> None:

@@ -63,6 +63,9 @@ def write_json(path: Path, obj: Any) -> None:
 def _init_worker() -> None:
     import signal
     signal.signal(signal.SIGINT, signal.SIG_IGN)   # Ctrl-C is the parent's to handle: it stops the workers
+    # and it stops them with SIGTERM: they end quietly, not through the CLI's SIGTERM handler they were forked
+    # with (that one turns SIGTERM into KeyboardInterrupt, and each worker printed its traceback)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 def _in_process(todo: list[Unit], work: Work) -> Done:
