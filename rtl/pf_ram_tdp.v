@@ -1,8 +1,13 @@
 // Block RAM with two ports: port A writes or reads, port B reads; both reads registered, port A's
 // read-first (a read in the cycle of a write gives the old word).  The two-step merge's weight memory
 // (pf_wram, MERGE = 2): written by the importance unit through port A, read two words a cycle by the
-// resampler through both ports, never both in one phase, so one 18 kb block RAM on the Artix-7
-// instead of two banks of one each.
+// resampler through both ports, never both in one phase, so one block RAM (an 18 kb one on the
+// Artix-7, a DP16KD on the ECP5) instead of two banks of one each.
+//
+// No read ever meets a write to the same word in the same cycle (port A's read word is not used while
+// it writes; port B reads only while nothing writes), so the memory is marked no_rw_check: without it,
+// yosys's ECP5 mapper keeps Verilog's read-old-word behaviour across the two ports by building a copy
+// of the memory per read port (two DP16KD cells per weight memory, found by the fmax-vs-k sweep).
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -20,7 +25,7 @@ module pf_ram_tdp #(
     output reg  [W-1:0]         b_rdata
 );
 
-    (* ram_style = "block" *) reg [W-1:0] mem [0:D-1];
+    (* ram_style = "block", no_rw_check *) reg [W-1:0] mem [0:D-1];
 
     always @(posedge clk) begin
         if (a_we) begin

@@ -31,6 +31,15 @@ def _yosys() -> None:
         pytest.fail("yosys is not installed: run 'make tools-yosys' or 'sudo apt-get install -y yosys'")
 
 
+def test_the_two_step_merge_keeps_one_block_ram_per_memory_on_the_ecp5() -> None:
+    """The ULX3S top with MERGE = 2: the weight memory's two read ports stay one DP16KD (yosys's ECP5
+    mapper made a copy per read port, 24 cells instead of 16 at K = 8, until pf_ram_tdp said that no read
+    meets a write: no_rw_check)."""
+    r = synth_chip(get_board("ulx3s"), 16, 2, OUT, {"MERGE": 2}, level="memory")
+    assert r.problems == [], "; ".join(r.problems)
+    assert r.block_rams == 4, r
+
+
 def test_every_board_top_synthesizes_whole_without_a_defect() -> None:
     """The three board tops, two yosys processes at a time (each takes most of a minute)."""
     with ThreadPoolExecutor(max_workers=2) as ex:
