@@ -25,7 +25,9 @@ module pf_wram #(
             pf_wram_parameter_error_NB_must_be_1_or_2 u_err ();
         end
         if (NB == 1) begin : g_one
-            pf_ram_dp #(.W(16), .D(M), .BLOCK(1)) u_ram (
+            // the importance unit writes in phase A, the resampler reads in phase B, the debug port while
+            // idle: no read meets a write (BLOCK = 2, no read-during-write bypass)
+            pf_ram_dp #(.W(16), .D(M), .BLOCK(2)) u_ram (
                 .clk(clk), .we(we), .waddr(waddr), .wdata(wdata), .re(1'b1), .raddr(raddr), .rdata(rdata));
         end else begin : g_two
             // port A writes, or is read port 0; port B is read port 1

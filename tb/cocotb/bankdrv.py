@@ -44,7 +44,7 @@ def mem_words(mem) -> list[int]:  # type: ignore[no-untyped-def]
 def weight_words(wram, merge: int) -> list[int]:  # type: ignore[no-untyped-def]
     """A sub-filter's M weights from its pf_wram (one memory array whichever the merge)."""
     if merge == 1:
-        return mem_words(wram.g_one.u_ram.g_block.mem)
+        return mem_words(wram.g_one.u_ram.g_block_nrw.mem)
     return mem_words(wram.g_two.u_ram.mem)
 
 
