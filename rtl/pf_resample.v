@@ -134,20 +134,37 @@ module pf_resample #(
 
     // ------------------------------------------------------------ weight reads
     // The next MERGE weights past the registers are read for the next cycle: w[p] (and w[p+1]), p = pc_n + NB.
-    // (Modulo M: an address past the last weight reads one that is never used.)
-    reg  [AW-1:0] p_rd;
+    // (Modulo M: an address past the last weight reads one that is never used.)  pc_n = pc + adv, adv the
+    // weights this cycle's steps take (0 to MERGE): the candidate addresses are sums of registers only,
+    // and the steps' late decisions choose among them (timing: no adder after the comparisons).
+    localparam [AW-1:0] A1 = 1, A2 = 2, A3 = 3;
+    wire [AW-1:0] pc_nb = pc[AW-1:0] + P_NB[AW-1:0];
+    reg  [AW-1:0] p_rd, p_rd1;                          // w[p] and w[p + 1]
     always @* begin
         case (state)
-            S_PRIME1: p_rd = P_NB[AW-1:0];
-            S_MERGE:  p_rd = pc_n[AW-1:0] + P_NB[AW-1:0];
-            default:  p_rd = {AW{1'b0}};
+            S_PRIME1: begin
+                p_rd  = P_NB[AW-1:0];
+                p_rd1 = P_NB[AW-1:0] + A1;
+            end
+            S_MERGE: begin
+                case (adv)
+                    2'd0:    begin p_rd = pc_nb;      p_rd1 = pc_nb + A1; end
+                    2'd1:    begin p_rd = pc_nb + A1; p_rd1 = pc_nb + A2; end
+                    default: begin p_rd = pc_nb + A2; p_rd1 = pc_nb + A3; end
+                endcase
+            end
+            default: begin                               // w[0] and w[1], for the first merge step
+                p_rd  = {AW{1'b0}};
+                p_rd1 = A1;
+            end
         endcase
     end
     generate
         if (NB == 1) begin : g_rd1
             assign w_raddr = p_rd;
+            wire unused_rd1 = &{1'b0, p_rd1};
         end else begin : g_rd2
-            assign w_raddr = {p_rd + 1'b1, p_rd};
+            assign w_raddr = {p_rd1, p_rd};
         end
     endgenerate
 

@@ -84,12 +84,19 @@ module subfilter #(
     );
 
     // Weight memory: written by the importance unit, read by the resampler (MERGE read ports), and
-    // through read port 0 by the debug port while idle.
+    // through read port 0 by the debug port while idle; read port 1 is the resampler's alone (no debug
+    // select on its address: it was the two-step merge's critical path).
     wire [MERGE*AW-1:0] rs_raddr;
+    wire [MERGE*AW-1:0] w_raddr;
     wire [MERGE*16-1:0] w_rdata;
+    assign w_raddr[AW-1:0] = dbg_sel ? dbg_addr : rs_raddr[AW-1:0];
+    generate
+        if (MERGE == 2) begin : g_port1
+            assign w_raddr[2*AW-1:AW] = rs_raddr[2*AW-1:AW];
+        end
+    endgenerate
     pf_wram #(.M(M), .NB(MERGE)) u_wram (
-        .clk(clk), .we(w_we), .waddr(w_waddr), .wdata(w_wdata),
-        .raddr(dbg_sel ? {MERGE{dbg_addr}} : rs_raddr), .rdata(w_rdata)
+        .clk(clk), .we(w_we), .waddr(w_waddr), .wdata(w_wdata), .raddr(w_raddr), .rdata(w_rdata)
     );
     assign dbg_w = w_rdata[15:0];
 
