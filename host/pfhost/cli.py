@@ -507,7 +507,7 @@ def cmd_bitstream(a: argparse.Namespace) -> int:
     from .rtl.simulators import SimError
     _shape(a.n, a.k)
     try:
-        a.mhz = a.mhz or get_board(a.board).design_mhz
+        a.mhz = a.mhz or get_board(a.board).mhz_for(a.merge)
     except ValueError as e:
         raise UserError(str(e)) from None
     print(f"pfhost bitstream: {a.board} N={a.n} K={a.k} MERGE={a.merge} at {a.mhz:g} MHz: yosys, nextpnr-ecp5, ecppack "

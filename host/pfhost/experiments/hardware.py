@@ -72,7 +72,7 @@ class TimeVsK:
     def plot(self, c: dict[str, Any], rows: list[Row], path: Path) -> None:
         plt = pyplot()
         merges = c.get("merges", [1])
-        fig, axes = plt.subplots(1, len(merges), figsize=(6 * len(merges), 5), sharey=True, squeeze=False)
+        fig, axes = plt.subplots(1, len(merges), figsize=(6 * len(merges), 6), sharey=True, squeeze=False)
         for ax, mg in zip(axes[0], merges):
             for n in c["ns"]:
                 rs = sorted((r for r in rows if r["n"] == n and r.get("merge", 1) == mg), key=lambda r: r["k"])
@@ -88,12 +88,13 @@ class TimeVsK:
             ax.set_xticks(c["ks"], [str(k) for k in c["ks"]])
             ax.set_xlabel("sub-filters K")
             ax.grid(alpha=0.3, which="both")
-            ax.legend(fontsize=7, ncol=2)
             ax.set_title(f"MERGE = {mg} ({'one merge step' if mg == 1 else 'two merge steps'} a cycle; "
                          f"{c['sim']})", fontsize=9)
         axes[0][0].set_ylabel(f"time at {c['clock_mhz']:g} MHz (us)")
+        handles, labels = axes[0][0].get_legend_handles_labels()     # one legend for both panels, below them
+        fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=7)
         fig.suptitle(self.title, fontsize=10)
-        save(fig, path)
+        save(fig, path, rect=(0, 0.13, 1, 1))
 
 
 def synth_work(u: Unit) -> dict[str, Any]:

@@ -16,8 +16,9 @@ def pyplot() -> Any:
     return plt
 
 
-def save(fig: Any, path: Path) -> None:
-    fig.tight_layout()
+def save(fig: Any, path: Path, rect: tuple[float, float, float, float] | None = None) -> None:
+    """Lay the figure out (within `rect` of it, leaving the rest for a figure legend) and write it."""
+    fig.tight_layout(rect=rect) if rect else fig.tight_layout()
     fig.savefig(path, dpi=110)
     pyplot().close(fig)
 

@@ -21,6 +21,11 @@ class Board:
     block_ram: str        # the primitive a particle or weight memory must map to
     lut_ram: tuple[str, ...]   # the primitives of the small memories (IndR, IndD, the receive FIFO)
     openfpgaloader: str   # openFPGALoader -b NAME
+    merge2_mhz: float | None = None   # the default clock with the two-step merge (MERGE = 2), if lower
+
+    def mhz_for(self, merge: int) -> float:
+        """The design's default clock for the bank's MERGE (docs/resources.md says what closes timing)."""
+        return self.merge2_mhz if merge == 2 and self.merge2_mhz is not None else self.design_mhz
 
 
 BOARDS: dict[str, Board] = {b.name: b for b in (
@@ -29,7 +34,7 @@ BOARDS: dict[str, Board] = {b.name: b for b in (
     Board("nexys-video", "nexys_video_top", "xc7", "xc7a200tsbg484-1", "nexys_video.xdc", 100.0, 100.0,
           "RAMB18E1", ("RAM32M", "RAM64M", "RAM32X1D", "RAM64X1D", "RAM128X1D", "RAM256X1D"), "nexysVideo"),
     Board("ulx3s", "ulx3s_top", "ecp5", "LFE5U-85F-6BG381C", "ulx3s.lpf", 25.0, 75.0,
-          "DP16KD", ("TRELLIS_DPR16X4", "DPR16X4C"), "ulx3s"),
+          "DP16KD", ("TRELLIS_DPR16X4", "DPR16X4C"), "ulx3s", merge2_mhz=55.0),
 )}
 
 
