@@ -31,19 +31,18 @@ def _yosys() -> None:
         pytest.fail("yosys is not installed: run 'make tools-yosys' or 'sudo apt-get install -y yosys'")
 
 
-def test_the_two_step_merge_keeps_one_block_ram_per_memory_on_the_ecp5() -> None:
-    """The ULX3S top with MERGE = 2: the weight memory's two read ports stay one DP16KD (yosys's ECP5
-    mapper made a copy per read port, 24 cells instead of 16 at K = 8, until pf_ram_tdp said that no read
-    meets a write: no_rw_check)."""
-    r = synth_chip(get_board("ulx3s"), 16, 2, OUT, {"MERGE": 2}, level="memory")
-    assert r.problems == [], "; ".join(r.problems)
-    assert r.block_rams == 4, r
+# The bank's merge each top is built with: the ULX3S with the two-step merge, whose weight memory's two read
+# ports stay one DP16KD (yosys's ECP5 mapper made a copy per read port, 24 cells instead of 16 at K = 8,
+# until pf_ram_tdp said that no read meets a write: no_rw_check); the Artix-7 tops with the one-step merge.
+MERGE_OF = {"ulx3s": 2}
 
 
 def test_every_board_top_synthesizes_whole_without_a_defect() -> None:
     """The three board tops, two yosys processes at a time (each takes most of a minute)."""
+    def chip(b: str) -> ChipReport:
+        return synth_chip(get_board(b), 16, 2, OUT, {"MERGE": MERGE_OF.get(b, 1)}, level="memory")
     with ThreadPoolExecutor(max_workers=2) as ex:
-        reports = list(ex.map(lambda b: synth_chip(get_board(b), 16, 2, OUT, level="memory"), sorted(BOARDS)))
+        reports = list(ex.map(chip, sorted(BOARDS)))
     for r in reports:
         assert r.problems == [], f"{r.board}: " + "; ".join(r.problems)
         assert r.block_rams == 4 and r.lut_rams > 0, r

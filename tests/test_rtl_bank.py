@@ -8,7 +8,7 @@ import pytest
 from rtl import ROOT, run_cocotb
 
 
-@pytest.mark.parametrize("n,k,merge", [(64, 1, 1), (256, 2, 1), (1024, 8, 1), (64, 1, 2)])
+@pytest.mark.parametrize("n,k,merge", [(64, 1, 1), (256, 2, 1), (64, 1, 2)])
 def test_bank_closed_loop_250_iterations(n: int, k: int, merge: int) -> None:
     run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k, "MERGE": merge},
                extra_env={"PF_STEPS": "250", "PF_SEED": "1"})
@@ -16,11 +16,11 @@ def test_bank_closed_loop_250_iterations(n: int, k: int, merge: int) -> None:
 
 @pytest.mark.parametrize("n,k,merge,steps", [(64, 8, 1, 40), (64, 8, 2, 40), (256, 1, 1, 40), (256, 1, 2, 40),
                                                (512, 16, 1, 20), (512, 16, 2, 20), (1024, 32, 1, 8), (1024, 32, 2, 8),
-                                               (1024, 8, 2, 60)])
+                                               (1024, 8, 1, 60), (1024, 8, 2, 60)])
 def test_bank_closed_loop_at_the_edges_of_m_and_k(n: int, k: int, merge: int, steps: int) -> None:
-    """M = 8 and M = 256, K = 16 and K = 32, both merges, and the two-step merge at (1024, 8), bit-exact every
-    iteration (fewer iterations where the simulation is slow: K = 32 costs about 1.5 s an iteration in
-    Icarus; `pfhost bench cycles --merge 2` and the golden traces run longer)."""
+    """M = 8 and M = 256, K = 16 and K = 32, and the paper's headline shape (1024, 8), both merges, bit-exact
+    every iteration (fewer iterations where the simulation is slow: K = 32 costs about 1.5 s an iteration in
+    Icarus; `make regress` runs 250 steps at (1024, 8) with both merges through the link)."""
     run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k, "MERGE": merge},
                extra_env={"PF_STEPS": str(steps), "PF_SEED": "2"})
 
