@@ -110,8 +110,8 @@ module pf_cmd #(
     wire [15:0]  id_cpb = CPB32[15:0];
     wire [31:0]  id_bid = BID32;
     wire [7:0]   id_mg  = MG32[7:0];
-    // protocol version 3, docs/spec.md version 3
-    wire [167:0] IDENT  = {8'd3, 8'd3, id_n, id_k, 8'd16, 8'd7, 8'd12, 8'd16, id_w, id_mg, id_clk, id_cpb, id_bid};
+    // protocol version 3, docs/spec.md version 4
+    wire [167:0] IDENT  = {8'd3, 8'd4, id_n, id_k, 8'd16, 8'd7, 8'd12, 8'd16, id_w, id_mg, id_clk, id_cpb, id_bid};
     wire [9:0]   m10    = M32[9:0];
     wire [8:0]   k9     = K32[8:0];
 

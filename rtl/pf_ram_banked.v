@@ -1,8 +1,8 @@
 // A memory of D words in NB banks (word a in bank a % NB at a / NB) that takes up to NB writes a cycle
 // to neighbouring addresses (request a, then b), so never two to one bank; one registered read port
-// over all of it.  The two-step merge's IndR and IndD (pf_resample, NB = 2); NB = 1 is one pf_ram_dp
+// over all of it.  The two-step merge's IndR (pf_resample, NB = 2); NB = 1 is one pf_ram_dp
 // and request b is never made.  Writes land one cycle after the request (registered, as pf_resample's
-// IndR/IndD writes always did).
+// IndR writes always did).
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none

@@ -1,18 +1,17 @@
 // Resampling unit of one sub-filter: systematic resampling over un-normalised
-// weights (docs/spec.md section 8), with the IndR and IndD memories.
+// weights (docs/spec.md section 8), with the IndR memory.
 //
 //   A_w = Sum_w >> log2(M);  U = ((U0 * A_w) >> 16) + 1
-//   merge: each step either adds the next weight to the running sum s
-//   (recording a discard when s stays below U) or emits IndR[i] and raises
-//   U by A_w; then the tail addresses that were never walked past go to IndD.
-//   There are always 2M steps: M entries of IndR and M weights added or left
-//   to the tail.
+//   merge: each step either adds the next weight to the running sum s or
+//   emits IndR[i] and raises U by A_w; then the tail of weights never walked
+//   past is counted out.  There are always 2M steps: M entries of IndR and
+//   M weights added or left to the tail (a fixed schedule, whatever the data).
 //
 // MERGE = 1 takes one step a cycle, MERGE = 2 two (the second step from the
-// first one's s, U and address), the same IndR and IndD in every case.  With
-// MERGE = 2 the weight memory has two read ports (pf_wram) and IndR/IndD sit
-// in two banks each (entry a in bank a % 2, pf_ram_banked), so that two
-// weights are read, and two neighbouring entries written, in a cycle.
+// first one's s, U and address), the same IndR in every case.  With
+// MERGE = 2 the weight memory has two read ports (pf_wram) and IndR sits in
+// two banks (entry a in bank a % 2, pf_ram_banked), so that two weights are
+// read, and two neighbouring entries written, in a cycle.
 // Cycles from start to done: 3 + 2M / MERGE (1 for U, 2 to prime
 // the weight reads, then the 2M steps, MERGE a cycle; resample_cycles in
 // host/pfhost/model/cycles.py).  The weight memory has a registered read
@@ -34,11 +33,9 @@ module pf_resample #(
     // weight memory read ports (pf_wram): port r's address at [AW*r +: AW]
     output wire [MERGE*$clog2(M)-1:0]   w_raddr,
     input  wire [MERGE*16-1:0]          w_rdata,
-    // IndR / IndD read ports for the sampling unit (registered)
+    // IndR read port for the sampling unit (registered)
     input  wire [$clog2(M)-1:0]         ir_raddr,
     output wire [$clog2(M)-1:0]         ir_rdata,
-    input  wire [$clog2(M)-1:0]         id_raddr,
-    output wire [$clog2(M)-1:0]         id_rdata,
     output reg                          done       // high from the end of resampling to the next start
 );
 
@@ -50,7 +47,7 @@ module pf_resample #(
         end
     endgenerate
 
-    localparam NB = MERGE;               // weight read ports, IndR/IndD banks
+    localparam NB = MERGE;               // weight read ports, IndR banks
     localparam SW = AW + 16;             // Sum_w, A_w, s
     localparam UW = SW + 1;              // U can pass Sum_w by A_w after the last entry
     localparam TWO = (MERGE == 2);
@@ -74,7 +71,6 @@ module pf_resample #(
     reg  [AW:0]      pc;                 // address of the next weight, 0..M
     reg  [16*NB-1:0] rw;                 // w[pc], w[pc+1] (MERGE = 2)
     reg  [AW:0]      i;                  // IndR entries emitted
-    reg  [AW-1:0]    m;                  // IndD entries written
 
     wire [SW-1:0] a_w_in  = sum_w >> AW;
     // U = (U0 * A_w >> 16) + 1 over two cycles (timing): S_U registers the two partial products
@@ -109,22 +105,19 @@ module pf_resample #(
     // Step 1, from the registers.
     wire          need1  = ({1'b0, s} < u);             // s < U: take the next weight
     wire [SW-1:0] s_add1 = s + {{(SW-16){1'b0}}, win0};
-    wire          disc1  = need1 && ({1'b0, s_add1} < u);
     wire          emit1  = !need1;
     wire          last1  = emit1 && (i == P_MM1);       // the last IndR entry
     wire [SW-1:0] s1     = need1 ? s_add1 : s;
     wire [UW-1:0] u1     = need1 ? u : u + {1'b0, a_w};
     wire [AW:0]   pc1    = pc + {{AW{1'b0}}, need1};
     wire [AW:0]   i1     = i + {{AW{1'b0}}, emit1};
-    wire [AW-1:0] m1     = m + {{(AW-1){1'b0}}, disc1};
     // Step 2 (MERGE = 2), from step 1's results: the next merge step, or, after the last IndR entry, the
-    // first tail discard (there is one: M + pc steps are done after an even number of them).
+    // first tail weight (there is one: M + pc steps are done after an even number of them).
     wire [15:0]   wv2    = need1 ? win1 : win0;         // w[pc1]
     wire          step2  = TWO && !last1;
     wire          need2  = ({1'b0, s1} < u1);
     wire [SW-1:0] s_add2 = s1 + {{(SW-16){1'b0}}, wv2};
     wire          add2   = step2 && need2;
-    wire          disc2  = add2 && ({1'b0, s_add2} < u1);
     wire          emit2  = step2 && !need2;
     wire          tail2  = TWO && last1;
     wire          last2  = emit2 && (i1 == P_MM1);
@@ -168,34 +161,18 @@ module pf_resample #(
         end
     endgenerate
 
-    // ------------------------------------------------------------ IndR / IndD in NB banks
-    // Up to NB writes each a cycle (a, then b), to neighbouring entries, so never two to one bank.
-    reg           ra_v, rb_v, da_v, db_v;
-    reg  [AW-1:0] ra_a, rb_a, da_a, db_a, ra_d, rb_d, da_d, db_d;
+    // ------------------------------------------------------------ IndR in NB banks
+    // Up to NB writes a cycle (a, then b), to neighbouring entries, so never two to one bank.
+    reg           ra_v, rb_v;
+    reg  [AW-1:0] ra_a, rb_a, ra_d, rb_d;
     always @* begin
-        ra_v = 1'b0; ra_a = i[AW-1:0];  ra_d = pc[AW-1:0] - 1'b1;
-        rb_v = 1'b0; rb_a = i1[AW-1:0]; rb_d = pc1[AW-1:0] - 1'b1;
-        da_v = 1'b0; da_a = m;          da_d = pc[AW-1:0];
-        db_v = 1'b0; db_a = m1;         db_d = pc1[AW-1:0];
-        if (state == S_MERGE) begin
-            ra_v = emit1;
-            rb_v = emit2;
-            da_v = disc1;
-            db_v = disc2 || tail2;
-        end else if (state == S_TAIL) begin
-            da_v = 1'b1;
-            db_v = TWO;
-            db_a = m + 1'b1;
-            db_d = pc[AW-1:0] + 1'b1;
-        end
+        ra_v = (state == S_MERGE) && emit1; ra_a = i[AW-1:0];  ra_d = pc[AW-1:0] - 1'b1;
+        rb_v = (state == S_MERGE) && emit2; rb_a = i1[AW-1:0]; rb_d = pc1[AW-1:0] - 1'b1;
     end
 
     pf_ram_banked #(.W(AW), .D(M), .NB(NB)) u_indr (
         .clk(clk), .a_we(ra_v), .a_addr(ra_a), .a_wdata(ra_d), .b_we(rb_v), .b_addr(rb_a), .b_wdata(rb_d),
         .raddr(ir_raddr), .rdata(ir_rdata));
-    pf_ram_banked #(.W(AW), .D(M), .NB(NB)) u_indd (
-        .clk(clk), .a_we(da_v), .a_addr(da_a), .a_wdata(da_d), .b_we(db_v), .b_addr(db_a), .b_wdata(db_d),
-        .raddr(id_raddr), .rdata(id_rdata));
 
     // ------------------------------------------------------------ control
     always @(posedge clk) begin
@@ -216,7 +193,6 @@ module pf_resample #(
                     p_hi  <= p_hi_in;
                     s     <= {SW{1'b0}};
                     i     <= {(AW+1){1'b0}};
-                    m     <= {AW{1'b0}};
                     state <= S_PRIME0;
                 end
                 S_PRIME0: begin
@@ -232,7 +208,6 @@ module pf_resample #(
                     s  <= add2 ? s_add2 : s1;
                     u  <= emit2 ? u1 + {1'b0, a_w} : u1;
                     i  <= i1 + {{AW{1'b0}}, emit2};
-                    m  <= m1 + {{(AW-1){1'b0}}, disc2 || tail2};
                     pc <= pc_n;
                     // the window moves on by the weights taken
                     rw[15:0] <= (adv == 2'd0) ? win0 : (adv == 2'd1) ? win1 : win2;
@@ -249,7 +224,6 @@ module pf_resample #(
                     end
                 end
                 S_TAIL: begin
-                    m  <= m + P_NB[AW-1:0];
                     pc <= pc + P_NB;
                     if (pc == P_TL) begin
                         done  <= 1'b1;

@@ -1,19 +1,21 @@
 // Sampling and routing unit of one sub-filter (docs/spec.md sections 5, 9, 10, 11).
 //
-// One dual-port particle RAM of depth M holds X and Y.  Slot i of an iteration
-// reads IndR[i] (the Rep register serves repeated addresses), takes the first
-// Q = M/2 particles from the previous sub-filter in the ring (Sel Route) or the
-// start pose on the first iteration (Sel Int), adds the process noise, saturates
-// and writes the result at the write sequence: IndR[i], or the next IndD entry
-// when Rep is high.  It also accumulates the positions for the mean.
+// The particle RAM (X and Y, depth 2M) holds two iterations: slot i of an
+// iteration reads slot IndR[i] of the last one from the half `cur`, takes the
+// first Q = M/2 particles from the previous sub-filter in the ring (Sel Route)
+// or the start pose on the first iteration (Sel Int), adds the process noise,
+// saturates and writes the result at slot i of the other half; the halves swap
+// with the last write.  The particles stay in the order they were resampled, as
+// in the float modified SIR (spec 9: the paper's single memory written in place
+// cost accuracy).  It also accumulates the positions for the mean.
 //
 // Pipeline, one slot per clock (A0 = the cycle a_valid is high):
 //   A0  IndR RAM read at the slot
-//   A1  particle RAM read at IndR[i], IndD RAM read at the discard pointer, Rep
-//   A2  source = RAM or Rep register; routing and initialisation muxes; write address
+//   A1  particle RAM read at IndR[i] in the half `cur`
+//   A2  routing and initialisation muxes
 //   A3  noise products
 //   A4  sum and saturation
-//   A5  particle written, out_valid, position sums
+//   A5  particle written at slot i of the other half, out_valid, position sums
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -33,11 +35,9 @@ module pf_sampling #(
     input  wire [15:0]       scale,         // noise scale of this iteration
     input  wire [15:0]       word,          // this sub-filter's LFSR word, drawn at A0
     input  wire              word_valid,    // a slot's noise word is out (at A1, where it is taken)
-    // IndR / IndD memories of the resampling unit
+    // IndR memory of the resampling unit
     output wire [$clog2(M)-1:0] ir_raddr,
     input  wire [$clog2(M)-1:0] ir_rdata,
-    output wire [$clog2(M)-1:0] id_raddr,
-    input  wire [$clog2(M)-1:0] id_rdata,
     // ring routing: this sub-filter's source particle out, the previous one's in (A2)
     output wire [15:0]       route_out_x,
     output wire [15:0]       route_out_y,
@@ -48,7 +48,7 @@ module pf_sampling #(
     output reg               out_last,
     output reg  [15:0]       out_x,
     output reg  [15:0]       out_y,
-    output reg  [$clog2(M)-1:0] out_waddr,
+    output reg  [$clog2(M)-1:0] out_waddr,   // the slot: the weight memory's address too
     // position sums of this iteration, cleared at slot 0
     output reg  [$clog2(M)+15:0] sum_x,
     output reg  [$clog2(M)+15:0] sum_y,
@@ -85,26 +85,8 @@ module pf_sampling #(
     end
 
     // ------------------------------------------------------------- A1 -> A2
-    reg  [AW-1:0] ir_prev;
-    reg  [AW-1:0] dptr;
-    wire          rep1 = !init && (slot1 != {AW{1'b0}}) && (ir_rdata == ir_prev);
-    assign id_raddr = dptr;
-
-    always @(posedge clk) begin
-        if (rst) begin
-            dptr <= {AW{1'b0}};
-        end else if (a_valid && a_slot == {AW{1'b0}}) begin
-            dptr <= {AW{1'b0}};
-        end else if (v1 && rep1) begin
-            dptr <= dptr + 1'b1;
-        end
-        if (v1) begin
-            ir_prev <= ir_rdata;
-        end
-    end
-
-    reg          v2, last2, rep2;
-    reg [AW-1:0] slot2, ir2;
+    reg          v2, last2;
+    reg [AW-1:0] slot2;
     reg [15:0]   word2;
     always @(posedge clk) begin
         if (rst) begin
@@ -114,45 +96,37 @@ module pf_sampling #(
         end
         if (v1) begin
             last2 <= last1;
-            rep2  <= rep1;
             slot2 <= slot1;
-            ir2   <= ir_rdata;
         end
         if (word_valid) begin                   // the noise word, taken by its own valid
             word2 <= word;
         end
     end
 
-    // Particle RAM: X in the high half, Y in the low half.
+    // Particle RAM: X in the high half of a word, Y in the low half; address {half, slot}.  `cur` is the
+    // half the last iteration wrote: read now (and by the debug port), the other one written.
+    reg         cur;
     wire [31:0] pram_rdata;
     wire        pram_we;
-    wire [AW-1:0] pram_waddr;
+    wire [AW:0] pram_waddr;
     wire [31:0] pram_wdata;
-    pf_ram_dp #(.W(32), .D(M), .BLOCK(1)) u_pram (
+    pf_ram_dp #(.W(32), .D(2 * M), .BLOCK(1)) u_pram (
         .clk   (clk),
         .we    (pram_we),
         .waddr (pram_waddr),
         .wdata (pram_wdata),
         .re    (1'b1),
-        .raddr (dbg_sel ? dbg_addr : ir_rdata),
+        .raddr ({cur, dbg_sel ? dbg_addr : ir_rdata}),
         .rdata (pram_rdata)
     );
     assign dbg_x = pram_rdata[31:16];
     assign dbg_y = pram_rdata[15:0];
 
     // ------------------------------------------------------------- A2 -> A3
-    reg  [31:0]   rep_reg;
-    wire [31:0]   src = rep2 ? rep_reg : pram_rdata;
-    wire [AW-1:0] wa2 = init ? slot2 : (rep2 ? id_rdata : ir2);
+    wire [31:0]   src = pram_rdata;
     wire          routed = ~slot2[AW-1];         // slot < Q = M/2
     assign route_out_x = src[31:16];
     assign route_out_y = src[15:0];
-
-    always @(posedge clk) begin
-        if (v2 && !rep2) begin
-            rep_reg <= pram_rdata;
-        end
-    end
 
     // The noise scale, registered here: the bank holds it for a whole iteration (it changes with
     // init only between iterations), and a copy per sub-filter keeps the bank's select off the
@@ -174,7 +148,7 @@ module pf_sampling #(
         end
         if (v2) begin
             last3 <= last2;
-            wa3   <= wa2;
+            wa3   <= slot2;
             word3 <= word2;
             if (init) begin
                 in3_x <= init_x;
@@ -255,8 +229,17 @@ module pf_sampling #(
     end
 
     assign pram_we    = out_valid;
-    assign pram_waddr = out_waddr;
+    assign pram_waddr = {~cur, out_waddr};
     assign pram_wdata = {out_x, out_y};
+
+    // The halves swap with the iteration's last write (an iteration cut short leaves them as they were).
+    always @(posedge clk) begin
+        if (rst) begin
+            cur <= 1'b0;
+        end else if (out_valid && out_last) begin
+            cur <= ~cur;
+        end
+    end
 
     // Position sums for the mean: cleared when slot 0 is issued.
     always @(posedge clk) begin

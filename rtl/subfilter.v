@@ -51,7 +51,7 @@ module subfilter #(
 
     localparam AW = $clog2(M);
 
-    wire [AW-1:0] ir_raddr, ir_rdata, id_raddr, id_rdata;
+    wire [AW-1:0] ir_raddr, ir_rdata;
     wire          s_valid, s_last;
     wire [15:0]   s_x, s_y;
     wire [AW-1:0] s_waddr;
@@ -61,7 +61,7 @@ module subfilter #(
         .a_valid(a_valid), .a_slot(a_slot), .a_last(a_last),
         .init(init), .init_x(init_x), .init_y(init_y), .scale(scale), .word(word),
         .word_valid(word_valid && !word_u0),
-        .ir_raddr(ir_raddr), .ir_rdata(ir_rdata), .id_raddr(id_raddr), .id_rdata(id_rdata),
+        .ir_raddr(ir_raddr), .ir_rdata(ir_rdata),
         .route_out_x(route_out_x), .route_out_y(route_out_y),
         .route_in_x(route_in_x), .route_in_y(route_in_y),
         .out_valid(s_valid), .out_last(s_last), .out_x(s_x), .out_y(s_y), .out_waddr(s_waddr),
@@ -112,7 +112,6 @@ module subfilter #(
         .start(rs_start), .sum_w(sum_w), .u0(u0),
         .w_raddr(rs_raddr), .w_rdata(w_rdata),
         .ir_raddr(ir_raddr), .ir_rdata(ir_rdata),
-        .id_raddr(id_raddr), .id_rdata(id_rdata),
         .done(rs_done)
     );
 

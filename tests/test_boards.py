@@ -107,4 +107,4 @@ def test_yosys_maps_k_particle_memories_to_block_ram(k: int) -> None:
     from pfhost.rtl.synth import synth
     r = synth(k, 32, ROOT / "build" / "synth-test")
     assert r["ramb18"] == 2 * k and r["ramb36"] == 0, r    # particle + weight memory per sub-filter
-    assert r["lutram_cells"] == 2 * k, r                    # IndR and IndD
+    assert r["lutram_cells"] == k, r                        # IndR (spec 9: no IndD since version 4)

@@ -79,6 +79,12 @@ def test_a_design_of_another_shape_or_version_is_refused() -> None:
     port.model.p.identity = lambda: ident              # type: ignore[method-assign]
     with pytest.raises(LinkError, match="protocol version 9"):
         link.expect(64, 2)
+    link, port = fake()
+    ident = port.model.p.identity()
+    ident.spec_version = 3                             # a bitstream of the in-place memory (spec 3)
+    port.model.p.identity = lambda: ident              # type: ignore[method-assign]
+    with pytest.raises(LinkError, match="docs/spec.md version 3, this pfhost's golden model version 4"):
+        link.expect(ident.n, ident.k)
 
 
 def test_a_refused_request_is_one_sentence() -> None:

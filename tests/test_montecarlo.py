@@ -39,7 +39,7 @@ def test_bank_batch_is_each_seed_bank_bit_for_bit() -> None:
         for i, (b, m, r) in enumerate(zip(singles, ms, runs)):
             so = b.step(m)
             assert (so.est_x, so.est_y, so.max_sector) == (o.est[i, 0], o.est[i, 1], o.max_sector[i]), (t, i)
-            for name in ("particles", "weights", "ind_r", "ind_d", "wseq", "sectors", "sub_counts", "counts"):
+            for name in ("particles", "weights", "ind_r", "sectors", "sub_counts", "counts"):
                 assert np.array_equal(getattr(so, name), getattr(o, name)[i]), (t, i, name)
             r.steer(Report.from_q((so.est_x, so.est_y), so.max_sector, so.counts))
 

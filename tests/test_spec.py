@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from pfhost.model import blocks as md
+from pfhost.model.hybrid import write_sequence
 from pfhost.model import fixed as fx
 from pfhost.model import lfsr
 from pfhost.model.bank import FilterBank, Measurement, Settings
@@ -22,12 +23,13 @@ def bau_err(got: np.ndarray, dy: np.ndarray, dx: np.ndarray) -> np.ndarray:
 # ------------------------------------------------------------ resampling ----
 
 def both(w: list[int], u0: int) -> tuple[list[int], list[int], list[int]]:
-    """Algorithm 4 literally and the vectorised model must agree; returns IndR, IndD, write sequence."""
+    """Algorithm 4 literally and the vectorised model must agree; returns IndR, IndD and the paper's in-place
+    write sequence (spec 3's section 9, kept by pfhost.model.hybrid for the ablation of issue 16)."""
     r4, d4 = md.systematic_resample_alg4(w, u0)
     r, d = md.systematic_resample(np.array([w]), np.array([u0]))
     assert r[0].tolist() == r4
     assert [v for v in d[0].tolist() if v >= 0] == d4
-    ws = md.write_sequence(r, d)[0].tolist()
+    ws = write_sequence(r, d)[0].tolist()
     return r4, d4, ws
 
 
@@ -38,7 +40,6 @@ def test_paper_six_particle_example() -> None:
     assert [i + 1 for i in r] == [2, 2, 2, 2, 5, 5]        # paper, 1-based
     assert [i + 1 for i in d] == [1, 3, 4, 6]
     assert [i + 1 for i in ws] == [2, 1, 3, 4, 5, 6]       # the paper's write sequence
-    assert md.rep_flags(np.array([r]))[0].tolist() == [False, True, True, True, False, True]
 
 
 def test_tail_discards_are_listed() -> None:
@@ -91,14 +92,14 @@ def test_resampling_random_vectors_match_algorithm4(m: int) -> None:
             w = np.where(rng.random((k, m)) < 0.3, fx.WEIGHT_MAX, 15123)
         u0 = rng.integers(0, 1 << 16, size=k)
         r, d = md.systematic_resample(w, u0)
-        ws = md.write_sequence(r, d)
+        ws = write_sequence(r, d)
         for j in range(k):
             r4, d4 = md.systematic_resample_alg4(w[j].tolist(), int(u0[j]))
             assert r[j].tolist() == r4, (shape, j)
             assert [v for v in d[j].tolist() if v >= 0] == d4, (shape, j)
             assert sorted(ws[j].tolist()) == list(range(m))   # the write addresses are a permutation
             assert (np.diff(r[j]) >= 0).all()
-            assert len(d4) == int(md.rep_flags(r[j:j + 1]).sum())   # discards = repeats
+            assert len(d4) == int((np.diff(r[j]) == 0).sum())   # discards = repeats
 
 
 # ------------------------------------------------------------------ CORDIC ---
@@ -309,8 +310,6 @@ def test_first_iteration_spreads_around_the_pose() -> None:
     d = out.particles - np.array([4864, -512])
     assert d.min() >= -12288 // 2 and d.max() < 12288 // 2
     assert int(out.counts.sum()) == 256
-    for j in range(8):
-        assert sorted(out.wseq[j].tolist()) == list(range(32))
 
 
 # ------------------------------------------- docs/spec.md worked examples ---
@@ -342,8 +341,7 @@ def test_spec_iteration_worked_example() -> None:
     for j in range(2):   # resampling cross-checked against the literal Algorithm 4
         u0 = int(lfsr.ParallelLFSR(2, 1).draws(9)[8, j])
         r4, d4 = md.systematic_resample_alg4(o.weights[j].tolist(), u0)
-        assert o.ind_r[j].tolist() == r4 and [v for v in o.ind_d[j].tolist() if v >= 0] == d4
-    assert o.wseq.tolist() == [[0, 3, 1, 4, 2, 5, 7, 6], [0, 2, 1, 3, 5, 6, 4, 7]]
+        assert o.ind_r[j].tolist() == r4 and d4 == [[1, 2, 6], [2, 4]][j]
     assert (o.est_x, o.est_y, o.max_sector) == (5200, -1076, 3)
     assert o.est_x == int(o.particles[..., 0].sum()) >> 4
     assert o.counts.tolist() == [2, 0, 2, 3, 3, 0, 3, 3]

@@ -63,6 +63,9 @@ def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     sw.add_argument("--betas", type=float, nargs="+", help="steps-vs-noise: beta values")
     sw.add_argument("--filters", nargs="+", choices=FILTERS,
                     help="error-vs-n: filters to compare; steps-vs-noise: the filter (default fixed)")
+    sw.add_argument("--variants", nargs="+", metavar="STAGES",
+                    help="stage-swap: the stages run in float per variant (none, all, noise+mean, all-noise, ...; "
+                         "stages: noise sector weight resample order mean)")
     sw.add_argument("--k", type=int, help="sub-filters of the modified and fixed filters (default 8)")
     sw.add_argument("--n", type=int, help="steps-vs-noise: particles (default 256)")
     sw.add_argument("--m", type=int, help="luts-vs-k: particles per sub-filter (default 32)")

@@ -35,10 +35,12 @@ def pm_reversed(mem) -> bool:  # type: ignore[no-untyped-def]
     return lo > hi
 
 
-def mem_words(mem) -> list[int]:  # type: ignore[no-untyped-def]
-    """A memory array's words from index 0 up, whichever way the simulator lists them."""
-    v = [int(x) for x in mem.value]
-    return v[::-1] if pm_reversed(mem) else v
+def mem_words(mem, lo: int = 0, hi: int | None = None) -> list[int]:  # type: ignore[no-untyped-def]
+    """A memory array's words lo..hi-1 (all of them by default), whichever way the simulator lists them
+    (the words outside may never have been written)."""
+    v = list(mem.value)
+    v = v[::-1] if pm_reversed(mem) else v
+    return [int(x) for x in v[lo:hi]]
 
 
 def weight_words(wram, merge: int) -> list[int]:  # type: ignore[no-untyped-def]
@@ -109,9 +111,10 @@ class BankDriver:
         """Particles [K, M, 2] and weights [K, M] read from the RAM arrays through the hierarchy
         (no clock cycles spent; a test-only view, the debug port is what a user has)."""
         if self._mems is None:                     # the handles, found once
-            self._mems = [(self.dut.g_sf[j].u_sf.u_sampling.u_pram.g_block.mem, self.dut.g_sf[j].u_sf.u_wram)
-                          for j in range(self.k)]
-        pv = np.array([mem_words(pm) for pm, _ in self._mems], dtype=np.int64)
+            self._mems = [(self.dut.g_sf[j].u_sf.u_sampling, self.dut.g_sf[j].u_sf.u_wram) for j in range(self.k)]
+        m = self.m                                 # the half the last iteration wrote (spec 9)
+        pv = np.array([mem_words(sp.u_pram.g_block.mem, int(sp.cur.value) * m, (int(sp.cur.value) + 1) * m)
+                       for sp, _ in self._mems], dtype=np.int64)
         wv = np.array([weight_words(wm, self.merge) for _, wm in self._mems], dtype=np.int64)
         p = np.stack([pv >> 16, pv & 0xFFFF], axis=-1)
         return np.where(p >= 32768, p - 65536, p), wv

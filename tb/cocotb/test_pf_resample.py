@@ -1,5 +1,5 @@
-"""pf_resample against pfhost.model.systematic_resample_alg4: IndR, IndD (tail included) and its cycles, with the
-one-step and the two-step merge (MERGE)."""
+"""pf_resample against pfhost.model.systematic_resample_alg4: IndR and its cycles, with the one-step and the
+two-step merge (MERGE).  (IndD is not kept since spec 4: the particle memory is a ping-pong, section 9.)"""
 from __future__ import annotations
 
 import cocotb
@@ -10,7 +10,7 @@ from pfhost.model import blocks as md
 from pfhost.model.cycles import resample_cycles
 from tbutil import param, start_clock_and_reset
 
-IDLE = {"w_we": 0, "w_waddr": 0, "w_wdata": 0, "start": 0, "sum_w": 0, "u0": 0, "ir_raddr": 0, "id_raddr": 0}
+IDLE = {"w_we": 0, "w_waddr": 0, "w_wdata": 0, "start": 0, "sum_w": 0, "u0": 0, "ir_raddr": 0}
 
 
 def m_of(dut) -> int:
@@ -41,21 +41,16 @@ async def resample(dut, w: list[int], u0: int, what: str) -> None:
         assert cycles < 4 * m + 10, f"{what}: no done after {cycles} cycles"
     want = resample_cycles(m, param("MERGE"))
     assert cycles == want, f"{what}: done after {cycles} cycles, the design's count is {want}"
-    ind_r, ind_d = md.systematic_resample_alg4(w, u0)
-    got_r, got_d = [], []
+    ind_r, _ = md.systematic_resample_alg4(w, u0)
+    got_r = []
     for a in range(m + 1):
         await RisingEdge(dut.clk)
         if a < m:
             dut.ir_raddr.value = a
-            dut.id_raddr.value = a
         await ReadOnly()
         if a >= 1:
             got_r.append(int(dut.ir_rdata.value))
-            got_d.append(dut.id_rdata.value)          # entries past the discards are never written
     assert got_r == ind_r, f"{what}: IndR first divergence at {next(i for i in range(m) if got_r[i] != ind_r[i])}: expected {ind_r} got {got_r}"
-    nd = len(ind_d)
-    got_d = [int(v) for v in got_d[:nd]]
-    assert got_d == ind_d, f"{what}: IndD expected {ind_d} got {got_d}"
 
 
 @cocotb.test()

@@ -1,10 +1,12 @@
-"""pf_sampling against the model's sampling, routing and address blocks.
+"""pf_sampling against the model's sampling, routing and memory blocks.
 
-A ring of one sub-filter (K = 1): the read sequence IndR with the Rep register,
-the write sequence from IndD, the noise, saturation at the arena's edges, the
-initialisation, and the position sums.  Includes the paper's six-particle
-example (IndR = 2,2,2,2,5,5, IndD = 1,3,4,6 in its 1-based numbering), here
-with two more kept particles because M is at least 8.
+A ring of one sub-filter (K = 1): the read sequence IndR from the half the last
+iteration wrote, slot i written at slot i of the other half (spec 9), the noise,
+saturation at the arena's edges, the initialisation, and the position sums.
+Includes the paper's six-particle example (IndR = 2,2,2,2,5,5 in its 1-based
+numbering, here with two more kept particles because M is at least 8) and read
+sequences that an in-place memory would get wrong: slots read after the slot
+they come from was written again.
 """
 from __future__ import annotations
 
@@ -16,7 +18,7 @@ from pfhost.model import fixed as fx
 from pfhost.model import blocks as md
 from tbutil import start_clock_and_reset, to_signed
 
-IDLE = {"ir_we": 0, "id_we": 0, "ind_waddr": 0, "ind_wdata": 0, "a_valid": 0, "a_slot": 0, "a_last": 0,
+IDLE = {"ir_we": 0, "ind_waddr": 0, "ind_wdata": 0, "a_valid": 0, "a_slot": 0, "a_last": 0,
         "init": 0, "init_x": 0, "init_y": 0, "scale": 0, "word": 0, "word_valid": 0}
 
 
@@ -26,33 +28,26 @@ class Harness:
         self.m = 1 << len(dut.a_slot)
         self.mem = np.zeros((1, self.m, 2), dtype=np.int64)   # the model's view of the particle RAM
 
-    async def load_indices(self, ind_r: list[int], ind_d: list[int]) -> None:
+    async def load_indices(self, ind_r: list[int]) -> None:
         d = self.dut
         for a in range(self.m):
             await RisingEdge(d.clk)
-            d.ir_we.value, d.id_we.value = 1, 1 if a < len(ind_d) else 0
+            d.ir_we.value = 1
             d.ind_waddr.value = a
             d.ind_wdata.value = ind_r[a]
-            if a < len(ind_d):
-                await RisingEdge(d.clk)
-                d.ir_we.value = 0
-                d.ind_wdata.value = ind_d[a]
         await RisingEdge(d.clk)
-        d.ir_we.value, d.id_we.value = 0, 0
+        d.ir_we.value = 0
 
     async def iteration(self, words: np.ndarray, scale: int, what: str, init: tuple[int, int] | None = None,
-                        ind_r: list[int] | None = None, ind_d: list[int] | None = None) -> None:
+                        ind_r: list[int] | None = None) -> None:
         d, m = self.dut, self.m
         if init is not None:
             in_x = np.full((1, m), init[0]); in_y = np.full((1, m), init[1])
-            wseq = np.arange(m)[None, :]
         else:
-            assert ind_r is not None and ind_d is not None
-            await self.load_indices(ind_r, ind_d)
-            r = np.array([ind_r]); dd = np.array([ind_d + [-1] * (m - len(ind_d))])
-            src = md.route(self.mem[np.zeros((1, m), dtype=np.int64), r])
+            assert ind_r is not None
+            await self.load_indices(ind_r)
+            src = md.route(self.mem[np.zeros((1, m), dtype=np.int64), np.array([ind_r])])
             in_x, in_y = src[..., 0], src[..., 1]
-            wseq = md.write_sequence(r, dd)
         x, y = md.sample(in_x, in_y, words[None, :], scale)
         got: list[tuple[int, int, int, int]] = []
 
@@ -81,8 +76,8 @@ class Harness:
         d.word.value = 0xBEEF                    # not taken: no valid
         await mon
         for i, (gx, gy, ga, gl) in enumerate(got):
-            exp = (int(x[0, i]), int(y[0, i]), int(wseq[0, i]))
-            assert (gx, gy, ga) == exp, (f"{what}: first divergence at slot {i}: expected (x, y, write address) "
+            exp = (int(x[0, i]), int(y[0, i]), i)
+            assert (gx, gy, ga) == exp, (f"{what}: first divergence at slot {i}: expected (x, y, slot) "
                                          f"{exp} got {(gx, gy, ga)}")
             assert gl == (i == m - 1), f"{what}: last flag at slot {i}"
         await RisingEdge(d.clk)                    # the sums take the last particle at this edge
@@ -90,8 +85,8 @@ class Harness:
         sx, sy = to_signed(int(d.sum_x.value), len(d.sum_x)), to_signed(int(d.sum_y.value), len(d.sum_y))
         assert (sx, sy) == (int(x.sum()), int(y.sum())), \
             f"{what}: position sums expected {(int(x.sum()), int(y.sum()))} got {(sx, sy)}"
-        self.mem[0, wseq[0], 0] = x[0]
-        self.mem[0, wseq[0], 1] = y[0]
+        self.mem[0, :, 0] = x[0]                 # slot order (spec 9)
+        self.mem[0, :, 1] = y[0]
         await RisingEdge(d.clk)
         d.init.value = 0
 
@@ -104,16 +99,16 @@ async def paper_example_and_random(dut) -> None:
     w = lambda: rng.integers(0, 1 << 16, size=h.m)          # noqa: E731
     await h.iteration(w(), 12288, "initialisation", init=(4864, -512))
     if h.m == 8:
-        # The paper's six particles (1-based IndR 2,2,2,2,5,5; IndD 1,3,4,6) plus particles 7 and 8 kept.
-        ind_r, ind_d = [1, 1, 1, 1, 4, 4, 6, 7], [0, 2, 3, 5]
-        assert md.write_sequence(np.array([ind_r]), np.array([ind_d + [-1] * 4]))[0].tolist() == \
-            [1, 0, 2, 3, 4, 5, 6, 7]
-        await h.iteration(w(), 128, "paper example", ind_r=ind_r, ind_d=ind_d)
+        # The paper's six particles (1-based IndR 2,2,2,2,5,5) plus particles 7 and 8 kept.
+        await h.iteration(w(), 128, "paper example", ind_r=[1, 1, 1, 1, 4, 4, 6, 7])
+    # Slot 0 read by every slot, and the first slot by the second half: slots written (at A5) before they
+    # are read again, which the single in-place memory of spec 3 could not do without its write sequence.
+    await h.iteration(w(), 128, "slot 0 everywhere", ind_r=[0] * h.m)
+    await h.iteration(w(), 128, "the first slot late", ind_r=[0] * (h.m // 2) + [1] * (h.m // 2))
     for t in range(12):
         wts = np.where(rng.random(h.m) < 0.3, 65535, 15123) if t % 2 else rng.integers(1, 65536, size=h.m)
-        r, dd = md.systematic_resample(wts[None, :], np.array([int(rng.integers(0, 65536))]))
-        await h.iteration(w(), int(rng.integers(0, 65536)), f"random iteration {t}",
-                          ind_r=r[0].tolist(), ind_d=[v for v in dd[0].tolist() if v >= 0])
+        r, _ = md.systematic_resample(wts[None, :], np.array([int(rng.integers(0, 65536))]))
+        await h.iteration(w(), int(rng.integers(0, 65536)), f"random iteration {t}", ind_r=r[0].tolist())
 
 
 @cocotb.test()
@@ -127,4 +122,4 @@ async def saturation_at_the_arena_edges(dut) -> None:
         await h.iteration(words, 65535, f"saturation at {corner}", init=corner)
         r = np.arange(h.m)[None, :]
         await h.iteration(rng.integers(0, 1 << 16, size=h.m), 65535, f"saturation after {corner}",
-                          ind_r=r[0].tolist(), ind_d=[])
+                          ind_r=r[0].tolist())

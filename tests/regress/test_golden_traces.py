@@ -1,5 +1,5 @@
 """`make regress`: every golden trace in tests/golden/ replayed through the RTL in Icarus, with both of the
-bank's merges (MERGE = 1 and 2 emit the same IndR and IndD, so the same trace holds for both)."""
+bank's merges (MERGE = 1 and 2 emit the same IndR, so the same trace holds for both)."""
 from __future__ import annotations
 
 import os

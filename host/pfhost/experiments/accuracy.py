@@ -226,3 +226,99 @@ class StepsVsNoise:
         ax2.set_title("mean time-steps (and runs of the cell that never localized)", fontsize=9)
         fig.suptitle(self.title, fontsize=11)
         save(fig, path)
+
+
+def median_ci(v: np.ndarray, z: float = 1.96) -> tuple[float, float]:
+    """A distribution-free 95 % interval of the median: the order statistics n/2 -+ z sqrt(n)/2."""
+    s = np.sort(np.asarray(v, dtype=np.float64))
+    n = s.size
+    lo = max(0, int(math.floor(n / 2 - z * math.sqrt(n) / 2)))
+    hi = min(n - 1, int(math.ceil(n / 2 + z * math.sqrt(n) / 2)))
+    return float(s[lo]), float(s[hi])
+
+
+VARIANT_COLORS = {"none": "tab:green", "order": "tab:blue", "all": "tab:orange"}
+
+
+class StageSwap:
+    """Issue 16's ablation: the bank of spec version 3 with one fixed-point stage at a time swapped for
+    the float reference's (pfhost.model.hybrid), and the float filter with one stage at a time made that
+    bank's.  'none' is the version 3 bank, 'order' the version 4 bank (the golden model), 'all' the float
+    modified SIR."""
+
+    name = "stage-swap"
+    title = "The fixed-point bank's stages swapped for float ones, one at a time"
+    work = staticmethod(mc_work)
+
+    @staticmethod
+    def default_variants() -> list[str]:
+        from ..model.hybrid import STAGES
+        return ["none", *STAGES, "all", *(f"all-{s}" for s in STAGES)]
+
+    def config(self, a: Any) -> dict[str, Any]:
+        from ..model.hybrid import floats_name, parse_floats
+        q, sc = a.quick, _scenario(a)
+        if sc.dims != 2:
+            raise SweepError("stage-swap runs the 2D bank only")
+        try:
+            variants = [floats_name(parse_floats(v)) for v in (a.variants or self.default_variants())]
+        except ValueError as e:
+            raise SweepError(str(e)) from None
+        c = {"sweep": self.name, "scenario": sc.name, "ns": a.ns or ([64] if q else [64, 256]),
+             "variants": variants, "k": a.k or sc.k, "runs": a.runs or (60 if q else 10000),
+             "steps": a.steps or sc.steps, "seed0": a.seed0, "per_unit": a.runs_per_unit}
+        for n in c["ns"]:
+            if n % c["k"] or not 8 <= n // c["k"] <= 256:
+                raise SweepError(f"stage-swap needs 8 <= N/K <= 256, got N={n}, K={c['k']}")
+        return c
+
+    def units(self, c: dict[str, Any], out: Path) -> list[Unit]:
+        sc = get_scenario(c["scenario"])
+        return _mc_units(c, [(f"{v}_N{n}", f"hybrid:{v}", n, sc.alpha, sc.beta)
+                             for n in c["ns"] for v in c["variants"]])
+
+    def summarize(self, c: dict[str, Any], units: list[Unit], res: dict[str, Any]) -> list[Row]:
+        thr = get_scenario(c["scenario"]).localized_below
+        rows = []
+        for n in c["ns"]:
+            by = {v: _gather(res, [u for u in units if u["n"] == n and u["filter"] == f"hybrid:{v}"],
+                             "final_error") for v in c["variants"]}
+            for v, e in by.items():
+                lo, hi = median_ci(e)
+                row: Row = {"n": n, "k": c["k"], "float_stages": v, "runs": int(e.size),
+                            "median": _q(e, 50), "median_lo": round(lo, 4), "median_hi": round(hi, 4),
+                            "localized_share": round(float((e < thr).mean()), 4),
+                            "mean": round(float(e.mean()), 4)}
+                for ref in ("none", "all"):
+                    if ref in by and ref != v:
+                        row[f"p_vs_{ref}"] = round(mann_whitney_p(e, by[ref]), 4)
+                rows.append(row)
+        return rows
+
+    def plot(self, c: dict[str, Any], rows: list[Row], path: Path) -> None:
+        plt = pyplot()
+        ns = c["ns"]
+        fig, axes = plt.subplots(2, len(ns), figsize=(6.5 * len(ns), 7.5), squeeze=False, sharex=True)
+        for j, n in enumerate(ns):
+            rs = [r for r in rows if r["n"] == n]
+            y = np.arange(len(rs))
+            med = np.array([r["median"] for r in rs])
+            err = np.array([[r["median"] - r["median_lo"], r["median_hi"] - r["median"]] for r in rs]).T
+            col = [VARIANT_COLORS.get(r["float_stages"], "tab:gray") for r in rs]
+            ax = axes[0, j]
+            ax.bar(y, med, yerr=err, color=col, capsize=3)
+            ax.set_ylim(med.min() * 0.9, med.max() * 1.05)
+            ax.set_ylabel("median final error (95 % interval)")
+            ax.set_title(f"N = {n}, K = {c['k']}, {rs[0]['runs']} runs", fontsize=10)
+            ax.grid(alpha=0.3, axis="y")
+            ax2 = axes[1, j]
+            loc = np.array([100.0 * r["localized_share"] for r in rs])
+            ax2.bar(y, loc, color=col)
+            ax2.set_ylim(loc.min() - 2, min(100.0, loc.max() + 1))
+            ax2.set_ylabel("% localized at the end")
+            ax2.set_xticks(y, [r["float_stages"] for r in rs], rotation=60, ha="right", fontsize=8)
+            ax2.grid(alpha=0.3, axis="y")
+            ax2.set_xlabel("stages run in float (green: the bank of spec 3, its in-place memory;\n"
+                           "blue: the bank of spec 4, its memory in slot order; orange: the float modified SIR)")
+        fig.suptitle(f"{self.title}\n{c['scenario']}, {c['steps']} steps", fontsize=11)
+        save(fig, path)

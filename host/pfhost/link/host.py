@@ -21,6 +21,7 @@ from collections import deque
 from dataclasses import dataclass, field
 from typing import Any, Callable, Iterable
 
+from ..model import fixed as fx
 from . import protocol as pr
 
 
@@ -391,6 +392,10 @@ class Link:
         if ident.version != pr.PROTOCOL_VERSION:
             raise LinkError(f"the design at {self.url} speaks protocol version {ident.version}, "
                             f"this pfhost speaks {pr.PROTOCOL_VERSION}: rebuild one of them")
+        if ident.spec_version != fx.SPEC_VERSION:
+            raise LinkError(f"the design at {self.url} computes docs/spec.md version {ident.spec_version}, this "
+                            f"pfhost's golden model version {fx.SPEC_VERSION}: their results would part; rebuild "
+                            f"the bitstream (or check out the pfhost of that version)")
         if (ident.n, ident.k) != (n, k):
             raise LinkError(f"the design at {self.url} is built for N={ident.n}, K={ident.k}; the run needs "
                             f"N={n}, K={k} (pass --n {ident.n} --k {ident.k}, or build the bitstream for N={n} K={k})")

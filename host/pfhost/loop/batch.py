@@ -15,6 +15,7 @@ import numpy as np
 from ..model import fixed as fx
 from ..model.bank import BankBatch
 from ..model.blocks import check_shape
+from ..model.hybrid import HybridBatch, parse_floats
 from ..model.reference import FloatBatch
 from ..world.scenario import Scenario
 from .closed_loop import ClosedLoop
@@ -55,8 +56,9 @@ def run_batch(kind: str, sc: Scenario, seeds: np.ndarray | list[int],
               record: list[np.ndarray] | None = None) -> BatchResult:
     """R closed-loop runs of `sc` with filter `kind`, the vehicle of each steered by its own filter.
 
-    kind: "standard" (float, K = 1), "modified" (float, K = sc.k) or "fixed"
-    (the bit-exact bank, K = fixed_k(sc.n, sc.k)).  If `record` is a list,
+    kind: "standard" (float, K = 1), "modified" (float, K = sc.k), "fixed"
+    (the bit-exact bank, K = fixed_k(sc.n, sc.k)) or "hybrid:STAGES" (the bank
+    with STAGES run in float: pfhost.model.hybrid, 2D, K = sc.k).  If `record` is a list,
     each step's estimates [R, D] (units) and poses are appended to it.
     """
     loop = ClosedLoop(sc, np.asarray(seeds, dtype=np.int64).reshape(-1))
@@ -64,6 +66,11 @@ def run_batch(kind: str, sc: Scenario, seeds: np.ndarray | list[int],
         k = fixed_k(sc.n, sc.k)
         bank = BankBatch(sc.n, k, sc.settings(int(loop.seeds[0])), loop.seeds, dims=sc.dims)
         bank.start(loop.start)
+    elif kind.startswith("hybrid:"):
+        k = sc.k
+        hyb = HybridBatch(sc.n, k, sc.alpha, sc.beta, sc.noise_units, sc.init_units, loop.seeds,
+                          parse_floats(kind.split(":", 1)[1]))
+        hyb.start(loop.start)
     elif kind in ("standard", "modified"):
         k = 1 if kind == "standard" else sc.k
         flt = FloatBatch(sc.n, k, sc.alpha, sc.beta, sc.noise_units, sc.init_units, loop.seeds, dims=sc.dims)
@@ -74,6 +81,8 @@ def run_batch(kind: str, sc: Scenario, seeds: np.ndarray | list[int],
         if kind == "fixed":
             o = bank.step(m.z, m.pose_q, m.heading)
             est, ms = o.est / fx.POS_ONE, o.max_sector
+        elif kind.startswith("hybrid:"):
+            est, ms = hyb.step(m.z, m.pose_q, m.heading)
         else:
             est, ms, _ = flt.step(m.z, m.pose, m.heading_rad)
         if record is not None:

@@ -15,7 +15,7 @@ import numpy as np
 
 from . import fixed as fx
 from .blocks import (ParamError, check_shape, mean_many, population, prn_pair, prn_z, process_noise, route_many,
-                     sector_index, sector_index_3d, sector_totals, systematic_resample, weight, write_sequence)
+                     sector_index, sector_index_3d, sector_totals, systematic_resample, weight)
 from .lfsr import LFSRBatch
 
 @dataclass
@@ -57,12 +57,10 @@ class StepOutput:
     max_sector: int
     counts: np.ndarray            # [8] totals over the bank
     sub_counts: np.ndarray        # [K, 8]
-    particles: np.ndarray         # [K, M, 2] sampled particles, address order
-    weights: np.ndarray           # [K, M] address order
+    particles: np.ndarray         # [K, M, 2] sampled particles, slot order (spec 9)
+    weights: np.ndarray           # [K, M] slot order
     ind_r: np.ndarray             # [K, M] for the next iteration
-    ind_d: np.ndarray             # [K, M], -1 padded
-    wseq: np.ndarray              # [K, M] write addresses of the next iteration
-    sectors: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))  # [K, M] address order
+    sectors: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))  # [K, M] slot order
 
 
 @dataclass
@@ -73,12 +71,10 @@ class BatchStep:
     max_sector: np.ndarray   # [R]
     counts: np.ndarray       # [R, S] totals over the bank
     sub_counts: np.ndarray   # [R, K, S]
-    particles: np.ndarray    # [R, K, M, D] sampled particles, address order
-    weights: np.ndarray      # [R, K, M] address order
-    sectors: np.ndarray      # [R, K, M] address order
+    particles: np.ndarray    # [R, K, M, D] sampled particles, slot order (spec 9)
+    weights: np.ndarray      # [R, K, M] slot order
+    sectors: np.ndarray      # [R, K, M] slot order
     ind_r: np.ndarray        # [R, K, M] for the next iteration
-    ind_d: np.ndarray        # [R, K, M], -1 padded
-    wseq: np.ndarray         # [R, K, M] write addresses of the next iteration
 
 
 class BankBatch:
@@ -103,7 +99,6 @@ class BankBatch:
         self.lfsr = LFSRBatch(k, self.seeds)
         self.mem = np.zeros((self.r, k, self.m, dims), dtype=np.int64)
         self.ind_r = np.broadcast_to(np.arange(self.m, dtype=np.int64), (self.r, k, self.m)).copy()
-        self.wseq = self.ind_r.copy()
         self.last_weights = np.zeros((self.r, k, self.m), dtype=np.int64)
         self.base = (np.arange(self.r * k, dtype=np.int64) * self.m).reshape(self.r, k, 1)  # flat row offsets
         self.init_pending = False
@@ -136,12 +131,10 @@ class BankBatch:
         if self.init_pending:                        # Sel Int: every slot starts at the pose
             src = np.broadcast_to(self.init_pose[:, None, None, :], (r, k, m, d))
             scale = st.init_spread
-            wseq = np.broadcast_to(np.arange(m, dtype=np.int64), (r, k, m))
-        else:                                        # read at IndR (Rep register = same value), route
+        else:                                        # read slot IndR[i] of the last iteration, route
             src = self.mem.reshape(r * k * m, d)[self.base + self.ind_r]   # [R, K, M, D]
             src = route_many(src)
             scale = st.noise
-            wseq = self.wseq
         # Sampling (spec 5): x from PRN_x, y from PRN_y; z (3D) from PRN_z of the slot's second word.
         px, py = prn_pair(words)
         cols = [fx.sat(src[..., 0] + process_noise(px, scale)), fx.sat(src[..., 1] + process_noise(py, scale))]
@@ -157,26 +150,20 @@ class BankBatch:
             sec = sector_index(cols[0], cols[1], pose[:, 0, None, None], pose[:, 1, None, None], hd)
         x = np.stack(cols, axis=-1)                  # [R, K, M, D]
         w = weight(sec, zz, st.w0, st.w1)
-        dst = (self.base + wseq).ravel()            # every address written once: wseq is a permutation
-        mem = np.empty_like(self.mem)
-        wmem = np.empty((r, k, m), dtype=np.int64)
-        smem = np.empty((r, k, m), dtype=np.int64)
-        mem.reshape(-1, d)[dst] = x.reshape(-1, d)
-        wmem.reshape(-1)[dst] = w.ravel()
-        smem.reshape(-1)[dst] = sec.ravel()
+        # Slot i's particle and weight are kept at slot i (spec 9: the other half of the ping-pong memory)
+        mem = np.ascontiguousarray(x)
+        wmem = np.ascontiguousarray(w)
+        smem = np.ascontiguousarray(sec)
         sub_counts = population(sec, self.n_sectors)
         counts, max_sec = sector_totals(sub_counts)
         est = mean_many(x, (1, 2))                   # [R, D]
-        ind_r, ind_d = systematic_resample(wmem.reshape(r * k, m), u0.reshape(r * k))
-        ind_r = ind_r.reshape(r, k, m)
-        ind_d = ind_d.reshape(r, k, m)
-        self.wseq = write_sequence(ind_r.reshape(r * k, m), ind_d.reshape(r * k, m)).reshape(r, k, m)
-        self.ind_r = ind_r
+        ind_r, _ = systematic_resample(wmem.reshape(r * k, m), u0.reshape(r * k))
+        self.ind_r = ind_r.reshape(r, k, m)
         self.mem = mem
         self.last_weights = wmem
         self.init_pending = False
         self.iteration += 1
-        return BatchStep(est, max_sec, counts, sub_counts, mem, wmem, smem, ind_r, ind_d, self.wseq)
+        return BatchStep(est, max_sec, counts, sub_counts, mem, wmem, smem, self.ind_r)
 
 
 class FilterBank:
@@ -208,10 +195,6 @@ class FilterBank:
         return self.batch.ind_r[0]
 
     @property
-    def wseq(self) -> np.ndarray:
-        return self.batch.wseq[0]
-
-    @property
     def last_weights(self) -> np.ndarray:
         return self.batch.last_weights[0]
 
@@ -231,5 +214,4 @@ class FilterBank:
         self.batch.settings = self.settings
         o = self.batch.step(np.array([meas.z]), np.array([[meas.ugv_x, meas.ugv_y]]), np.array([meas.heading]))
         return StepOutput(int(o.est[0, 0]), int(o.est[0, 1]), int(o.max_sector[0]), o.counts[0], o.sub_counts[0],
-                          o.particles[0].copy(), o.weights[0], o.ind_r[0], o.ind_d[0], o.wseq[0].copy(),
-                          o.sectors[0])
+                          o.particles[0].copy(), o.weights[0], o.ind_r[0], o.sectors[0])

@@ -172,25 +172,6 @@ def systematic_resample(w: np.ndarray, u0: np.ndarray) -> tuple[np.ndarray, np.n
     return ind_r, ind_d
 
 
-def write_sequence(ind_r: np.ndarray, ind_d: np.ndarray) -> np.ndarray:
-    """Write addresses (spec 9): IndR[i] where it differs from IndR[i-1], else the next IndD entry."""
-    ind_r = np.atleast_2d(ind_r)
-    ind_d = np.atleast_2d(ind_d)
-    new = np.ones_like(ind_r, dtype=bool)
-    new[:, 1:] = ind_r[:, 1:] != ind_r[:, :-1]
-    rank = np.cumsum(~new, axis=1) - 1
-    d = np.take_along_axis(ind_d, np.clip(rank, 0, None), axis=1)
-    return np.where(new, ind_r, d)
-
-
-def rep_flags(ind_r: np.ndarray) -> np.ndarray:
-    """The Rep signal: read slot i repeats slot i-1's address, so the Rep register supplies it."""
-    ind_r = np.atleast_2d(ind_r)
-    rep = np.zeros_like(ind_r, dtype=bool)
-    rep[:, 1:] = ind_r[:, 1:] == ind_r[:, :-1]
-    return rep
-
-
 def systematic_resample_alg4(w: list[int], u0: int) -> tuple[list[int], list[int]]:
     """Algorithm 4 of the paper, literally (1-based p), plus the tail discards. For tests.
 

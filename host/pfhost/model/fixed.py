@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-SPEC_VERSION = 3
+SPEC_VERSION = 4
 
 # Positions: signed 16-bit two's complement, Q8.7 (7 fraction bits).
 POS_W = 16

@@ -19,7 +19,7 @@ class Board:
     clock_mhz: float      # the board's oscillator
     design_mhz: float     # the design's clock by default (make bitstream): what closes timing on this part
     block_ram: str        # the primitive a particle or weight memory must map to
-    lut_ram: tuple[str, ...]   # the primitives of the small memories (IndR, IndD, the receive FIFO)
+    lut_ram: tuple[str, ...]   # the primitives of the small memories (IndR, the receive FIFO)
     openfpgaloader: str   # openFPGALoader -b NAME
     merge2_mhz: float | None = None   # the default clock with the two-step merge (MERGE = 2), if lower
 

@@ -110,14 +110,16 @@ class Simulator:
         return SelectiveVerilator()
 
     def public_sources(self, bdir: Path, toplevel: str) -> list[Path]:
-        """Verilator: a control file that makes the toplevel's signals and the particle and weight
-        memories (tb/cocotb/bankdrv.py reads them) public; nothing for Icarus, where all is visible."""
+        """Verilator: a control file that makes the toplevel's signals, the particle and weight memories
+        and the particle memory's current half (tb/cocotb/bankdrv.py reads them) public; nothing for
+        Icarus, where all is visible."""
         if self.name != "verilator":
             return []
         f = bdir / "public.vlt"
         f.write_text("`verilator_config\n"
                      f'public_flat_rw -module "{toplevel}" -var "*"\n'
-                     'public_flat_rw -module "pf_ram_dp" -var "mem"\n')
+                     'public_flat_rw -module "pf_ram_dp" -var "mem"\n'
+                     'public_flat_rw -module "pf_sampling" -var "cur"\n')
         return [f]
 
     def identity(self) -> str:
@@ -125,7 +127,7 @@ class Simulator:
         import cocotb
         exe = shutil.which("iverilog") if self.name == "icarus" else str(verilator_root() / "bin" / "verilator_bin")
         st = os.stat(exe) if exe and os.path.exists(exe) else None
-        public = "selective public" if self.name == "verilator" else ""
+        public = "selective public 2" if self.name == "verilator" else ""
         return f"{self.name}|{exe}|{st.st_size if st else 0}|{st.st_mtime_ns if st else 0}|cocotb {cocotb.__version__}|{public}"
 
 

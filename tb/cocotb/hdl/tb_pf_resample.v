@@ -17,8 +17,6 @@ module tb_pf_resample #(
     input  wire [15:0]           u0,
     input  wire [$clog2(M)-1:0]  ir_raddr,
     output wire [$clog2(M)-1:0]  ir_rdata,
-    input  wire [$clog2(M)-1:0]  id_raddr,
-    output wire [$clog2(M)-1:0]  id_rdata,
     output wire                  done
 );
     localparam AW = $clog2(M);
@@ -28,7 +26,7 @@ module tb_pf_resample #(
         .clk(clk), .we(w_we), .waddr(w_waddr), .wdata(w_wdata), .raddr(w_raddr), .rdata(w_rdata));
     pf_resample #(.M(M), .MERGE(MERGE)) u_dut (
         .clk(clk), .rst(rst), .start(start), .sum_w(sum_w), .u0(u0), .w_raddr(w_raddr), .w_rdata(w_rdata),
-        .ir_raddr(ir_raddr), .ir_rdata(ir_rdata), .id_raddr(id_raddr), .id_rdata(id_rdata), .done(done));
+        .ir_raddr(ir_raddr), .ir_rdata(ir_rdata), .done(done));
 endmodule
 
 `resetall

@@ -1,4 +1,4 @@
-// Test wrapper: pf_sampling with IndR and IndD memories the test fills, and
+// Test wrapper: pf_sampling with an IndR memory the test fills, and
 // its ring routing looped back to itself (a ring of one sub-filter, K = 1).
 `resetall
 `timescale 1ns / 1ps
@@ -11,7 +11,6 @@ module tb_pf_sampling #(
     input  wire           clk,
     input  wire           rst,
     input  wire           ir_we,
-    input  wire           id_we,
     input  wire [AW-1:0]  ind_waddr,
     input  wire [AW-1:0]  ind_wdata,
     input  wire           a_valid,
@@ -31,16 +30,14 @@ module tb_pf_sampling #(
     output wire [AW+15:0] sum_x,
     output wire [AW+15:0] sum_y
 );
-    wire [AW-1:0] ir_raddr, ir_rdata, id_raddr, id_rdata;
+    wire [AW-1:0] ir_raddr, ir_rdata;
     wire [15:0]   rx, ry, dbg_x, dbg_y;
     pf_ram_dp #(.W(AW), .D(M)) u_indr (
         .clk(clk), .we(ir_we), .waddr(ind_waddr), .wdata(ind_wdata), .re(1'b1), .raddr(ir_raddr), .rdata(ir_rdata));
-    pf_ram_dp #(.W(AW), .D(M)) u_indd (
-        .clk(clk), .we(id_we), .waddr(ind_waddr), .wdata(ind_wdata), .re(1'b1), .raddr(id_raddr), .rdata(id_rdata));
     pf_sampling #(.M(M)) u_dut (
         .clk(clk), .rst(rst), .a_valid(a_valid), .a_slot(a_slot), .a_last(a_last),
         .init(init), .init_x(init_x), .init_y(init_y), .scale(scale), .word(word), .word_valid(word_valid),
-        .ir_raddr(ir_raddr), .ir_rdata(ir_rdata), .id_raddr(id_raddr), .id_rdata(id_rdata),
+        .ir_raddr(ir_raddr), .ir_rdata(ir_rdata),
         .route_out_x(rx), .route_out_y(ry), .route_in_x(rx), .route_in_y(ry),
         .out_valid(out_valid), .out_last(out_last), .out_x(out_x), .out_y(out_y), .out_waddr(out_waddr),
         .sum_x(sum_x), .sum_y(sum_y), .dbg_sel(1'b0), .dbg_addr({AW{1'b0}}), .dbg_x(dbg_x), .dbg_y(dbg_y));
