@@ -281,17 +281,20 @@ class StageSwap:
         thr = get_scenario(c["scenario"]).localized_below
         rows = []
         for n in c["ns"]:
-            by = {v: _gather(res, [u for u in units if u["n"] == n and u["filter"] == f"hybrid:{v}"],
-                             "final_error") for v in c["variants"]}
+            us = {v: [u for u in units if u["n"] == n and u["filter"] == f"hybrid:{v}"] for v in c["variants"]}
+            by = {v: _gather(res, u, "final_error") for v, u in us.items()}
+            over = {v: _gather(res, u, "mean_error") for v, u in us.items()}   # each run's error over its steps
             for v, e in by.items():
                 lo, hi = median_ci(e)
                 row: Row = {"n": n, "k": c["k"], "float_stages": v, "runs": int(e.size),
                             "median": _q(e, 50), "median_lo": round(lo, 4), "median_hi": round(hi, 4),
                             "localized_share": round(float((e < thr).mean()), 4),
-                            "mean": round(float(e.mean()), 4)}
-                for ref in ("none", "all"):
+                            "mean": round(float(e.mean()), 4),
+                            "mean_error_over_steps": round(float(over[v].mean()), 4)}
+                for ref in ("none", "order", "all"):
                     if ref in by and ref != v:
                         row[f"p_vs_{ref}"] = round(mann_whitney_p(e, by[ref]), 4)
+                        row[f"p_over_steps_vs_{ref}"] = round(mann_whitney_p(over[v], over[ref]), 4)
                 rows.append(row)
         return rows
 
