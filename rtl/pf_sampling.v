@@ -164,20 +164,20 @@ module pf_sampling #(
     end
 
     // ------------------------------------------------------------- A3 -> A4
-    // n = (PRN * scale) >> 8: signed 8-bit times unsigned 16-bit, floor.
-    wire signed [8:0]  prn_x = {word3[7], word3[7:0]};
-    wire signed [8:0]  prn_y = {word3[15], word3[15:8]};
-    wire signed [16:0] scl   = {1'b0, scale_q};
-    // The low 8 bits of the products are the fraction that the >> 8 drops.
-    /* verilator lint_off UNUSEDSIGNAL */
-    wire signed [25:0] prod_x = prn_x * scl;
-    wire signed [25:0] prod_y = prn_y * scl;
-    /* verilator lint_on UNUSEDSIGNAL */
+    // n = (2 PRN + 1) * scale / 512, rounded to nearest, ties toward zero (spec 5): symmetric about 0.
+    // The product is registered whole; A4 adds it to the input shifted up by 9 bits, the rounding's
+    // 255 in the free low bits and the tie's 1 (PRN < 0) as the carry in: one adder for in + n.
+    wire signed [9:0]  u_x = {word3[7], word3[7:0], 1'b1};       // 2 PRN_x + 1
+    wire signed [9:0]  u_y = {word3[15], word3[15:8], 1'b1};
+    wire signed [16:0] scl = {1'b0, scale_q};
+    wire signed [26:0] prod_x = u_x * scl;
+    wire signed [26:0] prod_y = u_y * scl;
 
     reg               v4, last4;
     reg [AW-1:0]      wa4;
     reg signed [15:0] in4_x, in4_y;
-    reg signed [17:0] n4_x, n4_y;
+    reg signed [26:0] p4_x, p4_y;
+    reg               neg4_x, neg4_y;
     always @(posedge clk) begin
         if (rst) begin
             v4 <= 1'b0;
@@ -185,18 +185,26 @@ module pf_sampling #(
             v4 <= v3;
         end
         if (v3) begin
-            last4 <= last3;
-            wa4   <= wa3;
-            in4_x <= in3_x;
-            in4_y <= in3_y;
-            n4_x  <= prod_x[25:8];
-            n4_y  <= prod_y[25:8];
+            last4  <= last3;
+            wa4    <= wa3;
+            in4_x  <= in3_x;
+            in4_y  <= in3_y;
+            p4_x   <= prod_x;
+            p4_y   <= prod_y;
+            neg4_x <= word3[7];
+            neg4_y <= word3[15];
         end
     end
 
     // ------------------------------------------------------------- A4 -> A5
-    wire signed [18:0] sum4_x = {{3{in4_x[15]}}, in4_x} + {n4_x[17], n4_x};
-    wire signed [18:0] sum4_y = {{3{in4_y[15]}}, in4_y} + {n4_y[17], n4_y};
+    // (in * 512 + 255 + prod + neg) >> 9 = in + n; |in + n| < 2^17, so 19 bits of the 28 hold it.
+    // (the low 9 bits of the sums are the fraction the shift drops)
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire signed [27:0] acc_x = {{3{in4_x[15]}}, in4_x, 9'h0FF} + {p4_x[26], p4_x} + {27'd0, neg4_x};
+    wire signed [27:0] acc_y = {{3{in4_y[15]}}, in4_y, 9'h0FF} + {p4_y[26], p4_y} + {27'd0, neg4_y};
+    /* verilator lint_on UNUSEDSIGNAL */
+    wire signed [18:0] sum4_x = acc_x[27:9];
+    wire signed [18:0] sum4_y = acc_y[27:9];
 
     // Saturation to 16 bits: v fits when its top four bits are all equal; else its sign says which
     // bound.  The same as comparing with 32767 and -32768, read off the sum's bits, not a second

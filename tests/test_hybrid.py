@@ -1,6 +1,7 @@
-"""The ablation filter of issue 16 (pfhost.model.hybrid): with only the memory order float it is the
-golden model bit for bit (the bank keeps its particles in slot order since spec 4), with every stage
-float it is the float modified SIR bit for bit, so that each swap in between measures one stage."""
+"""The ablation filter of issue 16 (pfhost.model.hybrid): with the memory order float and the rounded
+noise it is the golden model bit for bit (the bank keeps its particles in slot order and rounds its noise
+since spec 4), with every stage float it is the float modified SIR bit for bit, so that each swap in
+between measures one stage."""
 from __future__ import annotations
 
 import numpy as np
@@ -10,7 +11,7 @@ from pfhost.loop.batch import run_batch
 from pfhost.loop.closed_loop import ClosedLoop
 from pfhost.model.bank import BankBatch
 from pfhost.model import fixed as fx
-from pfhost.model.hybrid import STAGES, HybridBatch, floats_name, parse_floats
+from pfhost.model.hybrid import FIXES, STAGES, HybridBatch, floats_name, parse_floats
 from pfhost.model.reference import FloatBatch
 from pfhost.world.scenario import get_scenario
 
@@ -41,7 +42,7 @@ def _drive_both(h: HybridBatch, other, fixed: bool) -> None:
 
 def test_slot_order_is_the_golden_model() -> None:
     bank = BankBatch(SC.n, SC.k, SC.settings(int(SEEDS[0])), SEEDS)
-    _drive_both(_hybrid(frozenset({"order"})), bank, fixed=True)
+    _drive_both(_hybrid(frozenset({"order", "zeromean"})), bank, fixed=True)
 
 
 def test_the_in_place_memory_is_not() -> None:
@@ -56,7 +57,7 @@ def test_every_stage_float_is_the_float_modified_sir() -> None:
     _drive_both(_hybrid(frozenset(STAGES)), flt, fixed=False)
 
 
-@pytest.mark.parametrize("stage", STAGES)
+@pytest.mark.parametrize("stage", STAGES + FIXES)
 def test_each_swap_changes_the_run(stage: str) -> None:
     """A swapped stage is used: its runs differ from the bank's (a swap that did nothing would not)."""
     sc, seeds = SC.replace(steps=250), np.arange(1, 33)     # the weights' swap changes a run rarely
@@ -70,5 +71,6 @@ def test_stage_names() -> None:
     assert floats_name(parse_floats("mean+noise")) == "noise+mean"
     assert parse_floats("all-noise-mean") == frozenset(STAGES) - {"noise", "mean"}
     assert floats_name(parse_floats("all-mean")) == "all-mean"
+    assert floats_name(parse_floats("zeromean+order")) == "order+zeromean"
     with pytest.raises(ValueError, match="unknown stage"):
         parse_floats("noise+cordic")

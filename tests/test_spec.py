@@ -102,6 +102,22 @@ def test_resampling_random_vectors_match_algorithm4(m: int) -> None:
             assert len(d4) == int((np.diff(r[j]) == 0).sum())   # discards = repeats
 
 
+# ------------------------------------------------------------------- noise ---
+
+@pytest.mark.parametrize("scale", [0, 1, 128, 256, 768, 12288, 65535, 65280])
+def test_process_noise_is_symmetric_rounded_and_zero_mean(scale: int) -> None:
+    """Spec 5 (version 4): n = (2 PRN + 1) scale / 512 to nearest, ties toward zero; so n(-1 - PRN) = -n(PRN)
+    and the mean over the 256 PRN values is exactly 0 (version 3's floor had -0.5 LSB)."""
+    prn = np.arange(-128, 128)
+    n = md.process_noise(prn, scale)
+    exact = (2 * prn + 1) * scale / 512
+    assert (np.abs(n - exact) <= 0.5).all()
+    ties = np.abs(np.abs(n - exact) - 0.5) < 1e-12
+    assert (np.abs(n[ties]) < np.abs(exact[ties])).all()            # a tie goes toward zero
+    assert (n[::-1] == -n).all() and int(n.sum()) == 0
+    assert int(md.process_noise_floor(prn, 128).sum()) == -128      # version 3: -0.5 LSB on average
+
+
 # ------------------------------------------------------------------ CORDIC ---
 
 def test_atan_table_values() -> None:
@@ -198,12 +214,13 @@ def test_noise_and_saturation_at_the_arena_edges() -> None:
     words = np.array([0x7F80, 0x807F, 0x0000, 0xFFFF])   # bytes (lo, hi): (-128, 127), (127, -128), (0, 0), (-1, -1)
     px, py = md.prn_pair(words)
     assert px.tolist() == [-128, 127, 0, -1] and py.tolist() == [127, -128, 0, -1]
-    assert md.process_noise(px, 256).tolist() == [-128, 127, 0, -1]
-    assert md.process_noise(np.array([-1, 1]), 1).tolist() == [-1, 0]      # floor, not truncation
+    assert md.process_noise(px, 256).tolist() == [-127, 127, 0, 0]        # (2 PRN + 1) / 2: ties toward zero
+    assert md.process_noise(np.array([-1, 1]), 1).tolist() == [0, 0]        # -1/512 and 3/512 round to 0
     x, y = md.sample(np.array([fx.POS_MAX, fx.POS_MIN, 5, fx.POS_MIN]),
                      np.array([fx.POS_MAX, fx.POS_MIN, 5, fx.POS_MAX]), words, 65535)
-    assert x.tolist() == [fx.POS_MAX - 32768, fx.POS_MIN + 32511, 5, fx.POS_MIN]   # floor(-128*65535/256) = -32768
-    assert y.tolist() == [fx.POS_MAX, fx.POS_MIN, 5, fx.POS_MAX - 256]
+    # -255 * 65535 / 512 = -32639.502 rounds to -32640, 255 * 65535 / 512 to 32640, 65535 / 512 to 128
+    assert x.tolist() == [fx.POS_MAX - 32640, fx.POS_MIN + 32640, 5 + 128, fx.POS_MIN]
+    assert y.tolist() == [fx.POS_MAX, fx.POS_MIN, 5 + 128, fx.POS_MAX - 128]
     # Positive overflow saturates, never wraps.
     x, _ = md.sample(np.array([fx.POS_MAX - 10]), np.array([0]), np.array([0x007F]), 65535)
     assert x.tolist() == [fx.POS_MAX]
@@ -330,23 +347,23 @@ def test_spec_iteration_worked_example() -> None:
     bank = FilterBank(16, 2, st)
     bank.start(4864, -512)
     o = bank.step(Measurement(0x14, 4864, -512, 0))
-    assert o.particles[0].tolist() == [[10336, -2768], [4864, -5984], [7984, -4496], [736, 5248],
-                                       [1120, -2720], [10576, 400], [7360, -3008], [2608, -2240]]
-    assert o.particles[1].tolist() == [[3520, -1808], [9040, -1280], [3136, -224], [3664, 688],
-                                       [6736, 64], [10240, -6224], [448, 5440], [832, 1696]]
-    assert o.sectors.tolist() == [[7, 6, 6, 2, 4, 0, 7, 4], [4, 7, 3, 3, 0, 6, 2, 3]]
+    assert o.particles[0].tolist() == [[10360, -2744], [4888, -5960], [8008, -4472], [760, 5272],
+                                       [1144, -2696], [10600, 424], [7384, -2984], [2632, -2216]]
+    assert o.particles[1].tolist() == [[3544, -1784], [9064, -1256], [3160, -200], [3688, 712],
+                                       [6760, 88], [10264, -6200], [472, 5464], [856, 1720]]
+    assert o.sectors.tolist() == [[7, 6, 6, 2, 4, 0, 7, 4], [4, 7, 3, 2, 0, 6, 2, 3]]
     # z = 0x14: photodiodes 2 and 4 read 1, so exactly the particles in sectors 2 and 4 get W1.
     assert (o.weights == np.where((o.sectors == 2) | (o.sectors == 4), 65535, 15123)).all()
-    assert o.ind_r.tolist() == [[0, 3, 3, 4, 4, 5, 7, 7], [0, 0, 1, 3, 5, 6, 6, 7]]
+    assert o.ind_r.tolist() == [[0, 3, 3, 4, 4, 5, 7, 7], [0, 0, 2, 3, 3, 6, 6, 7]]
     for j in range(2):   # resampling cross-checked against the literal Algorithm 4
         u0 = int(lfsr.ParallelLFSR(2, 1).draws(9)[8, j])
         r4, d4 = md.systematic_resample_alg4(o.weights[j].tolist(), u0)
-        assert o.ind_r[j].tolist() == r4 and d4 == [[1, 2, 6], [2, 4]][j]
-    assert (o.est_x, o.est_y, o.max_sector) == (5200, -1076, 3)
+        assert o.ind_r[j].tolist() == r4 and d4 == [[1, 2, 6], [1, 4, 5]][j]
+    assert (o.est_x, o.est_y, o.max_sector) == (5224, -1052, 2)
     assert o.est_x == int(o.particles[..., 0].sum()) >> 4
-    assert o.counts.tolist() == [2, 0, 2, 3, 3, 0, 3, 3]
+    assert o.counts.tolist() == [2, 0, 3, 2, 3, 0, 3, 3]
     o2 = bank.step(Measurement(0x04, 4901, -423, 768))
-    assert (o2.est_x, o2.est_y, o2.max_sector, o2.counts.tolist()) == (3857, 36, 1, [0, 6, 0, 6, 0, 2, 2, 0])
+    assert (o2.est_x, o2.est_y, o2.max_sector, o2.counts.tolist()) == (3102, 558, 1, [0, 7, 1, 6, 0, 1, 1, 0])
 
 
 def test_spec_sector_and_cordic_examples() -> None:

@@ -67,10 +67,10 @@ def test_error_vs_n_quick_falls_levels_off_and_standard_equals_modified(tmp_path
         assert p > 0.01 / len(design), (n, p)
 
 
-def test_stage_swap_quick_runs_every_variant_and_names_the_spec_4_bank(tmp_path: Path) -> None:
+def test_stage_swap_quick_runs_every_variant_and_the_spec_4_bank(tmp_path: Path) -> None:
     r = last_json(sweep("stage-swap", "--quick", "--out", str(tmp_path / "ss"), "--json", "--quiet"))
     rows = {row["float_stages"]: row for row in r["rows"]}
-    assert list(rows) == ["none", "noise", "sector", "weight", "resample", "order", "mean", "all",
+    assert list(rows) == ["none", "noise", "sector", "weight", "resample", "order", "mean", "order+zeromean", "all",
                           "all-noise", "all-sector", "all-weight", "all-resample", "all-order", "all-mean"]
     assert all(row["runs"] == 60 and row["median_lo"] <= row["median"] <= row["median_hi"] for row in rows.values())
     assert Path(r["files"]["png"]).stat().st_size > 10_000

@@ -105,6 +105,8 @@ async def paper_example_and_random(dut) -> None:
     # are read again, which the single in-place memory of spec 3 could not do without its write sequence.
     await h.iteration(w(), 128, "slot 0 everywhere", ind_r=[0] * h.m)
     await h.iteration(w(), 128, "the first slot late", ind_r=[0] * (h.m // 2) + [1] * (h.m // 2))
+    # scale = 3 x 256: every (2 PRN + 1) x scale / 512 is a tie, rounded toward zero (spec 5)
+    await h.iteration(w(), 768, "ties toward zero", ind_r=list(range(h.m)))
     for t in range(12):
         wts = np.where(rng.random(h.m) < 0.3, 65535, 15123) if t % 2 else rng.integers(1, 65536, size=h.m)
         r, _ = md.systematic_resample(wts[None, :], np.array([int(rng.integers(0, 65536))]))

@@ -237,14 +237,14 @@ def median_ci(v: np.ndarray, z: float = 1.96) -> tuple[float, float]:
     return float(s[lo]), float(s[hi])
 
 
-VARIANT_COLORS = {"none": "tab:green", "order": "tab:blue", "all": "tab:orange"}
+VARIANT_COLORS = {"none": "tab:green", "order+zeromean": "tab:blue", "all": "tab:orange"}
 
 
 class StageSwap:
     """Issue 16's ablation: the bank of spec version 3 with one fixed-point stage at a time swapped for
     the float reference's (pfhost.model.hybrid), and the float filter with one stage at a time made that
-    bank's.  'none' is the version 3 bank, 'order' the version 4 bank (the golden model), 'all' the float
-    modified SIR."""
+    bank's.  'none' is the version 3 bank, 'order+zeromean' the version 4 bank (the golden model), 'all'
+    the float modified SIR."""
 
     name = "stage-swap"
     title = "The fixed-point bank's stages swapped for float ones, one at a time"
@@ -253,7 +253,7 @@ class StageSwap:
     @staticmethod
     def default_variants() -> list[str]:
         from ..model.hybrid import STAGES
-        return ["none", *STAGES, "all", *(f"all-{s}" for s in STAGES)]
+        return ["none", *STAGES, "order+zeromean", "all", *(f"all-{s}" for s in STAGES)]
 
     def config(self, a: Any) -> dict[str, Any]:
         from ..model.hybrid import floats_name, parse_floats
@@ -291,7 +291,7 @@ class StageSwap:
                             "localized_share": round(float((e < thr).mean()), 4),
                             "mean": round(float(e.mean()), 4),
                             "mean_error_over_steps": round(float(over[v].mean()), 4)}
-                for ref in ("none", "order", "all"):
+                for ref in ("none", "order", "order+zeromean", "all"):
                     if ref in by and ref != v:
                         row[f"p_vs_{ref}"] = round(mann_whitney_p(e, by[ref]), 4)
                         row[f"p_over_steps_vs_{ref}"] = round(mann_whitney_p(over[v], over[ref]), 4)
@@ -321,7 +321,7 @@ class StageSwap:
             ax2.set_ylabel("% localized at the end")
             ax2.set_xticks(y, [r["float_stages"] for r in rs], rotation=60, ha="right", fontsize=8)
             ax2.grid(alpha=0.3, axis="y")
-            ax2.set_xlabel("stages run in float (green: the bank of spec 3, its in-place memory;\n"
-                           "blue: the bank of spec 4, its memory in slot order; orange: the float modified SIR)")
+            ax2.set_xlabel("stages run in float (green: the bank of spec 3, in-place memory and floored noise;\n"
+                           "blue: the bank of spec 4, slot order and rounded noise; orange: the float modified SIR)")
         fig.suptitle(f"{self.title}\n{c['scenario']}, {c['steps']} steps", fontsize=11)
         save(fig, path)

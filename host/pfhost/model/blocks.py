@@ -57,7 +57,15 @@ def prn_z(words: np.ndarray) -> np.ndarray:
 
 
 def process_noise(prn: np.ndarray, scale: int) -> np.ndarray:
-    """floor(prn * scale / 256): uniform noise of half-width scale/2 LSB (spec 5)."""
+    """(2 PRN + 1) * scale / 512, rounded to nearest, ties toward zero (spec 5): uniform noise of
+    half-width scale/2 LSB, symmetric about 0 (n(-1 - PRN) = -n(PRN)), so of mean exactly 0."""
+    p = np.asarray(prn, dtype=np.int64)
+    return ((2 * p + 1) * int(scale) + 255 + (p < 0)) >> 9
+
+
+def process_noise_floor(prn: np.ndarray, scale: int) -> np.ndarray:
+    """Spec version 3's noise, floor(PRN * scale / 256): a mean of -0.5 LSB (-scale/512 at the
+    initial spread).  Kept for pfhost.model.hybrid's version 3 bank."""
     return (np.asarray(prn, dtype=np.int64) * int(scale)) >> 8
 
 

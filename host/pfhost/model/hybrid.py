@@ -6,8 +6,9 @@ paper's single particle memory written in place; each stage of `STAGES` is
 either that bank's or the float modified SIR's (`reference.FloatBatch`):
 
 - ``noise``: the LFSR's signed bytes times the noise scale, floored to Q8.7
-  (spec 5), or a continuous uniform of the same half-width from numpy;
-  positions stay float from there on.
+  (spec 3's section 5; ``zeromean`` makes it spec 4's rounded noise), or a
+  continuous uniform of the same half-width from numpy; positions stay float
+  from there on.
 - ``sector``: the CORDIC on the Q8.7 offsets (floored where the positions are
   float), or float atan2.
 - ``weight``: the two 16-bit weights W0, W1, or the likelihood ratios r0, r1.
@@ -22,7 +23,8 @@ either that bank's or the float modified SIR's (`reference.FloatBatch`):
   resampled (the float reference's, and the bank's since spec 4).
 - ``mean``: the sum shifted right by log2 N (floor, Q8.7), or the float mean.
 
-With only ``order`` float it is the golden model `BankBatch` bit for bit;
+With ``order`` float and the fix ``zeromean`` (the rounded noise of spec
+version 4, `FIXES`) it is the golden model `BankBatch` bit for bit;
 with every stage float it is `FloatBatch` bit for bit (the same generator,
 drawn in the same order); tests/test_hybrid.py checks both, so every step
 between them measures one stage's change and nothing else.
@@ -35,12 +37,17 @@ import numpy as np
 
 from . import fixed as fx
 from .bank import Settings
-from .blocks import check_shape, log2, prn_pair, process_noise, route_many, sector_index, systematic_resample, weight
+from .blocks import (check_shape, log2, prn_pair, process_noise, process_noise_floor, route_many, sector_index,
+                     systematic_resample, weight)
 from .geometry import float_sectors
 from .lfsr import LFSRBatch
 from .reference import RNG_TAG
 
 STAGES = ("noise", "sector", "weight", "resample", "order", "mean")
+# Fixed-point changes that are not float swaps: "zeromean" is the noise of spec version 4 (rounded,
+# symmetric about 0) in place of version 3's floor, whose mean is -0.5 LSB.
+FIXES = ("zeromean",)
+KNOWN = STAGES + FIXES
 
 
 def parse_floats(spec: str) -> frozenset[str]:
@@ -54,9 +61,9 @@ def parse_floats(spec: str) -> frozenset[str]:
         got = frozenset(spec[4:].split("-"))
     else:
         got = frozenset(spec.split("+"))
-    bad = sorted(got - set(STAGES))
+    bad = sorted(got - set(KNOWN))
     if bad:
-        raise ValueError(f"unknown stage(s) {', '.join(bad)} (known: {', '.join(STAGES)}; or none, all, all-STAGE)")
+        raise ValueError(f"unknown stage(s) {', '.join(bad)} (known: {', '.join(KNOWN)}; or none, all, all-STAGE)")
     return frozenset(STAGES) - got if spec.startswith("all-") else got
 
 
@@ -67,9 +74,9 @@ def floats_name(floats: Iterable[str]) -> str:
         return "none"
     if f == set(STAGES):
         return "all"
-    if len(f) > len(STAGES) // 2:
+    if len(f) > len(STAGES) // 2 and not f & set(FIXES):
         return "all-" + "-".join(s for s in STAGES if s not in f)
-    return "+".join(s for s in STAGES if s in f)
+    return "+".join(s for s in KNOWN if s in f)
 
 
 class HybridBatch:
@@ -78,7 +85,7 @@ class HybridBatch:
     def __init__(self, n: int, k: int, alpha: float, beta: float, noise_units: float, init_units: float,
                  seeds: np.ndarray | list[int], floats: Iterable[str] = ()) -> None:
         self.floats = frozenset(floats)
-        bad = sorted(self.floats - set(STAGES))
+        bad = sorted(self.floats - set(KNOWN))
         if bad:
             raise ValueError(f"unknown stage(s) {', '.join(bad)}")
         self.m = check_shape(n, k)
@@ -127,8 +134,8 @@ class HybridBatch:
             x = src + self.rng.uniform(-half, half, size=(r, k, m, 2))
         else:                                                # Q8.7 integers, saturated
             px, py = prn_pair(words)
-            x = np.stack([fx.sat(src[..., 0] + process_noise(px, scale)),
-                          fx.sat(src[..., 1] + process_noise(py, scale))], axis=-1)
+            noise = process_noise if "zeromean" in fl else process_noise_floor
+            x = np.stack([fx.sat(src[..., 0] + noise(px, scale)), fx.sat(src[..., 1] + noise(py, scale))], axis=-1)
         pose = pose_q / fx.POS_ONE
         if "sector" in fl:
             xu = x if self.fnoise else x / fx.POS_ONE
