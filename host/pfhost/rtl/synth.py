@@ -163,6 +163,13 @@ def ecp5_rows(csv_path: Path) -> list[dict[str, str]]:
 
 # What limits the clock on the ECP5, as measured (issue 13); docs/architecture.md has what was registered.
 ECP5_LIMITS = [
+    "**Spec version 4 (the K = 8 rows last in the table, 2026-12-17): the one-step top reached only",
+    "62.9 MHz, below the ULX3S's 75 MHz default.** Its critical path is the reset's fan-out: the",
+    "synchronised reset through one LUT to the synchronous reset of every sub-filter's weight sum,",
+    "14.5 of 15.9 ns in routing; registering the reset per sub-filter is the fix, not yet made. Until",
+    "then check `met` in a build's `fmax.json` and build with `make bitstream BOARD=ulx3s MHZ=60` if it",
+    "is false (docs/results.md section 8). The rest of this paragraph is spec version 3's rows.",
+    "",
     "What limits the clock (measured 2026-12-17, K = 1 to 8; K = 16 was not run this time: on",
     "2026-12-13 it reached 55 MHz, limited by the LFSR's unrolled 256-bit XOR network). 100 MHz is",
     "not met at speed grade 6. With MERGE = 1 the top reaches 75.6 to 80.1 MHz, and the limit is the",
