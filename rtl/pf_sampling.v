@@ -170,13 +170,15 @@ module pf_sampling #(
     wire signed [9:0]  u_x = {word3[7], word3[7:0], 1'b1};       // 2 PRN_x + 1
     wire signed [9:0]  u_y = {word3[15], word3[15:8], 1'b1};
     wire signed [16:0] scl = {1'b0, scale_q};
-    wire signed [26:0] prod_x = u_x * scl;
-    wire signed [26:0] prod_y = u_y * scl;
+    // |(2 PRN + 1) * scale| <= 255 * 65535 < 2^24: 26 bits hold the product.  (Declared 27 bits, the
+    // product's full width, yosys 0.23's DSP mapping left its top bit undefined, 'x in the netlist.)
+    wire signed [25:0] prod_x = u_x * scl;
+    wire signed [25:0] prod_y = u_y * scl;
 
     reg               v4, last4;
     reg [AW-1:0]      wa4;
     reg signed [15:0] in4_x, in4_y;
-    reg signed [26:0] p4_x, p4_y;
+    reg signed [25:0] p4_x, p4_y;
     reg               neg4_x, neg4_y;
     always @(posedge clk) begin
         if (rst) begin
@@ -200,8 +202,8 @@ module pf_sampling #(
     // (in * 512 + 255 + prod + neg) >> 9 = in + n; |in + n| < 2^17, so 19 bits of the 28 hold it.
     // (the low 9 bits of the sums are the fraction the shift drops)
     /* verilator lint_off UNUSEDSIGNAL */
-    wire signed [27:0] acc_x = {{3{in4_x[15]}}, in4_x, 9'h0FF} + {p4_x[26], p4_x} + {27'd0, neg4_x};
-    wire signed [27:0] acc_y = {{3{in4_y[15]}}, in4_y, 9'h0FF} + {p4_y[26], p4_y} + {27'd0, neg4_y};
+    wire signed [27:0] acc_x = {{3{in4_x[15]}}, in4_x, 9'h0FF} + {{2{p4_x[25]}}, p4_x} + {27'd0, neg4_x};
+    wire signed [27:0] acc_y = {{3{in4_y[15]}}, in4_y, 9'h0FF} + {{2{p4_y[25]}}, p4_y} + {27'd0, neg4_y};
     /* verilator lint_on UNUSEDSIGNAL */
     wire signed [18:0] sum4_x = acc_x[27:9];
     wire signed [18:0] sum4_y = acc_y[27:9];

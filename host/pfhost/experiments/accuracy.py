@@ -159,7 +159,7 @@ class StepsVsNoise:
         q, sc = a.quick, _scenario(a)
         c = {"sweep": self.name, "scenario": sc.name,
              "alphas": a.alphas or ([0.8] if q else [0.6, 0.7, 0.8, 0.9]),
-             "betas": a.betas or ([0.1, 0.45, 0.8] if q else [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8]),
+             "betas": a.betas or ([0.1, 0.6, 0.8] if q else [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8]),
              "filter": (a.filters or ["fixed"])[0], "n": a.n or sc.n, "k": a.k or sc.k,
              "runs": a.runs or (150 if q else 500), "steps": a.steps or sc.steps, "seed0": a.seed0,
              "per_unit": a.runs_per_unit}
