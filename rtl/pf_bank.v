@@ -10,6 +10,11 @@
 //             of the iteration before it; raised while the resampling runs on (docs/spec.md section 14)
 //   debug     dbg_valid/dbg_ready while idle: particle X, Y and weight of sub-filter dbg_k at dbg_addr,
 //             answered with a dbg_rvalid pulse
+//
+// DIMS = 3 is the 3D bank of docs/spec.md section 17, the same blocks with a third coordinate h (the
+// spec's z, the height: start_h, s_h, m_est_h, dbg_h), a 16-bit sensor word s_z, 16 sectors (m_counts,
+// a 4-bit m_max_sector) and two LFSR words a slot (the LFSR's wide draw), in the same cycles.  With
+// DIMS = 2 the h ports are unused (outputs 0) and the bank is the paper's.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -17,7 +22,8 @@
 module pf_bank #(
     parameter N     = 256,
     parameter K     = 8,
-    parameter MERGE = 1             // the resampler's merge steps a cycle: 1 (fewer LUTs) or 2 (M fewer cycles)
+    parameter MERGE = 1,            // the resampler's merge steps a cycle: 1 (fewer LUTs) or 2 (M fewer cycles)
+    parameter DIMS  = 2             // 2 (the paper's UGV) or 3 (spec 17)
 ) (
     input  wire            clk,
     input  wire            rst,
@@ -31,22 +37,25 @@ module pf_bank #(
     input  wire            start,
     input  wire [15:0]     start_x,
     input  wire [15:0]     start_y,
+    input  wire [15:0]     start_h,       // DIMS = 3
     output wire            start_ready,
     output reg             started,
     // step
     input  wire            s_valid,
     output wire            s_ready,
-    input  wire [7:0]      s_z,
+    input  wire [8*(DIMS-1)-1:0] s_z,     // bit j = sensor j: 8 sensors, 16 in 3D
     input  wire [15:0]     s_x,
     input  wire [15:0]     s_y,
+    input  wire [15:0]     s_h,           // DIMS = 3
     input  wire [11:0]     s_heading,
     // result
     output reg             m_valid,
     input  wire            m_ready,
     output wire [15:0]     m_est_x,       // held by the mean and sector blocks until the next step
     output wire [15:0]     m_est_y,
-    output wire [2:0]      m_max_sector,
-    output wire [8*16-1:0] m_counts,
+    output wire [15:0]     m_est_h,       // DIMS = 3 (0 otherwise)
+    output wire [((DIMS == 3) ? 4 : 3)-1:0] m_max_sector,
+    output wire [8*(DIMS-1)*16-1:0]         m_counts,   // sector j in m_counts[16j +: 16]
     output reg  [15:0]     m_latency,     // edges from the one that took the step to the one raising m_valid
     output reg  [15:0]     m_period,      // the iteration before: edges from its start to the first that could
                                           // take the next step (0 on the first step after a start)
@@ -58,6 +67,7 @@ module pf_bank #(
     output reg             dbg_rvalid,    // a pulse: dbg_x, dbg_y, dbg_w hold the word asked for
     output reg  [15:0]     dbg_x,
     output reg  [15:0]     dbg_y,
+    output reg  [15:0]     dbg_h,         // DIMS = 3 (0 otherwise)
     output reg  [15:0]     dbg_w
 );
 
@@ -66,6 +76,8 @@ module pf_bank #(
     localparam KW = (K > 1) ? $clog2(K) : 1;    // sub-filter number
     localparam CW = AW + 1;                 // one sub-filter's sector count, 0..M
     localparam TW = 16;                     // cycle counters
+    localparam NS = 8 * (DIMS - 1);         // sectors (= sensors)
+    localparam SB = (DIMS == 3) ? 4 : 3;    // sector index bits
 
     // ------------------------------------------------------------ checks
     generate
@@ -81,6 +93,9 @@ module pf_bank #(
         if (M < 8 || M > 256) begin : g_bad_m
             pf_bank_parameter_error_M_must_be_8_to_256 u_err ();
         end
+        if (DIMS != 2 && DIMS != 3) begin : g_bad_dims
+            pf_bank_parameter_error_DIMS_must_be_2_or_3 u_err ();
+        end
     endgenerate
 
     localparam [AW:0] M_SLOTS = M[AW:0];
@@ -93,9 +108,9 @@ module pf_bank #(
     reg  [1:0]  state;
     reg  [AW:0] slot;                       // 0..M: M slots, then the U0 draw
     reg         init_flag;
-    reg  [15:0] init_x, init_y;
-    reg  [7:0]  z_q;
-    reg  [15:0] ugv_x_q, ugv_y_q;
+    reg  [15:0] init_x, init_y, init_h;
+    reg  [NS-1:0] z_q;
+    reg  [15:0] ugv_x_q, ugv_y_q, ugv_h_q;
     reg  [11:0] heading_q;
     reg  [TW-1:0] cycles;                   // edges since the step was taken
     reg         rs_start;
@@ -114,61 +129,67 @@ module pf_bank #(
     wire        draw    = (state == S_ISSUE);           // M noise draws, then the U0 draw
 
     // ------------------------------------------------------------ LFSR
-    wire [16*K-1:0] words;
-    // Each draw is tagged: the M noise draws 0, the U0 draw after the last slot 1.
+    wire [16*K-1:0] words, words_hi;
+    // Each draw is tagged: the M noise draws 0, the U0 draw after the last slot 1.  In 3D a noise draw
+    // is two of the spec's draws (2i and 2i + 1: words and words_hi), the U0 draw one.
     wire        words_valid, words_u0;
-    pf_lfsr #(.K(K)) u_lfsr (
+    pf_lfsr #(.K(K), .WIDE(DIMS == 3 ? 1 : 0)) u_lfsr (
         .clk(clk), .rst(rst), .load(start && state == S_IDLE), .seed(cfg_seed),
-        .draw(draw), .draw_tag(slot == M_SLOTS), .words(words), .words_valid(words_valid),
-        .words_tag(words_u0));
+        .draw(draw), .draw_tag(slot == M_SLOTS), .words(words), .words_hi(words_hi),
+        .words_valid(words_valid), .words_tag(words_u0));
 
     // ------------------------------------------------------------ sub-filters
-    wire [K*16-1:0]     route_x, route_y;
-    wire [K*(AW+16)-1:0] sum_x, sum_y;
-    wire [K*8*CW-1:0]   counts;
+    wire [K*16-1:0]     route_x, route_y, route_h;
+    wire [K*(AW+16)-1:0] sum_x, sum_y, sum_h;
+    wire [K*NS*CW-1:0]  counts;
     wire [K-1:0]        imp_done, rs_done;
-    wire [K*16-1:0]     dx, dy, dw;
+    wire [K*16-1:0]     dx, dy, dh, dw;
 
     genvar k;
     generate
         for (k = 0; k < K; k = k + 1) begin : g_sf
             localparam PREV = (k + K - 1) % K;
-            subfilter #(.M(M), .MERGE(MERGE)) u_sf (
+            subfilter #(.M(M), .MERGE(MERGE), .DIMS(DIMS)) u_sf (
                 .clk(clk), .rst(rst),
                 .a_valid(issue), .a_slot(slot[AW-1:0]), .a_last(slot == M_SLOTS - 1'b1),
-                .init(init_flag), .init_x(init_x), .init_y(init_y),
+                .init(init_flag), .init_x(init_x), .init_y(init_y), .init_h(init_h),
                 .scale(init_flag ? cfg_init : cfg_noise),
-                .word(words[16*k +: 16]), .word_valid(words_valid), .word_u0(words_u0), .rs_start(rs_start),
-                .ugv_x(ugv_x_q), .ugv_y(ugv_y_q), .heading(heading_q), .z(z_q),
+                .word(words[16*k +: 16]), .word_hi(words_hi[16*k +: 16]), .word_valid(words_valid),
+                .word_u0(words_u0), .rs_start(rs_start),
+                .ugv_x(ugv_x_q), .ugv_y(ugv_y_q), .ugv_h(ugv_h_q), .heading(heading_q), .z(z_q),
                 .w0(cfg_w0), .w1(cfg_w1),
                 .route_out_x(route_x[16*k +: 16]), .route_out_y(route_y[16*k +: 16]),
+                .route_out_h(route_h[16*k +: 16]),
                 .route_in_x(route_x[16*PREV +: 16]), .route_in_y(route_y[16*PREV +: 16]),
+                .route_in_h(route_h[16*PREV +: 16]),
                 .sum_x(sum_x[(AW+16)*k +: AW+16]), .sum_y(sum_y[(AW+16)*k +: AW+16]),
-                .counts(counts[8*CW*k +: 8*CW]),
+                .sum_h(sum_h[(AW+16)*k +: AW+16]),
+                .counts(counts[NS*CW*k +: NS*CW]),
                 .imp_done(imp_done[k]), .rs_done(rs_done[k]),
                 .dbg_sel(dbg_sel), .dbg_addr(dbg_addr_q),
-                .dbg_x(dx[16*k +: 16]), .dbg_y(dy[16*k +: 16]), .dbg_w(dw[16*k +: 16])
+                .dbg_x(dx[16*k +: 16]), .dbg_y(dy[16*k +: 16]), .dbg_h(dh[16*k +: 16]), .dbg_w(dw[16*k +: 16])
             );
         end
     endgenerate
 
     // ------------------------------------------------------------ mean and sector check
     wire        mean_valid, sect_valid;
-    wire [15:0] mean_x, mean_y;
-    wire [127:0] sect_counts;
-    wire [2:0]  sect_max;
+    wire [15:0] mean_x, mean_y, mean_h;
+    wire [NS*16-1:0] sect_counts;
+    wire [SB-1:0] sect_max;
     wire        a_done = &imp_done;             // the sub-filters run in lockstep
 
-    pf_mean #(.K(K), .M(M)) u_mean (
-        .clk(clk), .rst(rst), .in_valid(a_done), .in_sum_x(sum_x), .in_sum_y(sum_y),
-        .out_valid(mean_valid), .out_x(mean_x), .out_y(mean_y));
+    pf_mean #(.K(K), .M(M), .DIMS(DIMS)) u_mean (
+        .clk(clk), .rst(rst), .in_valid(a_done), .in_sum_x(sum_x), .in_sum_y(sum_y), .in_sum_h(sum_h),
+        .out_valid(mean_valid), .out_x(mean_x), .out_y(mean_y), .out_h(mean_h));
 
-    pf_sector_check #(.K(K), .CW(CW)) u_sector (
+    pf_sector_check #(.K(K), .CW(CW), .S(NS)) u_sector (
         .clk(clk), .rst(rst), .in_valid(a_done), .in_counts(counts),
         .out_valid(sect_valid), .out_counts(sect_counts), .out_max(sect_max));
 
     assign m_est_x      = mean_x;
     assign m_est_y      = mean_y;
+    assign m_est_h      = mean_h;
     assign m_counts     = sect_counts;
     assign m_max_sector = sect_max;
 
@@ -210,11 +231,13 @@ module pf_bank #(
                         init_flag <= 1'b1;
                         init_x    <= start_x;
                         init_y    <= start_y;
+                        init_h    <= start_h;
                         m_period  <= {TW{1'b0}};
                     end else if (s_valid && s_ready) begin
                         z_q       <= s_z;
                         ugv_x_q   <= s_x;
                         ugv_y_q   <= s_y;
+                        ugv_h_q   <= s_h;
                         heading_q <= s_heading;
                         slot      <= {(AW+1){1'b0}};
                         cycles    <= {{(TW-1){1'b0}}, 1'b1};
@@ -263,6 +286,7 @@ module pf_bank #(
         if (dbg_pipe[1]) begin
             dbg_x <= dx[16*dbg_k_qq +: 16];
             dbg_y <= dy[16*dbg_k_qq +: 16];
+            dbg_h <= dh[16*dbg_k_qq +: 16];
             dbg_w <= dw[16*dbg_k_qq +: 16];
         end
     end

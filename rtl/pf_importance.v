@@ -7,12 +7,17 @@
 // sums the weights and the population block counts the particles per sector.
 //
 // Latency: in_valid in cycle A5 -> the weight is written at the end of A22.
+//
+// DIMS = 3 (spec 17): 16 sectors, the azimuth sector plus 8 when the particle
+// is not below the vehicle (h - ugv_h >= 0); that bit rides the CORDIC's tag.
+// z is then the 16-bit sensor word and counts holds 16 sectors.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
 
 module pf_importance #(
-    parameter M  = 32
+    parameter M    = 32,
+    parameter DIMS = 2
 ) (
     input  wire               clk,
     input  wire               rst,
@@ -22,12 +27,16 @@ module pf_importance #(
     input  wire               in_last,
     input  wire [15:0]        in_x,
     input  wire [15:0]        in_y,
+    /* verilator lint_off UNUSEDSIGNAL */
+    input  wire [15:0]        in_h,         // DIMS = 3 only
+    input  wire [15:0]        ugv_h,
+    /* verilator lint_on UNUSEDSIGNAL */
     input  wire [$clog2(M)-1:0] in_waddr,
     // the step's measurement and the weight values
     input  wire [15:0]        ugv_x,
     input  wire [15:0]        ugv_y,
     input  wire [11:0]        heading,
-    input  wire [7:0]         z,
+    input  wire [8*(DIMS-1)-1:0] z,         // bit j = sensor j (8 or 16 sensors)
     input  wire [15:0]        w0,
     input  wire [15:0]        w1,
     // weight memory write port
@@ -36,13 +45,23 @@ module pf_importance #(
     output reg  [15:0]        w_wdata,
     // results of the iteration
     output reg  [$clog2(M)+15:0] sum_w,
-    output reg  [8*($clog2(M)+1)-1:0] counts,      // sector j in counts[j*(AW+1) +: AW+1]
+    output reg  [8*(DIMS-1)*($clog2(M)+1)-1:0] counts,  // sector j in counts[j*(AW+1) +: AW+1]
     output reg                done          // one-cycle pulse after the last particle
 );
 
     localparam AW = $clog2(M);
 
     localparam CW = AW + 1;
+    localparam NS = 8 * (DIMS - 1);         // sectors
+    localparam SB = (DIMS == 3) ? 4 : 3;    // sector bits
+    localparam UW = DIMS - 2;               // the elevation bit on the CORDIC's tag: 0 or 1 bits
+    localparam TW = AW + 1 + UW;
+
+    generate
+        if (DIMS != 2 && DIMS != 3) begin : g_bad_dims
+            pf_importance_parameter_error_DIMS_must_be_2_or_3 u_err ();
+        end
+    endgenerate
 
     // Index generator: bearing of the particle from the UGV.
     wire [16:0] dx = {in_x[15], in_x} - {ugv_x[15], ugv_x};
@@ -52,14 +71,25 @@ module pf_importance #(
     /* verilator lint_off UNUSEDSIGNAL */
     wire [11:0]   c_theta;                  // only the top 3 bits select the sector
     /* verilator lint_on UNUSEDSIGNAL */
-    wire [AW:0]   c_tag;
-    pf_cordic #(.TAG_W(AW + 1)) u_cordic (
+    wire [TW-1:0] c_tag;
+    wire [TW-1:0] in_tag;
+    generate
+        if (DIMS == 3) begin : g_up
+            /* verilator lint_off UNUSEDSIGNAL */
+            wire [16:0] dh = {in_h[15], in_h} - {ugv_h[15], ugv_h};    // only its sign is the sector's
+            /* verilator lint_on UNUSEDSIGNAL */
+            assign in_tag = {~dh[16], in_last, in_waddr};          // dh >= 0: the upper sensors
+        end else begin : g_flat
+            assign in_tag = {in_last, in_waddr};
+        end
+    endgenerate
+    pf_cordic #(.TAG_W(TW)) u_cordic (
         .clk       (clk),
         .rst       (rst),
         .in_valid  (in_valid),
         .in_dx     (dx),
         .in_dy     (dy),
-        .in_tag    ({in_last, in_waddr}),
+        .in_tag    (in_tag),
         .in_ref    (heading),               // the result is relative to the heading
         .out_valid (c_valid),
         .out_theta (c_theta),
@@ -68,7 +98,14 @@ module pf_importance #(
 
     // Sector relative to the heading, counter-clockwise: the top 3 bits of the CORDIC's result,
     // which is the bearing minus the heading already (its rounding stage subtracts in_ref; timing).
-    wire [2:0]  sector = c_theta[11:9];
+    wire [SB-1:0] sector;
+    generate
+        if (DIMS == 3) begin : g_sector3
+            assign sector = {c_tag[TW-1], c_theta[11:9]};
+        end else begin : g_sector2
+            assign sector = c_theta[11:9];
+        end
+    endgenerate
 
     // W0 and W1 with 0 made 1, registered: they hold for the whole iteration (set before the first
     // particle enters the CORDIC, 16 cycles ahead of its first use), so the particle's path from the
@@ -95,11 +132,11 @@ module pf_importance #(
         end
         if (rst || clear) begin
             sum_w  <= {(AW+16){1'b0}};
-            counts <= {(8*CW){1'b0}};
+            counts <= {(NS*CW){1'b0}};
         end else if (c_valid) begin
             sum_w <= sum_w + {{AW{1'b0}}, w};
-            for (j = 0; j < 8; j = j + 1) begin
-                if (sector == j[2:0]) begin
+            for (j = 0; j < NS; j = j + 1) begin
+                if (sector == j[SB-1:0]) begin
                     counts[j*CW +: CW] <= counts[j*CW +: CW] + 1'b1;
                 end
             end

@@ -9,6 +9,11 @@
 // in the float modified SIR (spec 9: the paper's single memory written in place
 // cost accuracy).  It also accumulates the positions for the mean.
 //
+// DIMS = 3 (spec 17) adds the third coordinate h (the spec's z, the height):
+// the RAM word is 48 bits, h takes its noise from the low byte of the slot's
+// second LFSR word (word_hi) and goes the way of X and Y through every stage.
+// With DIMS = 2 the h ports are unused (outputs 0) and the unit is the 2D one.
+//
 // Pipeline, one slot per clock (A0 = the cycle a_valid is high):
 //   A0  IndR RAM read at the slot
 //   A1  particle RAM read at IndR[i] in the half `cur`
@@ -21,7 +26,8 @@
 `default_nettype none
 
 module pf_sampling #(
-    parameter M  = 32
+    parameter M    = 32,
+    parameter DIMS = 2
 ) (
     input  wire              clk,
     input  wire              rst,
@@ -32,8 +38,14 @@ module pf_sampling #(
     input  wire              init,          // Sel Int: this iteration starts from the pose
     input  wire [15:0]       init_x,
     input  wire [15:0]       init_y,
+    /* verilator lint_off UNUSEDSIGNAL */
+    input  wire [15:0]       init_h,        // DIMS = 3 only
+    /* verilator lint_on UNUSEDSIGNAL */
     input  wire [15:0]       scale,         // noise scale of this iteration
     input  wire [15:0]       word,          // this sub-filter's LFSR word, drawn at A0
+    /* verilator lint_off UNUSEDSIGNAL */
+    input  wire [15:0]       word_hi,       // DIMS = 3: the slot's second word (its low byte is PRN_h)
+    /* verilator lint_on UNUSEDSIGNAL */
     input  wire              word_valid,    // a slot's noise word is out (at A1, where it is taken)
     // IndR memory of the resampling unit
     output wire [$clog2(M)-1:0] ir_raddr,
@@ -43,27 +55,38 @@ module pf_sampling #(
     output wire [15:0]       route_out_y,
     input  wire [15:0]       route_in_x,
     input  wire [15:0]       route_in_y,
+    output wire [15:0]       route_out_h,   // DIMS = 3 (0 otherwise)
+    /* verilator lint_off UNUSEDSIGNAL */
+    input  wire [15:0]       route_in_h,
+    /* verilator lint_on UNUSEDSIGNAL */
     // sampled particle (A5)
     output reg               out_valid,
     output reg               out_last,
     output reg  [15:0]       out_x,
     output reg  [15:0]       out_y,
+    output wire [15:0]       out_h,         // DIMS = 3 (0 otherwise)
     output reg  [$clog2(M)-1:0] out_waddr,   // the slot: the weight memory's address too
     // position sums of this iteration, cleared at slot 0
     output reg  [$clog2(M)+15:0] sum_x,
     output reg  [$clog2(M)+15:0] sum_y,
+    output wire [$clog2(M)+15:0] sum_h,     // DIMS = 3 (0 otherwise)
     // debug read of the particle memory while the bank is idle
     input  wire              dbg_sel,
     input  wire [$clog2(M)-1:0] dbg_addr,
     output wire [15:0]       dbg_x,
-    output wire [15:0]       dbg_y
+    output wire [15:0]       dbg_y,
+    output wire [15:0]       dbg_h          // DIMS = 3 (0 otherwise)
 );
 
     localparam AW = $clog2(M);
+    localparam PW = 16 * DIMS;              // the particle RAM's word: X, Y (and h) from the top down
 
     generate
         if (M < 8 || M > 256 || (M & (M - 1)) != 0) begin : g_bad_m
             pf_sampling_parameter_error_M_must_be_a_power_of_two_8_to_256 u_err ();
+        end
+        if (DIMS != 2 && DIMS != 3) begin : g_bad_dims
+            pf_sampling_parameter_error_DIMS_must_be_2_or_3 u_err ();
         end
     endgenerate
 
@@ -88,6 +111,9 @@ module pf_sampling #(
     reg          v2, last2;
     reg [AW-1:0] slot2;
     reg [15:0]   word2;
+    /* verilator lint_off UNUSEDSIGNAL */
+    reg [15:0]   word2_hi;                  // DIMS = 3 only, its low byte
+    /* verilator lint_on UNUSEDSIGNAL */
     always @(posedge clk) begin
         if (rst) begin
             v2 <= 1'b0;
@@ -99,18 +125,19 @@ module pf_sampling #(
             slot2 <= slot1;
         end
         if (word_valid) begin                   // the noise word, taken by its own valid
-            word2 <= word;
+            word2    <= word;
+            word2_hi <= word_hi;
         end
     end
 
-    // Particle RAM: X in the high half of a word, Y in the low half; address {half, slot}.  `cur` is the
+    // Particle RAM: X in the top 16 bits of a word, then Y (then h); address {half, slot}.  `cur` is the
     // half the last iteration wrote: read now (and by the debug port), the other one written.
-    reg         cur;
-    wire [31:0] pram_rdata;
-    wire        pram_we;
-    wire [AW:0] pram_waddr;
-    wire [31:0] pram_wdata;
-    pf_ram_dp #(.W(32), .D(2 * M), .BLOCK(1)) u_pram (
+    reg           cur;
+    wire [PW-1:0] pram_rdata;
+    wire          pram_we;
+    wire [AW:0]   pram_waddr;
+    wire [PW-1:0] pram_wdata;
+    pf_ram_dp #(.W(PW), .D(2 * M), .BLOCK(1)) u_pram (
         .clk   (clk),
         .we    (pram_we),
         .waddr (pram_waddr),
@@ -119,11 +146,11 @@ module pf_sampling #(
         .raddr ({cur, dbg_sel ? dbg_addr : ir_rdata}),
         .rdata (pram_rdata)
     );
-    assign dbg_x = pram_rdata[31:16];
-    assign dbg_y = pram_rdata[15:0];
+    assign dbg_x = pram_rdata[PW-1 -: 16];
+    assign dbg_y = pram_rdata[PW-17 -: 16];
 
     // ------------------------------------------------------------- A2 -> A3
-    wire [31:0]   src = pram_rdata;
+    wire [31:0]   src = pram_rdata[PW-1 -: 32];
     wire          routed = ~slot2[AW-1];         // slot < Q = M/2
     assign route_out_x = src[31:16];
     assign route_out_y = src[15:0];
@@ -240,7 +267,13 @@ module pf_sampling #(
 
     assign pram_we    = out_valid;
     assign pram_waddr = {~cur, out_waddr};
-    assign pram_wdata = {out_x, out_y};
+    generate
+        if (DIMS == 3) begin : g_wdata3
+            assign pram_wdata = {out_x, out_y, out_h};
+        end else begin : g_wdata2
+            assign pram_wdata = {out_x, out_y};
+        end
+    endgenerate
 
     // The halves swap with the iteration's last write (an iteration cut short leaves them as they were).
     always @(posedge clk) begin
@@ -261,6 +294,63 @@ module pf_sampling #(
             sum_y <= sum_y + {{AW{out_y[15]}}, out_y};
         end
     end
+
+    // ------------------------------------------------------------- h (DIMS = 3), stage by stage as X, Y
+    generate
+        if (DIMS == 3) begin : g_h
+            wire [15:0] src_h = pram_rdata[15:0];
+            reg  [15:0] in3_h;
+            reg  [7:0]  word3_hi;                                      // PRN_h
+            always @(posedge clk) begin
+                if (v2) begin
+                    word3_hi <= word2_hi[7:0];
+                    if (init) begin
+                        in3_h <= init_h;
+                    end else if (routed) begin
+                        in3_h <= route_in_h;
+                    end else begin
+                        in3_h <= src_h;
+                    end
+                end
+            end
+            wire signed [9:0]  u_h    = {word3_hi[7], word3_hi[7:0], 1'b1};     // 2 PRN_h + 1
+            wire signed [25:0] prod_h = u_h * scl;
+            reg signed [15:0] in4_h;
+            reg signed [25:0] p4_h;
+            reg               neg4_h;
+            always @(posedge clk) begin
+                if (v3) begin
+                    in4_h  <= in3_h;
+                    p4_h   <= prod_h;
+                    neg4_h <= word3_hi[7];
+                end
+            end
+            /* verilator lint_off UNUSEDSIGNAL */
+            wire signed [27:0] acc_h = {{3{in4_h[15]}}, in4_h, 9'h0FF} + {{2{p4_h[25]}}, p4_h} + {27'd0, neg4_h};
+            /* verilator lint_on UNUSEDSIGNAL */
+            reg [15:0] out_h_q;
+            reg [AW+15:0] sum_h_q;
+            always @(posedge clk) begin
+                if (v4) begin
+                    out_h_q <= sat16(acc_h[27:9]);
+                end
+                if (rst || (a_valid && a_slot == {AW{1'b0}})) begin
+                    sum_h_q <= {(AW+16){1'b0}};
+                end else if (out_valid) begin
+                    sum_h_q <= sum_h_q + {{AW{out_h_q[15]}}, out_h_q};
+                end
+            end
+            assign out_h       = out_h_q;
+            assign sum_h       = sum_h_q;
+            assign route_out_h = src_h;
+            assign dbg_h       = pram_rdata[15:0];
+        end else begin : g_no_h
+            assign out_h       = 16'd0;
+            assign sum_h       = {(AW+16){1'b0}};
+            assign route_out_h = 16'd0;
+            assign dbg_h       = 16'd0;
+        end
+    endgenerate
 
 endmodule
 

@@ -7,7 +7,8 @@
 
 module subfilter #(
     parameter M     = 32,
-    parameter MERGE = 1             // the resampler's merge steps a cycle (pf_resample)
+    parameter MERGE = 1,            // the resampler's merge steps a cycle (pf_resample)
+    parameter DIMS  = 2             // 2, or 3 (spec 17: the h coordinate, 16 sectors, two words a slot)
 ) (
     input  wire                clk,
     input  wire                rst,
@@ -18,16 +19,19 @@ module subfilter #(
     input  wire                init,
     input  wire [15:0]         init_x,
     input  wire [15:0]         init_y,
+    input  wire [15:0]         init_h,      // DIMS = 3
     input  wire [15:0]         scale,
     input  wire [15:0]         word,        // this sub-filter's LFSR word
+    input  wire [15:0]         word_hi,     // DIMS = 3: the slot's second word
     input  wire                word_valid,  // a pulse: `word` is a new draw's
     input  wire                word_u0,     // its tag: the U0 draw (after the last slot), else a slot's noise
     input  wire                rs_start,
     // measurement and weight values
     input  wire [15:0]         ugv_x,
     input  wire [15:0]         ugv_y,
+    input  wire [15:0]         ugv_h,       // DIMS = 3
     input  wire [11:0]         heading,
-    input  wire [7:0]          z,
+    input  wire [8*(DIMS-1)-1:0] z,         // 8 sensors, 16 in 3D
     input  wire [15:0]         w0,
     input  wire [15:0]         w1,
     // ring
@@ -35,10 +39,13 @@ module subfilter #(
     output wire [15:0]         route_out_y,
     input  wire [15:0]         route_in_x,
     input  wire [15:0]         route_in_y,
+    output wire [15:0]         route_out_h, // DIMS = 3 (0 otherwise)
+    input  wire [15:0]         route_in_h,
     // results
     output wire [$clog2(M)+15:0] sum_x,
     output wire [$clog2(M)+15:0] sum_y,
-    output wire [8*($clog2(M)+1)-1:0] counts,
+    output wire [$clog2(M)+15:0] sum_h,     // DIMS = 3 (0 otherwise)
+    output wire [8*(DIMS-1)*($clog2(M)+1)-1:0] counts,
     output wire                imp_done,    // pulse: the last weight is written
     output wire                rs_done,     // level: resampling finished
     // debug read while idle: particle and weight at dbg_addr, one cycle later
@@ -46,6 +53,7 @@ module subfilter #(
     input  wire [$clog2(M)-1:0] dbg_addr,
     output wire [15:0]         dbg_x,
     output wire [15:0]         dbg_y,
+    output wire [15:0]         dbg_h,       // DIMS = 3 (0 otherwise)
     output wire [15:0]         dbg_w
 );
 
@@ -53,20 +61,20 @@ module subfilter #(
 
     wire [AW-1:0] ir_raddr, ir_rdata;
     wire          s_valid, s_last;
-    wire [15:0]   s_x, s_y;
+    wire [15:0]   s_x, s_y, s_h;
     wire [AW-1:0] s_waddr;
 
-    pf_sampling #(.M(M)) u_sampling (
+    pf_sampling #(.M(M), .DIMS(DIMS)) u_sampling (
         .clk(clk), .rst(rst),
         .a_valid(a_valid), .a_slot(a_slot), .a_last(a_last),
-        .init(init), .init_x(init_x), .init_y(init_y), .scale(scale), .word(word),
-        .word_valid(word_valid && !word_u0),
+        .init(init), .init_x(init_x), .init_y(init_y), .init_h(init_h), .scale(scale), .word(word),
+        .word_hi(word_hi), .word_valid(word_valid && !word_u0),
         .ir_raddr(ir_raddr), .ir_rdata(ir_rdata),
-        .route_out_x(route_out_x), .route_out_y(route_out_y),
-        .route_in_x(route_in_x), .route_in_y(route_in_y),
-        .out_valid(s_valid), .out_last(s_last), .out_x(s_x), .out_y(s_y), .out_waddr(s_waddr),
-        .sum_x(sum_x), .sum_y(sum_y),
-        .dbg_sel(dbg_sel), .dbg_addr(dbg_addr), .dbg_x(dbg_x), .dbg_y(dbg_y)
+        .route_out_x(route_out_x), .route_out_y(route_out_y), .route_out_h(route_out_h),
+        .route_in_x(route_in_x), .route_in_y(route_in_y), .route_in_h(route_in_h),
+        .out_valid(s_valid), .out_last(s_last), .out_x(s_x), .out_y(s_y), .out_h(s_h), .out_waddr(s_waddr),
+        .sum_x(sum_x), .sum_y(sum_y), .sum_h(sum_h),
+        .dbg_sel(dbg_sel), .dbg_addr(dbg_addr), .dbg_x(dbg_x), .dbg_y(dbg_y), .dbg_h(dbg_h)
     );
 
     wire          w_we;
@@ -74,11 +82,11 @@ module subfilter #(
     wire [15:0]   w_wdata;
     wire [AW+15:0] sum_w;
 
-    pf_importance #(.M(M)) u_importance (
+    pf_importance #(.M(M), .DIMS(DIMS)) u_importance (
         .clk(clk), .rst(rst),
         .clear(a_valid && a_slot == {AW{1'b0}}),
-        .in_valid(s_valid), .in_last(s_last), .in_x(s_x), .in_y(s_y), .in_waddr(s_waddr),
-        .ugv_x(ugv_x), .ugv_y(ugv_y), .heading(heading), .z(z), .w0(w0), .w1(w1),
+        .in_valid(s_valid), .in_last(s_last), .in_x(s_x), .in_y(s_y), .in_h(s_h), .in_waddr(s_waddr),
+        .ugv_x(ugv_x), .ugv_y(ugv_y), .ugv_h(ugv_h), .heading(heading), .z(z), .w0(w0), .w1(w1),
         .w_we(w_we), .w_waddr(w_waddr), .w_wdata(w_wdata),
         .sum_w(sum_w), .counts(counts), .done(imp_done)
     );

@@ -1,4 +1,5 @@
-"""The whole bank, closed-loop paper-2d for 250 iterations, bit for bit against the golden model."""
+"""The whole bank, closed-loop paper-2d for 250 iterations (paper-3d with DIMS = 3), bit for bit against the
+golden model."""
 from __future__ import annotations
 
 import subprocess
@@ -25,6 +26,15 @@ def test_bank_closed_loop_at_the_edges_of_m_and_k(n: int, k: int, merge: int, st
                extra_env={"PF_STEPS": str(steps), "PF_SEED": "2"})
 
 
+@pytest.mark.parametrize("n,k,merge,steps", [(64, 1, 1, 250), (512, 8, 1, 40), (512, 8, 2, 40), (64, 8, 2, 40)])
+def test_bank_3d_closed_loop(n: int, k: int, merge: int, steps: int) -> None:
+    """The 3D bank (DIMS = 3, docs/spec.md section 17) on paper-3d: every coordinate of every particle, every
+    weight, the three estimates, the max of 16 sectors and the 16 counts, bit for bit every iteration,
+    in the 2D bank's cycles; the paper's 3D shape (512, 8) with both merges."""
+    run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k, "MERGE": merge, "DIMS": 3},
+               extra_env={"PF_STEPS": str(steps), "PF_SEED": "1"})
+
+
 @pytest.mark.both_simulators
 def test_bank_closed_loop_250_iterations_at_the_papers_shape(sim: str) -> None:
     """N = 256, K = 8 under both simulators (the other shapes under the suite's)."""
@@ -38,18 +48,22 @@ def test_bank_debug_port() -> None:
     for merge in (1, 2):
         run_cocotb("pf_bank", "test_pf_bank", {"N": 64, "K": 2, "MERGE": merge}, tag=f"bank_debug_port_m{merge}",
                    extra_env={"PF_STEPS": "8", "PF_PORT": "1", "PF_SEED": "3"})
+    run_cocotb("pf_bank", "test_pf_bank", {"N": 64, "K": 2, "MERGE": 1, "DIMS": 3}, tag="bank_debug_port_3d",
+               extra_env={"PF_STEPS": "8", "PF_PORT": "1", "PF_SEED": "3"})
 
 
-@pytest.mark.parametrize("n,k,words", [
-    (100, 4, "N_must_be_a_power_of_two"),
-    (256, 3, "K_must_be_a_power_of_two"),
-    (256, 64, "M_must_be_8_to_256"),
-    (8192, 16, "M_must_be_8_to_256"),
-    (16384, 128, "K_must_be_a_power_of_two_1_to_64"),
+@pytest.mark.parametrize("n,k,dims,words", [
+    (100, 4, 2, "N_must_be_a_power_of_two"),
+    (256, 3, 2, "K_must_be_a_power_of_two"),
+    (256, 64, 2, "M_must_be_8_to_256"),
+    (8192, 16, 2, "M_must_be_8_to_256"),
+    (16384, 128, 2, "K_must_be_a_power_of_two_1_to_64"),
+    (256, 8, 4, "DIMS_must_be_2_or_3"),
 ])
-def test_impossible_parameters_stop_elaboration(n: int, k: int, words: str, tmp_path) -> None:
+def test_impossible_parameters_stop_elaboration(n: int, k: int, dims: int, words: str, tmp_path) -> None:
     srcs = sorted(str(p) for p in (ROOT / "rtl").glob("*.v"))
     p = subprocess.run(["iverilog", "-g2005", "-o", str(tmp_path / "x.vvp"), "-s", "pf_bank",
-                        f"-Ppf_bank.N={n}", f"-Ppf_bank.K={k}", *srcs], capture_output=True, text=True)
+                        f"-Ppf_bank.N={n}", f"-Ppf_bank.K={k}", f"-Ppf_bank.DIMS={dims}", *srcs],
+                       capture_output=True, text=True)
     assert p.returncode != 0, "elaboration accepted impossible parameters"
     assert words in p.stdout + p.stderr, p.stdout + p.stderr

@@ -1,15 +1,17 @@
-"""pf_bank closed-loop on paper-2d, bit for bit against pfhost.model.bank.FilterBank every iteration.
+"""pf_bank closed-loop on paper-2d (paper-3d with DIMS = 3), bit for bit against
+pfhost.model.bank.FilterBank every iteration.
 
 The closed loop is pfhost.loop.closed_loop.Run, the same one every backend
 runs: the UGV is steered by the bank's own max sector and estimate.  Every
 iteration compares the estimate, the max sector, the 8 counts, and the
 latency and period the bank reports with the schedule (pfhost.model.cycles),
-and every particle and weight of every sub-filter (read from the RAMs; with
+and every particle (every coordinate) and weight of every sub-filter (read from the RAMs; with
 PF_PORT=1 through the bank's debug read port instead, which costs N
 handshakes per iteration).  The testbench counts clock edges itself as well:
 the result rises `latency` edges after the step was taken, and a step that
 had to wait is taken `period` edges after the one before.
-Environment: PF_STEPS, PF_SEED, PF_PORT; PF_RESULT names a JSON file for the figures.  N and K: the build's.
+Environment: PF_STEPS, PF_SEED, PF_PORT; PF_RESULT names a JSON file for the figures.  N, K, MERGE and
+DIMS: the build's.
 """
 from __future__ import annotations
 
@@ -29,8 +31,8 @@ from tbutil import param
 
 def first_particle_divergence(it: int, want_p: np.ndarray, got_p: np.ndarray,
                               want_w: np.ndarray, got_w: np.ndarray) -> str | None:
-    for field, w, g in (("x", want_p[..., 0], got_p[..., 0]), ("y", want_p[..., 1], got_p[..., 1]),
-                        ("weight", want_w, got_w)):
+    axes = [(name, want_p[..., c], got_p[..., c]) for c, name in enumerate("xyz"[:want_p.shape[-1]])]
+    for field, w, g in axes + [("weight", want_w, got_w)]:
         bad = np.argwhere(w != g)
         if bad.size:
             k, a = (int(v) for v in bad[0])
@@ -40,17 +42,17 @@ def first_particle_divergence(it: int, want_p: np.ndarray, got_p: np.ndarray,
 
 
 @cocotb.test()
-async def closed_loop_paper_2d(dut) -> None:
-    n, k, merge = param("N"), param("K"), param("MERGE")
+async def closed_loop_paper(dut) -> None:
+    n, k, merge, dims = param("N"), param("K"), param("MERGE"), param("DIMS", 2)
     steps = int(os.environ.get("PF_STEPS", "250"))
     seed = int(os.environ.get("PF_SEED", "1"))
     via_port = os.environ.get("PF_PORT", "0") == "1"
-    sc = get_scenario("paper-2d").replace(n=n, k=k, steps=steps)
+    sc = get_scenario("paper-3d" if dims == 3 else "paper-2d").replace(n=n, k=k, steps=steps)
     st = sc.settings(seed)
     run = Run(sc, seed)
-    model = FilterBank(n, k, st)
+    model = FilterBank(n, k, st, dims=dims)
 
-    drv = BankDriver(dut, n, k, merge)
+    drv = BankDriver(dut, n, k, merge, dims)
     await drv.reset()
     await drv.configure_and_start(st, *run.start)
     model.start(*run.start)
@@ -62,11 +64,11 @@ async def closed_loop_paper_2d(dut) -> None:
         want = model.step(meas)
         got = await drv.step(meas)
         for field, w, g in (("est_x", want.est_x, got.est_x), ("est_y", want.est_y, got.est_y),
-                            ("max_sector", want.max_sector, got.max_sector),
+                            ("est_z", want.est_z, got.est_h), ("max_sector", want.max_sector, got.max_sector),
                             ("latency", lat, got.latency), ("measured latency", lat, got.raised - got.taken),
                             ("period", per if it else 0, got.period)):
             assert w == g, f"iteration {it}: first divergence in {field}: expected {w} got {g}"
-        for j in range(8):
+        for j in range(drv.sectors):
             assert int(want.counts[j]) == got.counts[j], \
                 f"iteration {it}: first divergence in count of sector {j}: expected {int(want.counts[j])} got {got.counts[j]}"
         if prev_taken is not None:
@@ -81,12 +83,13 @@ async def closed_loop_paper_2d(dut) -> None:
         gp, gw = (await drv.read_memories()) if via_port else drv.peek_memories()
         msg = first_particle_divergence(it, want.particles, gp, want.weights, gw)
         assert msg is None, msg
-        run.steer(Report.from_q((got.est_x, got.est_y), got.max_sector, got.counts, got.period))
+        est = (got.est_x, got.est_y) + ((got.est_h,) if dims == 3 else ())
+        run.steer(Report.from_q(est, got.max_sector, got.counts, got.period))
     if not via_port:
         assert len(periods) == steps - 1, f"only {len(periods)} of {steps - 1} steps were offered back to back"
     if os.environ.get("PF_RESULT"):
         with open(os.environ["PF_RESULT"], "w") as f:
-            json.dump({"n": n, "k": k, "merge": merge, "iterations": steps, "latency": latencies,
+            json.dump({"n": n, "k": k, "merge": merge, "dims": dims, "iterations": steps, "latency": latencies,
                        "period": periods, "final_error": run.final_error}, f)
-    dut._log.info(f"N={n} K={k} MERGE={merge}: {steps} iterations bit-exact, final error {run.final_error:.3f}, "
+    dut._log.info(f"N={n} K={k} MERGE={merge} DIMS={dims}: {steps} iterations bit-exact, final error {run.final_error:.3f}, "
                   f"latency {max(latencies)} cycles, period {max(periods, default=0)} (schedule {lat} and {per})")

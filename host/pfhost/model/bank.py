@@ -55,12 +55,13 @@ class StepOutput:
     est_x: int
     est_y: int
     max_sector: int
-    counts: np.ndarray            # [8] totals over the bank
-    sub_counts: np.ndarray        # [K, 8]
-    particles: np.ndarray         # [K, M, 2] sampled particles, slot order (spec 9)
+    counts: np.ndarray            # [S] totals over the bank (8 sectors, 16 in 3D)
+    sub_counts: np.ndarray        # [K, S]
+    particles: np.ndarray         # [K, M, D] sampled particles, slot order (spec 9)
     weights: np.ndarray           # [K, M] slot order
     ind_r: np.ndarray             # [K, M] for the next iteration
     sectors: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))  # [K, M] slot order
+    est_z: int = 0                # 3D (spec 17): the height estimate
 
 
 @dataclass
@@ -167,14 +168,15 @@ class BankBatch:
 
 
 class FilterBank:
-    """The whole 2D bank, iteration by iteration, bit for bit as docs/spec.md section 13 orders it.
+    """The whole bank, iteration by iteration, bit for bit as docs/spec.md section 13 orders it
+    (dims = 3: the 3D bank of section 17).
 
     A `BankBatch` of one run, with the per-step results the RTL tests compare.
     """
 
-    def __init__(self, n: int, k: int, settings: Settings) -> None:
-        self.batch = BankBatch(n, k, settings)
-        self.m, self.n, self.k = self.batch.m, n, k
+    def __init__(self, n: int, k: int, settings: Settings, dims: int = 2) -> None:
+        self.batch = BankBatch(n, k, settings, dims=dims)
+        self.m, self.n, self.k, self.dims = self.batch.m, n, k, dims
         self.settings = settings
         self.started = False
 
@@ -201,17 +203,23 @@ class FilterBank:
     def configure(self, settings: Settings) -> None:
         self.settings = settings
 
-    def start(self, ugv_x: int, ugv_y: int) -> None:
-        """Arm a run: reload the LFSR from the seed; the next step initialises around (ugv_x, ugv_y)."""
+    def _pose(self, x: int, y: int, z: int) -> np.ndarray:
+        return np.array([[x, y, z] if self.dims == 3 else [x, y]])
+
+    def start(self, ugv_x: int, ugv_y: int, ugv_z: int = 0) -> None:
+        """Arm a run: reload the LFSR from the seed; the next step initialises around the pose
+        (ugv_z in 3D only)."""
         self.batch.settings = self.settings          # CONFIGURE between runs: a new seed or weights
         self.batch.seeds = np.array([self.settings.seed], dtype=np.int64)
-        self.batch.start(np.array([[ugv_x, ugv_y]]))
+        self.batch.start(self._pose(ugv_x, ugv_y, ugv_z))
         self.started = True
 
     def step(self, meas: Measurement) -> StepOutput:
         if not self.started:
             raise RuntimeError("step before start")
         self.batch.settings = self.settings
-        o = self.batch.step(np.array([meas.z]), np.array([[meas.ugv_x, meas.ugv_y]]), np.array([meas.heading]))
+        o = self.batch.step(np.array([meas.z]), self._pose(meas.ugv_x, meas.ugv_y, meas.ugv_z),
+                            np.array([meas.heading]))
         return StepOutput(int(o.est[0, 0]), int(o.est[0, 1]), int(o.max_sector[0]), o.counts[0], o.sub_counts[0],
-                          o.particles[0].copy(), o.weights[0], o.ind_r[0], o.sectors[0])
+                          o.particles[0].copy(), o.weights[0], o.ind_r[0], o.sectors[0],
+                          int(o.est[0, 2]) if self.dims == 3 else 0)

@@ -49,17 +49,18 @@ def cells_of(log: str) -> dict[str, int]:
     return {name: int(count) for name, count in re.findall(r"^\s+(\S+)\s+(\d+)\s*$", stat, flags=re.M)}
 
 
-def synth(k: int, m: int, outdir: Path, merge: int = 1) -> dict[str, object]:
-    """yosys synth_xilinx of pf_bank at K sub-filters of M particles with the one- or two-step merge (MERGE):
-    cells, LUT depth (cached by content)."""
+def synth(k: int, m: int, outdir: Path, merge: int = 1, dims: int = 2) -> dict[str, object]:
+    """yosys synth_xilinx of pf_bank at K sub-filters of M particles with the one- or two-step merge (MERGE),
+    2D or 3D (DIMS): cells, LUT depth (cached by content)."""
     n = k * m
     outdir.mkdir(parents=True, exist_ok=True)
-    name = f"bank_K{k}" if merge == 1 else f"bank_K{k}_merge{merge}"
+    name = (f"bank_K{k}" if merge == 1 else f"bank_K{k}_merge{merge}") + ("_3d" if dims == 3 else "")
     ys = outdir / f"{name}.ys"
     log = outdir / f"{name}.log"
     from .runner import repo_root
     files = [repo_root() / "rtl" / f"{f}.v" for f in BANK_FILES]
-    recipe = (f"chparam -set N {n} -set K {k} -set MERGE {merge} pf_bank\n"
+    dset = f" -set DIMS {dims}" if dims != 2 else ""
+    recipe = (f"chparam -set N {n} -set K {k} -set MERGE {merge}{dset} pf_bank\n"
               "synth_xilinx -family xc7 -top pf_bank -flatten -noiopad\n")
     cache = cache_file(f"{name}_M{m}", recipe, files)
     if cache.exists():
@@ -76,7 +77,7 @@ def synth(k: int, m: int, outdir: Path, merge: int = 1) -> dict[str, object]:
     ffs = sum(v for c, v in cells.items() if re.fullmatch(r"FD[CPRS]E?(_1)?", c))
     lutram = sum(v for c, v in cells.items() if c.startswith("RAM") and not c.startswith("RAMB"))
     depth = lut_depth(outdir / f"{name}.json")
-    r = {"k": k, "n": n, "m": m, "merge": merge, "luts": luts, "inv": cells.get("INV", 0), "ffs": ffs,
+    r = {"k": k, "n": n, "m": m, "merge": merge, "dims": dims, "luts": luts, "inv": cells.get("INV", 0), "ffs": ffs,
          "ramb18": cells.get("RAMB18E1", 0), "ramb36": cells.get("RAMB36E1", 0), "lutram_cells": lutram,
          "dsp": cells.get("DSP48E1", 0), "carry4": cells.get("CARRY4", 0), "ltp": depth, "wall_s": round(wall, 1)}
     store(cache, r)
