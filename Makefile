@@ -19,8 +19,8 @@ PYTEST_ARGS ?=
 
 help:
 	@echo "make venv         create .venv/ from pinned versions (done by every target on first use)"
-	@echo "make sim          the paper's experiment on rtl/top.v over UART (SIM=icarus|verilator SCENARIO SEED N K MERGE STEPS WAVES=1)"
-	@echo "make sim-server   rtl/top.v behind socket://127.0.0.1:PORT for pfhost run/compare/info --port (SIM=)"
+	@echo "make sim          the paper's experiment on rtl/top.v over UART (SIM=icarus|verilator SCENARIO=paper-2d|paper-3d SEED N K MERGE STEPS WAVES=1)"
+	@echo "make sim-server   rtl/top.v behind socket://127.0.0.1:PORT for pfhost run/compare/info --port (SIM= N= K= MERGE= DIMS=3)"
 	@echo "make test         run the whole test suite (what CI runs)"
 	@echo "make test-verilator  every RTL test under Verilator"
 	@echo "make regress      replay every golden trace of tests/golden/ through the RTL (SIM=)"
@@ -30,8 +30,8 @@ help:
 	@echo "make lint         verilator --lint-only -Wall over rtl/: Debian's and the pinned one"
 	@echo "make bench-cycles the RTL bank's cycles per iteration (pfhost bench cycles, SIM=)"
 	@echo "make synth        yosys estimates: the bank per K and the whole board tops, docs/resources.md"
-	@echo "make bitstream BOARD=arty-a7-100t|nexys-video [N= K= MERGE=]   Vivado batch flow"
-	@echo "make bitstream BOARD=ulx3s [N= K= MERGE= MHZ=]   open flow: yosys, nextpnr-ecp5, ecppack (runs here; 75 MHz by default)"
+	@echo "make bitstream BOARD=arty-a7-100t|nexys-video [N= K= MERGE= DIMS=]   Vivado batch flow"
+	@echo "make bitstream BOARD=ulx3s [N= K= MERGE= DIMS= MHZ=]   open flow: yosys, nextpnr-ecp5, ecppack (runs here; 75 MHz by default)"
 	@echo "make program BOARD=...   program the board with openFPGALoader"
 	@echo "make gatesim      the Arty top's netlist (yosys) through its UART pins against the golden model"
 	@echo "make formal       bounded proofs of the link blocks (yosys-smtbmc), and each failing on a broken copy"
@@ -147,7 +147,7 @@ sim: $(STAMP) tools
 PORT ?= 0
 sim-server: $(STAMP) tools
 	$(VENV)/bin/pfhost sim-server --sim $(SIM) --n $(or $(N),256) --k $(or $(K),8) --port $(PORT) \
-	  $(if $(MERGE),--merge $(MERGE))
+	  $(if $(MERGE),--merge $(MERGE)) $(if $(DIMS),--dims $(DIMS))
 
 sim-model: $(STAMP)
 	$(VENV)/bin/pfhost run --backend model --scenario $(SCENARIO) --seed $(SEED) $(SHAPE) \
@@ -189,7 +189,7 @@ clean:
 	rm -rf build sim_build .pytest_cache
 
 # ---------------------------------------------------------------- RTL ---
-# N:K:MERGE
+
 # N:K:MERGE:DIMS
 LINT_SHAPES := 256:8:1:2 64:1:1:2 256:2:1:2 1024:8:1:2 16384:64:1:2 64:8:1:2 256:8:2:2 1024:8:2:2 64:8:2:2 16384:64:2:2 \
                512:8:1:3 512:8:2:3 64:1:1:3 16384:64:2:3
@@ -210,8 +210,11 @@ lint: tools-lint $(STAMP)
 	  for m in $$(ls rtl/*.v rtl/boards/*.v | xargs -n1 basename | sed 's/\.v$$//'); do \
 	    $$v --lint-only -Wall $$q -Irtl -Irtl/boards --top-module $$m rtl/*.v rtl/boards/*.v tb/lint/*.v || exit 1; \
 	  done; \
+	  for m in top ulx3s_top arty_a7_100t_top; do \
+	    $$v --lint-only -Wall $$q -Irtl -Irtl/boards --top-module $$m -GN=512 -GDIMS=3 rtl/*.v rtl/boards/*.v tb/lint/*.v || exit 1; \
+	  done; \
 	done
-	@echo "lint clean under both Verilators: every module of rtl/ and rtl/boards/, and pf_bank at $(LINT_SHAPES)"
+	@echo "lint clean under both Verilators: every module of rtl/ and rtl/boards/, the 3D tops (N=512, DIMS=3), and pf_bank at $(LINT_SHAPES)"
 
 tools-lint:
 	$(call need_tool,$(VERILATOR),verilator)
@@ -225,7 +228,8 @@ BOARD ?= arty-a7-100t
 BN = $(or $(N),256)
 BK = $(or $(K),8)
 MHZ ?=
-BOARD_DIR = build/$(BOARD)-N$(BN)-K$(BK)$(if $(filter 2,$(MERGE)),-MERGE2)
+DIMS ?=
+BOARD_DIR = build/$(BOARD)-N$(BN)-K$(BK)$(if $(filter 2,$(MERGE)),-MERGE2)$(if $(filter 3,$(DIMS)),-3D)
 BOARD_TOP = $(if $(filter nexys-video,$(BOARD)),nexys_video_top,$(if $(filter ulx3s,$(BOARD)),ulx3s_top,arty_a7_100t_top))
 OFL_BOARD = $(if $(filter nexys-video,$(BOARD)),nexysVideo,$(if $(filter ulx3s,$(BOARD)),ulx3s,arty_a7_100t))
 
@@ -235,14 +239,15 @@ bitstream: $(STAMP)
 	  *) echo "error: BOARD must be arty-a7-100t, nexys-video or ulx3s, not '$(BOARD)'"; exit 1;; esac
 ifeq ($(BOARD),ulx3s)
 	@$(MAKE) -s tools-yosys fpga-tools
-	$(VENV)/bin/pfhost bitstream --board ulx3s --n $(BN) --k $(BK) $(if $(MHZ),--mhz $(MHZ)) $(if $(MERGE),--merge $(MERGE)) --out $(BOARD_DIR)
+	$(VENV)/bin/pfhost bitstream --board ulx3s --n $(BN) --k $(BK) $(if $(MHZ),--mhz $(MHZ)) $(if $(MERGE),--merge $(MERGE)) \
+	  $(if $(DIMS),--dims $(DIMS)) --out $(BOARD_DIR)
 else
 	@command -v vivado >/dev/null 2>&1 || { \
 	  echo "error: Vivado is not on PATH: install Vivado (with Artix-7 support) and source its settings64.sh, then run make bitstream again"; \
 	  exit 1; }
 	@mkdir -p $(BOARD_DIR)
 	vivado -mode batch -nojournal -log $(BOARD_DIR)/vivado.log -source scripts/vivado_build.tcl \
-	  -tclargs $(BOARD) $(BN) $(BK) $(BOARD_DIR) $(or $(MERGE),1)
+	  -tclargs $(BOARD) $(BN) $(BK) $(BOARD_DIR) $(or $(MERGE),1) $(or $(DIMS),2)
 	@echo "bitstream and reports in $(BOARD_DIR)/"
 endif
 

@@ -67,7 +67,7 @@ module pf_bank #(
     output reg             dbg_rvalid,    // a pulse: dbg_x, dbg_y, dbg_w hold the word asked for
     output reg  [15:0]     dbg_x,
     output reg  [15:0]     dbg_y,
-    output reg  [15:0]     dbg_h,         // DIMS = 3 (0 otherwise)
+    output wire [15:0]     dbg_h,         // DIMS = 3 (0 otherwise)
     output reg  [15:0]     dbg_w
 );
 
@@ -143,7 +143,10 @@ module pf_bank #(
     wire [K*(AW+16)-1:0] sum_x, sum_y, sum_h;
     wire [K*NS*CW-1:0]  counts;
     wire [K-1:0]        imp_done, rs_done;
-    wire [K*16-1:0]     dx, dy, dh, dw;
+    wire [K*16-1:0]     dx, dy, dw;
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [K*16-1:0]     dh;                     // DIMS = 3 only
+    /* verilator lint_on UNUSEDSIGNAL */
 
     genvar k;
     generate
@@ -286,10 +289,23 @@ module pf_bank #(
         if (dbg_pipe[1]) begin
             dbg_x <= dx[16*dbg_k_qq +: 16];
             dbg_y <= dy[16*dbg_k_qq +: 16];
-            dbg_h <= dh[16*dbg_k_qq +: 16];
             dbg_w <= dw[16*dbg_k_qq +: 16];
         end
     end
+
+    generate
+        if (DIMS == 3) begin : g_dbg_h
+            reg [15:0] dbg_h_q;
+            always @(posedge clk) begin
+                if (dbg_pipe[1]) begin
+                    dbg_h_q <= dh[16*dbg_k_qq +: 16];
+                end
+            end
+            assign dbg_h = dbg_h_q;
+        end else begin : g_dbg_flat
+            assign dbg_h = 16'd0;
+        end
+    endgenerate
 
 endmodule
 

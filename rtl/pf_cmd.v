@@ -3,7 +3,9 @@
 // It owns the run-time settings, the exactly-once cache of the last WINDOW
 // steps (step number, request, response), the step counter that orders them,
 // and the link statistics.  A good RESET frame is taken even while the bank is
-// busy: it aborts the iteration (docs/protocol.md, version 2).
+// busy: it aborts the iteration (docs/protocol.md, version 2).  With DIMS = 3
+// (the 3D bank, docs/spec.md section 17) START, STEP and READ carry the third
+// coordinate and STEP the 16-bit sensor word and 16 counts (protocol version 4).
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -16,7 +18,8 @@ module pf_cmd #(
     parameter CLOCK_HZ     = 100000000,
     parameter CLKS_PER_BIT = 868,
     parameter BUILD_ID     = 0,
-    parameter MAXP         = 16
+    parameter MAXP         = 16,
+    parameter DIMS         = 2              // the bank's dimensions, reported by IDENTIFY
 ) (
     input  wire              clk,
     input  wire              rst,
@@ -46,36 +49,47 @@ module pf_cmd #(
     input  wire              b_start_ready,
     output wire [15:0]       b_start_x,
     output wire [15:0]       b_start_y,
+    output wire [15:0]       b_start_h,      // DIMS = 3 (0 otherwise)
     output wire              b_s_valid,
     input  wire              b_s_ready,
-    output wire [7:0]        b_s_z,
+    output wire [8*(DIMS-1)-1:0] b_s_z,      // the sensor word: 8 bits, 16 in 3D
     output wire [15:0]       b_s_x,
     output wire [15:0]       b_s_y,
+    output wire [15:0]       b_s_h,          // DIMS = 3 (0 otherwise)
     output wire [11:0]       b_s_heading,
     input  wire              b_m_valid,
     output wire              b_m_ready,
     input  wire [15:0]       b_m_est_x,
     input  wire [15:0]       b_m_est_y,
-    input  wire [2:0]        b_m_max_sector,
-    input  wire [8*16-1:0]   b_m_counts,
+    /* verilator lint_off UNUSEDSIGNAL */
+    input  wire [15:0]       b_m_est_h,      // DIMS = 3 only
+    /* verilator lint_on UNUSEDSIGNAL */
+    input  wire [((DIMS == 3) ? 4 : 3)-1:0] b_m_max_sector,
+    input  wire [8*(DIMS-1)*16-1:0]         b_m_counts,
     input  wire [15:0]       b_m_latency,
     input  wire [15:0]       b_m_period,
     output wire              dbg_valid,      // valid/ready: read sub-filter dbg_k at dbg_addr
     input  wire              dbg_ready,
     output reg  [((K > 1) ? $clog2(K) : 1)-1:0] dbg_k,
     output reg  [$clog2(N / K)-1:0]             dbg_addr,
-    input  wire              dbg_rvalid,     // the answer: dbg_x, dbg_y, dbg_w
+    input  wire              dbg_rvalid,     // the answer: dbg_x, dbg_y (dbg_h), dbg_w
     input  wire [15:0]       dbg_x,
     input  wire [15:0]       dbg_y,
+    /* verilator lint_off UNUSEDSIGNAL */
+    input  wire [15:0]       dbg_h,          // DIMS = 3 only
+    /* verilator lint_on UNUSEDSIGNAL */
     input  wire [15:0]       dbg_w,
     // status for LEDs
     output reg               started,
-    output reg  [2:0]        last_max_sector
+    output reg  [2:0]        last_max_sector  // in 3D its azimuth part (the max sector mod 8)
 );
 
     generate
         if (WINDOW < 4 || WINDOW > 16) begin : g_bad_w
             pf_cmd_parameter_error_WINDOW_must_be_4_to_16 u_err ();
+        end
+        if (DIMS != 2 && DIMS != 3) begin : g_bad_dims
+            pf_cmd_parameter_error_DIMS_must_be_2_or_3 u_err ();
         end
     endgenerate
 
@@ -88,11 +102,21 @@ module pf_cmd #(
     localparam [7:0] E_BAD_CRC = 8'h01, E_UNKNOWN_TYPE = 8'h02, E_BAD_LENGTH = 8'h03, E_NOT_STARTED = 8'h04,
                      E_RX_OVERFLOW = 8'h05, E_STALE_STEP = 8'h06, E_BAD_ARGUMENT = 8'h07,
                      E_STEP_MISMATCH = 8'h08, E_OUT_OF_ORDER = 8'h09;
+    localparam D3  = (DIMS == 3);
+    localparam NS  = 8 * (DIMS - 1);        // sensors, sectors
     localparam SNW = 32;                    // step number width
-    localparam RQW = 56;                    // a STEP's request after its number: z, X, Y, heading
-    localparam RSW = 208;                   // a STEP's response after its number
+    localparam RQW = D3 ? 80 : 56;          // a STEP's request after its number: z, X, Y (, Z), heading
+    localparam RSW = D3 ? 352 : 208;        // a STEP's response after its number
     localparam [1:0] K_GOOD = 2'd0, K_CRC = 2'd1, K_FRAMING = 2'd2, K_OVERFLOW = 2'd3;
-    localparam PLW = 8 * (3 + 6 * 8);       // longest response payload: READ of 8 particles, 51 bytes
+    localparam PB  = 2 * DIMS + 2;          // READ bytes per particle: X, Y (, Z), weight
+    localparam PLW = 8 * (3 + PB * 8);      // longest response payload: READ of 8 particles, 51 (67) bytes
+    localparam [7:0] L_START = D3 ? 8'd10 : 8'd8;      // request payloads
+    localparam [7:0] L_STEP  = D3 ? 8'd14 : 8'd11;
+    localparam [7:0] L_STEP_RSP = D3 ? 8'd48 : 8'd30;  // STEP's response payload
+    localparam [31:0] PB32 = PB;
+    localparam [7:0] PB8 = PB32[7:0];
+    localparam SO  = D3 ? 6 : 4;            // START: the byte of the first step number
+    localparam HO  = D3 ? 12 : 9;           // STEP: the byte of the heading
     localparam [7:0] MAXBODY = 3 + MAXP + 2;
     localparam [31:0] N32   = N;
     localparam [31:0] K32   = K;
@@ -102,7 +126,9 @@ module pf_cmd #(
     localparam [31:0] BID32 = BUILD_ID;
     localparam [31:0] M32   = M;
     localparam [31:0] MG32  = MERGE;
-    // IDENTIFY payload, 21 bytes (protocol.Identity)
+    localparam [31:0] DIM32 = DIMS;
+    localparam [7:0]  DIMS8 = DIM32[7:0];
+    // IDENTIFY payload, 22 bytes (protocol.Identity)
     wire [15:0]  id_n   = N32[15:0];
     wire [7:0]   id_k   = K32[7:0];
     wire [7:0]   id_w   = W32[7:0];
@@ -110,8 +136,9 @@ module pf_cmd #(
     wire [15:0]  id_cpb = CPB32[15:0];
     wire [31:0]  id_bid = BID32;
     wire [7:0]   id_mg  = MG32[7:0];
-    // protocol version 3, docs/spec.md version 4
-    wire [167:0] IDENT  = {8'd3, 8'd4, id_n, id_k, 8'd16, 8'd7, 8'd12, 8'd16, id_w, id_mg, id_clk, id_cpb, id_bid};
+    // protocol version 4, docs/spec.md version 4
+    wire [175:0] IDENT  = {8'd4, 8'd4, id_n, id_k, 8'd16, 8'd7, 8'd12, 8'd16, id_w, id_mg, id_clk, id_cpb, id_bid,
+                           DIMS8};
     wire [9:0]   m10    = M32[9:0];
     wire [8:0]   k9     = K32[8:0];
 
@@ -150,7 +177,7 @@ module pf_cmd #(
     reg                soft_rst;
     reg  [3:0]         rd_i;
     reg                rd_pend;             // a debug read taken, its answer not yet back
-    reg  [383:0]       rd_acc;
+    reg  [64*PB-1:0]   rd_acc;
 
     // A good RESET waiting while the bank is busy aborts the iteration.
     wire busy     = (st == S_STEP_RUN) || (st == S_STEP_WAIT);
@@ -188,8 +215,8 @@ module pf_cmd #(
     always @* begin
         case (typ)
             T_CONFIGURE: need_len = 8'd12;
-            T_START:     need_len = 8'd8;
-            T_STEP:      need_len = 8'd11;
+            T_START:     need_len = L_START;
+            T_STEP:      need_len = L_STEP;
             T_READ:      need_len = 8'd3;
             default:     need_len = 8'd0;
         endcase
@@ -229,18 +256,44 @@ module pf_cmd #(
     assign b_start_y   = {pbyte(pl, 2), pbyte(pl, 3)};
     // Not while a RESET's abort is under way: no handshake with a bank in reset (the formal harness)
     assign b_s_valid   = (st == S_STEP_RUN) && !soft_rst;
-    assign b_s_z       = pbyte(pl, 4);
-    assign b_s_x       = {pbyte(pl, 5), pbyte(pl, 6)};
-    assign b_s_y       = {pbyte(pl, 7), pbyte(pl, 8)};
-    assign b_s_heading = {pl[8*9 +: 4], pl[8*10 +: 8]};      // the low 12 bits of the big-endian u16
+    assign b_s_heading = {pl[8*HO +: 4], pl[8*(HO+1) +: 8]};  // the low 12 bits of the big-endian u16
     assign b_m_ready   = (st == S_STEP_WAIT) && !soft_rst;
     assign dbg_valid   = (st == S_READ) && !rd_pend;
 
-    // The step response payload from the bank's result (26 bytes after the step number).
-    wire [RSW-1:0] step_pay = {b_m_est_x, b_m_est_y, 5'd0, b_m_max_sector,
-                             b_m_counts[0 +: 16], b_m_counts[16 +: 16], b_m_counts[32 +: 16], b_m_counts[48 +: 16],
-                             b_m_counts[64 +: 16], b_m_counts[80 +: 16], b_m_counts[96 +: 16], b_m_counts[112 +: 16],
-                             b_m_latency, b_m_period, 7'd0, first_step};
+    // The counts in the response's order, sector 0 first (the bank has sector j at 16j).
+    reg [NS*16-1:0] counts_be;
+    integer cj;
+    always @* begin
+        for (cj = 0; cj < NS; cj = cj + 1) begin
+            counts_be[16*(NS-1-cj) +: 16] = b_m_counts[16*cj +: 16];
+        end
+    end
+
+    // The step response payload from the bank's result (26 bytes after the step number; 44 in 3D), and
+    // one particle of a READ.
+    wire [RSW-1:0] step_pay;
+    wire [8*PB-1:0] rd_word;
+    generate
+        if (D3) begin : g_pay3
+            assign b_start_h = {pbyte(pl, 4), pbyte(pl, 5)};
+            assign b_s_z     = {pbyte(pl, 4), pbyte(pl, 5)};
+            assign b_s_x     = {pbyte(pl, 6), pbyte(pl, 7)};
+            assign b_s_y     = {pbyte(pl, 8), pbyte(pl, 9)};
+            assign b_s_h     = {pbyte(pl, 10), pbyte(pl, 11)};
+            assign step_pay  = {b_m_est_x, b_m_est_y, b_m_est_h, 4'd0, b_m_max_sector, counts_be,
+                                b_m_latency, b_m_period, 7'd0, first_step};
+            assign rd_word   = {dbg_x, dbg_y, dbg_h, dbg_w};
+        end else begin : g_pay2
+            assign b_start_h = 16'd0;
+            assign b_s_z     = pbyte(pl, 4);
+            assign b_s_x     = {pbyte(pl, 5), pbyte(pl, 6)};
+            assign b_s_y     = {pbyte(pl, 7), pbyte(pl, 8)};
+            assign b_s_h     = 16'd0;
+            assign step_pay  = {b_m_est_x, b_m_est_y, 5'd0, b_m_max_sector, counts_be,
+                                b_m_latency, b_m_period, 7'd0, first_step};
+            assign rd_word   = {dbg_x, dbg_y, dbg_w};
+        end
+    endgenerate
 
     // Body byte j: type, seq, len, then the payload from the top of r_pl.
     assign t_valid = (st == S_SEND);
@@ -342,7 +395,7 @@ module pf_cmd #(
                                 nack(E_BAD_LENGTH);
                             end else begin
                                 case (typ)
-                                    T_IDENTIFY: respond(T_IDENTIFY | 8'h80, 8'd21, {IDENT, {(PLW-168){1'b0}}});
+                                    T_IDENTIFY: respond(T_IDENTIFY | 8'h80, 8'd22, {IDENT, {(PLW-176){1'b0}}});
                                     T_CONFIGURE: if (q_cfg_bad) begin
                                         nack(E_BAD_ARGUMENT);
                                     end else begin
@@ -361,7 +414,7 @@ module pf_cmd #(
                                             st <= S_STEP_RUN;
                                         end else if (q_hit && q_same) begin
                                             n_replay <= n_replay + 1'b1;
-                                            respond(T_STEP | 8'h80, 8'd30, {s_num, q_hit_pay, {(PLW-SNW-RSW){1'b0}}});
+                                            respond(T_STEP | 8'h80, L_STEP_RSP, {s_num, q_hit_pay, {(PLW-SNW-RSW){1'b0}}});
                                         end else if (q_hit) begin
                                             nack(E_STEP_MISMATCH);
                                         end else if (q_ahead) begin
@@ -380,7 +433,7 @@ module pf_cmd #(
                                             rd_pend  <= 1'b0;
                                             dbg_k    <= rd_k[KW-1:0];
                                             dbg_addr <= rd_addr[AW-1:0];
-                                            rd_acc   <= 384'd0;
+                                            rd_acc   <= {(64*PB){1'b0}};
                                             st       <= S_READ;
                                         end
                                     end
@@ -425,8 +478,8 @@ module pf_cmd #(
                         n_steps              <= n_steps + 1'b1;
                         stepped              <= 1'b1;
                         first_step           <= 1'b0;
-                        last_max_sector      <= b_m_max_sector;
-                        respond(T_STEP | 8'h80, 8'd30, {s_num, step_pay, {(PLW-SNW-RSW){1'b0}}});
+                        last_max_sector      <= b_m_max_sector[2:0];
+                        respond(T_STEP | 8'h80, L_STEP_RSP, {s_num, step_pay, {(PLW-SNW-RSW){1'b0}}});
                     end
                 end
                 S_READ: begin
@@ -436,7 +489,7 @@ module pf_cmd #(
                     if (!rd_pend) begin
                         rd_pend <= dbg_ready;                // dbg_valid is high: taken in this cycle
                     end else if (dbg_rvalid) begin
-                        rd_acc   <= {rd_acc[335:0], ({4'd0, rd_i} < rd_count) ? {dbg_x, dbg_y, dbg_w} : 48'd0};
+                        rd_acc   <= {rd_acc[56*PB-1:0], ({4'd0, rd_i} < rd_count) ? rd_word : {(8*PB){1'b0}}};
                         rd_pend  <= 1'b0;
                         rd_i     <= rd_i + 1'b1;
                         dbg_addr <= dbg_addr + 1'b1;
@@ -450,12 +503,12 @@ module pf_cmd #(
                         started    <= 1'b1;
                         stepped    <= 1'b0;
                         first_step <= 1'b1;
-                        next_num   <= {pbyte(pl, 4), pbyte(pl, 5), pbyte(pl, 6), pbyte(pl, 7)};
+                        next_num   <= {pbyte(pl, SO), pbyte(pl, SO+1), pbyte(pl, SO+2), pbyte(pl, SO+3)};
                         c_val      <= {WINDOW{1'b0}};
                         respond(T_START | 8'h80, 8'd0, {PLW{1'b0}});
                     end
                 end
-                S_READ_DONE: respond(T_READ | 8'h80, 8'd3 + 8'd6 * rd_count, {rd_k, rd_addr, rd_count, rd_acc});
+                S_READ_DONE: respond(T_READ | 8'h80, 8'd3 + PB8 * rd_count, {rd_k, rd_addr, rd_count, rd_acc});
                 default: begin                               // S_SEND
                     if (t_ready) begin
                         j <= j + 1'b1;
@@ -482,11 +535,12 @@ module pf_cmd #(
     // closes by induction for any run length, not only within the bounded depth.
     wire        fv_take  = f_valid && f_ready;
     wire        fv_good  = (f_kind == K_GOOD) && (f_nbytes == f_len + 8'd5) && (f_nbytes <= MAXBODY);
-    wire        fv_start = fv_take && fv_good && (f_type == T_START) && (f_len == 8'd8);
+    wire        fv_start = fv_take && fv_good && (f_type == T_START) && (f_len == L_START);
     wire        fv_reset = fv_take && fv_good && (f_type == T_RESET) && (f_len == 8'd0);
-    wire        fv_isstep = fv_good && (f_type == T_STEP) && (f_len == 8'd11);
+    wire        fv_isstep = fv_good && (f_type == T_STEP) && (f_len == L_STEP);
     wire [31:0] fv_num   = {f_payload[7:0], f_payload[15:8], f_payload[23:16], f_payload[31:24]};
-    wire [31:0] fv_first = {f_payload[39:32], f_payload[47:40], f_payload[55:48], f_payload[63:56]};
+    wire [31:0] fv_first = {f_payload[8*SO +: 8], f_payload[8*(SO+1) +: 8], f_payload[8*(SO+2) +: 8],
+                            f_payload[8*(SO+3) +: 8]};
     wire        fv_done  = t_valid && t_ready && t_last;
     reg         fv_run;                  // a START was taken since the last RESET
     reg  [31:0] fv_next;                 // the run's next step number, counted from the bank's answers
@@ -520,9 +574,9 @@ module pf_cmd #(
         end
     end
     wire fv_chk     = (st == S_CHECK) || (st == S_DECIDE);
-    wire fv_p_start = (fv_chk || st == S_START) && (kind == K_GOOD) && (typ == T_START) && (len == 8'd8) && (nbytes == 8'd13);
+    wire fv_p_start = (fv_chk || st == S_START) && (kind == K_GOOD) && (typ == T_START) && (len == L_START) && (nbytes == L_START + 8'd5);
     wire fv_p_reset = fv_chk && (kind == K_GOOD) && (typ == T_RESET) && (len == 8'd0) && (nbytes == 8'd5);
-    wire fv_p_step  = (kind == K_GOOD) && (typ == T_STEP) && (len == 8'd11) && (nbytes == 8'd16);
+    wire fv_p_step  = (kind == K_GOOD) && (typ == T_STEP) && (len == L_STEP) && (nbytes == L_STEP + 8'd5);
     always @* begin
         if (!rst) begin
             // the properties
@@ -555,7 +609,7 @@ module pf_cmd #(
                     assert(fv_owed == 2'd1);
                 end
                 if (fv_p_start) begin
-                    assert(fv_run && fv_next == {pbyte(pl, 4), pbyte(pl, 5), pbyte(pl, 6), pbyte(pl, 7)});
+                    assert(fv_run && fv_next == {pbyte(pl, SO), pbyte(pl, SO+1), pbyte(pl, SO+2), pbyte(pl, SO+3)});
                 end else if (fv_p_reset) begin
                     assert(!fv_run);
                 end else begin

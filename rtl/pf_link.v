@@ -15,7 +15,8 @@ module pf_link #(
     parameter WINDOW       = 4,
     parameter CLOCK_HZ     = 100000000,
     parameter CLKS_PER_BIT = 868,
-    parameter BUILD_ID     = 0
+    parameter BUILD_ID     = 0,
+    parameter DIMS         = 2              // the bank's dimensions: 2, or 3 (docs/spec.md section 17)
 ) (
     input  wire       clk,
     input  wire       rst,
@@ -26,7 +27,7 @@ module pf_link #(
     input  wire       m_tx_ready,
     output wire [7:0] m_tx_data,
     output wire       started,
-    output wire [2:0] max_sector
+    output wire [2:0] max_sector            // the last step's max sector (in 3D its azimuth part)
 );
 
     // The receive FIFO holds a full window of the longest request, every body byte stuffed (docs/protocol.md):
@@ -38,6 +39,8 @@ module pf_link #(
     localparam M  = N / K;
     localparam AW = $clog2(M);
     localparam KW = (K > 1) ? $clog2(K) : 1;
+    localparam NS = 8 * (DIMS - 1);
+    localparam SB = (DIMS == 3) ? 4 : 3;
 
     // -------------------------------------------------------- receive FIFO
     reg        lost;                       // bytes were lost since the last stored byte
@@ -77,43 +80,46 @@ module pf_link #(
     wire [15:0] cfg_w0, cfg_w1, cfg_noise, cfg_init;
     wire [31:0] cfg_seed;
     wire        b_start, b_s_valid, b_s_ready, b_m_valid, b_m_ready, b_start_ready, b_started;
-    wire [15:0] b_start_x, b_start_y, b_s_x, b_s_y, b_m_est_x, b_m_est_y, b_m_latency, b_m_period;
-    wire [7:0]  b_s_z;
+    wire [15:0] b_start_x, b_start_y, b_start_h, b_s_x, b_s_y, b_s_h, b_m_est_x, b_m_est_y, b_m_est_h;
+    wire [15:0] b_m_latency, b_m_period;
+    wire [NS-1:0] b_s_z;
     wire [11:0] b_s_heading;
-    wire [2:0]  b_m_max_sector;
-    wire [127:0] b_m_counts;
+    wire [SB-1:0] b_m_max_sector;
+    wire [NS*16-1:0] b_m_counts;
     wire [KW-1:0] dbg_k;
     wire [AW-1:0] dbg_addr;
-    wire [15:0] dbg_x, dbg_y, dbg_w;
+    wire [15:0] dbg_x, dbg_y, dbg_h, dbg_w;
     wire        dbg_valid, dbg_ready, dbg_rvalid;
 
     pf_cmd #(.N(N), .K(K), .MERGE(MERGE), .WINDOW(WINDOW), .CLOCK_HZ(CLOCK_HZ), .CLKS_PER_BIT(CLKS_PER_BIT),
-             .BUILD_ID(BUILD_ID), .MAXP(MAXP)) u_cmd (
+             .BUILD_ID(BUILD_ID), .MAXP(MAXP), .DIMS(DIMS)) u_cmd (
         .clk(clk), .rst(rst),
         .f_valid(f_valid), .f_ready(f_ready), .f_kind(f_kind), .f_type(f_type), .f_seq(f_seq), .f_len(f_len),
         .f_nbytes(f_nbytes), .f_payload(f_payload), .overrun(overrun),
         .t_valid(t_valid), .t_ready(t_ready), .t_data(t_data), .t_last(t_last),
         .bank_rst(bank_rst), .cfg_w0(cfg_w0), .cfg_w1(cfg_w1), .cfg_noise(cfg_noise), .cfg_init(cfg_init),
         .cfg_seed(cfg_seed), .b_start(b_start), .b_start_ready(b_start_ready),
-        .b_start_x(b_start_x), .b_start_y(b_start_y),
-        .b_s_valid(b_s_valid), .b_s_ready(b_s_ready), .b_s_z(b_s_z), .b_s_x(b_s_x), .b_s_y(b_s_y),
+        .b_start_x(b_start_x), .b_start_y(b_start_y), .b_start_h(b_start_h),
+        .b_s_valid(b_s_valid), .b_s_ready(b_s_ready), .b_s_z(b_s_z), .b_s_x(b_s_x), .b_s_y(b_s_y), .b_s_h(b_s_h),
         .b_s_heading(b_s_heading), .b_m_valid(b_m_valid), .b_m_ready(b_m_ready), .b_m_est_x(b_m_est_x),
-        .b_m_est_y(b_m_est_y), .b_m_max_sector(b_m_max_sector), .b_m_counts(b_m_counts),
+        .b_m_est_y(b_m_est_y), .b_m_est_h(b_m_est_h), .b_m_max_sector(b_m_max_sector), .b_m_counts(b_m_counts),
         .b_m_latency(b_m_latency), .b_m_period(b_m_period),
         .dbg_valid(dbg_valid), .dbg_ready(dbg_ready), .dbg_k(dbg_k), .dbg_addr(dbg_addr),
-        .dbg_rvalid(dbg_rvalid), .dbg_x(dbg_x), .dbg_y(dbg_y), .dbg_w(dbg_w),
+        .dbg_rvalid(dbg_rvalid), .dbg_x(dbg_x), .dbg_y(dbg_y), .dbg_h(dbg_h), .dbg_w(dbg_w),
         .started(started), .last_max_sector(max_sector));
 
-    pf_bank #(.N(N), .K(K), .MERGE(MERGE)) u_bank (
+    pf_bank #(.N(N), .K(K), .MERGE(MERGE), .DIMS(DIMS)) u_bank (
         .clk(clk), .rst(bank_rst),
         .cfg_w0(cfg_w0), .cfg_w1(cfg_w1), .cfg_noise(cfg_noise), .cfg_init(cfg_init), .cfg_seed(cfg_seed),
-        .start(b_start), .start_x(b_start_x), .start_y(b_start_y), .start_ready(b_start_ready), .started(b_started),
-        .s_valid(b_s_valid), .s_ready(b_s_ready), .s_z(b_s_z), .s_x(b_s_x), .s_y(b_s_y), .s_heading(b_s_heading),
-        .m_valid(b_m_valid), .m_ready(b_m_ready), .m_est_x(b_m_est_x), .m_est_y(b_m_est_y),
+        .start(b_start), .start_x(b_start_x), .start_y(b_start_y), .start_h(b_start_h), .start_ready(b_start_ready),
+        .started(b_started),
+        .s_valid(b_s_valid), .s_ready(b_s_ready), .s_z(b_s_z), .s_x(b_s_x), .s_y(b_s_y), .s_h(b_s_h),
+        .s_heading(b_s_heading),
+        .m_valid(b_m_valid), .m_ready(b_m_ready), .m_est_x(b_m_est_x), .m_est_y(b_m_est_y), .m_est_h(b_m_est_h),
         .m_max_sector(b_m_max_sector), .m_counts(b_m_counts),
         .m_latency(b_m_latency), .m_period(b_m_period),
         .dbg_valid(dbg_valid), .dbg_ready(dbg_ready), .dbg_k(dbg_k), .dbg_addr(dbg_addr),
-        .dbg_rvalid(dbg_rvalid), .dbg_x(dbg_x), .dbg_y(dbg_y), .dbg_w(dbg_w));
+        .dbg_rvalid(dbg_rvalid), .dbg_x(dbg_x), .dbg_y(dbg_y), .dbg_h(dbg_h), .dbg_w(dbg_w));
 
     // -------------------------------------------------------- frames out
     pf_frame_tx u_tx (

@@ -13,7 +13,8 @@ module top #(
     parameter BAUD         = 115200,
     parameter CLKS_PER_BIT = CLOCK_HZ / BAUD,
     parameter WINDOW       = 4,
-    parameter BUILD_ID     = 0
+    parameter BUILD_ID     = 0,
+    parameter DIMS         = 2              // the bank's dimensions: 2, or 3 (docs/spec.md section 17)
 ) (
     input  wire       clk,
     input  wire       rst,
@@ -30,7 +31,7 @@ module top #(
         .clk(clk), .rst(rst), .rxd(uart_rxd), .m_valid(rx_valid), .m_data(rx_data));
 
     pf_link #(.N(N), .K(K), .MERGE(MERGE), .WINDOW(WINDOW), .CLOCK_HZ(CLOCK_HZ), .CLKS_PER_BIT(CLKS_PER_BIT),
-              .BUILD_ID(BUILD_ID)) u_link (
+              .BUILD_ID(BUILD_ID), .DIMS(DIMS)) u_link (
         .clk(clk), .rst(rst),
         .s_rx_valid(rx_valid), .s_rx_ready(rx_ready), .s_rx_data(rx_data),
         .m_tx_valid(tx_valid), .m_tx_ready(tx_ready), .m_tx_data(tx_data),

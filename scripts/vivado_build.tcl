@@ -1,6 +1,7 @@
 # Non-project Vivado batch flow for one board.
-#   vivado -mode batch -source scripts/vivado_build.tcl -tclargs <board> <N> <K> <outdir> [<MERGE>]
-# board: arty-a7-100t | nexys-video; MERGE 1 (default) or 2, the bank's merge steps a cycle.
+#   vivado -mode batch -source scripts/vivado_build.tcl -tclargs <board> <N> <K> <outdir> [<MERGE> [<DIMS>]]
+# board: arty-a7-100t | nexys-video; MERGE 1 (default) or 2, the bank's merge steps a cycle; DIMS 2 (default)
+# or 3, the 3D bank of docs/spec.md section 17.
 # Writes <outdir>/<top>.bit and the reports.
 #
 # The flow fails loudly: it exits non-zero, and says why in a line starting with
@@ -8,12 +9,13 @@
 # a constraint that matched nothing, ...), when the routed design has a DRC error
 # or critical warning, or when routed timing has negative setup or hold slack.
 # Nothing is written as a bitstream then.
-if {[llength $argv] != 4 && [llength $argv] != 5} {
-    puts "usage: vivado -mode batch -source scripts/vivado_build.tcl -tclargs <board> <N> <K> <outdir> \[<MERGE>\]"
+if {[llength $argv] < 4 || [llength $argv] > 6} {
+    puts "usage: vivado -mode batch -source scripts/vivado_build.tcl -tclargs <board> <N> <K> <outdir> \[<MERGE> \[<DIMS>\]\]"
     exit 1
 }
-lassign $argv board n k outdir merge
+lassign $argv board n k outdir merge dims
 if {$merge eq ""} { set merge 1 }
+if {$dims eq ""} { set dims 2 }
 switch -- $board {
     arty-a7-100t { set part xc7a100tcsg324-1; set top arty_a7_100t_top; set xdc constraints/arty_a7_100t.xdc }
     nexys-video  { set part xc7a200tsbg484-1; set top nexys_video_top;  set xdc constraints/nexys_video.xdc }
@@ -39,7 +41,7 @@ foreach f [glob rtl/*.v] { read_verilog $f }
 read_verilog rtl/boards/$top.v
 read_verilog rtl/boards/pf_reset_sync.v
 read_xdc $xdc
-synth_design -top $top -part $part -generic N=$n -generic K=$k -generic MERGE=$merge
+synth_design -top $top -part $part -generic N=$n -generic K=$k -generic MERGE=$merge -generic DIMS=$dims
 report_utilization -file $outdir/utilization_synth.rpt
 stop_on_critical synth_design
 opt_design

@@ -11,9 +11,11 @@ from pfhost.rtl.runner import run_cocotb as _run
 ROOT = repo_root()
 
 
-def link_params(n: int, k: int, window: int = 4, merge: int = 1) -> dict[str, int]:
-    """pf_link's parameters as the tests build it (one build per shape, merge, window and simulator, shared)."""
-    return {"N": n, "K": k, "MERGE": merge, "WINDOW": window, "CLKS_PER_BIT": 868}
+def link_params(n: int, k: int, window: int = 4, merge: int = 1, dims: int = 2) -> dict[str, int]:
+    """pf_link's parameters as the tests build it (one build per shape, merge, window, dimensions and simulator,
+    shared)."""
+    return {"N": n, "K": k, "MERGE": merge, "WINDOW": window, "CLKS_PER_BIT": 868,
+            **({"DIMS": dims} if dims != 2 else {})}
 
 
 def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object] | None = None,

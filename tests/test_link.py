@@ -14,9 +14,9 @@ from pfhost.link.host import Link, LinkError, open_port
 
 
 def fake(n: int = 64, k: int = 2, timeout: float = 0.05, deadline: float = 2.0,
-         window: int = 4) -> tuple[Link, FakeDevicePort]:
+         window: int = 4, dims: int = 2) -> tuple[Link, FakeDevicePort]:
     port = FakeDevicePort(serial.serial_for_url("loop://", timeout=timeout),
-                          DeviceModel(DeviceParams(n=n, k=k, window=window)))
+                          DeviceModel(DeviceParams(n=n, k=k, window=window, dims=dims)))
     return Link("loop://", timeout=timeout, deadline=deadline, port=port), port
 
 
@@ -85,6 +85,39 @@ def test_a_design_of_another_shape_or_version_is_refused() -> None:
     port.model.p.identity = lambda: ident              # type: ignore[method-assign]
     with pytest.raises(LinkError, match="docs/spec.md version 3, this pfhost's golden model version 4"):
         link.expect(ident.n, ident.k)
+
+
+def test_a_design_of_the_other_dimensions_is_refused() -> None:
+    link, _ = fake(dims=3)
+    with pytest.raises(LinkError, match="is a 3D bank; the run is 2D"):
+        link.expect(64, 2)
+    link, _ = fake()
+    with pytest.raises(LinkError, match="is a 2D bank; the run is 3D"):
+        link.expect(64, 2, 3)
+
+
+def test_the_3d_frames_round_trip_and_a_3d_device_answers_them() -> None:
+    """The 3D codec (docs/protocol.md's 3D table): START and STEP with Z and a 16-bit sensor word, the 48-byte
+    STEP response with est_z and 16 counts, READ with Z; the 2D frames unchanged."""
+    assert len(pr.start(1, 1, 2, 3, ugv_z=-4).payload) == 10 and len(pr.step(1, 0, 0xFFFF, 1, 2, 3, -4).payload) == 14
+    assert pr.unpack_start(pr.start(1, 1, 2, 7, ugv_z=-4).payload, 3) == ((1, 2, -4), 7)
+    assert pr.unpack_step(pr.step(1, 9, 0xBEEF, 1, 2, 3, -4).payload, 3) == (9, 0xBEEF, (1, 2, -4), 3)
+    assert pr.unpack_step(pr.step(1, 9, 0xB4, 1, 2, 3).payload) == (9, 0xB4, (1, 2), 3)
+    r = pr.StepResponse(5, 1, -2, 15, list(range(16)), 100, 200, 1, -3)
+    assert len(r.pack()) == pr.STEP_RESPONSE_LEN_3D and pr.StepResponse.unpack(r.pack()) == r
+    r2 = pr.StepResponse(5, 1, -2, 7, list(range(8)), 100, 200, 1)
+    assert len(r2.pack()) == pr.STEP_RESPONSE_LEN and pr.StepResponse.unpack(r2.pack()) == r2
+    p3 = pr.Particles(1, 2, [(1, -2, 3, 65535), (-4, 5, -6, 1)])
+    assert pr.Particles.unpack(p3.pack()) == p3
+    link, port = fake(dims=3)
+    assert link.expect(64, 2, 3).dims == 3
+    link.configure(15123, 65535, 128, 12288, 1)
+    link.start(0, 0, ugv_z=-2560)
+    a = link.step(0x8001, 0, 0, 0, ugv_z=-2560)
+    assert len(a.counts) == 16 and sum(a.counts) == 64 and a.est_z is not None and a.max_sector in range(16)
+    assert len(link.read(1, 0, 8).xyw[0]) == 4
+    with pytest.raises(LinkError, match="BAD_LENGTH"):
+        link.step(0x01, 0, 0, 0)                     # a 2D STEP on the 3D device
 
 
 def test_a_refused_request_is_one_sentence() -> None:

@@ -109,8 +109,20 @@ def test_cli_paper_3d_seed1_localizes_with_a_3d_plot(tmp_path: Path) -> None:
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 30_000
 
 
-@pytest.mark.parametrize("extra,msg", [(["--backend", "rtl"], "model and reference backends only"),
-                                       (["--trace", "x.jsonl"], "traces (format v1) are 2D")])
-def test_cli_paper_3d_refuses_what_is_2d_only(extra: list[str], msg: str) -> None:
-    p = run("run", "--scenario", "paper-3d", "--steps", "3", *extra)
-    assert p.returncode == 2 and msg in p.stderr
+def test_a_paper_3d_trace_holds_the_third_axis_and_replays_on_the_model(tmp_path: Path) -> None:
+    """`pfhost run --scenario paper-3d --trace`: the header says dims 3 and the 3D start, every step the height
+    and the Z estimate and 16 counts; the model fed the trace's inputs gives its outputs."""
+    from pfhost.loop.trace import read_trace
+    from pfhost.model.bank import FilterBank
+    tr = tmp_path / "3d.jsonl"
+    p = run("run", "--scenario", "paper-3d", "--n", "64", "--k", "2", "--steps", "12", "--trace", str(tr))
+    assert p.returncode == 0, p.stderr
+    t = read_trace(tr)
+    assert t.dims == 3 and len(t.start) == 3 and len(t.steps) == 12
+    bank = FilterBank(64, 2, t.settings, dims=3)
+    bank.start(*t.start)
+    for s in t.steps:
+        o = bank.step(s.meas)
+        assert len(s.out["counts"]) == 16 and s.meas.ugv_z != 0
+        assert (o.est_x, o.est_y, o.est_z, o.max_sector, [int(c) for c in o.counts]) == \
+            (s.out["est_x"], s.out["est_y"], s.out["est_z"], s.out["max_sector"], s.out["counts"]), s.t

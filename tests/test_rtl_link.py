@@ -38,3 +38,23 @@ def test_link_closed_loop_paper_2d_250_steps(sim: str) -> None:
 
 def test_link_answers_the_protocol_documents_examples() -> None:
     run_cocotb("pf_link", "test_pf_link", link_params(256, 8), tag="link_examples", testcase="protocol_examples")
+
+
+def test_link_3d_answers_the_protocol_documents_examples() -> None:
+    """The 3D device (DIMS = 3, N = 512, K = 8): docs/protocol.md's 3D session byte for byte."""
+    run_cocotb("pf_link", "test_pf_link", link_params(512, 8, dims=3), tag="link_examples_3d",
+               testcase="protocol_examples")
+
+
+@pytest.mark.parametrize("testcase", ["every_request_type", "every_error_code", "reset_aborts_a_running_step",
+                                      "retried_step_and_garbage"])
+def test_link_3d_byte_stream(testcase: str) -> None:
+    """The 3D device against its golden model (the 3D frames): requests, errors, a RESET abort, retries."""
+    run_cocotb("pf_link", "test_pf_link", link_params(64, 2, dims=3), tag=f"link_3d_{testcase}", testcase=testcase)
+
+
+def test_link_3d_closed_loop_paper_3d() -> None:
+    """paper-3d through the 3D device's byte stream at the paper's 3D shape (N = 512, K = 8), every response
+    equal to the golden model's (60 of the 350 steps here; `make regress` replays whole 3D traces)."""
+    run_cocotb("pf_link", "test_pf_link", link_params(512, 8, dims=3), tag="link_paper_3d",
+               testcase="closed_loop_paper_2d", extra_env={"PF_STEPS": "60", "PF_SEED": "1"})

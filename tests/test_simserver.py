@@ -32,11 +32,13 @@ def port_is_listening(port: int) -> bool:
 
 
 class SimServer:
-    def __init__(self, tmp: Path, until: str = "ready on socket://127.0.0.1:") -> None:
-        """Start `pfhost sim-server` and read its output up to the line holding `until`."""
+    def __init__(self, tmp: Path, until: str = "ready on socket://127.0.0.1:", dims: int = 2) -> None:
+        """Start `pfhost sim-server` (a 3D build with dims = 3) and read its output up to the line holding
+        `until`."""
         self.status = str(tmp / "status.json")
         self.proc = subprocess.Popen(pfhost_cmd() + ["sim-server", "--n", str(N), "--k", str(K),
-                                                     "--status", self.status, "--accept-timeout", "120"],
+                                                     "--status", self.status, "--accept-timeout", "120",
+                                                     "--dims", str(dims)],
                                      stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                                      start_new_session=True, preexec_fn=as_foreground_job)
         self.lines: list[str] = []
@@ -79,6 +81,15 @@ class SimServer:
 @pytest.fixture
 def server(tmp_path: Path) -> Iterator[SimServer]:
     s = SimServer(tmp_path)
+    try:
+        yield s
+    finally:
+        s.stop()
+
+
+@pytest.fixture
+def server_3d(tmp_path: Path) -> Iterator[SimServer]:
+    s = SimServer(tmp_path, dims=3)
     try:
         yield s
     finally:
@@ -219,6 +230,31 @@ def test_info_prints_identity_and_statistics(server: SimServer) -> None:
     r = cli("info", "--port", server.url, "--json")
     assert r["identity"]["n"] == N and r["identity"]["k"] == K and r["identity"]["version"] == PROTOCOL_VERSION
     assert r["identity"]["clks_per_bit"] == 4 and r["stats"]["frames_good"] == 2   # IDENTIFY, then STATS
+
+
+def test_compare_paper_3d_against_a_3d_sim_server_with_deep_checks(server_3d: SimServer) -> None:
+    """`pfhost sim-server --dims 3` and `pfhost compare --port` on paper-3d: every response (16 counts, the Z
+    estimate) and, every 10 steps, every particle's X, Y, Z and weight equal to the 3D golden model's."""
+    assert any("DIMS=3" in ln for ln in server_3d.lines), server_3d.lines
+    s = cli("compare", "--port", server_3d.url, "--scenario", "paper-3d", "--n", str(N), "--k", str(K),
+            "--steps", "30", "--deep", "--deep-every", "10", "--json", "--quiet")
+    assert s["divergences"] == 0 and s["steps"] == 30 and s["deep_checks"] == 3, s
+    assert s["device_stats"]["steps_run"] == 30, s
+
+
+def test_a_2d_run_is_refused_by_a_3d_device_before_any_step(server_3d: SimServer) -> None:
+    p = subprocess.run(pfhost_cmd() + ["run", "--port", server_3d.url, "--n", str(N), "--k", str(K), "--steps", "3",
+                                       "--quiet"], capture_output=True, text=True, timeout=600)
+    assert p.returncode != 0 and "is a 3D bank; the run is 2D" in p.stderr, p.stdout + p.stderr
+
+
+def test_rtl_backend_runs_paper_3d() -> None:
+    """`make sim SCENARIO=paper-3d` on a small shape: the 3D top over its UART pins, checked response by
+    response against the model."""
+    s = cli("run", "--backend", "rtl", "--scenario", "paper-3d", "--n", str(N), "--k", str(K), "--steps", "6",
+            "--json", "--quiet")
+    assert s["backend"] == "rtl" and s["steps"] == 6 and s["checked_responses"] == 2 + 6, s
+    assert s["cycles_per_iteration"] == period_cycles(N // K) and s["latency_cycles"] == latency_cycles(N // K, K)
 
 
 @pytest.mark.both_simulators

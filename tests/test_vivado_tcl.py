@@ -22,10 +22,12 @@ set ::out {}
 proc exit {{code 0}} { return -code error "pf-exit $code" }
 rename puts tcl_puts
 proc puts {args} { lappend ::out [lindex $args end] }
-foreach c {read_verilog read_xdc synth_design report_utilization opt_design place_design phys_opt_design
+foreach c {read_verilog read_xdc report_utilization opt_design place_design phys_opt_design
            route_design report_timing_summary write_checkpoint write_bitstream file} {
     proc $c {args} "lappend ::ran $c"
 }
+set ::synth_args {}
+proc synth_design {args} { lappend ::ran synth_design; set ::synth_args $args }
 proc glob {args} { return {rtl/a.v rtl/b.v} }
 proc get_msg_config {args} { return $::critical }
 proc report_drc {args} { lappend ::ran report_drc }
@@ -38,7 +40,8 @@ proc get_property {name obj} { return [dict get $::props $obj $name] }
 
 
 def run_script(critical: int = 0, drc: tuple[str, ...] = (), wns: float = 0.42, whs: float = 0.05,
-               board: str = "arty-a7-100t") -> tuple[int, list[str], list[str]]:
+               board: str = "arty-a7-100t", extra: str = "",
+               synth: list[str] | None = None) -> tuple[int, list[str], list[str]]:
     t = tkinter.Tcl()
     t.eval(STANDINS)
     props = {"setup": {"SLACK": wns, "STARTPOINT_PIN": "u_a/C", "ENDPOINT_PIN": "u_b/D"},
@@ -48,13 +51,15 @@ def run_script(critical: int = 0, drc: tuple[str, ...] = (), wns: float = 0.42, 
            "set ::setup_path setup; set ::hold_path hold")
     t.eval("set ::props [dict create " + " ".join(
         f"{k} [dict create {' '.join(f'{a} {{{b}}}' for a, b in v.items())}]" for k, v in props.items()) + "]")
-    t.eval(f"set argv {{{board} 256 8 build/{board}}}")
+    t.eval(f"set argv {{{board} 256 8 build/{board} {extra}}}")
     code = 0
     try:
         t.eval(f"source {{{SCRIPT}}}")
     except tkinter.TclError as e:
         assert str(e).startswith("pf-exit "), e
         code = int(str(e).split()[1])
+    if synth is not None:
+        synth.extend(str(x) for x in t.splitlist(t.eval("set ::synth_args")))
     return code, list(t.eval("set ::ran").split()), [str(x) for x in t.splitlist(t.eval("set ::out"))]
 
 
@@ -98,3 +103,13 @@ def test_the_flow_reads_only_its_boards_wrapper() -> None:
     text = SCRIPT.read_text()
     assert "rtl/boards/*.v" not in text
     assert "read_verilog rtl/boards/$top.v" in text
+
+
+@pytest.mark.parametrize("extra,generics", [("", ["MERGE=1", "DIMS=2"]), ("2", ["MERGE=2", "DIMS=2"]),
+                                            ("1 3", ["MERGE=1", "DIMS=3"])])
+def test_merge_and_dims_reach_synthesis(extra: str, generics: list[str]) -> None:
+    """make bitstream's MERGE and DIMS (the 3D bank) become the top's generics; the defaults are the 2D bank's."""
+    got: list[str] = []
+    code, _, out = run_script(extra=extra, synth=got)
+    assert code == 0, out
+    assert all(g in got for g in generics), got

@@ -85,7 +85,7 @@ def _backend(a: argparse.Namespace, sc: Scenario) -> Backend:
     if a.port:
         link = _open_link(a)
         try:
-            link.expect(sc.n, sc.k)
+            link.expect(sc.n, sc.k, sc.dims)
         except LinkError as e:
             link.close()
             raise UserError(str(e)) from None
@@ -108,12 +108,6 @@ def cmd_run(a: argparse.Namespace) -> int:
     from .loop.trace import TraceWriter, header, report_fields
     from .rtl.runner import SimError
     sc = _scenario_from_args(a)
-    if sc.dims == 3:
-        if a.port or a.backend == "rtl":
-            raise UserError(f"{sc.name} runs on the model and reference backends only: the RTL, the board and "
-                            f"the serial protocol are 2D (docs/spec.md section 17)")
-        if a.trace:
-            raise UserError(f"golden traces (format v1) are 2D; {sc.name} cannot be written to one")
     writer = None
     if a.trace:
         try:
@@ -169,7 +163,7 @@ def cmd_compare(a: argparse.Namespace) -> int:
     link = _open_link(a)
     bar = Progress(sc.steps, f"compare {sc.name} at {a.port}", enabled=not a.quiet)
     try:
-        link.expect(sc.n, sc.k)
+        link.expect(sc.n, sc.k, sc.dims)
         be, _, div = compare(sc, a.seed, link, a.deep_every if a.deep else 0, lambda r: bar.update(r.t + 1))
     except LinkError as e:
         link.close()
@@ -239,7 +233,7 @@ def cmd_sim_server(a: argparse.Namespace) -> int:
     try:
         return serve(a.n, a.k, a.port, a.host, status=a.status, accept_timeout=a.accept_timeout, sim=a.sim,
                      announce=lambda s: print(s, flush=True), idle_timeout=a.idle_timeout, window=a.window,
-                     merge=a.merge)
+                     merge=a.merge, dims=a.dims)
     except SimError as e:
         raise UserError(str(e)) from None
 
@@ -427,11 +421,11 @@ def cmd_bench_cycles(a: argparse.Namespace) -> int:
     from .rtl.runner import SimError
     _shape(a.n, a.k)
     try:
-        r = bench_cycles(a.n, a.k, a.iterations, a.seed, sim=a.sim, merge=a.merge)
+        r = bench_cycles(a.n, a.k, a.iterations, a.seed, sim=a.sim, merge=a.merge, dims=a.dims)
     except SimError as e:
         raise UserError(str(e)) from None
-    print(f"N={r['n']} K={r['k']} M={r['m']} MERGE={r['merge']}: {r['iterations']} iterations in {r['sim']}, "
-          f"bit-exact against the model")
+    print(f"N={r['n']} K={r['k']} M={r['m']} MERGE={r['merge']}{' DIMS=3' if r['dims'] == 3 else ''}: "
+          f"{r['iterations']} iterations in {r['sim']}, bit-exact against the model")
     print(f"  latency               {r['latency_cycles']} cycles, a step taken to its result "
           f"(largest seen; smallest {r['latency_min']}; schedule {r['latency_schedule']})")
     print(f"  period                {r['period_cycles']} cycles, a step taken to the next "
@@ -510,14 +504,15 @@ def cmd_bitstream(a: argparse.Namespace) -> int:
         a.mhz = a.mhz or get_board(a.board).mhz_for(a.merge)
     except ValueError as e:
         raise UserError(str(e)) from None
-    print(f"pfhost bitstream: {a.board} N={a.n} K={a.k} MERGE={a.merge} at {a.mhz:g} MHz: yosys, nextpnr-ecp5, ecppack "
+    shape = f"N={a.n} K={a.k} MERGE={a.merge}" + (" DIMS=3" if a.dims == 3 else "")
+    print(f"pfhost bitstream: {a.board} {shape} at {a.mhz:g} MHz: yosys, nextpnr-ecp5, ecppack "
           f"(minutes at the paper's shape)", file=sys.stderr, flush=True)
     try:
-        r = bitstream(a.n, a.k, a.mhz, Path(a.out) if a.out else None, a.board, a.seed, merge=a.merge)
+        r = bitstream(a.n, a.k, a.mhz, Path(a.out) if a.out else None, a.board, a.seed, merge=a.merge, dims=a.dims)
     except (SimError, RuntimeError, ValueError) as e:
         raise UserError(str(e)) from None
     verdict = "meets" if r.met else "does NOT meet"
-    print(f"{a.board} N={r.n} K={r.k} MERGE={r.merge}: Fmax {r.fmax_mhz} MHz, {verdict} {r.target_mhz:g} MHz "
+    print(f"{a.board} {shape}: Fmax {r.fmax_mhz} MHz, {verdict} {r.target_mhz:g} MHz "
           f"(nextpnr, ECP5-85F speed grade 6, seed {r.seed})")
     print(f"  LUT4 {r.luts}, flip-flops {r.ffs}, DP16KD {r.block_rams}, MULT18X18D {r.dsps}; "
           f"yosys {r.synth_s} s, nextpnr {r.pnr_s} s")

@@ -35,6 +35,11 @@ def add_merge_arg(p: argparse.ArgumentParser, what: str = "") -> None:
                    help=f"{what}the resampler's merge steps a cycle (the bank's MERGE build parameter; default 1)")
 
 
+def add_dims_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--dims", type=int, choices=(2, 3), default=2,
+                   help="the bank's dimensions (its DIMS build parameter): 2, or 3 for paper-3d (default 2)")
+
+
 def add_scenario_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--scenario", default="paper-2d", help=f"one of: {', '.join(sorted(SCENARIOS))}")
     p.add_argument("--seed", type=int, default=1)
@@ -129,6 +134,7 @@ def _bench_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     bc.add_argument("--iterations", type=int, default=20)
     bc.add_argument("--seed", type=int, default=1)
     add_merge_arg(bc)
+    add_dims_arg(bc)
     add_sim_arg(bc)
     bc.add_argument("--json", action="store_true")
     bc.set_defaults(command="bench cycles")
@@ -181,6 +187,7 @@ def build_parser() -> argparse.ArgumentParser:
     ss.add_argument("--window", type=int, default=4, choices=range(4, 17), metavar="W",
                     help="the design's step window W, 4 to 16 (default 4)")
     add_merge_arg(ss)
+    add_dims_arg(ss)
     add_sim_arg(ss)
     ss.set_defaults(command="sim-server")
 
@@ -254,7 +261,9 @@ def build_parser() -> argparse.ArgumentParser:
                          "the ULX3S, 55 with --merge 2: what closes timing at N=256 K=8)")
     bs.add_argument("--seed", type=int, default=1, help="nextpnr's placement seed")
     add_merge_arg(bs)
-    bs.add_argument("--out", help="folder (default build/BOARD-N<N>-K<K>, -MERGE2 added for --merge 2)")
+    add_dims_arg(bs)
+    bs.add_argument("--out", help="folder (default build/BOARD-N<N>-K<K>, -MERGE2 added for --merge 2, "
+                                  "-3D for --dims 3)")
     bs.add_argument("--json", action="store_true")
     bs.set_defaults(command="bitstream")
 

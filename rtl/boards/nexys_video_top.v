@@ -10,6 +10,7 @@ module nexys_video_top #(
     parameter N            = 256,
     parameter K            = 8,
     parameter MERGE        = 1,            // the resampler's merge steps a cycle: 1 or 2 (pf_bank)
+    parameter DIMS         = 2,            // 2, or 3: the 3D bank of docs/spec.md section 17
     parameter BAUD         = 115200,
     parameter RESET_HOLD_W = 16            // the reset lasts 2^RESET_HOLD_W cycles after the button
 ) (
@@ -27,7 +28,7 @@ module nexys_video_top #(
 
     pf_reset_sync #(.HOLD_W(RESET_HOLD_W)) u_rst (.clk(sysclk), .btn_n(cpu_resetn), .rst(rst));
 
-    top #(.N(N), .K(K), .MERGE(MERGE), .CLOCK_HZ(100000000), .BAUD(BAUD)) u_top (
+    top #(.N(N), .K(K), .MERGE(MERGE), .DIMS(DIMS), .CLOCK_HZ(100000000), .BAUD(BAUD)) u_top (
         .clk(sysclk), .rst(rst), .uart_rxd(uart_tx_in), .uart_txd(uart_rx_out),
         .started(started), .max_sector(max_sector));
 

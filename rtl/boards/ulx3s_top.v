@@ -11,6 +11,7 @@ module ulx3s_top #(
     parameter N            = 256,
     parameter K            = 8,
     parameter MERGE        = 1,            // the resampler's merge steps a cycle: 1 or 2 (pf_bank)
+    parameter DIMS         = 2,            // 2, or 3: the 3D bank of docs/spec.md section 17
     parameter BAUD         = 115200,
     parameter RESET_HOLD_W = 16,           // the reset lasts 2^RESET_HOLD_W cycles after the button
     // The design's clock: what the PLL makes of 25 MHz with the divisors below (yowasp-ecppll's).
@@ -50,7 +51,7 @@ module ulx3s_top #(
 
     pf_reset_sync #(.HOLD_W(RESET_HOLD_W)) u_rst (.clk(clk), .btn_n(locked & ~btn_fire1), .rst(rst));
 
-    top #(.N(N), .K(K), .MERGE(MERGE), .CLOCK_HZ(CLOCK_HZ), .BAUD(BAUD)) u_top (
+    top #(.N(N), .K(K), .MERGE(MERGE), .DIMS(DIMS), .CLOCK_HZ(CLOCK_HZ), .BAUD(BAUD)) u_top (
         .clk(clk), .rst(rst), .uart_rxd(ftdi_txd), .uart_txd(ftdi_rxd),
         .started(started), .max_sector(max_sector));
 

@@ -14,7 +14,7 @@ from tbutil import CLOCK_NS, start_clock_and_reset, until_taken
 def step_report(f: pr.Frame) -> Report:
     """A STEP response as the closed loop takes it."""
     r = pr.StepResponse.unpack(f.payload)
-    return Report.from_q((r.est_x, r.est_y), r.max_sector, r.counts, r.latency, r.period)
+    return Report.from_q(r.est, r.max_sector, r.counts, r.latency, r.period)
 
 
 class ByteStream:

@@ -4,7 +4,8 @@ Every request type, every error code, the step window at its true edge for
 the build's W, a step number that wraps, the same number with a new request,
 a RESET that aborts a running step, a retried step, garbage between frames,
 the overrun path with the lost bytes told to the model, and (with PF_STEPS) a
-closed-loop paper-2d run whose every response is compared.
+closed-loop paper-2d run whose every response is compared (paper-3d on a
+DIMS = 3 build, with the 3D frames).
 """
 from __future__ import annotations
 
@@ -29,8 +30,14 @@ def answer(frames: list[pr.Frame], req_type: int) -> pr.Frame:
     return got[0]
 
 
+def step_req(seq: int, number: int, z: int, x: int, y: int, heading: int, ugv_z: int = 0) -> pr.Frame:
+    """A STEP request in this build's frames (the 3D one, with Z, on a DIMS = 3 build)."""
+    return pr.step(seq, number, z, x, y, heading, ugv_z if param("DIMS", 2) == 3 else None)
+
+
 def params() -> DeviceParams:
-    return DeviceParams(n=param("N"), k=param("K"), merge=param("MERGE", 1), window=param("WINDOW"), clks_per_bit=param("CLKS_PER_BIT"))
+    return DeviceParams(n=param("N"), k=param("K"), merge=param("MERGE", 1), window=param("WINDOW"),
+                        clks_per_bit=param("CLKS_PER_BIT"), dims=param("DIMS", 2))
 
 
 async def setup(dut) -> Checker:
@@ -40,12 +47,14 @@ async def setup(dut) -> Checker:
 
 
 async def configure_and_start(ck: Checker, seed: int = 1, steps: int | None = None, first: int = 0) -> Run:
-    """CONFIGURE and START for a closed-loop paper-2d run of this shape (its first step numbered `first`)."""
-    sc = get_scenario("paper-2d").replace(n=ck.model.p.n, k=ck.model.p.k, steps=steps)
+    """CONFIGURE and START for a closed-loop paper-2d run of this shape (paper-3d on a 3D build; its first step
+    numbered `first`)."""
+    d3 = ck.model.p.dims == 3
+    sc = get_scenario("paper-3d" if d3 else "paper-2d").replace(n=ck.model.p.n, k=ck.model.p.k, steps=steps)
     st = sc.settings(seed)
     run = Run(sc, seed)
     await ck.exchange(pr.configure(1, st.w0, st.w1, st.noise, st.init_spread, st.seed).encode(), "configure")
-    await ck.exchange(pr.start(2, *run.start, first).encode(), "start")
+    await ck.exchange(pr.start(2, run.start[0], run.start[1], first, run.start[2] if d3 else None).encode(), "start")
     return run
 
 
@@ -58,7 +67,7 @@ async def every_request_type(dut) -> None:
                                                                param("WINDOW"))
     run = await configure_and_start(ck, steps=4)
     for t, m in enumerate(run):
-        f = await ck.exchange(pr.step(10 + t, t, m.z, m.ugv_x, m.ugv_y, m.heading).encode(), f"step {t}")
+        f = await ck.exchange(step_req(10 + t, t, m.z, m.ugv_x, m.ugv_y, m.heading, m.ugv_z).encode(), f"step {t}")
         run.steer(step_report(f[0]))
     m = ck.model.m
     await ck.exchange(pr.read(20, ck.model.p.k - 1, m - 8, 8).encode(), "read 8 particles")
@@ -66,14 +75,14 @@ async def every_request_type(dut) -> None:
     await ck.exchange(pr.stats(22).encode(), "stats")
     await ck.exchange(pr.reset(23).encode(), "reset")
     await ck.exchange(pr.stats(24).encode(), "stats after reset")
-    await ck.exchange(pr.step(25, 0, 0, 0, 0, 0).encode(), "step after reset is refused")
+    await ck.exchange(step_req(25, 0, 0, 0, 0, 0).encode(), "step after reset is refused")
 
 
 @cocotb.test()
 async def every_error_code(dut) -> None:
     ck = await setup(dut)
     m, k = ck.model.m, ck.model.p.k
-    await ck.exchange(pr.step(1, 0, 0, 0, 0, 0).encode(), "NOT_STARTED: step before start")
+    await ck.exchange(step_req(1, 0, 0, 0, 0, 0).encode(), "NOT_STARTED: step before start")
     bad = bytearray(pr.identify(2).encode())
     bad[2] ^= 0x40                                                      # corrupt the sequence byte
     f = await ck.exchange(bytes(bad), "BAD_CRC")
@@ -91,17 +100,19 @@ async def every_error_code(dut) -> None:
     await ck.exchange(pr.read(7, 0, 0, 1).encode(), "NOT_STARTED: read before the first step")
     reqs = []
     for t, ms in enumerate(run):
-        reqs.append((ms.z, ms.ugv_x, ms.ugv_y, ms.heading))
-        f = await ck.exchange(pr.step(100 + t, t, *reqs[-1]).encode(), f"step {t}")
+        reqs.append((ms.z, ms.ugv_x, ms.ugv_y, ms.heading, ms.ugv_z))
+        f = await ck.exchange(step_req(100 + t, t, *reqs[-1]).encode(), f"step {t}")
         run.steer(step_report(f[0]))
-    await ck.exchange(pr.step(9, 8, 0, 0, 0, 0).encode(), "OUT_OF_ORDER: step 7 is missing")
-    await ck.exchange(pr.step(9, 0, *reqs[0]).encode(), "STALE_STEP: older than the window")
-    await ck.exchange(pr.step(9, 1, *reqs[1]).encode(), "STALE_STEP: just outside the window of 4")
-    f = await ck.exchange(pr.step(9, 2, *reqs[2]).encode(), "replay: the oldest step inside the window")
+    await ck.exchange(step_req(9, 8, 0, 0, 0, 0).encode(), "OUT_OF_ORDER: step 7 is missing")
+    await ck.exchange(step_req(9, 0, *reqs[0]).encode(), "STALE_STEP: older than the window")
+    await ck.exchange(step_req(9, 1, *reqs[1]).encode(), "STALE_STEP: just outside the window of 4")
+    f = await ck.exchange(step_req(9, 2, *reqs[2]).encode(), "replay: the oldest step inside the window")
     assert f[0].type == pr.T.STEP | pr.RESPONSE and pr.step_number(f[0]) == 2
-    z, x, y, hd = reqs[2]
-    await ck.exchange(pr.step(9, 2, z ^ 1, x, y, hd).encode(), "STEP_MISMATCH: number 2 with another z")
-    await ck.exchange(pr.step(9, 5, z, x, y, hd ^ 0x100).encode(), "STEP_MISMATCH: number 5 with another heading")
+    z, x, y, hd, h = reqs[2]
+    await ck.exchange(step_req(9, 2, z ^ 1, x, y, hd, h).encode(), "STEP_MISMATCH: number 2 with another z")
+    await ck.exchange(step_req(9, 5, z, x, y, hd ^ 0x100, h).encode(), "STEP_MISMATCH: number 5 with another heading")
+    if param("DIMS", 2) == 3:
+        await ck.exchange(step_req(9, 3, z, x, y, hd, h ^ 1).encode(), "STEP_MISMATCH: number 3 with another Z")
     for args in [(k, 0, 1), (0, 0, 0), (0, 0, 9), (0, m - 2, 3)]:
         await ck.exchange(pr.read(8, *args).encode(), f"BAD_ARGUMENT: read {args}")
     await ck.exchange(pr.stats(9).encode(), "stats count the errors")
@@ -116,7 +127,7 @@ async def fill_behind_a_blocked_answer(ck: Checker) -> tuple[int, bytes, int]:
     start = len(port.rx)
     m = next(iter(run))
     await port.hold_output(True)
-    out = await port.offer(pr.step(3, 0, m.z, m.ugv_x, m.ugv_y, m.heading).encode() + pr.identify(4).encode(),
+    out = await port.offer(step_req(3, 0, m.z, m.ugv_x, m.ugv_y, m.heading, m.ugv_z).encode() + pr.identify(4).encode(),
                            ck.model)
     return pr.rx_fifo_bytes(param("WINDOW")), out, start
 
@@ -181,14 +192,14 @@ async def window_edge_and_wrap(dut) -> None:
         return (first + t) % pr.STEP_NUMBER_MOD
 
     for t, m in enumerate(run):
-        reqs.append((m.z, m.ugv_x, m.ugv_y, m.heading))
-        f = await ck.exchange(pr.step(t & 0xFF, num(t), *reqs[-1]).encode(), f"step {t}")
+        reqs.append((m.z, m.ugv_x, m.ugv_y, m.heading, m.ugv_z))
+        f = await ck.exchange(step_req(t & 0xFF, num(t), *reqs[-1]).encode(), f"step {t}")
         assert pr.step_number(f[0]) == num(t)
         run.steer(step_report(f[0]))
         if t >= w and (t % 37 == 0 or 148 <= t <= 152):
-            await ck.exchange(pr.step(1, num(t - w + 1), *reqs[t - w + 1]).encode(), f"replay of step {t - w + 1}")
-            await ck.exchange(pr.step(2, num(t - w), *reqs[t - w]).encode(), f"STALE_STEP {t - w}")
-            await ck.exchange(pr.step(3, num(t + 2), *reqs[t]).encode(), f"OUT_OF_ORDER {t + 2}")
+            await ck.exchange(step_req(1, num(t - w + 1), *reqs[t - w + 1]).encode(), f"replay of step {t - w + 1}")
+            await ck.exchange(step_req(2, num(t - w), *reqs[t - w]).encode(), f"STALE_STEP {t - w}")
+            await ck.exchange(step_req(3, num(t + 2), *reqs[t]).encode(), f"OUT_OF_ORDER {t + 2}")
     st = answer(await ck.exchange(pr.stats(3).encode(), "stats"), pr.T.STATS)
     assert pr.Stats.unpack(st.payload).steps_run == w + 300
 
@@ -200,7 +211,7 @@ async def reset_aborts_a_running_step(dut) -> None:
     run = await configure_and_start(ck, steps=1)
     m = next(iter(run))
     start = len(ck.port.rx)
-    step = pr.step(3, 0, m.z, m.ugv_x, m.ugv_y, m.heading).encode()
+    step = step_req(3, 0, m.z, m.ugv_x, m.ugv_y, m.heading, m.ugv_z).encode()
     await ck.port.send(step + pr.reset(4).encode(), honour_ready=False)   # the RESET is in before the bank ends
     await ck.port.wait_idle()
     ck.model.feed(step)                                  # the model runs the step; the device must not answer it
@@ -208,7 +219,7 @@ async def reset_aborts_a_running_step(dut) -> None:
     await ck.exchange(pr.stats(5).encode(), "stats after the abort")
     run = await configure_and_start(ck, steps=2)
     for t, m in enumerate(run):
-        f = await ck.exchange(pr.step(10 + t, t, m.z, m.ugv_x, m.ugv_y, m.heading).encode(), f"step {t} after it")
+        f = await ck.exchange(step_req(10 + t, t, m.z, m.ugv_x, m.ugv_y, m.heading, m.ugv_z).encode(), f"step {t} after it")
         run.steer(step_report(f[0]))
 
 
@@ -219,7 +230,7 @@ async def retried_step_and_garbage(dut) -> None:
     rng = np.random.default_rng(4)
     seq = 40
     for t, m in enumerate(run):
-        req = pr.step(seq, t, m.z, m.ugv_x, m.ugv_y, m.heading).encode()
+        req = step_req(seq, t, m.z, m.ugv_x, m.ugv_y, m.heading, m.ugv_z).encode()
         f = answer(await ck.exchange(req, f"step {t}"), pr.T.STEP)
         if t % 3 == 1:   # the host lost the response: the same request again returns the same bytes
             g = answer(await ck.exchange(req, f"retry of step {t}"), pr.T.STEP)
@@ -241,17 +252,19 @@ async def closed_loop_paper_2d(dut) -> None:
     ck = await setup(dut)
     run = await configure_and_start(ck, seed=int(os.environ.get("PF_SEED", "1")), steps=steps)
     for t, m in enumerate(run):
-        f = await ck.exchange(pr.step(t & 0xFF, t, m.z, m.ugv_x, m.ugv_y, m.heading).encode(), f"paper-2d step {t}")
+        f = await ck.exchange(step_req(t & 0xFF, t, m.z, m.ugv_x, m.ugv_y, m.heading, m.ugv_z).encode(),
+                              f"{run.sc.name} step {t}")
         rep = step_report(f[0])
         assert rep.latency is not None and rep.period is not None and rep.period <= paper_cycles(ck.model.m)
         run.steer(rep)
-    dut._log.info(f"paper-2d: {steps} steps, every response equal to the model's; final error {run.final_error:.3f}")
+    dut._log.info(f"{run.sc.name}: {steps} steps, every response equal to the model's; "
+                  f"final error {run.final_error:.3f}")
 
 
 @cocotb.test()
 async def protocol_examples(dut) -> None:
     """docs/protocol.md's example session (pfhost.link.examples), answered byte for byte as the model does."""
-    from pfhost.link.examples import session
+    from pfhost.link.examples import session, session_3d
     ck = await setup(dut)
-    for title, req in session():
+    for title, req in (session_3d() if ck.model.p.dims == 3 else session()):
         await ck.exchange(req, title)

@@ -1,7 +1,8 @@
 """Golden-trace regression: replay recorded runs through the device's byte stream (pf_link, the frame
 logic of rtl/top.v) and compare every response with the trace.
 
-Environment: PF_TRACES (paths joined by os.pathsep, all of this build's N and K), PF_MAX_STEPS (0: all).
+Environment: PF_TRACES (paths joined by os.pathsep, all of this build's N, K and dimensions), PF_MAX_STEPS
+(0: all).  A 3D trace (header "dims": 3) is replayed with the 3D frames on a DIMS = 3 build.
 A mismatch fails naming the trace, the step and the field.  The latency and period of every response are
 the schedule's (pfhost.model.cycles) for the build's MERGE.
 """
@@ -48,18 +49,22 @@ async def replay_traces(dut) -> None:
         await exchange(port, dec, pr.reset(250), f"{name}: reset")
         await exchange(port, dec, pr.configure(251, st.w0, st.w1, st.noise, st.init_spread, st.seed),
                        f"{name}: configure")
-        await exchange(port, dec, pr.start(252, *tr.start), f"{name}: start")
+        d3 = tr.dims == 3
+        await exchange(port, dec, pr.start(252, tr.start[0], tr.start[1], 0, tr.start[2] if d3 else None),
+                       f"{name}: start")
         steps = tr.steps[:limit] if limit else tr.steps
         for s in steps:
-            f = await exchange(port, dec, pr.step(s.t & 0xFF, s.t, s.meas.z, s.meas.ugv_x, s.meas.ugv_y, s.meas.heading),
+            f = await exchange(port, dec, pr.step(s.t & 0xFF, s.t, s.meas.z, s.meas.ugv_x, s.meas.ugv_y, s.meas.heading,
+                                                  s.meas.ugv_z if d3 else None),
                                f"{name}: step {s.t}")
             r = pr.StepResponse.unpack(f.payload)
-            got = {"est_x": r.est_x, "est_y": r.est_y, "max_sector": r.max_sector, "counts": r.counts}
+            got = {"est_x": r.est_x, "est_y": r.est_y, "est_z": r.est_z, "max_sector": r.max_sector,
+                   "counts": r.counts}
             m, k, merge = tr.header["n"] // tr.header["k"], tr.header["k"], param("MERGE", 1)
             sched = (latency_cycles(m, k), period_cycles(m, merge) if s is not steps[0] else 0)
             assert (r.latency, r.period) == sched, \
                 f"trace {name}: step {s.t}: latency and period {(r.latency, r.period)}, the schedule's {sched}"
-            for field in ("est_x", "est_y", "max_sector", "counts"):
+            for field in ("est_x", "est_y", "est_z", "max_sector", "counts"):
                 if field in s.out:
                     assert got[field] == s.out[field], \
                         f"trace {name}: step {s.t}: field {field}: expected {s.out[field]} got {got[field]}"

@@ -17,18 +17,24 @@ from pfhost.loop.trace import read_trace  # noqa: E402
 GOLDEN = ROOT / "tests" / "golden"
 
 
-def groups() -> dict[tuple[int, int], list[Path]]:
-    g: dict[tuple[int, int], list[Path]] = defaultdict(list)
+def groups() -> dict[tuple[int, int, int], list[Path]]:
+    """The traces by the build they need: N, K and dimensions."""
+    g: dict[tuple[int, int, int], list[Path]] = defaultdict(list)
     for p in sorted(GOLDEN.glob("*.jsonl")):
-        h = read_trace(p).header
-        g[(h["n"], h["k"])].append(p)
+        t = read_trace(p)
+        g[(t.header["n"], t.header["k"], t.dims)].append(p)
     return dict(g)
 
 
+def shape_id(s: tuple[int, int, int]) -> str:
+    return f"N{s[0]}_K{s[1]}" + ("_3D" if s[2] == 3 else "")
+
+
 @pytest.mark.parametrize("merge", [1, 2], ids=lambda m: f"MERGE{m}")
-@pytest.mark.parametrize("shape", sorted(groups()), ids=lambda s: f"N{s[0]}_K{s[1]}")
-def test_golden_traces(shape: tuple[int, int], merge: int) -> None:
-    n, k = shape
+@pytest.mark.parametrize("shape", sorted(groups()), ids=shape_id)
+def test_golden_traces(shape: tuple[int, int, int], merge: int) -> None:
+    n, k, dims = shape
     paths = groups()[shape]
-    run_cocotb("pf_link", "test_regress", link_params(n, k, merge=merge), tag=f"regress_N{n}_K{k}_MERGE{merge}",
+    run_cocotb("pf_link", "test_regress", link_params(n, k, merge=merge, dims=dims),
+               tag=f"regress_{shape_id(shape)}_MERGE{merge}",
                extra_env={"PF_TRACES": os.pathsep.join(str(p) for p in paths)})

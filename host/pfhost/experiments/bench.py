@@ -66,8 +66,9 @@ def bench_model(sc: Scenario, ns: list[int], k: int, seed: int = 1, repeat: int 
 
 
 def bench_cycles(n: int, k: int, iterations: int = 20, seed: int = 1, sim: str | None = None,
-                 merge: int = 1) -> dict[str, Any]:
-    """Run the bank in the simulator (closed-loop paper-2d, bit-exact against the model) and report its cycles:
+                 merge: int = 1, dims: int = 2) -> dict[str, Any]:
+    """Run the bank in the simulator (closed-loop paper-2d, or paper-3d on the 3D bank with dims = 3; bit-exact
+    against the model) and report its cycles:
     the latency (a step taken to its result) and the period (a step taken to the next, offered back to back),
     each as the testbench counted the clock edges, which the bank's own counts and the schedule
     (pfhost.model.cycles) must equal; `merge` is the bank's MERGE (the resampler's merge steps a cycle)."""
@@ -79,23 +80,25 @@ def bench_cycles(n: int, k: int, iterations: int = 20, seed: int = 1, sim: str |
 
     m = n // k
     sim = sim or default_simulator()
-    tag = f"bench_cycles_N{n}_K{k}_MERGE{merge}"
+    tag = f"bench_cycles_N{n}_K{k}_MERGE{merge}" + ("_3D" if dims == 3 else "")
     with tempfile.TemporaryDirectory() as td:
         out = os.path.join(td, "result.json")
         t0 = time.perf_counter()
-        total, failed = run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k, "MERGE": merge}, tag=tag, quiet=True,
+        params = {"N": n, "K": k, "MERGE": merge, **({"DIMS": dims} if dims == 3 else {})}
+        total, failed = run_cocotb("pf_bank", "test_pf_bank", params, tag=tag, quiet=True,
                                    sim=sim,
                                    extra_env={"PF_STEPS": str(iterations), "PF_SEED": str(seed), "PF_RESULT": out})
         wall = time.perf_counter() - t0
         if failed:
             raise SimError(f"the bank diverged from the golden model or broke its cycle budget (N={n}, K={k}, "
-                           f"MERGE={merge}); see {run_dir(tag, sim) / 'sim.log'}")
+                           f"MERGE={merge}, DIMS={dims}); see {run_dir(tag, sim) / 'sim.log'}")
         with open(out) as f:
             r = json.load(f)
     lat, per = r["latency"], r["period"]
     if not per:
         raise SimError(f"bench cycles needs at least 2 iterations to see a period (N={n}, K={k})")
-    return {"bench": "cycles", "sim": sim, "n": n, "k": k, "m": m, "merge": merge, "iterations": len(lat),
+    return {"bench": "cycles", "sim": sim, "n": n, "k": k, "m": m, "merge": merge, "dims": dims,
+            "iterations": len(lat),
             "latency_cycles": max(lat), "period_cycles": max(per), "cycles_per_iteration": max(per),
             "latency_min": min(lat), "period_min": min(per),
             "latency_schedule": latency_cycles(m, k), "period_schedule": period_cycles(m, merge),

@@ -5,6 +5,7 @@ default), over its UART pins and the framed protocol, with every response
 compared with the device's golden model (`Lockstep`); the same seed also runs
 on the model alone.  A unit is a few seeds on one simulation (one sim-server,
 one connection), so the simulator starts once per unit, not once per seed.
+A 3D scenario (paper-3d) runs on a DIMS = 3 build of top, with the 3D frames.
 """
 from __future__ import annotations
 
@@ -31,7 +32,7 @@ def equivalence_work(u: Unit) -> dict[str, Any]:
     sc = get_scenario(u["scenario"]).replace(n=u["n"], k=u["k"], steps=u["steps"])
     t0 = time.perf_counter()
     runs = []
-    with SimDevice(sc.n, sc.k, sim=u["sim"]) as dev:
+    with SimDevice(sc.n, sc.k, sim=u["sim"], dims=sc.dims) as dev:
         assert dev.link is not None
         for seed in range(u["seed"], u["seed"] + u["runs"]):
             be = Lockstep(sc, seed, dev.link)
@@ -61,8 +62,6 @@ class RtlVsModel:
     def config(self, a: Any) -> dict[str, Any]:
         q = a.quick
         sc = get_scenario(a.scenario or "paper-2d")
-        if sc.dims != 2:
-            raise SweepError(f"rtl-vs-model runs the 2D design; {sc.name} is {sc.dims}D")
         c = {"sweep": self.name, "scenario": sc.name, "n": a.n or sc.n, "k": a.k or sc.k,
              "runs": a.runs or (4 if q else 100), "steps": a.steps or (40 if q else sc.steps), "seed0": a.seed0,
              "sim": a.sim or "verilator", "per_unit": a.runs_per_unit or (2 if q else SEEDS_PER_UNIT)}

@@ -5,6 +5,8 @@ answers: the frame decoder's rules, the command handler, the exactly-once step
 cache, the link statistics and the filter bank (pfhost.model).  The RTL's
 rtl/top.v is checked against it response for response, the host's lockstep
 check runs it beside a device (`answer`), and the link tests use it as a fake device.
+With `dims = 3` it is the 3D device (docs/spec.md section 17, the 3D frames of
+docs/protocol.md).
 """
 from __future__ import annotations
 
@@ -29,10 +31,12 @@ class DeviceParams:
     clock_hz: int = 100_000_000
     clks_per_bit: int = 868
     build_id: int = 0
+    dims: int = 2
 
     def identity(self) -> pr.Identity:
         return pr.Identity(pr.PROTOCOL_VERSION, fx.SPEC_VERSION, self.n, self.k, fx.POS_W, fx.POS_FRAC,
-                           fx.ANGLE_W, fx.WEIGHT_W, self.window, self.merge, self.clock_hz, self.clks_per_bit, self.build_id)
+                           fx.ANGLE_W, fx.WEIGHT_W, self.window, self.merge, self.clock_hz, self.clks_per_bit,
+                           self.build_id, self.dims)
 
 
 class DeviceModel:
@@ -40,11 +44,14 @@ class DeviceModel:
         self.p = params or DeviceParams()
         self.m = check_shape(self.p.n, self.p.k)
         check_merge(self.p.merge)
+        if self.p.dims not in (2, 3):
+            raise ValueError(f"dims must be 2 or 3, got {self.p.dims}")
+        self.lengths = pr.request_lengths(self.p.dims)
         self._power_on()
 
     def _power_on(self) -> None:
         self.settings = Settings(0, 0, 0, 0, 0)
-        self.bank = FilterBank(self.p.n, self.p.k, self.settings)
+        self.bank = FilterBank(self.p.n, self.p.k, self.settings, dims=self.p.dims)
         self.started = False
         self.stepped = False
         self.cache: dict[int, tuple[bytes, bytes]] = {}    # step number -> (request payload, response payload)
@@ -134,9 +141,9 @@ class DeviceModel:
         return self._command(req.type, req.seq, req.payload)
 
     def _command(self, typ: int, seq: int, p: bytes) -> pr.Frame:
-        if typ not in pr.REQUEST_LEN:
+        if typ not in self.lengths:
             return self._nack(seq, pr.E.UNKNOWN_TYPE, typ)
-        if len(p) != pr.REQUEST_LEN[pr.T(typ)]:
+        if len(p) != self.lengths[pr.T(typ)]:
             return self._nack(seq, pr.E.BAD_LENGTH, typ)
         if typ == pr.T.IDENTIFY:
             return self._ok(typ, seq, self.p.identity().pack())
@@ -148,8 +155,8 @@ class DeviceModel:
             self.bank.configure(self.settings)
             return self._ok(typ, seq)
         if typ == pr.T.START:
-            x, y, first = struct.unpack(">hhI", p)
-            self.bank.start(x, y)
+            pose, first = pr.unpack_start(p, self.p.dims)
+            self.bank.start(*pose)
             self.started, self.stepped = True, False
             self.period = 0
             self.cache.clear()
@@ -166,13 +173,14 @@ class DeviceModel:
             if rel != "run":
                 code = {"stale": pr.E.STALE_STEP, "mismatch": pr.E.STEP_MISMATCH, "ahead": pr.E.OUT_OF_ORDER}[rel]
                 return self._nack(seq, code, typ)
-            z, x, y, hd = struct.unpack(">BhhH", req)
+            _, z, pose, hd = pr.unpack_step(p, self.p.dims)
             init = self.bank.init_pending
-            o = self.bank.step(Measurement(z, x, y, hd & fx.ANGLE_MASK))
+            o = self.bank.step(Measurement(z, pose[0], pose[1], hd & fx.ANGLE_MASK, *pose[2:]))
             self.steps_run = (self.steps_run + 1) & 0xFFFFFFFF
             payload = pr.StepResponse(number, o.est_x, o.est_y, o.max_sector, [int(c) for c in o.counts],
                                       latency_cycles(self.m, self.p.k), self.period,
-                                      pr.STATUS_INIT if init else 0).pack()
+                                      pr.STATUS_INIT if init else 0,
+                                      o.est_z if self.p.dims == 3 else None).pack()
             self.period = period_cycles(self.m, self.p.merge)
             self.cache[number] = (req, payload)
             self.cache.pop((number - self.p.window) % pr.STEP_NUMBER_MOD, None)
@@ -186,7 +194,7 @@ class DeviceModel:
             if k >= self.p.k or not 1 <= count <= pr.READ_MAX or addr + count > self.m:
                 return self._nack(seq, pr.E.BAD_ARGUMENT, typ)
             mem, w = self.bank.mem, self.bank.last_weights
-            xyw = [(int(mem[k, a, 0]), int(mem[k, a, 1]), int(w[k, a])) for a in range(addr, addr + count)]
+            xyw = [tuple(int(v) for v in mem[k, a]) + (int(w[k, a]),) for a in range(addr, addr + count)]
             return self._ok(typ, seq, pr.Particles(k, addr, xyw).pack())
         if typ == pr.T.STATS:
             return self._ok(typ, seq, pr.Stats(self.frames_good, self.crc_errors, self.framing_errors,

@@ -48,10 +48,24 @@ def session() -> list[tuple[str, bytes]]:
     ]
 
 
-def markdown() -> str:
-    model = DeviceModel(DeviceParams(n=256, k=8))
-    out = [EXAMPLES_MARK, ""]
-    for title, req in session():
+def session_3d() -> list[tuple[str, bytes]]:
+    """(title, request bytes) for a 3D device (DIMS = 3, N = 512, K = 8) from power-on: the frames that differ."""
+    return [
+        ("IDENTIFY (3D device)", pr.identify(1).encode()),
+        ("CONFIGURE (W0 15123, W1 65535, NOISE 128, INIT 12288, SEED 1)",
+         pr.configure(2, 15123, 65535, 128, 12288, 1).encode()),
+        ("START at (1280, 0, -2560) = (10.0, 0.0, -20.0) units, first step number 0",
+         pr.start(3, 1280, 0, 0, ugv_z=-2560).encode()),
+        ("STEP number 0: z = 0x0F0F (16 sensors), X 1280, Y 0, Z -2560, heading 0",
+         pr.step(4, 0, 0x0F0F, 1280, 0, 0, ugv_z=-2560).encode()),
+        ("READ sub-filter 0, addresses 0..1 (X, Y, Z and weight each)", pr.read(5, 0, 0, 2).encode()),
+        ("a 2D STEP (11-byte payload) on the 3D device: BAD_LENGTH", pr.step(6, 1, 0x0F, 1280, 0, 0).encode()),
+    ]
+
+
+def _examples(model: DeviceModel, reqs: list[tuple[str, bytes]]) -> list[str]:
+    out: list[str] = []
+    for title, req in reqs:
         resp = model.feed(req)
         out += [f"**{title}**", "", "```", f"request : {_hex(req)}", f"response: {_hex(resp)}", "```"]
         frames = pr.Decoder().feed(resp)
@@ -60,6 +74,15 @@ def markdown() -> str:
             name = "NACK " + pr.E(f.payload[0]).name if f.type == pr.T.NACK else f"type {f.type:#04x}"
             out.append(f"({name}, seq {f.seq}, payload {len(f.payload)} bytes)")
         out.append("")
+    return out
+
+
+def markdown() -> str:
+    out = [EXAMPLES_MARK, ""]
+    out += _examples(DeviceModel(DeviceParams(n=256, k=8)), session())
+    out += ["### A 3D device", "", "A build with DIMS = 3 (N = 512, K = 8, docs/spec.md section 17), from power-on: "
+            "IDENTIFY's last byte is 3, and START, STEP and READ carry Z.", ""]
+    out += _examples(DeviceModel(DeviceParams(n=512, k=8, dims=3)), session_3d())
     return "\n".join(out)
 
 

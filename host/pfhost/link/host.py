@@ -231,7 +231,7 @@ class Link:
         code = self._nack_code(f)
         if code in pr.DID_NOT_RUN:
             return True
-        return code in (pr.E.BAD_LENGTH, pr.E.UNKNOWN_TYPE) and pr.well_formed(req)
+        return code in (pr.E.BAD_LENGTH, pr.E.UNKNOWN_TYPE) and pr.well_formed(req, self.dims)
 
     def _give_up(self, req: pr.Frame, tries: int, seen: dict[str, int]) -> LinkError:
         """The sentence for a request that got no usable answer: what arrived says what is wrong."""
@@ -386,8 +386,13 @@ class Link:
         self.identity = pr.Identity.unpack(r.payload[:pr.IDENTIFY_RESPONSE_LEN])
         return self.identity
 
-    def expect(self, n: int, k: int) -> pr.Identity:
-        """Identify, and refuse a design that is not N, K and this protocol version."""
+    @property
+    def dims(self) -> int:
+        """The device's dimensions as IDENTIFY said (2 before it)."""
+        return self.identity.dims if self.identity is not None else 2
+
+    def expect(self, n: int, k: int, dims: int = 2) -> pr.Identity:
+        """Identify, and refuse a design that is not N, K, `dims` dimensions and this protocol version."""
         ident = self.identify()
         if ident.version != pr.PROTOCOL_VERSION:
             raise LinkError(f"the design at {self.url} speaks protocol version {ident.version}, "
@@ -399,6 +404,9 @@ class Link:
         if (ident.n, ident.k) != (n, k):
             raise LinkError(f"the design at {self.url} is built for N={ident.n}, K={ident.k}; the run needs "
                             f"N={n}, K={k} (pass --n {ident.n} --k {ident.k}, or build the bitstream for N={n} K={k})")
+        if ident.dims != dims:
+            raise LinkError(f"the design at {self.url} is a {ident.dims}D bank; the run is {dims}D (pick a "
+                            f"{ident.dims}D scenario, or build the bitstream with DIMS={dims})")
         if self.window > ident.window:
             raise LinkError(f"--window {self.window} is more than the device at {self.url} keeps (W = {ident.window}): "
                             f"a request sent again could miss its cache; pass --window {ident.window} or less")
@@ -407,13 +415,14 @@ class Link:
     def configure(self, w0: int, w1: int, noise: int, init_spread: int, seed: int) -> None:
         self.call(pr.configure(self.next_seq(), w0, w1, noise, init_spread, seed), "CONFIGURE")
 
-    def start(self, x: int, y: int, first: int = 0) -> None:
-        self.call(pr.start(self.next_seq(), x, y, first), "START")
+    def start(self, x: int, y: int, first: int = 0, ugv_z: int | None = None) -> None:
+        """START at (x, y), or (x, y, ugv_z) on a 3D device."""
+        self.call(pr.start(self.next_seq(), x, y, first, ugv_z), "START")
         self.step_number = first % pr.STEP_NUMBER_MOD
 
-    def step(self, z: int, x: int, y: int, heading: int) -> pr.StepResponse:
-        """The run's next step (numbered from 0 after START)."""
-        r = pr.StepResponse.unpack(self.call(pr.step(self.next_seq(), self.step_number, z, x, y, heading),
+    def step(self, z: int, x: int, y: int, heading: int, ugv_z: int | None = None) -> pr.StepResponse:
+        """The run's next step (numbered from 0 after START); ugv_z on a 3D device."""
+        r = pr.StepResponse.unpack(self.call(pr.step(self.next_seq(), self.step_number, z, x, y, heading, ugv_z),
                                              "STEP").payload)
         self.step_number = (self.step_number + 1) % pr.STEP_NUMBER_MOD
         return r

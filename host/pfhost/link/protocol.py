@@ -1,9 +1,11 @@
-"""The framed serial protocol of docs/protocol.md (version 3): one codec for the host and the testbenches.
+"""The framed serial protocol of docs/protocol.md (version 4): one codec for the host and the testbenches.
 
 Frames are byte-stuffed between FLAG bytes (HDLC style), and carry
 TYPE, SEQ, LEN, PAYLOAD and a CRC-16/CCITT-FALSE.  This module knows nothing
 of serial ports or of particles: it turns requests and responses into bytes
-and bytes back into frames.
+and bytes back into frames.  A 3D device (IDENTIFY's dims = 3, docs/spec.md
+section 17) takes START, STEP and READ with a third coordinate Z and a 16-bit
+sensor word; the functions below make those when given `ugv_z`.
 """
 from __future__ import annotations
 
@@ -12,7 +14,10 @@ import struct
 from dataclasses import dataclass, field
 from enum import IntEnum
 
-PROTOCOL_VERSION = 3
+PROTOCOL_VERSION = 4
+# Versions whose 2D STEP request and response are this one's (version 4 added IDENTIFY's dims byte and the
+# 3D frames): a trace recorded with one of them replays unchanged.
+STEP_COMPATIBLE_VERSIONS = frozenset({3, 4})
 
 FLAG = 0x7E
 ESC = 0x7D
@@ -22,6 +27,7 @@ MAX_REQUEST_PAYLOAD = 16      # the device refuses longer requests (BAD_LENGTH)
 MAX_STUFFED_REQUEST = 2 * (3 + MAX_REQUEST_PAYLOAD + 2) + 2   # every body byte stuffed, and two FLAGs
 READ_MAX = 8                  # particles per READ request
 STEP_RESPONSE_LEN = 30
+STEP_RESPONSE_LEN_3D = 48
 STEP_NUMBER_MOD = 1 << 32   # step numbers are u32; a run of 2^32 steps would wrap
 
 
@@ -60,6 +66,12 @@ DID_NOT_RUN = frozenset({E.BAD_CRC, E.RX_OVERFLOW, E.OUT_OF_ORDER})
 
 
 REQUEST_LEN = {T.IDENTIFY: 0, T.CONFIGURE: 12, T.START: 8, T.STEP: 11, T.READ: 3, T.STATS: 0, T.RESET: 0}
+REQUEST_LEN_3D = REQUEST_LEN | {T.START: 10, T.STEP: 14}
+
+
+def request_lengths(dims: int = 2) -> dict[T, int]:
+    """Each request type's payload length on a device of `dims` dimensions."""
+    return REQUEST_LEN_3D if dims == 3 else REQUEST_LEN
 
 STATUS_INIT = 0x01            # STEP response status: this was the initialisation iteration
 
@@ -177,19 +189,38 @@ def configure(seq: int, w0: int, w1: int, noise: int, init_spread: int, seed: in
     return Frame(T.CONFIGURE, seq, struct.pack(">HHHHI", w0, w1, noise, init_spread, seed & 0xFFFFFFFF))
 
 
-def start(seq: int, x: int, y: int, first: int = 0) -> Frame:
-    """START at (x, y) Q8.7; the run's first step will carry number `first` (0 unless testing the wrap)."""
-    return Frame(T.START, seq, struct.pack(">hhI", x, y, first % STEP_NUMBER_MOD))
+def start(seq: int, x: int, y: int, first: int = 0, ugv_z: int | None = None) -> Frame:
+    """START at (x, y) Q8.7 (at (x, y, ugv_z) on a 3D device); the run's first step will carry number
+    `first` (0 unless testing the wrap)."""
+    if ugv_z is None:
+        return Frame(T.START, seq, struct.pack(">hhI", x, y, first % STEP_NUMBER_MOD))
+    return Frame(T.START, seq, struct.pack(">hhhI", x, y, ugv_z, first % STEP_NUMBER_MOD))
 
 
-def step(seq: int, number: int, z: int, x: int, y: int, heading: int) -> Frame:
-    """STEP number `number` of the run (0 for the first after START), in a frame with sequence byte `seq`."""
-    return Frame(T.STEP, seq, struct.pack(">IBhhH", number % STEP_NUMBER_MOD, z, x, y, heading))
+def step(seq: int, number: int, z: int, x: int, y: int, heading: int, ugv_z: int | None = None) -> Frame:
+    """STEP number `number` of the run (0 for the first after START), in a frame with sequence byte `seq`;
+    with ugv_z, the 3D STEP (z the 16-bit sensor word)."""
+    if ugv_z is None:
+        return Frame(T.STEP, seq, struct.pack(">IBhhH", number % STEP_NUMBER_MOD, z, x, y, heading))
+    return Frame(T.STEP, seq, struct.pack(">IHhhhH", number % STEP_NUMBER_MOD, z, x, y, ugv_z, heading))
 
 
-def well_formed(req: Frame) -> bool:
+def unpack_start(p: bytes, dims: int = 2) -> tuple[tuple[int, ...], int]:
+    """A START payload: the pose (2 or 3 coordinates) and the first step number."""
+    v = struct.unpack(">hhhI" if dims == 3 else ">hhI", p)
+    return tuple(v[:-1]), int(v[-1])
+
+
+def unpack_step(p: bytes, dims: int = 2) -> tuple[int, int, tuple[int, ...], int]:
+    """A STEP payload: the step number, the sensor word, the pose (2 or 3 coordinates), the heading field."""
+    v = struct.unpack(">IHhhhH" if dims == 3 else ">IBhhH", p)
+    return int(v[0]), int(v[1]), tuple(v[2:-1]), int(v[-1])
+
+
+def well_formed(req: Frame, dims: int = 2) -> bool:
     """A request of a known type with its type's payload length (what this codec makes)."""
-    return req.type in REQUEST_LEN and len(req.payload) == REQUEST_LEN[T(req.type)]
+    lengths = request_lengths(dims)
+    return req.type in lengths and len(req.payload) == lengths[T(req.type)]
 
 
 def step_number(req: Frame) -> int:
@@ -226,13 +257,14 @@ class Identity:
     clock_hz: int
     clks_per_bit: int
     build_id: int
+    dims: int = 2         # 2 (the paper's UGV) or 3 (docs/spec.md section 17)
 
-    FMT = ">BBHBBBBBBBIHI"
+    FMT = ">BBHBBBBBBBIHIB"
 
     def pack(self) -> bytes:
         return struct.pack(self.FMT, self.version, self.spec_version, self.n, self.k, self.pos_w, self.pos_frac,
                            self.angle_w, self.weight_w, self.window, self.merge, self.clock_hz, self.clks_per_bit,
-                           self.build_id)
+                           self.build_id, self.dims)
 
     @classmethod
     def unpack(cls, p: bytes) -> "Identity":
@@ -253,15 +285,29 @@ class StepResponse:
     period: int           # the iteration before this one: cycles from its start to the first that could take
                           # the next step (0 on the first step after START)
     status: int
-
-    def pack(self) -> bytes:
-        return struct.pack(self.FMT, self.number, self.est_x, self.est_y, self.max_sector, *self.counts,
-                           self.latency, self.period, self.status)
+    est_z: int | None = None   # a 3D device's Z estimate (its response has 16 counts)
 
     FMT = ">IhhB8HHHB"
+    FMT_3D = ">IhhhB16HHHB"
+
+    @property
+    def est(self) -> tuple[int, ...]:
+        """The estimate, Q8.7 per axis."""
+        return (self.est_x, self.est_y) + (() if self.est_z is None else (self.est_z,))
+
+    def pack(self) -> bytes:
+        if self.est_z is None:
+            return struct.pack(self.FMT, self.number, self.est_x, self.est_y, self.max_sector, *self.counts,
+                               self.latency, self.period, self.status)
+        return struct.pack(self.FMT_3D, self.number, self.est_x, self.est_y, self.est_z, self.max_sector,
+                           *self.counts, self.latency, self.period, self.status)
 
     @classmethod
     def unpack(cls, p: bytes) -> "StepResponse":
+        """A STEP response payload, 2D (30 bytes) or 3D (48 bytes, by its length)."""
+        if len(p) == STEP_RESPONSE_LEN_3D:
+            v = struct.unpack(cls.FMT_3D, p)
+            return cls(v[0], v[1], v[2], v[4], list(v[5:21]), v[21], v[22], v[23], v[3])
         v = struct.unpack(cls.FMT, p)
         return cls(v[0], v[1], v[2], v[3], list(v[4:12]), v[12], v[13], v[14])
 
@@ -289,17 +335,27 @@ class Stats:
 
 @dataclass
 class Particles:
+    """A READ's answer: per particle X, Y (Z on a 3D device) and its weight."""
+
     k: int
     addr: int
-    xyw: list[tuple[int, int, int]] = field(default_factory=list)
+    xyw: list[tuple[int, ...]] = field(default_factory=list)
+
+    @staticmethod
+    def _fmt(per: int) -> str:
+        return ">" + "h" * (per - 1) + "H"
 
     def pack(self) -> bytes:
-        return bytes((self.k, self.addr, len(self.xyw))) + b"".join(struct.pack(">hhH", *t) for t in self.xyw)
+        return bytes((self.k, self.addr, len(self.xyw))) + b"".join(
+            struct.pack(self._fmt(len(t)), *t) for t in self.xyw)
 
     @classmethod
     def unpack(cls, p: bytes) -> "Particles":
+        """2D (6 bytes a particle) or 3D (8 bytes), by the payload's length."""
         k, addr, n = p[0], p[1], p[2]
-        return cls(k, addr, [struct.unpack(">hhH", p[3 + 6 * i: 9 + 6 * i]) for i in range(n)])
+        size = (len(p) - 3) // n if n else 6
+        fmt = cls._fmt(size // 2)
+        return cls(k, addr, [struct.unpack(fmt, p[3 + size * i: 3 + size * (i + 1)]) for i in range(n)])
 
 
 @dataclass

@@ -106,13 +106,14 @@ class DeviceBackend:
     def start(self, pose_q: Sequence[int]) -> None:
         s = self.settings
         self.link.configure(s.w0, s.w1, s.noise, s.init_spread, s.seed)
-        self.link.start(pose_q[0], pose_q[1])
+        self.link.start(pose_q[0], pose_q[1], ugv_z=pose_q[2] if self.sc.dims == 3 else None)
 
     def step(self, meas: Measurement) -> Report:
-        r = self.link.step(meas.z, meas.ugv_x, meas.ugv_y, meas.heading)
+        r = self.link.step(meas.z, meas.ugv_x, meas.ugv_y, meas.heading,
+                           ugv_z=meas.ugv_z if self.sc.dims == 3 else None)
         self.period = max(self.period, r.period)
         self.latency = max(self.latency, r.latency)
-        return Report.from_q((r.est_x, r.est_y), r.max_sector, r.counts, r.latency, r.period)
+        return Report.from_q(r.est, r.max_sector, r.counts, r.latency, r.period)
 
     def figures(self) -> dict[str, Any]:
         c = self.link.counters.summary()

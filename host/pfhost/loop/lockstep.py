@@ -40,7 +40,7 @@ class Diverged(Exception):
 
 
 def _diff_step(t: int, want: pr.StepResponse, got: pr.StepResponse) -> Divergence | None:
-    for name in ("est_x", "est_y", "max_sector", "counts", "latency", "period", "status"):
+    for name in ("est_x", "est_y", "est_z", "max_sector", "counts", "latency", "period", "status"):
         w, g = getattr(want, name), getattr(got, name)
         if w != g:
             return Divergence(t, name, w, g)
@@ -49,7 +49,8 @@ def _diff_step(t: int, want: pr.StepResponse, got: pr.StepResponse) -> Divergenc
 
 def _diff_read(t: int, want: pr.Particles, got: pr.Particles) -> Divergence | None:
     for i, (w, g) in enumerate(zip(want.xyw, got.xyw)):
-        for name, e, v in zip(("x", "y", "weight"), w, g):
+        names = ("x", "y", "z")[:len(w) - 1] + ("weight",)
+        for name, e, v in zip(names, w, g):
             if e != v:
                 return Divergence(t, f"sub-filter {want.k} particle {want.addr + i} {name}", e, v)
     if len(want.xyw) != len(got.xyw):
@@ -62,8 +63,8 @@ class Lockstep(DeviceBackend):
 
     def __init__(self, sc: Scenario, seed: int, link: Link, deep_every: int = 0) -> None:
         super().__init__(sc, seed, link)
-        ident = link.identity or link.expect(sc.n, sc.k)      # the twin is built as the device is (its MERGE)
-        self.twin = DeviceModel(DeviceParams(n=sc.n, k=sc.k, merge=ident.merge))
+        ident = link.identity or link.expect(sc.n, sc.k, sc.dims)   # the twin is built as the device is
+        self.twin = DeviceModel(DeviceParams(n=sc.n, k=sc.k, merge=ident.merge, dims=ident.dims))
         self.deep_every = deep_every
         self.t = 0
         self.deep_checks = 0

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterator
 
-from ..link.protocol import PROTOCOL_VERSION
+from ..link.protocol import PROTOCOL_VERSION, STEP_COMPATIBLE_VERSIONS
 from ..model.bank import Measurement, Settings
 from ..model.fixed import SPEC_VERSION
 from .closed_loop import Report
@@ -41,36 +41,47 @@ class Trace:
         return Settings(**self.header["settings"])
 
     @property
-    def start(self) -> tuple[int, int]:
-        x, y = self.header["start"]
-        return int(x), int(y)
+    def start(self) -> tuple[int, ...]:
+        """The start pose, Q8.7: (x, y), or (x, y, z) in 3D."""
+        return tuple(int(v) for v in self.header["start"])
+
+    @property
+    def dims(self) -> int:
+        """2, or 3 for a 3D run (a header without "dims" is 2D)."""
+        return int(self.header.get("dims", 2))
 
 
 def header(scenario: str, backend: str, n: int, k: int, seed: int, settings: Settings,
-           start: tuple[int, int], extra: dict[str, Any] | None = None) -> dict[str, Any]:
+           start: tuple[int, ...], extra: dict[str, Any] | None = None) -> dict[str, Any]:
     h: dict[str, Any] = {
         "format": TRACE_FORMAT, "version": TRACE_VERSION, "spec_version": SPEC_VERSION,
         "protocol_version": PROTOCOL_VERSION,
         "scenario": scenario, "backend": backend, "n": n, "k": k, "seed": seed,
         "settings": {"w0": settings.w0, "w1": settings.w1, "noise": settings.noise,
                      "init_spread": settings.init_spread, "seed": settings.seed},
-        "start": [int(start[0]), int(start[1])],
+        "start": [int(v) for v in start],
     }
+    if len(start) == 3:
+        h["dims"] = 3
     if extra:
         h.update(extra)
     return h
 
 
 def step_line(t: int, meas: Measurement, out: dict[str, Any]) -> dict[str, Any]:
-    return {"t": t, "in": {"z": meas.z, "x": meas.ugv_x, "y": meas.ugv_y, "heading": meas.heading}, "out": out}
+    i: dict[str, int] = {"z": meas.z, "x": meas.ugv_x, "y": meas.ugv_y, "heading": meas.heading}
+    if "est_z" in out or "est_z_units" in out:       # a 3D step: the vehicle's height too
+        i["ugv_z"] = meas.ugv_z
+    return {"t": t, "in": i, "out": out}
 
 
 def report_fields(rep: Report) -> dict[str, Any]:
     """A step's outputs as a trace line holds them: Q8.7 integers, or units from a float filter."""
+    axes = ("x", "y", "z")
     if rep.est_q is not None:
-        est: dict[str, Any] = {"est_x": rep.est_q[0], "est_y": rep.est_q[1]}
+        est: dict[str, Any] = {f"est_{a}": v for a, v in zip(axes, rep.est_q)}
     else:
-        est = {"est_x_units": round(rep.est[0], 6), "est_y_units": round(rep.est[1], 6)}
+        est = {f"est_{a}_units": round(v, 6) for a, v in zip(axes, rep.est)}
     return {**est, "max_sector": rep.max_sector, "counts": rep.counts}
 
 
@@ -117,7 +128,8 @@ def read_trace(path: str | Path) -> Trace:
     if head.get("spec_version") != SPEC_VERSION:
         raise TraceError(f"{p}: recorded against spec version {head.get('spec_version')}, "
                          f"the model implements version {SPEC_VERSION}; record it again")
-    if head.get("protocol_version") != PROTOCOL_VERSION:
+    pv = head.get("protocol_version")
+    if not (pv == PROTOCOL_VERSION or (int(head.get("dims", 2)) == 2 and pv in STEP_COMPATIBLE_VERSIONS)):
         raise TraceError(f"{p}: recorded for protocol version {head.get('protocol_version')}, "
                          f"this pfhost speaks version {PROTOCOL_VERSION}; record it again")
     for key in ("n", "k", "seed", "settings", "start"):
@@ -127,7 +139,8 @@ def read_trace(path: str | Path) -> Trace:
     for no, obj in it:
         try:
             i = obj["in"]
-            steps.append(TraceStep(int(obj["t"]), Measurement(int(i["z"]), int(i["x"]), int(i["y"]), int(i["heading"])),
+            steps.append(TraceStep(int(obj["t"]), Measurement(int(i["z"]), int(i["x"]), int(i["y"]), int(i["heading"]),
+                                                              int(i.get("ugv_z", 0))),
                                    dict(obj["out"])))
         except (KeyError, TypeError, ValueError) as e:
             raise TraceError(f"{p}: line {no} is not a trace step ({e})") from None

@@ -2,11 +2,20 @@
 
 Every caller (the device model's STEP response, the lockstep check, the
 benches, the sweeps, the testbenches) asks these functions.  docs/spec.md
-section 14 draws the schedule they count.
+section 14 draws the schedule they count.  The 3D bank (DIMS = 3, section 17)
+keeps the 2D schedule: its wider LFSR draw, dz bit, third mean tree and 16-way
+max add no register stage, so every count here holds for both.
 """
 from __future__ import annotations
 
 MERGES = (1, 2)                 # pf_bank's MERGE: merge steps per cycle of the resampler
+DIMS = (2, 3)                   # pf_bank's DIMS: the paper's 2D bank, or the 3D one of spec 17
+
+
+def check_dims(dims: int) -> int:
+    if dims not in DIMS:
+        raise ValueError(f"the bank has 2 or 3 dimensions, not {dims}")
+    return dims
 
 
 def check_merge(merge: int) -> int:

@@ -26,23 +26,25 @@ LINK_TIMEOUT_S = 120.0        # a simulator is slow, and a local socket loses no
 
 
 class SimDevice:
-    """top for N, K (and the bank's MERGE) in a simulator behind its own sim-server, and the host's link to it."""
+    """top for N, K (and the bank's MERGE and DIMS) in a simulator behind its own sim-server, and the host's
+    link to it."""
 
     def __init__(self, n: int, k: int, sim: str | None = None, waves: bool = False,
-                 on_build: Callable[[str], None] | None = None, merge: int = 1) -> None:
+                 on_build: Callable[[str], None] | None = None, merge: int = 1, dims: int = 2) -> None:
         fd, self._status = tempfile.mkstemp(prefix="pfhost-sim-status-", suffix=".json")
         os.close(fd)
         self.sim = sim or default_simulator()
         self.server = SimServer(n, k, status=self._status, accept_timeout=600.0, waves=waves, sim=self.sim,
-                                merge=merge)
+                                merge=merge, dims=dims)
         self.link: Link | None = None
         self.final: dict[str, Any] = {}
         try:
             if on_build is not None:
-                on_build(f"building top N={n} K={k} MERGE={merge} in {self.sim} ({self.server.log.parent})")
+                on_build(f"building top N={n} K={k} MERGE={merge}{' DIMS=3' if dims == 3 else ''} in {self.sim} "
+                         f"({self.server.log.parent})")
             self.link = Link(self.server.wait_ready(), policy=RetryPolicy(
                 timeout=LINK_TIMEOUT_S, min_timeout=LINK_TIMEOUT_S, deadline=3 * LINK_TIMEOUT_S))
-            self.link.expect(n, k)
+            self.link.expect(n, k, dims)
         except BaseException:
             self.close()
             raise
@@ -86,7 +88,7 @@ class RtlBackend:
 
     def __init__(self, sc: Scenario, seed: int, sim: str | None = None, waves: bool = False,
                  on_build: Callable[[str], None] | None = None, merge: int = 1) -> None:
-        self.device = SimDevice(sc.n, sc.k, sim, waves, on_build, merge)
+        self.device = SimDevice(sc.n, sc.k, sim, waves, on_build, merge, sc.dims)
         assert self.device.link is not None
         self.lockstep = Lockstep(sc, seed, self.device.link)
 

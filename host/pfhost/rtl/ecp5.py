@@ -94,6 +94,7 @@ class Fmax:
     critical_path: list[str]
     files: dict[str, str]
     merge: int = 1
+    dims: int = 2
 
 
 def _run(cmd: list[str], log: Path, what: str) -> float:
@@ -128,17 +129,19 @@ def critical_path(log: str) -> list[str]:
 
 
 def bitstream(n: int, k: int, mhz: float = 100.0, out: Path | None = None, board: str = "ulx3s",
-              seed: int = 1, pack: bool = True, merge: int = 1) -> Fmax:
-    """Synthesize, place, route and (pack) the ULX3S top at N, K (the bank's MERGE) for `mhz`; returns
-    nextpnr's figures."""
+              seed: int = 1, pack: bool = True, merge: int = 1, dims: int = 2) -> Fmax:
+    """Synthesize, place, route and (pack) the ULX3S top at N, K (the bank's MERGE and DIMS) for `mhz`;
+    returns nextpnr's figures."""
     b: Board = get_board(board)
     if b.family != "ecp5":
         raise FlowError(f"the open flow is for ECP5 boards; {board} is {b.family} (make bitstream uses Vivado there)")
-    out = out or repo_root() / "build" / (f"{board}-N{n}-K{k}" + (f"-MERGE{merge}" if merge != 1 else ""))
+    out = out or repo_root() / "build" / (f"{board}-N{n}-K{k}" + (f"-MERGE{merge}" if merge != 1 else "")
+                                          + ("-3D" if dims == 3 else ""))
     out.mkdir(parents=True, exist_ok=True)
     p = pll(mhz)
     netlist = out / f"{b.top}.json"
-    rep: ChipReport = synth_chip(b, n, k, out, {**p.params, "MERGE": merge}, netlist=netlist)
+    rep: ChipReport = synth_chip(b, n, k, out, {**p.params, "MERGE": merge, **({"DIMS": dims} if dims == 3 else {})},
+                                 netlist=netlist)
     if rep.problems:
         raise FlowError(f"the design has problems, so no bitstream: {'; '.join(rep.problems)} (see {rep.log})")
     cfg, rpt, log = out / f"{b.top}.config", out / "nextpnr-report.json", out / "nextpnr.log"
@@ -154,7 +157,7 @@ def bitstream(n: int, k: int, mhz: float = 100.0, out: Path | None = None, board
         files["bitstream"] = str(bit)
     fmax = _fmax(json.loads(rpt.read_text()))
     res = Fmax(board, n, k, p.mhz, round(fmax, 2), fmax >= p.mhz, seed, rep.luts, rep.ffs, rep.block_rams, rep.dsps,
-               rep.wall_s, round(pnr, 1), critical_path(log.read_text()), files, merge)
+               rep.wall_s, round(pnr, 1), critical_path(log.read_text()), files, merge, dims)
     (out / "fmax.json").write_text(json.dumps(asdict(res), indent=1))
     return res
 

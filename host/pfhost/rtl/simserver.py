@@ -16,20 +16,21 @@ import time
 from pathlib import Path
 from typing import Any, Callable
 
-from ..model.cycles import check_merge
+from ..model.cycles import check_dims, check_merge
 from .runner import TOP_WRAPPER, SimError, SimProcess
 
 SIM_CLKS_PER_BIT = 4          # the UART runs at CLOCK_HZ / 4 in simulation: 25 Mbaud at 100 MHz
 
 
 class SimServer:
-    """top for N, K (and the bank's MERGE) behind socket://HOST:PORT, one client; a context manager."""
+    """top for N, K (and the bank's MERGE and DIMS) behind socket://HOST:PORT, one client; a context manager."""
 
     def __init__(self, n: int, k: int, port: int = 0, host: str = "127.0.0.1", cpb: int = SIM_CLKS_PER_BIT,
                  status: str | None = None, accept_timeout: float = 600.0, waves: bool = False,
                  sim: str | None = None, idle_timeout: float = 600.0, window: int = 4,
-                 out_limit: int | None = None, merge: int = 1) -> None:
+                 out_limit: int | None = None, merge: int = 1, dims: int = 2) -> None:
         self.n, self.k, self.host, self.cpb, self.sim, self.merge = n, k, host, cpb, sim, check_merge(merge)
+        self.dims = check_dims(dims)
         fd, self._ann = tempfile.mkstemp(prefix="pfhost-port-")
         os.close(fd)
         os.unlink(self._ann)
@@ -41,11 +42,13 @@ class SimServer:
         env = {"PF_HOST": host, "PF_PORT": str(port), "PF_ANNOUNCE": self._ann,
                "PF_ACCEPT_TIMEOUT": str(accept_timeout), "PF_IDLE_TIMEOUT": str(idle_timeout),
                "PF_STATUS": status, **({"PF_OUT_LIMIT": str(out_limit)} if out_limit else {})}
-        self.tag = (f"server_N{n}_K{k}_MERGE{merge}_W{window}_CPB{cpb}" + ("_waves" if waves else "")
+        self.tag = (f"server_N{n}_K{k}_MERGE{merge}_W{window}_CPB{cpb}" + ("_3D" if dims == 3 else "")
+                    + ("_waves" if waves else "")
                     + f"_{os.getpid()}")
         self.waves = waves
         self.proc = SimProcess("tb_top", "test_server",
-                               {"N": n, "K": k, "MERGE": merge, "CLKS_PER_BIT": cpb, "WINDOW": window},
+                               {"N": n, "K": k, "MERGE": merge, "CLKS_PER_BIT": cpb, "WINDOW": window,
+                                **({"DIMS": dims} if dims != 2 else {})},
                                self.tag, env, waves=waves, sim=sim, wrapper=TOP_WRAPPER)
         self.port = 0
 
@@ -106,15 +109,16 @@ class SimServer:
 
 def serve(n: int, k: int, port: int = 0, host: str = "127.0.0.1", status: str | None = None,
           accept_timeout: float = 600.0, sim: str | None = None, announce: Callable[[str], None] = print,
-          idle_timeout: float = 600.0, window: int = 4, merge: int = 1) -> int:
+          idle_timeout: float = 600.0, window: int = 4, merge: int = 1, dims: int = 2) -> int:
     """`pfhost sim-server`: build top for N, K and serve one client; 0 when the client has gone,
     130 on Ctrl-C or SIGTERM (the caller turns SIGTERM into KeyboardInterrupt)."""
     srv = SimServer(n, k, port, host, status=status, accept_timeout=accept_timeout, sim=sim,
-                    idle_timeout=idle_timeout, window=window, merge=merge)
+                    idle_timeout=idle_timeout, window=window, merge=merge, dims=dims)
+    shape = f"N={n} K={k} MERGE={merge}" + (" DIMS=3" if dims == 3 else "")
     try:
-        announce(f"pfhost sim-server: building top N={n} K={k} MERGE={merge} ({sim}) in {srv.log.parent}")
+        announce(f"pfhost sim-server: building top {shape} ({sim}) in {srv.log.parent}")
         url = srv.wait_ready()
-        announce(f"pfhost sim-server: top N={n} K={k} MERGE={merge} ready on {url} "
+        announce(f"pfhost sim-server: top {shape} ready on {url} "
                  f"(UART at {srv.cpb} clocks per bit); waiting for one client")
         srv.wait()
         why = srv.ended or "the client went away"

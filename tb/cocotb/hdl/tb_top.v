@@ -12,6 +12,7 @@ module tb_top #(
     parameter MERGE        = 1,
     parameter CLKS_PER_BIT = 4,
     parameter WINDOW       = 4,
+    parameter DIMS         = 2,
     parameter HOST_CLKS_PER_BIT = CLKS_PER_BIT   // the host's bit time, to test a rate mismatch
 ) (
     input  wire       clk,
@@ -33,7 +34,7 @@ module tb_top #(
         .clk(clk), .rst(rst), .s_data(h_tx_data), .s_valid(h_tx_valid), .s_ready(h_tx_ready),
         .txd(uart_rxd), .idle(h_tx_idle));
 
-    top #(.N(N), .K(K), .MERGE(MERGE), .CLOCK_HZ(100000000), .CLKS_PER_BIT(CLKS_PER_BIT), .WINDOW(WINDOW)) u_dut (
+    top #(.N(N), .K(K), .MERGE(MERGE), .DIMS(DIMS), .CLOCK_HZ(100000000), .CLKS_PER_BIT(CLKS_PER_BIT), .WINDOW(WINDOW)) u_dut (
         .clk(clk), .rst(rst), .uart_rxd(uart_rxd), .uart_txd(uart_txd), .started(started),
         .max_sector(max_sector));
 
