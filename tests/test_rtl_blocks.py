@@ -15,6 +15,11 @@ def test_pf_lfsr(k: int) -> None:
     run_cocotb("pf_lfsr", "test_pf_lfsr", {"K": k})
 
 
+@pytest.mark.parametrize("k", [1, 8])
+def test_pf_lfsr_wide_for_the_3d_bank(k: int) -> None:
+    run_cocotb("pf_lfsr", "test_pf_lfsr", {"K": k, "WIDE": 1})
+
+
 
 @pytest.mark.parametrize("merge", [1, 2])
 @pytest.mark.parametrize("m", [8, 32, 256])
@@ -27,16 +32,28 @@ def test_pf_sampling(m: int) -> None:
     run_cocotb("tb_pf_sampling", "test_pf_sampling", {"M": m}, wrapper="tb_pf_sampling")
 
 
+@pytest.mark.parametrize("m", [8, 64])
+def test_pf_sampling_3d(m: int) -> None:
+    """The 3D sampling unit (DIMS = 3): Z through the same stages, its noise from the second word's low byte."""
+    run_cocotb("tb_pf_sampling", "test_pf_sampling", {"M": m, "DIMS": 3}, wrapper="tb_pf_sampling")
+
+
 @pytest.mark.parametrize("m", [8, 256])
 def test_pf_importance(m: int) -> None:
     run_cocotb("pf_importance", "test_pf_importance", {"M": m})
 
 
-@pytest.mark.parametrize("k", [1, 8, 64])
-def test_pf_sector_check(k: int) -> None:
-    run_cocotb("pf_sector_check", "test_pf_reduce", {"K": k, "CW": 6}, testcase="sector_check")
+@pytest.mark.parametrize("m", [8, 64])
+def test_pf_importance_3d(m: int) -> None:
+    """The 3D importance unit (DIMS = 3): the random and boundary batches with heights, and the elevation halves."""
+    run_cocotb("pf_importance", "test_pf_importance", {"M": m, "DIMS": 3})
 
 
-@pytest.mark.parametrize("k,m", [(1, 256), (8, 32), (64, 8)])
-def test_pf_mean(k: int, m: int) -> None:
-    run_cocotb("pf_mean", "test_pf_reduce", {"K": k, "M": m}, testcase="mean")
+@pytest.mark.parametrize("k,s", [(1, 8), (8, 8), (64, 8), (1, 16), (8, 16)])
+def test_pf_sector_check(k: int, s: int) -> None:
+    run_cocotb("pf_sector_check", "test_pf_reduce", {"K": k, "CW": 6, "S": s}, testcase="sector_check")
+
+
+@pytest.mark.parametrize("k,m,dims", [(1, 256, 2), (8, 32, 2), (64, 8, 2), (8, 64, 3), (1, 8, 3)])
+def test_pf_mean(k: int, m: int, dims: int) -> None:
+    run_cocotb("pf_mean", "test_pf_reduce", {"K": k, "M": m, "DIMS": dims}, testcase="mean")

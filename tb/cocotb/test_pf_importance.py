@@ -1,4 +1,5 @@
-"""pf_importance against the model's index generator, weight computation and population block."""
+"""pf_importance against the model's index generator, weight computation and population block; with
+DIMS = 3 the 3D ones (the sign of dz on top of the azimuth sector, 16 sensors, 16 counts)."""
 from __future__ import annotations
 
 import cocotb
@@ -7,21 +8,30 @@ from cocotb.triggers import ReadOnly, RisingEdge
 
 from pfhost.model import fixed as fx
 from pfhost.model import blocks as md
-from tbutil import start_clock_and_reset
+from tbutil import param, start_clock_and_reset
 
-IDLE = {"clear": 0, "in_valid": 0, "in_last": 0, "in_x": 0, "in_y": 0, "in_waddr": 0, "ugv_x": 0, "ugv_y": 0,
-        "heading": 0, "z": 0, "w0": 0, "w1": 0}
+IDLE = {"clear": 0, "in_valid": 0, "in_last": 0, "in_x": 0, "in_y": 0, "in_h": 0, "in_waddr": 0, "ugv_x": 0,
+        "ugv_y": 0, "ugv_h": 0, "heading": 0, "z": 0, "w0": 0, "w1": 0}
 
 
 async def batch(dut, px: np.ndarray, py: np.ndarray, ugv: tuple[int, int], heading: int, z: int,
-                w0: int, w1: int, what: str) -> None:
+                w0: int, w1: int, what: str, ph: np.ndarray | None = None, ugv_h: int = 0) -> None:
     m = 1 << len(dut.in_waddr)
     n = len(px)
     assert n == m
+    d3 = param("DIMS", 2) == 3
+    ns = 16 if d3 else 8
+    if ph is None:
+        ph = np.zeros(m, dtype=np.int64)
     addrs = np.random.default_rng(n + heading).permutation(m)     # any write order: a permutation
-    sec = md.sector_index(px, py, ugv[0], ugv[1], heading)
+    if d3:
+        sec = md.sector_index_3d(px, py, ph, ugv[0], ugv[1], ugv_h, heading)
+        z &= 0xFFFF
+    else:
+        sec = md.sector_index(px, py, ugv[0], ugv[1], heading)
+        z &= 0xFF
     w = md.weight(sec, z, w0, w1)
-    counts = md.population(sec[None, :])[0]
+    counts = md.population(sec[None, :], ns)[0]
     got: list[tuple[int, int]] = []
     done_seen = []
 
@@ -35,14 +45,14 @@ async def batch(dut, px: np.ndarray, py: np.ndarray, ugv: tuple[int, int], headi
 
     mon = cocotb.start_soon(monitor())
     await RisingEdge(dut.clk)
-    dut.ugv_x.value, dut.ugv_y.value = ugv[0] & 0xFFFF, ugv[1] & 0xFFFF
+    dut.ugv_x.value, dut.ugv_y.value, dut.ugv_h.value = ugv[0] & 0xFFFF, ugv[1] & 0xFFFF, ugv_h & 0xFFFF
     dut.heading.value, dut.z.value, dut.w0.value, dut.w1.value = heading, z, w0, w1
     dut.clear.value = 1
     await RisingEdge(dut.clk)
     dut.clear.value = 0
     for i in range(m):
         dut.in_valid.value = 1
-        dut.in_x.value, dut.in_y.value = int(px[i]) & 0xFFFF, int(py[i]) & 0xFFFF
+        dut.in_x.value, dut.in_y.value, dut.in_h.value = int(px[i]) & 0xFFFF, int(py[i]) & 0xFFFF, int(ph[i]) & 0xFFFF
         dut.in_waddr.value = int(addrs[i])
         dut.in_last.value = 1 if i == m - 1 else 0
         await RisingEdge(dut.clk)
@@ -55,9 +65,9 @@ async def batch(dut, px: np.ndarray, py: np.ndarray, ugv: tuple[int, int], headi
     assert done_seen[-1] == 1 and not any(done_seen[:-1]), f"{what}: done pulse"
     await RisingEdge(dut.clk)
     await ReadOnly()
-    cw = len(dut.counts) // 8
+    cw = len(dut.counts) // ns
     c = int(dut.counts.value)
-    got_c = [(c >> (cw * j)) & ((1 << cw) - 1) for j in range(8)]
+    got_c = [(c >> (cw * j)) & ((1 << cw) - 1) for j in range(ns)]
     assert got_c == counts.tolist(), f"{what}: counts expected {counts.tolist()} got {got_c}"
     assert int(dut.sum_w.value) == int(w.sum()), f"{what}: sum of weights"
 
@@ -91,3 +101,22 @@ async def random_and_boundaries(dut) -> None:
         pts = (pts * (m // len(pts) + 1))[:m]
         px = np.array([p[0] for p in pts]); py = np.array([p[1] for p in pts])
         await batch(dut, px, py, ugv, heading, 0b01010011, 0, 65535, f"boundaries at heading {heading}")
+
+
+@cocotb.test()
+async def elevation_halves(dut) -> None:
+    """DIMS = 3 only: particles above, level with and below the vehicle (dz >= 0 is the upper half, so level
+    counts as above), over the full range and 1 LSB either side of level, every azimuth."""
+    if param("DIMS", 2) != 3:
+        return
+    await start_clock_and_reset(dut, IDLE)
+    m = 1 << len(dut.in_waddr)
+    rng = np.random.default_rng(33 + m)
+    for t in range(8):
+        ugv = (int(rng.integers(-32768, 32768)), int(rng.integers(-32768, 32768)))
+        ugv_h = int(rng.integers(-32768, 32768)) if t < 4 else [0, -32768, 32767, 5][t - 4]
+        px = rng.integers(-32768, 32768, size=m)
+        py = rng.integers(-32768, 32768, size=m)
+        ph = np.clip(ugv_h + rng.integers(-2, 3, size=m), -32768, 32767) if t % 2 else rng.integers(-32768, 32768, size=m)
+        await batch(dut, px, py, ugv, int(rng.integers(0, 4096)), int(rng.integers(0, 1 << 16)), 7710, 65535,
+                    f"3D batch {t}", ph, ugv_h)

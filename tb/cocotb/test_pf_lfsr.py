@@ -1,4 +1,5 @@
-"""pf_lfsr against pfhost.lfsr: every word of every draw, idle cycles, reloads, the period boundary."""
+"""pf_lfsr against pfhost.lfsr: every word of every draw, idle cycles, reloads, the period boundary; with
+WIDE = 1 (the 3D bank) a draw tagged 0 is two of the model's draws (words, words_hi), one tagged 1 one."""
 from __future__ import annotations
 
 import cocotb
@@ -6,7 +7,7 @@ import numpy as np
 from cocotb.triggers import ReadOnly, RisingEdge
 
 from pfhost.model import lfsr
-from tbutil import start_clock_and_reset
+from tbutil import param, start_clock_and_reset
 
 IDLE = {"load": 0, "seed": 0, "draw": 0, "draw_tag": 0}
 
@@ -35,11 +36,15 @@ async def check_draws(dut, ref: lfsr.ParallelLFSR, count: int, rng: np.random.Ge
         await ReadOnly()
         assert int(dut.words_valid.value) == 1 and int(dut.words_tag.value) == tag, \
             f"{what}: draw {d}: words_valid {dut.words_valid.value}, words_tag {dut.words_tag.value} (tag {tag})"
-        got = int(dut.words.value)
-        want = ref.draws(1)[0]
-        for j in range(k):
-            g = (got >> (16 * j)) & 0xFFFF
-            assert g == int(want[j]), f"{what}: first divergence at draw {d}, sub-filter {j}: expected {int(want[j]):#06x} got {g:#06x}"
+        wide = param("WIDE", 0) == 1 and tag == 0
+        want = ref.draws(2 if wide else 1)
+        outs = [("words", int(dut.words.value), want[0])] + ([("words_hi", int(dut.words_hi.value), want[1])]
+                                                              if wide else [])
+        for name, got, w in outs:
+            for j in range(k):
+                g = (got >> (16 * j)) & 0xFFFF
+                assert g == int(w[j]), (f"{what}: first divergence at draw {d} ({name}, tag {tag}), sub-filter {j}: "
+                                        f"expected {int(w[j]):#06x} got {g:#06x}")
         await RisingEdge(dut.clk)
         await ReadOnly()
         assert int(dut.words_valid.value) == 0, f"{what}: draw {d}: words_valid longer than one cycle"

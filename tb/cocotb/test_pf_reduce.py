@@ -1,4 +1,5 @@
-"""pf_sector_check and pf_mean against the model's sector check and mean estimation blocks."""
+"""pf_sector_check and pf_mean against the model's sector check and mean estimation blocks (16 sectors and
+three axes for the 3D bank: S = 16, DIMS = 3)."""
 from __future__ import annotations
 
 import cocotb
@@ -25,35 +26,38 @@ async def pulse_and_wait(dut) -> None:
 async def sector_check(dut) -> None:
     await start_clock_and_reset(dut, {"in_valid": 0, "in_counts": 0})
     cw = 6
-    k = len(dut.in_counts) // (8 * cw)
-    rng = np.random.default_rng(k)
-    cases = [np.zeros((k, 8), dtype=np.int64), np.full((k, 8), 31)]
+    s = param("S", 8)
+    k = len(dut.in_counts) // (s * cw)
+    rng = np.random.default_rng(k + s)
+    cases = [np.zeros((k, s), dtype=np.int64), np.full((k, s), 31)]
     for t in range(1000):
-        c = rng.integers(0, 33, size=(k, 8))
+        c = rng.integers(0, 33, size=(k, s))
         if t % 4 == 0:                       # force ties between the top sectors
             c[:, 5] = c[:, 2] = c.max(axis=0).max()
+        if t % 4 == 1 and s == 16:           # ... in the upper half, and across the halves
+            c[:, 13] = c[:, 9] = c[:, 6] = c.max(axis=0).max()
         cases.append(c)
     for c in cases:
         await RisingEdge(dut.clk)
         v = 0
         for kk in range(k):
-            for j in range(8):
-                v |= int(c[kk, j]) << ((kk * 8 + j) * cw)
+            for j in range(s):
+                v |= int(c[kk, j]) << ((kk * s + j) * cw)
         dut.in_counts.value = v
         await pulse_and_wait(dut)
         tot, mx = md.sector_check(c)
         o = int(dut.out_counts.value)
-        got = [(o >> (16 * j)) & 0xFFFF for j in range(8)]
+        got = [(o >> (16 * j)) & 0xFFFF for j in range(s)]
         assert got == tot.tolist(), f"counts: expected {tot.tolist()} got {got}"
         assert int(dut.out_max.value) == mx, f"max sector of {tot.tolist()}: expected {mx} got {int(dut.out_max.value)}"
 
 
 @cocotb.test()
 async def mean(dut) -> None:
-    await start_clock_and_reset(dut, {"in_valid": 0, "in_sum_x": 0, "in_sum_y": 0})
-    k, m = param("K"), param("M")
+    await start_clock_and_reset(dut, {"in_valid": 0, "in_sum_x": 0, "in_sum_y": 0, "in_sum_h": 0})
+    k, m, dims = param("K"), param("M"), param("DIMS", 2)
     aw = m.bit_length() - 1
-    rng = np.random.default_rng(aw)
+    rng = np.random.default_rng(aw + dims)
     for t in range(1000):
         if t == 0:
             px = np.full((k, m), -32768); py = np.full((k, m), 32767)
@@ -61,13 +65,19 @@ async def mean(dut) -> None:
             px = np.zeros((k, m), dtype=np.int64); px[0, 0] = -1; py = -px
         else:
             px = rng.integers(-32768, 32768, size=(k, m)); py = rng.integers(-200, 200, size=(k, m))
+        ph = rng.integers(-32768, 32768, size=(k, m)) if t % 2 else -1 - px[:, ::-1]
         await RisingEdge(dut.clk)
-        vx = vy = 0
-        for kk in range(k):
-            vx |= (int(px[kk].sum()) & ((1 << (aw + 16)) - 1)) << (kk * (aw + 16))
-            vy |= (int(py[kk].sum()) & ((1 << (aw + 16)) - 1)) << (kk * (aw + 16))
-        dut.in_sum_x.value, dut.in_sum_y.value = vx, vy
+        vals = []
+        for p in (px, py, ph):
+            v = 0
+            for kk in range(k):
+                v |= (int(p[kk].sum()) & ((1 << (aw + 16)) - 1)) << (kk * (aw + 16))
+            vals.append(v)
+        dut.in_sum_x.value, dut.in_sum_y.value, dut.in_sum_h.value = vals
         await pulse_and_wait(dut)
-        ex, ey = md.mean_estimate(px, py)
-        gx, gy = to_signed(int(dut.out_x.value), 16), to_signed(int(dut.out_y.value), 16)
-        assert (gx, gy) == (ex, ey), f"case {t}: expected {(ex, ey)} got {(gx, gy)}"
+        p3 = np.stack([px, py, ph], axis=-1)[..., :dims]
+        want = tuple(int(v) for v in md.mean_many(p3, (0, 1)))
+        got = tuple(to_signed(int(s.value), 16) for s in (dut.out_x, dut.out_y, dut.out_h)[:dims])
+        assert got == want, f"case {t}: expected {want} got {got}"
+        if dims == 2:
+            assert int(dut.out_h.value) == 0, "the 2D mean's out_h is not 0"

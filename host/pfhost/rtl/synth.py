@@ -135,19 +135,21 @@ def lut_depth(netlist: Path) -> int:
 
 
 BOARD_SHAPE = (256, 8)      # the whole board tops at the paper's shape
+SHAPE_3D = (512, 8)         # the paper's 3D experiment: N = 512, K = 8 (M = 64)
 
 
-def board_tops(outdir: Path) -> list[dict[str, object]]:
-    """Each Artix-7 board top synthesized whole (synth_xilinx, pfhost.rtl.chip) at the paper's shape."""
+def board_tops(outdir: Path, shape: tuple[int, int] = BOARD_SHAPE, dims: int = 2) -> list[dict[str, object]]:
+    """Each Artix-7 board top synthesized whole (synth_xilinx, pfhost.rtl.chip) at the paper's shape
+    (the 3D bank's with dims = 3)."""
     from .boards import BOARDS
     from .chip import synth_chip
-    n, k = BOARD_SHAPE
+    n, k = shape
     rows = []
     for b in BOARDS.values():
         if b.family != "xc7":
             continue
-        r = synth_chip(b, n, k, outdir / "chip")
-        rows.append({"board": b.name, "top": b.top, "n": n, "k": k, "luts": r.luts, "ffs": r.ffs,
+        r = synth_chip(b, n, k, outdir / "chip", {"DIMS": dims} if dims != 2 else None)
+        rows.append({"board": b.name, "top": b.top, "n": n, "k": k, "dims": dims, "luts": r.luts, "ffs": r.ffs,
                      "block_rams": r.block_rams, "lut_rams": r.lut_rams, "dsps": r.dsps, "problems": r.problems,
                      "wall_s": r.wall_s})
     return rows
@@ -194,8 +196,19 @@ ECP5_LIMITS = [
 ]
 
 
+def ulx3s_3d_rows(results: Path) -> list[dict[str, object]]:
+    """The fmax.json files of the ULX3S builds at the 3D shape that docs/results/ keeps (ulx3s-N512-K8*.json:
+    `make bitstream BOARD=ulx3s N=512` with and without DIMS=3, copied there)."""
+    rows = []
+    for f in sorted(results.glob(f"ulx3s-N{SHAPE_3D[0]}-K{SHAPE_3D[1]}*.json")):
+        rows.append(dict(json.loads(f.read_text()), file=f.name))
+    return rows
+
+
 def write_md(rows: list[dict[str, object]], out: Path, cmd: str, tops: list[dict[str, object]] | None = None,
-             ecp5: list[dict[str, str]] | None = None, merge2: list[dict[str, object]] | None = None) -> None:
+             ecp5: list[dict[str, str]] | None = None, merge2: list[dict[str, object]] | None = None,
+             dims3: list[tuple[dict[str, object], dict[str, object]]] | None = None,
+             tops3: list[dict[str, object]] | None = None, ulx3s3: list[dict[str, object]] | None = None) -> None:
     lines = [
         "# Resources: yosys estimates beside the paper's table, nextpnr's Fmax of the ECP5 flow",
         "",
@@ -305,6 +318,63 @@ def write_md(rows: list[dict[str, object]], out: Path, cmd: str, tops: list[dict
                          f"{e['lut4']} | {e['ffs']} | {e['dp16kd']} | {e['mult18']} | {e.get('critical_path', '')} | "
                          f"{e['yosys_s']} s | {e['nextpnr_s']} s |")
         lines += ["", *ECP5_LIMITS, ""]
+    if dims3:
+        n, k = SHAPE_3D
+        lines += [
+            f"## The 3D bank (DIMS = 3) beside the 2D one at N = {n}, K = {k}",
+            "",
+            "The paper's 3D experiment's shape (M = 64), the same `synth_xilinx` run on `pf_bank` built 2D",
+            "and 3D (docs/spec.md section 17, docs/architecture.md \"The 3D bank\"): a 48-bit particle word,",
+            "a second LFSR word a slot, a third noise multiplier, 16 sectors, a third mean tree, in the same",
+            "cycles. The 2D bank is the one every other table here measures; its DIMS = 2 build elaborates to",
+            "the same netlist as before the parameter existed.",
+            "",
+            "| MERGE | LUTs, 2D | LUTs, 3D | flip-flops, 2D | flip-flops, 3D | BRAM18, 2D | BRAM18, 3D | "
+            "LUTRAM cells, 2D | LUTRAM cells, 3D | DSP48, 2D | DSP48, 3D | longest path, 2D | longest path, 3D |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        ]
+        for two, three in dims3:
+            bram = [int(x["ramb18"]) + 2 * int(x["ramb36"]) for x in (two, three)]  # type: ignore[call-overload]
+            lines.append(f"| {two['merge']} | {two['luts']} | {three['luts']} | {two['ffs']} | {three['ffs']} | "
+                         f"{bram[0]} | {bram[1]} | {two['lutram_cells']} | {three['lutram_cells']} | "
+                         f"{two['dsp']} | {three['dsp']} | {two['ltp']} | {three['ltp']} |")
+        lines += [
+            "",
+            "BRAM18 counts a RAMB36 as two: the 48-bit particle word (2M x 48 = 128 x 48) no longer fits a",
+            "RAMB18's 36-bit mode, so each sub-filter's particle memory is one RAMB36 (the weights stay one",
+            "RAMB18). The third noise multiplier is the extra DSP48 per sub-filter. The longer path is the",
+            "max over 16 sectors, one compare level more than over 8 in the same cycle.",
+            "",
+        ]
+    if tops3:
+        lines += [
+            f"The whole Artix-7 board tops built 3D (DIMS = 3) at N = {SHAPE_3D[0]}, K = {SHAPE_3D[1]}, checked",
+            "as the 2D ones above (multiple drivers, latches, loops, unmapped memories):",
+            "",
+            "| board | top | LUTs (LUT1-6) | flip-flops | BRAM18 | LUTRAM cells | DSP48 | problems | yosys time |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        ]
+        for t in tops3:
+            lines.append(f"| {t['board']} | `{t['top']}` DIMS = 3 | {t['luts']} | {t['ffs']} | {t['block_rams']} | "
+                         f"{t['lut_rams']} | {t['dsps']} | {'; '.join(t['problems']) or 'none'} | {t['wall_s']} s |")  # type: ignore[arg-type]
+        lines.append("")
+    if ulx3s3:
+        lines += [
+            f"The ULX3S top at N = {SHAPE_3D[0]}, K = {SHAPE_3D[1]}, 2D and 3D, through the whole open flow",
+            f"(`make bitstream BOARD=ulx3s N={SHAPE_3D[0]} K={SHAPE_3D[1]}` and the same with `DIMS=3`; yosys",
+            "synth_ecp5, nextpnr-ecp5 `--85k --package CABGA381 --speed 6 --seed 1` asked for the board's",
+            "clock, ecppack; each build's fmax.json copied to docs/results/):",
+            "",
+            "| DIMS | MERGE | asked (MHz) | Fmax (MHz) | met | LUT4 | flip-flops | DP16KD | MULT18X18D | critical path (nextpnr) | yosys | nextpnr |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        ]
+        for u in sorted(ulx3s3, key=lambda u: (int(u.get("dims", 2)), int(u.get("merge", 1)))):  # type: ignore[call-overload]
+            cp = u.get("critical_path") or []
+            ends = f"{cp[0].split()[-1]} to {cp[-2].split()[-1]}" if len(cp) >= 3 else ""  # type: ignore[index, union-attr]
+            lines.append(f"| {u.get('dims', 2)} | {u.get('merge', 1)} | {u['target_mhz']} | {u['fmax_mhz']} | "
+                         f"{'yes' if u['met'] else 'no'} | {u['luts']} | {u['ffs']} | {u['block_rams']} | {u['dsps']} | "
+                         f"{ends} | {u['synth_s']} s | {u['pnr_s']} s |")
+        lines.append("")
     out.write_text("\n".join(lines))
 
 
@@ -339,7 +409,21 @@ def main() -> int:
     for t in tops:
         print(f"{t['board']:<13} LUTs {t['luts']:>6}  FFs {t['ffs']:>6}  BRAM18 {t['block_rams']:>3}  "
               f"DSP {t['dsps']:>3}  problems: {'; '.join(t['problems']) or 'none'}  ({t['wall_s']} s)", flush=True)  # type: ignore[arg-type]
+    n3, k3 = SHAPE_3D
+    print(f"the bank 2D and 3D at N={n3} K={k3}, both merges, and the board tops 3D (minutes) ...", flush=True)
+    with ThreadPoolExecutor(max_workers=a.jobs) as ex:
+        jobs = [(ex.submit(synth, k3, n3 // k3, outdir, mg, 2), ex.submit(synth, k3, n3 // k3, outdir, mg, 3))
+                for mg in (1, 2)]
+        dims3 = [(f2.result(), f3.result()) for f2, f3 in jobs]
+    for two, three in dims3:
+        print(f"MERGE={two['merge']}  LUTs {two['luts']} -> {three['luts']}  FFs {two['ffs']} -> {three['ffs']}  "
+              f"DSP {two['dsp']} -> {three['dsp']}", flush=True)
+    tops3 = board_tops(outdir, SHAPE_3D, dims=3)
+    for t in tops3:
+        print(f"{t['board']:<13} DIMS=3 LUTs {t['luts']:>6}  FFs {t['ffs']:>6}  BRAM18 {t['block_rams']:>3}  "
+              f"DSP {t['dsps']:>3}  problems: {'; '.join(t['problems']) or 'none'}  ({t['wall_s']} s)", flush=True)  # type: ignore[arg-type]
+    results = repo_root() / "docs" / "results"
     write_md(rows, a.out, "make synth SYNTH_K=\"" + " ".join(map(str, a.k)) + "\"", tops,
-             ecp5_rows(repo_root() / "docs" / "results" / "fmax-vs-k.csv"), merge2)
+             ecp5_rows(results / "fmax-vs-k.csv"), merge2, dims3, tops3, ulx3s_3d_rows(results))
     print(f"wrote {a.out} ({time.perf_counter() - t0:.0f} s)")
     return 0

@@ -5,8 +5,9 @@
 `default_nettype none
 
 module tb_pf_sampling #(
-    parameter M  = 32,
-    parameter AW = $clog2(M)
+    parameter M    = 32,
+    parameter DIMS = 2,
+    parameter AW   = $clog2(M)
 ) (
     input  wire           clk,
     input  wire           rst,
@@ -19,28 +20,34 @@ module tb_pf_sampling #(
     input  wire           init,
     input  wire [15:0]    init_x,
     input  wire [15:0]    init_y,
+    input  wire [15:0]    init_h,
     input  wire [15:0]    scale,
     input  wire [15:0]    word,
+    input  wire [15:0]    word_hi,
     input  wire           word_valid,
     output wire           out_valid,
     output wire           out_last,
     output wire [15:0]    out_x,
     output wire [15:0]    out_y,
+    output wire [15:0]    out_h,
     output wire [AW-1:0]  out_waddr,
     output wire [AW+15:0] sum_x,
-    output wire [AW+15:0] sum_y
+    output wire [AW+15:0] sum_y,
+    output wire [AW+15:0] sum_h
 );
     wire [AW-1:0] ir_raddr, ir_rdata;
-    wire [15:0]   rx, ry, dbg_x, dbg_y;
+    wire [15:0]   rx, ry, rh, dbg_x, dbg_y, dbg_h;
     pf_ram_dp #(.W(AW), .D(M)) u_indr (
         .clk(clk), .we(ir_we), .waddr(ind_waddr), .wdata(ind_wdata), .re(1'b1), .raddr(ir_raddr), .rdata(ir_rdata));
-    pf_sampling #(.M(M)) u_dut (
+    pf_sampling #(.M(M), .DIMS(DIMS)) u_dut (
         .clk(clk), .rst(rst), .a_valid(a_valid), .a_slot(a_slot), .a_last(a_last),
-        .init(init), .init_x(init_x), .init_y(init_y), .scale(scale), .word(word), .word_valid(word_valid),
+        .init(init), .init_x(init_x), .init_y(init_y), .init_h(init_h), .scale(scale), .word(word),
+        .word_hi(word_hi), .word_valid(word_valid),
         .ir_raddr(ir_raddr), .ir_rdata(ir_rdata),
-        .route_out_x(rx), .route_out_y(ry), .route_in_x(rx), .route_in_y(ry),
-        .out_valid(out_valid), .out_last(out_last), .out_x(out_x), .out_y(out_y), .out_waddr(out_waddr),
-        .sum_x(sum_x), .sum_y(sum_y), .dbg_sel(1'b0), .dbg_addr({AW{1'b0}}), .dbg_x(dbg_x), .dbg_y(dbg_y));
+        .route_out_x(rx), .route_out_y(ry), .route_out_h(rh), .route_in_x(rx), .route_in_y(ry), .route_in_h(rh),
+        .out_valid(out_valid), .out_last(out_last), .out_x(out_x), .out_y(out_y), .out_h(out_h),
+        .out_waddr(out_waddr), .sum_x(sum_x), .sum_y(sum_y), .sum_h(sum_h),
+        .dbg_sel(1'b0), .dbg_addr({AW{1'b0}}), .dbg_x(dbg_x), .dbg_y(dbg_y), .dbg_h(dbg_h));
 endmodule
 
 `resetall
