@@ -77,13 +77,13 @@ module pf_lfsr #(
         end else if (load) begin
             state <= (seeded == 32'd0) ? 32'd1 : seeded;
         end else if (draw) begin
-            state <= (WIDE && !draw_tag) ? win_wide : win;
+            state <= (WIDE != 0 && !draw_tag) ? win_wide : win;
             words <= bits;
         end
     end
 
     generate
-        if (WIDE) begin : g_wide
+        if (WIDE != 0) begin : g_wide
             reg [S-1:0] hi;
             always @(posedge clk) begin
                 if (rst) begin

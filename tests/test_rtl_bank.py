@@ -26,11 +26,13 @@ def test_bank_closed_loop_at_the_edges_of_m_and_k(n: int, k: int, merge: int, st
                extra_env={"PF_STEPS": str(steps), "PF_SEED": "2"})
 
 
-@pytest.mark.parametrize("n,k,merge,steps", [(64, 1, 1, 250), (512, 8, 1, 40), (512, 8, 2, 40), (64, 8, 2, 40)])
+@pytest.mark.parametrize("n,k,merge,steps", [(64, 1, 1, 120), (512, 8, 1, 16), (512, 8, 2, 16)])
 def test_bank_3d_closed_loop(n: int, k: int, merge: int, steps: int) -> None:
     """The 3D bank (DIMS = 3, docs/spec.md section 17) on paper-3d: every coordinate of every particle, every
     weight, the three estimates, the max of 16 sectors and the 16 counts, bit for bit every iteration,
-    in the 2D bank's cycles; the paper's 3D shape (512, 8) with both merges."""
+    in the 2D bank's cycles; the paper's 3D shape (512, 8) with both merges (a few iterations: `make regress`
+    replays two whole paper-3d traces through the 3D link with both merges, and `pfhost sweep rtl-vs-model
+    --scenario paper-3d` runs 50 seeds of 350 steps)."""
     run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k, "MERGE": merge, "DIMS": 3},
                extra_env={"PF_STEPS": str(steps), "PF_SEED": "1"})
 

@@ -55,6 +55,6 @@ def test_link_3d_byte_stream(testcase: str) -> None:
 
 def test_link_3d_closed_loop_paper_3d() -> None:
     """paper-3d through the 3D device's byte stream at the paper's 3D shape (N = 512, K = 8), every response
-    equal to the golden model's (60 of the 350 steps here; `make regress` replays whole 3D traces)."""
+    equal to the golden model's (20 of the 350 steps here; `make regress` replays whole 3D traces)."""
     run_cocotb("pf_link", "test_pf_link", link_params(512, 8, dims=3), tag="link_paper_3d",
-               testcase="closed_loop_paper_2d", extra_env={"PF_STEPS": "60", "PF_SEED": "1"})
+               testcase="closed_loop_paper_2d", extra_env={"PF_STEPS": "20", "PF_SEED": "1"})

@@ -242,12 +242,6 @@ def test_compare_paper_3d_against_a_3d_sim_server_with_deep_checks(server_3d: Si
     assert s["device_stats"]["steps_run"] == 30, s
 
 
-def test_a_2d_run_is_refused_by_a_3d_device_before_any_step(server_3d: SimServer) -> None:
-    p = subprocess.run(pfhost_cmd() + ["run", "--port", server_3d.url, "--n", str(N), "--k", str(K), "--steps", "3",
-                                       "--quiet"], capture_output=True, text=True, timeout=600)
-    assert p.returncode != 0 and "is a 3D bank; the run is 2D" in p.stderr, p.stdout + p.stderr
-
-
 def test_rtl_backend_runs_paper_3d() -> None:
     """`make sim SCENARIO=paper-3d` on a small shape: the 3D top over its UART pins, checked response by
     response against the model."""

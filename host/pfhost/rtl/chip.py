@@ -10,7 +10,9 @@ ULX3S).  Its report lists the cells and the *problems*, each a sentence:
 - a latch (`proc` infers one where a combinational block does not assign
   every output on every path),
 - a memory left as flip-flops or logic ($mem cells after mapping), or a
-  particle or weight memory that did not become a block RAM (there must be 2K).
+  particle or weight memory that did not become a block RAM (there must be 2K;
+  the 3D bank's 48-bit particle word takes a RAMB36 on the Artix-7 and two
+  DP16KD on the ECP5: `expected_block_rams`).
 
 Unused signals are Verilator's to find (`make lint`, -Wall).  The test suite
 fails on any problem (tests/test_chip.py); `make synth` reports the figures.
@@ -73,7 +75,19 @@ def _script(board: Board, params: dict[str, int], netlist: Path | None, files: l
                else f"write_verilog -noattr {netlist}\n"))
 
 
-def _problems(log: str, checks: list[str], board: Board, k: int, cells: dict[str, int], level: str) -> list[str]:
+def expected_block_rams(board: Board, k: int, dims: int = 2) -> dict[str, int]:
+    """The block RAM cells K sub-filters' particle and weight memories map to: one each in 2D; in 3D the
+    48-bit particle word (2M x 48) is one RAMB36 on the Artix-7 (wider than a RAMB18's 36 bits) and two
+    DP16KD on the ECP5 (36 + 12 bits), the weights one RAMB18 or DP16KD as in 2D."""
+    if dims == 2:
+        return {board.block_ram: 2 * k}
+    if board.family == "xc7":
+        return {"RAMB18E1": k, "RAMB36E1": k}
+    return {board.block_ram: 3 * k}
+
+
+def _problems(log: str, checks: list[str], board: Board, k: int, cells: dict[str, int], level: str,
+              dims: int = 2) -> list[str]:
     out = []
     for m in re.finditer(r"^Latch inferred for signal [`']?(\S+?)'? from process", log, flags=re.M):
         out.append(f"a latch is inferred for {m.group(1)}")
@@ -88,9 +102,11 @@ def _problems(log: str, checks: list[str], board: Board, k: int, cells: dict[str
     left = {c: v for c, v in cells.items() if c.startswith("$mem")}
     if left:
         out.append(f"memories left unmapped after synthesis: {left}")
-    brams = cells.get(board.block_ram, 0)
-    if brams != 2 * k:
-        out.append(f"{brams} {board.block_ram} cells where the K = {k} particle and weight memories need {2 * k}")
+    for prim, need in expected_block_rams(board, k, dims).items():
+        have = cells.get(prim, 0)
+        if have != need:
+            out.append(f"{have} {prim} cells where the K = {k} particle and weight memories"
+                       f"{' of the 3D bank' if dims == 3 else ''} need {need}")
     return out
 
 
@@ -124,10 +140,12 @@ def synth_chip(board: Board, n: int, k: int, outdir: Path, params: dict[str, int
     xc7 = board.family == "xc7"
     luts = sum(v for c, v in cells.items() if re.fullmatch(r"LUT[1-6]" if xc7 else r"LUT4", c))
     ffs = sum(v for c, v in cells.items() if re.fullmatch(r"FD[CPRS]E?(_1)?" if xc7 else r"TRELLIS_FF", c))
-    rep = ChipReport(board.name, board.top, n, k, cells, luts, ffs, cells.get(board.block_ram, 0),
+    brams = cells.get(board.block_ram, 0) + (2 * cells.get("RAMB36E1", 0) if xc7 else 0)   # in RAMB18s on the xc7
+    rep = ChipReport(board.name, board.top, n, k, cells, luts, ffs, brams,
                      sum(cells.get(c, 0) for c in board.lut_ram),
                      cells.get("DSP48E1" if xc7 else "MULT18X18D", 0),
-                     _problems(text, [c.read_text() for c in checks if c.exists()], board, k, cells, level),
+                     _problems(text, [c.read_text() for c in checks if c.exists()], board, k, cells, level,
+                               int(p.get("DIMS", 2))),
                      str(log), round(wall, 1))
     store(cache, asdict(rep))
     return rep
