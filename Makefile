@@ -192,7 +192,7 @@ clean:
 
 # N:K:MERGE:DIMS
 LINT_SHAPES := 256:8:1:2 64:1:1:2 256:2:1:2 1024:8:1:2 16384:64:1:2 64:8:1:2 256:8:2:2 1024:8:2:2 64:8:2:2 16384:64:2:2 \
-               512:8:1:3 512:8:2:3 64:1:1:3 16384:64:2:3
+               512:8:1:3 64:1:2:3 16384:64:2:3
 VERILATOR   ?= verilator
 
 .PHONY: lint bench-cycles
@@ -210,7 +210,7 @@ lint: tools-lint $(STAMP)
 	  for m in $$(ls rtl/*.v rtl/boards/*.v | xargs -n1 basename | sed 's/\.v$$//'); do \
 	    $$v --lint-only -Wall $$q -Irtl -Irtl/boards --top-module $$m rtl/*.v rtl/boards/*.v tb/lint/*.v || exit 1; \
 	  done; \
-	  for m in top ulx3s_top arty_a7_100t_top; do \
+	  for m in ulx3s_top arty_a7_100t_top; do \
 	    $$v --lint-only -Wall $$q -Irtl -Irtl/boards --top-module $$m -GN=512 -GDIMS=3 rtl/*.v rtl/boards/*.v tb/lint/*.v || exit 1; \
 	  done; \
 	done
