@@ -327,7 +327,12 @@ def write_md(rows: list[dict[str, object]], out: Path, cmd: str, tops: list[dict
             "and 3D (docs/spec.md section 17, docs/architecture.md \"The 3D bank\"): a 48-bit particle word,",
             "a second LFSR word a slot, a third noise multiplier, 16 sectors, a third mean tree, in the same",
             "cycles. The 2D bank is the one every other table here measures; its DIMS = 2 build elaborates to",
-            "the same netlist as before the parameter existed.",
+            "the same netlist as before the parameter existed (the same cell types and widths after yosys's",
+            "`proc; flatten; opt -full; memory -nomap; opt -full`, and the same flip-flops, block RAMs, LUT",
+            "RAMs and DSPs in every table here); its LUT counts above moved by up to 3 % against the run",
+            "before the parameter (K = 8: 9,290 against 9,247), which is ABC mapping the same logic from a",
+            "netlist whose ports and names changed (two unused ports added to the old pf_importance alone",
+            "move its count by 2 LUTs).",
             "",
             "| MERGE | LUTs, 2D | LUTs, 3D | flip-flops, 2D | flip-flops, 3D | BRAM18, 2D | BRAM18, 3D | "
             "LUTRAM cells, 2D | LUTRAM cells, 3D | DSP48, 2D | DSP48, 3D | longest path, 2D | longest path, 3D |",
@@ -360,10 +365,12 @@ def write_md(rows: list[dict[str, object]], out: Path, cmd: str, tops: list[dict
         lines.append("")
     if ulx3s3:
         lines += [
-            f"The ULX3S top at N = {SHAPE_3D[0]}, K = {SHAPE_3D[1]}, 2D and 3D, through the whole open flow",
-            f"(`make bitstream BOARD=ulx3s N={SHAPE_3D[0]} K={SHAPE_3D[1]}` and the same with `DIMS=3`; yosys",
-            "synth_ecp5, nextpnr-ecp5 `--85k --package CABGA381 --speed 6 --seed 1` asked for the board's",
-            "clock, ecppack; each build's fmax.json copied to docs/results/):",
+            f"The ULX3S top built 3D at N = {SHAPE_3D[0]}, K = {SHAPE_3D[1]} through the whole open flow",
+            f"(`make bitstream BOARD=ulx3s N={SHAPE_3D[0]} K={SHAPE_3D[1]} DIMS=3`: yosys synth_ecp5, nextpnr-ecp5",
+            "`--85k --package CABGA381 --speed 6 --seed 1` asked for the board's clock, ecppack; the build's",
+            "fmax.json copied to docs/results/; the 2D top's figures are the K = 8 rows of the ECP5 table",
+            "above). The critical path is the LFSR's wide draw (2 x 128 bits as one XOR chain), not the 3D",
+            "datapath: the same limit as the 2D top's at K = 16 (docs/results.md section 8).",
             "",
             "| DIMS | MERGE | asked (MHz) | Fmax (MHz) | met | LUT4 | flip-flops | DP16KD | MULT18X18D | critical path (nextpnr) | yosys | nextpnr |",
             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
