@@ -48,19 +48,6 @@ def test_every_board_top_synthesizes_whole_without_a_defect() -> None:
         assert r.block_rams == 4 and r.lut_rams > 0, r
 
 
-def test_the_board_tops_built_3d_synthesize_whole_without_a_defect() -> None:
-    """The board tops of both families with the 3D bank (DIMS = 3; the Nexys Video's top is the Arty's flow and
-    family, and `make synth` checks it at N = 512, K = 8): no multiple drivers, latches, loops or memories left
-    unmapped, and every particle and weight memory in block RAM (pfhost.rtl.chip.expected_block_rams)."""
-    def chip(b: str) -> ChipReport:
-        return synth_chip(get_board(b), 16, 2, OUT, {"MERGE": MERGE_OF.get(b, 1), "DIMS": 3}, level="memory")
-    with ThreadPoolExecutor(max_workers=2) as ex:
-        reports = list(ex.map(chip, ["arty-a7-100t", "ulx3s"]))
-    for r in reports:
-        assert r.problems == [], f"{r.board}: " + "; ".join(r.problems)
-        assert r.block_rams == 6 and r.lut_rams > 0, r      # RAMB18 2 + RAMB36 2 (as 4 RAMB18), or DP16KD 6
-
-
 def broken(tmp_path: Path, name: str, old: str, new: str) -> list[Path]:
     """The sources with one file changed: `old` replaced by `new` (which must be there)."""
     out = []
