@@ -307,15 +307,16 @@ module pf_cmd #(
         endcase
     end
 
+    // A response's header; its caller loads the payload r_pl beside it.  The payload is not an argument:
+    // yosys makes a task's inputs variables of the process, and a 400-bit one at each of the dozen calls
+    // made proc_mux the slowest pass of every whole-chip synthesis (20 s of the 30 s a check takes).
     task respond;
-        input [7:0]     rtype;
-        input [7:0]     rlen;
-        input [PLW-1:0] payload;
+        input [7:0] rtype;
+        input [7:0] rlen;
         begin
             r_type <= rtype;
             r_seq  <= seq;
             r_len  <= rlen;
-            r_pl   <= payload;
             j      <= 8'd0;
             st     <= S_SEND;
         end
@@ -324,7 +325,8 @@ module pf_cmd #(
     task nack;
         input [7:0] code;
         begin
-            respond(T_NACK, 8'd2, {code, typ, {(PLW-16){1'b0}}});
+            respond(T_NACK, 8'd2);
+            r_pl   <= {code, typ, {(PLW-16){1'b0}}};
             n_nack <= n_nack + 1'b1;
         end
     endtask
@@ -395,7 +397,10 @@ module pf_cmd #(
                                 nack(E_BAD_LENGTH);
                             end else begin
                                 case (typ)
-                                    T_IDENTIFY: respond(T_IDENTIFY | 8'h80, 8'd22, {IDENT, {(PLW-176){1'b0}}});
+                                    T_IDENTIFY: begin
+                                        respond(T_IDENTIFY | 8'h80, 8'd22);
+                                        r_pl <= {IDENT, {(PLW-176){1'b0}}};
+                                    end
                                     T_CONFIGURE: if (q_cfg_bad) begin
                                         nack(E_BAD_ARGUMENT);
                                     end else begin
@@ -404,7 +409,8 @@ module pf_cmd #(
                                         cfg_noise <= {pbyte(pl, 4), pbyte(pl, 5)};
                                         cfg_init  <= {pbyte(pl, 6), pbyte(pl, 7)};
                                         cfg_seed  <= {pbyte(pl, 8), pbyte(pl, 9), pbyte(pl, 10), pbyte(pl, 11)};
-                                        respond(T_CONFIGURE | 8'h80, 8'd0, {PLW{1'b0}});
+                                        respond(T_CONFIGURE | 8'h80, 8'd0);
+                                        r_pl <= {PLW{1'b0}};
                                     end
                                     T_START: st <= S_START;      // handed to the bank there
                                     T_STEP: begin
@@ -414,7 +420,8 @@ module pf_cmd #(
                                             st <= S_STEP_RUN;
                                         end else if (q_hit && q_same) begin
                                             n_replay <= n_replay + 1'b1;
-                                            respond(T_STEP | 8'h80, L_STEP_RSP, {s_num, q_hit_pay, {(PLW-SNW-RSW){1'b0}}});
+                                            respond(T_STEP | 8'h80, L_STEP_RSP);
+                                            r_pl <= {s_num, q_hit_pay, {(PLW-SNW-RSW){1'b0}}};
                                         end else if (q_hit) begin
                                             nack(E_STEP_MISMATCH);
                                         end else if (q_ahead) begin
@@ -437,9 +444,11 @@ module pf_cmd #(
                                             st       <= S_READ;
                                         end
                                     end
-                                    T_STATS: respond(T_STATS | 8'h80, 8'd28,
-                                                     {n_good + 1'b1, n_crc, n_framing, n_overrun, n_nack,
-                                                      n_steps, n_replay, {(PLW-224){1'b0}}});
+                                    T_STATS: begin
+                                        respond(T_STATS | 8'h80, 8'd28);
+                                        r_pl <= {n_good + 1'b1, n_crc, n_framing, n_overrun, n_nack, n_steps,
+                                                 n_replay, {(PLW-224){1'b0}}};
+                                    end
                                     default: begin               // T_RESET
                                         r_type   <= T_RESET | 8'h80;
                                         r_seq    <= seq;
@@ -479,7 +488,8 @@ module pf_cmd #(
                         stepped              <= 1'b1;
                         first_step           <= 1'b0;
                         last_max_sector      <= b_m_max_sector[2:0];
-                        respond(T_STEP | 8'h80, L_STEP_RSP, {s_num, step_pay, {(PLW-SNW-RSW){1'b0}}});
+                        respond(T_STEP | 8'h80, L_STEP_RSP);
+                        r_pl <= {s_num, step_pay, {(PLW-SNW-RSW){1'b0}}};
                     end
                 end
                 S_READ: begin
@@ -505,10 +515,14 @@ module pf_cmd #(
                         first_step <= 1'b1;
                         next_num   <= {pbyte(pl, SO), pbyte(pl, SO+1), pbyte(pl, SO+2), pbyte(pl, SO+3)};
                         c_val      <= {WINDOW{1'b0}};
-                        respond(T_START | 8'h80, 8'd0, {PLW{1'b0}});
+                        respond(T_START | 8'h80, 8'd0);
+                        r_pl <= {PLW{1'b0}};
                     end
                 end
-                S_READ_DONE: respond(T_READ | 8'h80, 8'd3 + PB8 * rd_count, {rd_k, rd_addr, rd_count, rd_acc});
+                S_READ_DONE: begin
+                    respond(T_READ | 8'h80, 8'd3 + PB8 * rd_count);
+                    r_pl <= {rd_k, rd_addr, rd_count, rd_acc};
+                end
                 default: begin                               // S_SEND
                     if (t_ready) begin
                         j <= j + 1'b1;
