@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from ..rtl.runner import TOP_WRAPPER, SimProcess, run_dir
-from ..rtl.simserver import SIM_CLKS_PER_BIT
+from ..rtl.simserver import top_params
 from .progress import Progress
 
 FULL_FRAMES = 100_000
@@ -29,7 +29,7 @@ def run_fuzz(frames: int, seed: int = 1, n: int = 64, k: int = 2, window: int = 
     report, prog = tmp / "report.json", tmp / "progress.json"
     env = {"PF_FUZZ_FRAMES": str(frames), "PF_FUZZ_SEED": str(seed), "PF_FUZZ_REPORT": str(report),
            "PF_FUZZ_PROGRESS": str(prog)}
-    params = {"N": n, "K": k, "CLKS_PER_BIT": SIM_CLKS_PER_BIT, "WINDOW": window}
+    params = top_params(n, k, window=window)
     bar = Progress(frames, f"fuzz N={n} K={k} W={window} seed {seed} ({sim})", enabled=progress)
     t0 = time.perf_counter()
     proc = SimProcess("tb_top", "test_fuzz", params, tag, env, sim=sim, wrapper=TOP_WRAPPER)

@@ -27,7 +27,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from .boards import Board
-from .runner import repo_root
+from .runner import locked, repo_root
 from .synth import cache_file, cells_of, store
 
 
@@ -125,27 +125,28 @@ def synth_chip(board: Board, n: int, k: int, outdir: Path, params: dict[str, int
     checks = [outdir / f"{tag}.check-rtl.txt", outdir / f"{tag}.check-netlist.txt"]
     script = _script(board, p, netlist, files, level).replace("{check1}", str(checks[0])).replace("{check2}", str(checks[1]))
     cache = cache_file(f"chip-{tag}", _script(board, p, None, [Path(f.name) for f in files], level), files)
-    if cache.exists() and (netlist is None or netlist.exists()):
-        return ChipReport(**json.loads(cache.read_text()))
-    ys.write_text(script)
-    t0 = time.perf_counter()
-    r = subprocess.run(["yosys", "-q", "-l", str(log), str(ys)], capture_output=True, text=True)
-    wall = time.perf_counter() - t0
-    text = log.read_text() if log.exists() else ""
-    if r.returncode != 0:
-        err = [ln for ln in (r.stderr + text).splitlines() if "ERROR" in ln][:1]
-        raise RuntimeError(f"yosys could not synthesize {board.top} at N={n}, K={k}: "
-                           f"{err[0] if err else 'see ' + str(log)}")
-    cells = cells_of(text)
-    xc7 = board.family == "xc7"
-    luts = sum(v for c, v in cells.items() if re.fullmatch(r"LUT[1-6]" if xc7 else r"LUT4", c))
-    ffs = sum(v for c, v in cells.items() if re.fullmatch(r"FD[CPRS]E?(_1)?" if xc7 else r"TRELLIS_FF", c))
-    brams = cells.get(board.block_ram, 0) + (2 * cells.get("RAMB36E1", 0) if xc7 else 0)   # in RAMB18s on the xc7
-    rep = ChipReport(board.name, board.top, n, k, cells, luts, ffs, brams,
-                     sum(cells.get(c, 0) for c in board.lut_ram),
-                     cells.get("DSP48E1" if xc7 else "MULT18X18D", 0),
-                     _problems(text, [c.read_text() for c in checks if c.exists()], board, k, cells, level,
-                               int(p.get("DIMS", 2))),
-                     str(log), round(wall, 1))
-    store(cache, asdict(rep))
-    return rep
+    with locked(cache.with_suffix(".lock")):           # a parallel test may be making the same one
+        if cache.exists() and (netlist is None or netlist.exists()):
+            return ChipReport(**json.loads(cache.read_text()))
+        ys.write_text(script)
+        t0 = time.perf_counter()
+        r = subprocess.run(["yosys", "-q", "-l", str(log), str(ys)], capture_output=True, text=True)
+        wall = time.perf_counter() - t0
+        text = log.read_text() if log.exists() else ""
+        if r.returncode != 0:
+            err = [ln for ln in (r.stderr + text).splitlines() if "ERROR" in ln][:1]
+            raise RuntimeError(f"yosys could not synthesize {board.top} at N={n}, K={k}: "
+                               f"{err[0] if err else 'see ' + str(log)}")
+        cells = cells_of(text)
+        xc7 = board.family == "xc7"
+        luts = sum(v for c, v in cells.items() if re.fullmatch(r"LUT[1-6]" if xc7 else r"LUT4", c))
+        ffs = sum(v for c, v in cells.items() if re.fullmatch(r"FD[CPRS]E?(_1)?" if xc7 else r"TRELLIS_FF", c))
+        brams = cells.get(board.block_ram, 0) + (2 * cells.get("RAMB36E1", 0) if xc7 else 0)   # in RAMB18s on the xc7
+        rep = ChipReport(board.name, board.top, n, k, cells, luts, ffs, brams,
+                         sum(cells.get(c, 0) for c in board.lut_ram),
+                         cells.get("DSP48E1" if xc7 else "MULT18X18D", 0),
+                         _problems(text, [c.read_text() for c in checks if c.exists()], board, k, cells, level,
+                                   int(p.get("DIMS", 2))),
+                         str(log), round(wall, 1))
+        store(cache, asdict(rep))
+        return rep

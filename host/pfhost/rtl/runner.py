@@ -33,11 +33,20 @@ __all__ = ["SIMULATORS", "SimError", "run_cocotb", "SimProcess", "default_simula
 
 
 def repo_root() -> Path:
+    """The repository that holds rtl/ and tb/: $PFHOST_ROOT; else the one this package sits in (an editable
+    install, `make venv`); else the current folder or one above it (pfhost installed with pip, run in a
+    clone)."""
     env = os.environ.get("PFHOST_ROOT")
-    root = Path(env) if env else Path(__file__).resolve().parents[3]
-    if not (root / "rtl" / "pf_bank.v").is_file():
-        raise SimError(f"the RTL is not at {root / 'rtl'}; set PFHOST_ROOT to the repository's folder")
-    return root
+    if env:
+        root = Path(env)
+        if not (root / "rtl" / "pf_bank.v").is_file():
+            raise SimError(f"PFHOST_ROOT is {root}, which holds no rtl/pf_bank.v: set it to the repository's folder")
+        return root
+    here = Path.cwd().resolve()
+    for root in (Path(__file__).resolve().parents[3], here, *here.parents):
+        if (root / "rtl" / "pf_bank.v").is_file():
+            return root
+    raise SimError("the RTL is not here: run pfhost in a clone of the repository, or set PFHOST_ROOT to one")
 
 
 def run_dir(tag: str, sim: str | None = None) -> Path:
@@ -81,10 +90,12 @@ def _build_key(sim: str, toplevel: str, sources: list[Path], params: Mapping[str
 
 
 @contextlib.contextmanager
-def _locked(path: Path) -> Iterator[None]:
+def locked(path: Path) -> Iterator[None]:
+    """Hold an exclusive lock on `path` (made if missing), across processes: one build of a shape, or one
+    synthesis of a recipe, at a time; the others wait and then find its result."""
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "w") as fh:
-        fcntl.flock(fh, fcntl.LOCK_EX)           # one build of a shape at a time, across processes
+        fcntl.flock(fh, fcntl.LOCK_EX)
         try:
             yield
         finally:
@@ -124,8 +135,8 @@ def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object]
     log = tdir / "sim.log" if quiet else None
     waves_file = tdir / f"{toplevel}.fst" if waves else None
     with _environment(simulator.env()):
-        runner = simulator.runner()
-        with _locked(bdir.with_suffix(".lock")):
+        runner = simulator.runner(root / "build" / "sim" / "_builds" / "_verilated")
+        with locked(bdir.with_suffix(".lock")):
             if not (bdir / "built").exists():
                 bdir.mkdir(parents=True, exist_ok=True)
                 extra, args = simulator.waves_build(bdir, toplevel) if waves else ([], [])

@@ -22,6 +22,14 @@ from .runner import TOP_WRAPPER, SimError, SimProcess
 SIM_CLKS_PER_BIT = 4          # the UART runs at CLOCK_HZ / 4 in simulation: 25 Mbaud at 100 MHz
 
 
+def top_params(n: int, k: int, merge: int = 1, window: int = 4, cpb: int = SIM_CLKS_PER_BIT,
+               dims: int = 2) -> dict[str, int]:
+    """rtl/top.v's HDL parameters under tb/cocotb/hdl/tb_top.v, written one way, so that every run of a shape
+    (the sim-server, the rtl backend, the fuzz campaign, the tests over the pins) shares one build."""
+    return {"N": n, "K": k, "MERGE": merge, "CLKS_PER_BIT": cpb, "WINDOW": window,
+            **({"DIMS": dims} if dims != 2 else {})}
+
+
 class SimServer:
     """top for N, K (and the bank's MERGE and DIMS) behind socket://HOST:PORT, one client; a context manager."""
 
@@ -46,9 +54,7 @@ class SimServer:
                     + ("_waves" if waves else "")
                     + f"_{os.getpid()}")
         self.waves = waves
-        self.proc = SimProcess("tb_top", "test_server",
-                               {"N": n, "K": k, "MERGE": merge, "CLKS_PER_BIT": cpb, "WINDOW": window,
-                                **({"DIMS": dims} if dims != 2 else {})},
+        self.proc = SimProcess("tb_top", "test_server", top_params(n, k, merge, window, cpb, dims),
                                self.tag, env, waves=waves, sim=sim, wrapper=TOP_WRAPPER)
         self.port = 0
 

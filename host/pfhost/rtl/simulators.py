@@ -11,14 +11,22 @@ stays for `make lint` only, since cocotb 2.1 needs 5.036 or newer.
 """
 from __future__ import annotations
 
+import importlib.util
 import os
 import shutil
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from ..extras import missing_extra
+
 SIMULATORS = ("icarus", "verilator")
 VERILATOR_MIN = (5, 36)
+# The C++ optimisation of a Verilator model: -O1 compiles in half the time of verilated.mk's -Os and runs as
+# fast (`make sim SIM=verilator`: 3.9 s against 4.9 s of simulation, 41 s against 51 s with its build;
+# docs/perf.md).
+VERILATOR_CXX_OPT = "OPT_FAST=-O1 OPT_SLOW=-O1 OPT_GLOBAL=-O1"
 
 
 class SimError(RuntimeError):
@@ -34,6 +42,8 @@ class Simulator:
     name: str
 
     def check(self) -> None:
+        if importlib.util.find_spec("cocotb_tools") is None:
+            raise SimulatorMissing(missing_extra("cocotb") or "cocotb is not installed")
         if self.name == "icarus":
             if shutil.which("iverilog") is None or shutil.which("vvp") is None:
                 raise SimulatorMissing("Icarus Verilog (iverilog, vvp) is not installed: run 'make tools' "
@@ -47,7 +57,10 @@ class Simulator:
         for exe in ("verilator", "verilator_bin", "verilator_includer"):
             f = root / "bin" / exe
             if not os.access(f, os.X_OK):
-                raise SimulatorMissing(f"{f} is not executable: run 'make venv' (it sets the run bits)")
+                try:                      # the PyPI wheel installs its programs without their run bits
+                    f.chmod(f.stat().st_mode | 0o111)
+                except OSError:
+                    raise SimulatorMissing(f"{f} is not executable and cannot be made so: chmod +x it") from None
         if shutil.which("make") is None or shutil.which("g++") is None:
             raise SimulatorMissing("Verilator needs make and g++: sudo apt-get install -y make g++")
 
@@ -58,8 +71,8 @@ class Simulator:
         root = verilator_root()
         flags = os.environ.get("MAKEFLAGS", "")
         return {"VERILATOR_ROOT": str(root), "PATH": f"{root / 'bin'}{os.pathsep}{os.environ.get('PATH', '')}",
-                # the PyPI build's verilated.mk leaves the precompiled-header flag empty (shared/notes/facts.md)
-                "MAKEFLAGS": f"{flags} CFG_CXXFLAGS_PCH_I=-include".strip()}
+                # the PyPI build's verilated.mk leaves the precompiled-header flag empty (docs/perf.md)
+                "MAKEFLAGS": f"{flags} CFG_CXXFLAGS_PCH_I=-include {VERILATOR_CXX_OPT}".strip()}
 
     def build_args(self, waves: bool) -> list[str]:
         if self.name == "icarus":
@@ -93,25 +106,31 @@ class Simulator:
         plus = ["+verilator+rand+reset+2", f"+verilator+seed+{seed}"]
         return (["--trace-file", str(waves_file)] if waves_file else []), plus
 
-    def runner(self) -> Any:
+    def runner(self, runtime_cache: Path | None = None) -> Any:
         """cocotb's runner for this simulator.  For Verilator, one that makes only the signals the
         testbenches touch public (a control file) instead of every signal (--public-flat-rw), which
-        costs Verilator several times its speed."""
+        costs Verilator several times its speed, and that takes Verilator's compiled run-time library
+        from runtime_cache when an earlier build with the same flags left it there
+        (pfhost.rtl.verilated_cache)."""
         from cocotb_tools.runner import Verilator, get_runner
         if self.name != "verilator":
             return get_runner(self.name)
 
         class SelectiveVerilator(Verilator):
             def _build_command(self) -> list[list[str]]:
-                cmds = super()._build_command()
-                cmds[0] = [a for a in cmds[0] if a != "--public-flat-rw"]
-                return cmds
+                verilate, make = super()._build_command()
+                verilate = [a for a in verilate if a != "--public-flat-rw"]
+                if runtime_cache is None:
+                    return [verilate, make]
+                cache = [sys.executable, "-m", "pfhost.rtl.verilated_cache"]
+                where = [str(self.build_dir), str(runtime_cache)]
+                return [verilate, cache + ["restore"] + where, make, cache + ["store"] + where]
 
         return SelectiveVerilator()
 
     def public_sources(self, bdir: Path, toplevel: str) -> list[Path]:
         """Verilator: a control file that makes the toplevel's signals, the particle and weight memories
-        and the particle memory's current half (tb/cocotb/bankdrv.py reads them) public; nothing for
+        (pf_ram_dp; pf_ram_tdp, the two-step merge's weights) and the particle memory's current half (tb/cocotb/bankdrv.py reads them) public; nothing for
         Icarus, where all is visible."""
         if self.name != "verilator":
             return []
@@ -119,6 +138,7 @@ class Simulator:
         f.write_text("`verilator_config\n"
                      f'public_flat_rw -module "{toplevel}" -var "*"\n'
                      'public_flat_rw -module "pf_ram_dp" -var "mem"\n'
+                     'public_flat_rw -module "pf_ram_tdp" -var "mem"\n'
                      'public_flat_rw -module "pf_sampling" -var "cur"\n')
         return [f]
 
@@ -127,7 +147,7 @@ class Simulator:
         import cocotb
         exe = shutil.which("iverilog") if self.name == "icarus" else str(verilator_root() / "bin" / "verilator_bin")
         st = os.stat(exe) if exe and os.path.exists(exe) else None
-        public = "selective public 2" if self.name == "verilator" else ""
+        public = f"selective public 3|{VERILATOR_CXX_OPT}" if self.name == "verilator" else ""
         return f"{self.name}|{exe}|{st.st_size if st else 0}|{st.st_mtime_ns if st else 0}|cocotb {cocotb.__version__}|{public}"
 
 
@@ -141,8 +161,7 @@ def verilator_root() -> Path:
     try:
         import verilator
     except ImportError:
-        raise SimulatorMissing("Verilator is not installed in this environment: run 'make venv' "
-                               "(it installs the version pinned in host/requirements.lock)") from None
+        raise SimulatorMissing(missing_extra("verilator") or "Verilator is not installed") from None
     return Path(verilator.__file__).resolve().parent
 
 

@@ -57,31 +57,32 @@ def synth(k: int, m: int, outdir: Path, merge: int = 1, dims: int = 2) -> dict[s
     name = (f"bank_K{k}" if merge == 1 else f"bank_K{k}_merge{merge}") + ("_3d" if dims == 3 else "")
     ys = outdir / f"{name}.ys"
     log = outdir / f"{name}.log"
-    from .runner import repo_root
+    from .runner import locked, repo_root
     files = [repo_root() / "rtl" / f"{f}.v" for f in BANK_FILES]
     dset = f" -set DIMS {dims}" if dims != 2 else ""
     recipe = (f"chparam -set N {n} -set K {k} -set MERGE {merge}{dset} pf_bank\n"
               "synth_xilinx -family xc7 -top pf_bank -flatten -noiopad\n")
     cache = cache_file(f"{name}_M{m}", recipe, files)
-    if cache.exists():
-        return dict(json.loads(cache.read_text()))
-    ys.write_text(f"read_verilog -defer {' '.join(map(str, files))}\n{recipe}"
-                  f"stat\nwrite_json {outdir / f'{name}.json'}\n")
-    t0 = time.perf_counter()
-    p = subprocess.run(["yosys", "-q", "-l", str(log), str(ys)], capture_output=True, text=True)
-    wall = time.perf_counter() - t0
-    if p.returncode != 0:
-        raise RuntimeError(f"yosys failed for K={k}, MERGE={merge}; see {log}")
-    cells = cells_of(log.read_text())
-    luts = sum(v for c, v in cells.items() if re.fullmatch(r"LUT[1-6]", c))
-    ffs = sum(v for c, v in cells.items() if re.fullmatch(r"FD[CPRS]E?(_1)?", c))
-    lutram = sum(v for c, v in cells.items() if c.startswith("RAM") and not c.startswith("RAMB"))
-    depth = lut_depth(outdir / f"{name}.json")
-    r = {"k": k, "n": n, "m": m, "merge": merge, "dims": dims, "luts": luts, "inv": cells.get("INV", 0), "ffs": ffs,
-         "ramb18": cells.get("RAMB18E1", 0), "ramb36": cells.get("RAMB36E1", 0), "lutram_cells": lutram,
-         "dsp": cells.get("DSP48E1", 0), "carry4": cells.get("CARRY4", 0), "ltp": depth, "wall_s": round(wall, 1)}
-    store(cache, r)
-    return r
+    with locked(cache.with_suffix(".lock")):           # a parallel test or sweep may be making the same one
+        if cache.exists():
+            return dict(json.loads(cache.read_text()))
+        ys.write_text(f"read_verilog -defer {' '.join(map(str, files))}\n{recipe}"
+                      f"stat\nwrite_json {outdir / f'{name}.json'}\n")
+        t0 = time.perf_counter()
+        p = subprocess.run(["yosys", "-q", "-l", str(log), str(ys)], capture_output=True, text=True)
+        wall = time.perf_counter() - t0
+        if p.returncode != 0:
+            raise RuntimeError(f"yosys failed for K={k}, MERGE={merge}; see {log}")
+        cells = cells_of(log.read_text())
+        luts = sum(v for c, v in cells.items() if re.fullmatch(r"LUT[1-6]", c))
+        ffs = sum(v for c, v in cells.items() if re.fullmatch(r"FD[CPRS]E?(_1)?", c))
+        lutram = sum(v for c, v in cells.items() if c.startswith("RAM") and not c.startswith("RAMB"))
+        depth = lut_depth(outdir / f"{name}.json")
+        r = {"k": k, "n": n, "m": m, "merge": merge, "dims": dims, "luts": luts, "inv": cells.get("INV", 0),
+             "ffs": ffs, "ramb18": cells.get("RAMB18E1", 0), "ramb36": cells.get("RAMB36E1", 0), "lutram_cells": lutram,
+             "dsp": cells.get("DSP48E1", 0), "carry4": cells.get("CARRY4", 0), "ltp": depth, "wall_s": round(wall, 1)}
+        store(cache, r)
+        return r
 
 
 SEQUENTIAL = {"FDRE", "FDSE", "FDCE", "FDPE", "RAMB18E1", "RAMB36E1"}
