@@ -550,6 +550,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except UserError as e:
         print(f"pfhost: error: {e}", file=sys.stderr)
         return 2
+    except ModuleNotFoundError as e:            # a part of pfhost whose extra is not installed
+        from .extras import missing_extra
+        sentence = missing_extra(e.name or "")
+        if sentence is None:
+            raise
+        print(f"pfhost: error: {sentence}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print("pfhost: interrupted", file=sys.stderr)
         return 130
