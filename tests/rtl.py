@@ -10,6 +10,11 @@ from pfhost.rtl.runner import run_cocotb as _run
 
 ROOT = repo_root()
 
+# The simulator of the long closed loops (the bank's, pf_link's and top's whole runs): Verilator runs them about
+# 17 times faster than Icarus once built (docs/perf.md).  Icarus stays the reference for the per-block tests,
+# the short runs at many shapes (a build in a second) and the runs that compare the two simulators.
+LONG_SIM = "verilator"
+
 
 def link_params(n: int, k: int, window: int = 4, merge: int = 1, dims: int = 2) -> dict[str, int]:
     """pf_link's parameters as the tests build it (one build per shape, merge, window, dimensions and simulator,

@@ -63,8 +63,9 @@ def broken(tmp_path: Path, name: str, old: str, new: str) -> list[Path]:
     return out
 
 
-# The deliberately broken copies: (name, board, file, old text, new text, level).  They are synthesized two at
-# a time on first use (each takes about half a minute), and each test reads its own report.
+# The deliberately broken copies: (name, board, file, old text, new text, level).  Each defect shows at any
+# shape, so they are synthesized at the smallest one (N = 8, K = 1), two at a time on first use, and each test
+# reads its own report.
 BREAKAGES = {
     # uart_rx as it was: the reset branch of the receiver's always block also drove sync1 and sync2
     **{f"second-driver-{b}": (b, "uart_rx.v", "            state <= S_IDLE;\n",
@@ -82,7 +83,7 @@ def broken_reports(tmp_path_factory: pytest.TempPathFactory) -> dict[str, ChipRe
     def one(name: str) -> ChipReport:
         board, f, old, new, level = BREAKAGES[name]
         tmp = tmp_path_factory.mktemp(name)
-        return synth_chip(get_board(board), 16, 2, tmp / "out", files=broken(tmp, f, old, new), level=level)
+        return synth_chip(get_board(board), 8, 1, tmp / "out", files=broken(tmp, f, old, new), level=level)
     with ThreadPoolExecutor(max_workers=2) as ex:
         return dict(zip(BREAKAGES, ex.map(one, BREAKAGES)))
 
@@ -101,7 +102,7 @@ def test_a_latch_fails_the_check(broken_reports: dict[str, ChipReport]) -> None:
 
 def test_a_particle_memory_outside_block_ram_fails_the_check(broken_reports: dict[str, ChipReport]) -> None:
     r = broken_reports["lut-memory"]
-    assert any("RAMB18E1 cells where the K = 2 particle and weight memories need 4" in p for p in r.problems), \
+    assert any("RAMB18E1 cells where the K = 1 particle and weight memories need 2" in p for p in r.problems), \
         r.problems
 
 

@@ -23,8 +23,10 @@ def _tools() -> None:
 
 
 def test_the_arty_netlist_answers_as_the_golden_model() -> None:
-    total, failed = gatesim(16, 2, steps=2, quiet=True)
-    assert (total, failed) == (1, 0), f"see {ROOT / 'build' / 'sim'}/gates_N16_K2-icarus/sim.log"
+    """At the smallest shape (N = 8, K = 1: one sub-filter of 8 particles), which maps the same blocks to the
+    same primitives as any other; `make gatesim` runs N = 16, K = 2 and the sub-filters' ring."""
+    total, failed = gatesim(8, 1, steps=2, quiet=True)
+    assert (total, failed) == (1, 0), f"see {ROOT / 'build' / 'sim'}/gates_N8_K1-icarus/sim.log"
 
 
 def test_the_block_rams_are_simulated_from_a_model_with_behaviour(tmp_path) -> None:

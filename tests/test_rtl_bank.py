@@ -1,27 +1,28 @@
-"""The whole bank, closed-loop paper-2d for 250 iterations (paper-3d with DIMS = 3), bit for bit against the
-golden model."""
+"""The whole bank closed-loop on paper-2d (paper-3d with DIMS = 3), bit for bit against the golden model: every
+estimate, sector and count, and every particle and weight of every sub-filter, every iteration."""
 from __future__ import annotations
 
 import subprocess
 
 import pytest
 
-from rtl import ROOT, run_cocotb
+from rtl import LONG_SIM, ROOT, run_cocotb
 
 
-@pytest.mark.parametrize("n,k,merge", [(64, 1, 1), (256, 2, 1), (64, 1, 2)])
-def test_bank_closed_loop_250_iterations(n: int, k: int, merge: int) -> None:
+@pytest.mark.parametrize("n,k,merge,seed", [(64, 1, 1, 1), (64, 1, 2, 1), (256, 2, 1, 1), (256, 8, 1, 1),
+                                            (1024, 8, 1, 2), (1024, 8, 2, 2)])
+def test_bank_closed_loop_250_iterations(n: int, k: int, merge: int, seed: int) -> None:
+    """The paper's whole run (250 iterations) under Verilator (LONG_SIM): K = 1 with both merges, K = 2, the
+    paper's shape (256, 8) and its headline shape (1024, 8) with both merges."""
     run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k, "MERGE": merge},
-               extra_env={"PF_STEPS": "250", "PF_SEED": "1"})
+               extra_env={"PF_STEPS": "250", "PF_SEED": str(seed)}, sim=LONG_SIM)
 
 
 @pytest.mark.parametrize("n,k,merge,steps", [(64, 8, 1, 40), (64, 8, 2, 40), (256, 1, 1, 40), (256, 1, 2, 40),
-                                               (512, 16, 1, 20), (512, 16, 2, 20), (1024, 32, 1, 8), (1024, 32, 2, 8),
-                                               (1024, 8, 1, 60), (1024, 8, 2, 60)])
+                                               (512, 16, 1, 20), (512, 16, 2, 20), (1024, 32, 1, 8), (1024, 32, 2, 8)])
 def test_bank_closed_loop_at_the_edges_of_m_and_k(n: int, k: int, merge: int, steps: int) -> None:
-    """M = 8 and M = 256, K = 16 and K = 32, and the paper's headline shape (1024, 8), both merges, bit-exact
-    every iteration (fewer iterations where the simulation is slow: K = 32 costs about 1.5 s an iteration in
-    Icarus; `make regress` runs 250 steps at (1024, 8) with both merges through the link)."""
+    """M = 8 and M = 256, K = 16 and K = 32, both merges, bit-exact every iteration, in Icarus (a build in
+    seconds; fewer iterations where the simulation is slow: K = 32 costs about 2.4 s an iteration)."""
     run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k, "MERGE": merge},
                extra_env={"PF_STEPS": str(steps), "PF_SEED": "2"})
 
@@ -38,10 +39,11 @@ def test_bank_3d_closed_loop(n: int, k: int, merge: int, steps: int) -> None:
 
 
 @pytest.mark.both_simulators
-def test_bank_closed_loop_250_iterations_at_the_papers_shape(sim: str) -> None:
-    """N = 256, K = 8 under both simulators (the other shapes under the suite's)."""
-    run_cocotb("pf_bank", "test_pf_bank", {"N": 256, "K": 8, "MERGE": 1}, extra_env={"PF_STEPS": "250", "PF_SEED": "1"},
-               sim=sim)
+def test_bank_closed_loop_under_both_simulators(sim: str) -> None:
+    """N = 256, K = 8 under Icarus and Verilator, the first 40 iterations of the run that
+    test_bank_closed_loop_250_iterations takes to its end under Verilator (the same build)."""
+    run_cocotb("pf_bank", "test_pf_bank", {"N": 256, "K": 8, "MERGE": 1}, extra_env={"PF_STEPS": "40", "PF_SEED": "1"},
+               tag="bank_both_N256_K8", sim=sim)
 
 
 def test_bank_debug_port() -> None:

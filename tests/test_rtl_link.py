@@ -3,9 +3,10 @@ from __future__ import annotations
 
 import pytest
 
-from rtl import link_params, run_cocotb
+from rtl import LONG_SIM, link_params, run_cocotb
 
 from pfhost.rtl.runner import TOP_WRAPPER
+from pfhost.rtl.simserver import top_params
 
 
 @pytest.mark.parametrize("testcase", ["every_request_type", "every_error_code", "overflow_of_the_receive_fifo",
@@ -25,15 +26,24 @@ def test_link_step_window_edge_and_wrap(window: int) -> None:
 @pytest.mark.both_simulators
 @pytest.mark.parametrize("testcase", ["requests_over_the_pins", "overrun_over_the_pins"])
 def test_top_uart_pins(testcase: str, sim: str) -> None:
-    run_cocotb("tb_top", "test_top", {"N": 64, "K": 2, "CLKS_PER_BIT": 8}, tag=f"top_{testcase}", testcase=testcase,
+    """top as the sim-server builds it (the same build: 4 clocks a bit)."""
+    run_cocotb("tb_top", "test_top", top_params(64, 2), tag=f"top_{testcase}", testcase=testcase,
                wrapper=TOP_WRAPPER, sim=sim)
 
 
-@pytest.mark.both_simulators
-def test_link_closed_loop_paper_2d_250_steps(sim: str) -> None:
-    """The full paper-2d run through the byte stream, every response equal to the golden model's."""
+def test_link_closed_loop_paper_2d_250_steps() -> None:
+    """The full paper-2d run through the byte stream, every response equal to the golden model's (Verilator,
+    LONG_SIM)."""
     run_cocotb("pf_link", "test_pf_link", link_params(256, 8), tag="link_paper_2d",
-               testcase="closed_loop_paper_2d", extra_env={"PF_STEPS": "250", "PF_SEED": "1"}, sim=sim)
+               testcase="closed_loop_paper_2d", extra_env={"PF_STEPS": "250", "PF_SEED": "1"}, sim=LONG_SIM)
+
+
+@pytest.mark.both_simulators
+def test_link_closed_loop_under_both_simulators(sim: str) -> None:
+    """The first 25 steps of that run under Icarus and Verilator (the same builds as the other (256, 8) link
+    tests)."""
+    run_cocotb("pf_link", "test_pf_link", link_params(256, 8), tag="link_paper_2d_both",
+               testcase="closed_loop_paper_2d", extra_env={"PF_STEPS": "25", "PF_SEED": "1"}, sim=sim)
 
 
 def test_link_answers_the_protocol_documents_examples() -> None:
@@ -55,6 +65,7 @@ def test_link_3d_byte_stream(testcase: str) -> None:
 
 def test_link_3d_closed_loop_paper_3d() -> None:
     """paper-3d through the 3D device's byte stream at the paper's 3D shape (N = 512, K = 8), every response
-    equal to the golden model's (20 of the 350 steps here; `make regress` replays whole 3D traces)."""
+    equal to the golden model's (8 of the 350 steps here, on the build of the 3D examples' test; `make regress`
+    replays two whole paper-3d traces at this shape with both merges)."""
     run_cocotb("pf_link", "test_pf_link", link_params(512, 8, dims=3), tag="link_paper_3d",
-               testcase="closed_loop_paper_2d", extra_env={"PF_STEPS": "20", "PF_SEED": "1"})
+               testcase="closed_loop_paper_2d", extra_env={"PF_STEPS": "8", "PF_SEED": "1"})

@@ -2,7 +2,10 @@
 
 Each test starts its own sim-server on a free loopback port (one client per
 server) and checks on the way out that no simulator process and no listening
-socket is left behind.
+socket is left behind.  The servers that run many steps simulate top in
+Verilator (LONG_SIM: one build of this shape, shared with the fuzz campaign
+and the rtl backend's tests); the interrupted servers, the 3D one and one rtl
+backend run use the suite's simulator.
 """
 from __future__ import annotations
 
@@ -20,6 +23,7 @@ import psutil
 import pytest
 
 from conftest import as_foreground_job, pfhost_cmd
+from rtl import LONG_SIM
 from pfhost.link.protocol import PROTOCOL_VERSION
 from pfhost.model.cycles import latency_cycles, paper_cycles, period_cycles
 
@@ -32,13 +36,14 @@ def port_is_listening(port: int) -> bool:
 
 
 class SimServer:
-    def __init__(self, tmp: Path, until: str = "ready on socket://127.0.0.1:", dims: int = 2) -> None:
-        """Start `pfhost sim-server` (a 3D build with dims = 3) and read its output up to the line holding
-        `until`."""
+    def __init__(self, tmp: Path, until: str = "ready on socket://127.0.0.1:", dims: int = 2,
+                 sim: str | None = None) -> None:
+        """Start `pfhost sim-server` (a 3D build with dims = 3; the suite's simulator unless `sim` says) and
+        read its output up to the line holding `until`."""
         self.status = str(tmp / "status.json")
         self.proc = subprocess.Popen(pfhost_cmd() + ["sim-server", "--n", str(N), "--k", str(K),
                                                      "--status", self.status, "--accept-timeout", "120",
-                                                     "--dims", str(dims)],
+                                                     "--dims", str(dims)] + (["--sim", sim] if sim else []),
                                      stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                                      start_new_session=True, preexec_fn=as_foreground_job)
         self.lines: list[str] = []
@@ -80,7 +85,7 @@ class SimServer:
 
 @pytest.fixture
 def server(tmp_path: Path) -> Iterator[SimServer]:
-    s = SimServer(tmp_path)
+    s = SimServer(tmp_path, sim=LONG_SIM)
     try:
         yield s
     finally:
@@ -234,12 +239,12 @@ def test_info_prints_identity_and_statistics(server: SimServer) -> None:
 
 def test_compare_paper_3d_against_a_3d_sim_server_with_deep_checks(server_3d: SimServer) -> None:
     """`pfhost sim-server --dims 3` and `pfhost compare --port` on paper-3d: every response (16 counts, the Z
-    estimate) and, every 10 steps, every particle's X, Y, Z and weight equal to the 3D golden model's."""
+    estimate) and, every 4 steps, every particle's X, Y, Z and weight equal to the 3D golden model's."""
     assert any("DIMS=3" in ln for ln in server_3d.lines), server_3d.lines
     s = cli("compare", "--port", server_3d.url, "--scenario", "paper-3d", "--n", str(N), "--k", str(K),
-            "--steps", "30", "--deep", "--deep-every", "10", "--json", "--quiet")
-    assert s["divergences"] == 0 and s["steps"] == 30 and s["deep_checks"] == 3, s
-    assert s["device_stats"]["steps_run"] == 30, s
+            "--steps", "12", "--deep", "--deep-every", "4", "--json", "--quiet")
+    assert s["divergences"] == 0 and s["steps"] == 12 and s["deep_checks"] == 3, s
+    assert s["device_stats"]["steps_run"] == 12, s
 
 
 def test_rtl_backend_runs_paper_3d() -> None:
@@ -264,14 +269,15 @@ def test_rtl_backend_runs_top_over_its_uart_pins(sim: str) -> None:
 @pytest.mark.both_simulators
 def test_rtl_backend_writes_an_fst_waveform_file(sim: str) -> None:
     """`make sim WAVES=1`: an FST file under both simulators (under Icarus the dump module must build with the
-    Verilog-2005 RTL: cocotb's own is SystemVerilog)."""
-    s = cli("run", "--backend", "rtl", "--sim", sim, "--n", str(N), "--k", str(K), "--steps", "2", "--waves",
+    Verilog-2005 RTL: cocotb's own is SystemVerilog).  A waves build is a build of its own: at the smallest
+    shape (N = 8, K = 1)."""
+    s = cli("run", "--backend", "rtl", "--sim", sim, "--n", "8", "--k", "1", "--steps", "2", "--waves",
             "--json", "--quiet")
     fst = Path(s["waves"])
     assert fst.suffix == ".fst" and fst.read_bytes()[:1] and fst.stat().st_size > 10_000, s
 
 
-# ------------------------------------------------------------ clients that misbehave (issue: the link under faults)
+# ------------------------------------------------------------ clients that misbehave
 
 def start_server(tmp: Path, *extra: str, env: dict[str, str] | None = None) -> tuple[subprocess.Popen, str]:
     """`pfhost sim-server` with extra arguments; (process, its URL) once it listens."""

@@ -210,8 +210,10 @@ def test_luts_vs_k_quick_synthesizes_each_k(tmp_path: Path) -> None:
 
 
 def test_rtl_vs_model_quick_every_seed_matches_on_every_response(tmp_path: Path) -> None:
-    """Monte Carlo on the RTL (Verilator, top over its UART pins) beside the golden model."""
-    r = last_json(sweep("rtl-vs-model", "--quick", "--out", str(tmp_path / "rvm"), "--json", "--quiet"))
+    """Monte Carlo on the RTL (Verilator, top over its UART pins) beside the golden model, at the sim-server
+    tests' shape (N = 64, K = 2: their build); `make figures` runs the sweep at the paper's shape."""
+    r = last_json(sweep("rtl-vs-model", "--quick", "--n", "64", "--k", "2", "--out", str(tmp_path / "rvm"),
+                        "--json", "--quiet"))
     check_files(r)
     c = r["config"]
     assert c["sim"] == "verilator" and len(r["rows"]) == c["runs"] >= 4

@@ -71,8 +71,9 @@ def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     sw.add_argument("--variants", nargs="+", metavar="STAGES",
                     help="stage-swap: the stages run in float per variant (none, all, noise+mean, all-noise, ...; "
                          "stages: noise sector weight resample order mean)")
-    sw.add_argument("--k", type=int, help="sub-filters of the modified and fixed filters (default 8)")
-    sw.add_argument("--n", type=int, help="steps-vs-noise: particles (default 256)")
+    sw.add_argument("--k", type=int, help="sub-filters of the modified and fixed filters, and of rtl-vs-model's "
+                    "RTL (default 8)")
+    sw.add_argument("--n", type=int, help="steps-vs-noise, rtl-vs-model: particles (default 256, the scenario's)")
     sw.add_argument("--m", type=int, help="luts-vs-k: particles per sub-filter (default 32)")
     sw.add_argument("--scenario", choices=sorted(SCENARIOS), help="world of the Monte Carlo sweeps (paper-2d)")
     sw.add_argument("--alpha", type=float, help="error-vs-n: alpha (default the scenario's)")

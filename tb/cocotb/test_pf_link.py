@@ -184,8 +184,9 @@ async def window_edge_and_wrap(dut) -> None:
     whose 8-bit frame SEQ wraps too."""
     ck = await setup(dut)
     w = param("WINDOW")
-    first = pr.STEP_NUMBER_MOD - 150
-    run = await configure_and_start(ck, steps=w + 300, first=first)
+    wrap = 30                                     # the step at which the step number and the SEQ wrap
+    first = pr.STEP_NUMBER_MOD - wrap
+    run = await configure_and_start(ck, steps=w + 60, first=first)
     reqs = []
 
     def num(t: int) -> int:
@@ -193,15 +194,15 @@ async def window_edge_and_wrap(dut) -> None:
 
     for t, m in enumerate(run):
         reqs.append((m.z, m.ugv_x, m.ugv_y, m.heading, m.ugv_z))
-        f = await ck.exchange(step_req(t & 0xFF, num(t), *reqs[-1]).encode(), f"step {t}")
+        f = await ck.exchange(step_req((t - wrap) & 0xFF, num(t), *reqs[-1]).encode(), f"step {t}")
         assert pr.step_number(f[0]) == num(t)
         run.steer(step_report(f[0]))
-        if t >= w and (t % 37 == 0 or 148 <= t <= 152):
+        if t >= w and (t % 7 == 0 or wrap - 2 <= t <= wrap + 2 or wrap + w - 2 <= t <= wrap + w + 2):
             await ck.exchange(step_req(1, num(t - w + 1), *reqs[t - w + 1]).encode(), f"replay of step {t - w + 1}")
             await ck.exchange(step_req(2, num(t - w), *reqs[t - w]).encode(), f"STALE_STEP {t - w}")
             await ck.exchange(step_req(3, num(t + 2), *reqs[t]).encode(), f"OUT_OF_ORDER {t + 2}")
     st = answer(await ck.exchange(pr.stats(3).encode(), "stats"), pr.T.STATS)
-    assert pr.Stats.unpack(st.payload).steps_run == w + 300
+    assert pr.Stats.unpack(st.payload).steps_run == w + 60
 
 
 @cocotb.test()
