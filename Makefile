@@ -112,11 +112,13 @@ formal: $(STAMP) tools-formal
 	$(VENV)/bin/pfhost formal --solver $(SOLVER_FORMAL) $(FORMAL_JOBS)
 	$(VENV)/bin/pytest -q tests/test_formal.py $(PYTEST_ARGS)
 
-# The suite on TEST_JOBS processes (pytest-xdist), each test file kept in one of them; the ten slowest tests
-# are listed at the end, so that the next slow test is seen when it arrives.
+# The suite on TEST_JOBS processes (pytest-xdist), test by test, an idle process taking tests queued for a busy
+# one (worksteal): builds and syntheses are locked and cached, so tests that share one wait for it instead of
+# making it twice.  The ten slowest tests are listed at the end, so that the next slow test is seen when it
+# arrives.
 TEST_JOBS ?= 2
 test: $(STAMP) tools tools-formal $(LINT_OK)
-	$(VENV)/bin/pytest -q -n $(TEST_JOBS) --dist loadfile --durations=10 tests --ignore=tests/regress $(PYTEST_ARGS)
+	$(VENV)/bin/pytest -q -n $(TEST_JOBS) --dist worksteal --durations=10 tests --ignore=tests/regress $(PYTEST_ARGS)
 
 # Every RTL test of make test, under Verilator (make test runs them under Icarus, and a few under both).
 RTL_TESTS := tests/test_rtl_bank.py tests/test_rtl_blocks.py tests/test_rtl_link.py tests/test_regress_smoke.py \

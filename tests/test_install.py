@@ -61,7 +61,9 @@ def device() -> Iterator[ModelServer]:
 
 
 def pip(venv: Path, *what: str) -> None:
-    p = subprocess.run([str(venv / "bin" / "python"), "-m", "pip", "install", "-q", "--disable-pip-version-check",
+    """This environment's pip installing into `venv` (made without a pip of its own)."""
+    p = subprocess.run([sys.executable, "-m", "pip", "--python", str(venv / "bin" / "python"), "install", "-q",
+                        "--disable-pip-version-check",
                         "-c", str(ROOT / "host" / "requirements.lock"), *what],
                        capture_output=True, text=True, timeout=900)
     assert p.returncode == 0, p.stdout + p.stderr
@@ -89,7 +91,7 @@ def device_commands_work(venv: Path, url: str, cwd: Path) -> None:
 
 def test_pip_install_of_the_base_and_then_the_extras(tmp_path: Path, device: ModelServer) -> None:
     venv = tmp_path / "venv"
-    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True)
     pip(venv, str(ROOT / "host"))
     device_commands_work(venv, device.url, tmp_path)
     # without the sim extra, in a clone (the RTL is there): one sentence naming the extra, no traceback
