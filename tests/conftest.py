@@ -1,15 +1,18 @@
 from __future__ import annotations
 
+import json
 import os
+import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 VENV_BIN = ROOT / ".venv" / "bin"
 
-from pfhost.rtl.runner import SIM_ENV, default_simulator  # noqa: E402
+from pfhost.rtl.runner import SIM_ENV, default_simulator, locked  # noqa: E402
 from pfhost.rtl.simulators import SIMULATORS  # noqa: E402
 
 
@@ -51,3 +54,21 @@ def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
         if metafunc.definition.get_closest_marker("both_simulators"):
             sims = list(SIMULATORS)
         metafunc.parametrize("sim", sims)
+
+
+@pytest.fixture(scope="session")
+def quick_error_vs_n(tmp_path_factory: pytest.TempPathFactory, worker_id: str) -> tuple[Path, dict[str, Any]]:
+    """`pfhost sweep error-vs-n --quick`: its folder and its summary (the JSON line), made once per run of the
+    suite and shared by its processes (the sweep's own test checks it; the Dask tests compare theirs with it)."""
+    root = tmp_path_factory.getbasetemp()
+    if worker_id != "master":
+        root = root.parent                    # the session's folder, above each process's own
+    out = root / "error-vs-n-quick"
+    summary = root / "error-vs-n-quick.json"
+    with locked(root / "error-vs-n-quick.lock"):
+        if not summary.exists():
+            p = subprocess.run([*pfhost_cmd(), "sweep", "error-vs-n", "--quick", "--quiet", "--json", "--out", str(out)],
+                               capture_output=True, text=True, timeout=900)
+            assert p.returncode == 0, p.stderr
+            summary.write_text(p.stdout.strip().splitlines()[-1])
+    return out, json.loads(summary.read_text())

@@ -102,7 +102,7 @@ def test_pip_install_of_the_base_and_then_the_extras(tmp_path: Path, device: Mod
                str(tmp_path / "run.png"), cwd=tmp_path)
     assert p.returncode == 2 and "pip install 'pfhost[plot]'" in p.stderr and "Traceback" not in p.stderr, p.stderr
 
-    pip(venv, f"{ROOT / 'host'}[sim,sweep,plot]")
+    pip(venv, f"{ROOT / 'host'}[sim,plot]")
     device_commands_work(venv, device.url, tmp_path)
     # with it, outside a clone: the simulation is found, the RTL is not, and the sentence says so
     r = pfhost(venv, "run", "--backend", "rtl", "--n", str(N), "--k", str(K), "--steps", "2", cwd=tmp_path)

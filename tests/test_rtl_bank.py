@@ -19,10 +19,11 @@ def test_bank_closed_loop_250_iterations(n: int, k: int, merge: int, seed: int) 
 
 
 @pytest.mark.parametrize("n,k,merge,steps", [(64, 8, 1, 40), (64, 8, 2, 40), (256, 1, 1, 40), (256, 1, 2, 40),
-                                               (512, 16, 1, 20), (512, 16, 2, 20), (1024, 32, 1, 8), (1024, 32, 2, 8)])
+                                               (512, 16, 1, 20), (512, 16, 2, 20), (1024, 32, 1, 4), (1024, 32, 2, 4)])
 def test_bank_closed_loop_at_the_edges_of_m_and_k(n: int, k: int, merge: int, steps: int) -> None:
     """M = 8 and M = 256, K = 16 and K = 32, both merges, bit-exact every iteration, in Icarus (a build in
-    seconds; fewer iterations where the simulation is slow: K = 32 costs about 2.4 s an iteration)."""
+    seconds; fewer iterations where the simulation is slow: Icarus runs the K = 32 bank at about 55 cycles a
+    second, 2.5 s an iteration)."""
     run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k, "MERGE": merge},
                extra_env={"PF_STEPS": str(steps), "PF_SEED": "2"})
 

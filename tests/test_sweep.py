@@ -38,9 +38,9 @@ def check_files(r: dict) -> None:
     assert json.loads(Path(f["json"]).read_text())["rows"] == r["rows"]
 
 
-def test_error_vs_n_quick_falls_levels_off_and_standard_equals_modified(tmp_path: Path) -> None:
-    out = tmp_path / "evn"
-    r = last_json(sweep("error-vs-n", "--quick", "--out", str(out), "--json", "--quiet"))
+def test_error_vs_n_quick_falls_levels_off_and_standard_equals_modified(
+        quick_error_vs_n: tuple[Path, dict]) -> None:
+    out, r = quick_error_vs_n
     check_files(r)
     ns = r["config"]["ns"]
     assert ns == sorted(ns) and len(ns) >= 5 and r["config"]["runs"] >= 100

@@ -76,12 +76,10 @@ def cluster(tmp_path: Path) -> Iterator[Cluster]:
         c.stop()
 
 
-@pytest.fixture(scope="module")
-def local_csv(tmp_path_factory: pytest.TempPathFactory) -> str:
-    out = tmp_path_factory.mktemp("local") / "evn"
-    p = subprocess.run([*pfhost_cmd(), "sweep", *QUICK, "--out", str(out)], capture_output=True, text=True, timeout=900)
-    assert p.returncode == 0, p.stderr
-    return (out / "error-vs-n.csv").read_text()
+@pytest.fixture
+def local_csv(quick_error_vs_n: tuple[Path, dict]) -> str:
+    """The same sweep on local processes (the suite's one run of it, tests/conftest.py)."""
+    return (quick_error_vs_n[0] / "error-vs-n.csv").read_text()
 
 
 def test_a_sweep_on_two_dask_workers_gives_the_local_csv(cluster: Cluster, local_csv: str, tmp_path: Path) -> None:
