@@ -72,3 +72,25 @@ def quick_error_vs_n(tmp_path_factory: pytest.TempPathFactory, worker_id: str) -
             assert p.returncode == 0, p.stderr
             summary.write_text(p.stdout.strip().splitlines()[-1])
     return out, json.loads(summary.read_text())
+
+
+# PFHOST_TEST_TIMES=FILE: one JSON line per test phase with its wall time and the CPU time of this process and of
+# the processes it waited for (simulators, yosys, the pfhost commands), for scripts/test_times.py.
+_TIMES = os.environ.get("PFHOST_TEST_TIMES")
+
+
+if _TIMES:
+    import resource
+    import time
+
+    def _cpu() -> float:
+        s, c = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+        return s.ru_utime + s.ru_stime + c.ru_utime + c.ru_stime
+
+    @pytest.hookimpl(hookwrapper=True)
+    def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None) -> Any:
+        t0, c0 = time.perf_counter(), _cpu()
+        yield
+        with open(_TIMES, "a") as f:              # lines of under 4 kB: appends from several processes keep whole
+            f.write(json.dumps({"test": item.nodeid, "wall_s": round(time.perf_counter() - t0, 2),
+                                "cpu_s": round(_cpu() - c0, 2)}) + "\n")
