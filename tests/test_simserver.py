@@ -3,9 +3,9 @@
 Each test starts its own sim-server on a free loopback port (one client per
 server) and checks on the way out that no simulator process and no listening
 socket is left behind.  The servers that run many steps simulate top in
-Verilator (LONG_SIM: one build of this shape, shared with the fuzz campaign
-and the rtl backend's tests); the interrupted servers, the 3D one and one rtl
-backend run use the suite's simulator.
+Verilator (LONG_SIM: one build of each shape, shared with the fuzz campaign
+and the rtl backend's tests); the interrupted servers, the idle ones and the
+rtl backend's runs use the suite's simulator.
 """
 from __future__ import annotations
 
@@ -94,7 +94,7 @@ def server(tmp_path: Path) -> Iterator[SimServer]:
 
 @pytest.fixture
 def server_3d(tmp_path: Path) -> Iterator[SimServer]:
-    s = SimServer(tmp_path, dims=3)
+    s = SimServer(tmp_path, dims=3, sim=LONG_SIM)
     try:
         yield s
     finally:

@@ -34,11 +34,15 @@ async def uart_rx_receives_bytes_at_the_far_ends_rate(dut) -> None:
     got = bytearray()
 
     async def monitor() -> None:
+        """Every edge's m_valid and m_data while m_valid is high; between bytes (thousands of cycles at the
+        board's rate) it sleeps until m_valid rises instead of waking at every edge."""
         while True:
-            await RisingEdge(dut.clk)
+            await RisingEdge(dut.m_valid)
             await ReadOnly()
-            if int(dut.m_valid.value):
-                got.append(int(dut.m_data.value))
+            while int(dut.m_valid.value):
+                got.append(int(dut.m_data.value))      # a byte a cycle: one held high twice counts twice
+                await RisingEdge(dut.clk)
+                await ReadOnly()
     cocotb.start_soon(monitor())
     bit_ps = far_bit_ns() * 1000
     data = test_bytes()
@@ -80,5 +84,10 @@ async def uart_tx_sends_8n1_at_its_rate(dut) -> None:
         dut.s_valid.value = 1
         await until_taken(dut.clk, dut.s_ready)
         dut.s_valid.value = 0
+        await ReadOnly()
+        if int(dut.s_ready.value):
+            await RisingEdge(dut.clk)
+        else:                                     # busy with the byte: sleep until it is ready again
+            await RisingEdge(dut.s_ready)
     await Timer(12 * cpb * CLOCK_NS, "ns")
     assert bytes(got) == data, f"sent {data.hex()} got {bytes(got).hex()}"
