@@ -13,6 +13,9 @@ LOCK        := host/requirements.lock
 FPGA_LOCK   := host/requirements-fpga.lock
 FPGA_STAMP  := $(VENV)/.fpga-installed
 PYTEST_ARGS ?=
+# make lint's stamp: make test lints again when a source or a Verilator changed (defined before make test's rule,
+# which reads it where it stands)
+LINT_OK     := build/lint.ok
 
 .PHONY: help venv tools tools-lint tools-yosys test test-verilator regress sim sim-server sim-model lock clean \
         bench-model figures fpga-tools gatesim formal fuzz tools-formal
@@ -202,7 +205,6 @@ VERILATOR   ?= verilator
 # Both Verilators: Debian's (VERILATOR) and the one pinned in the lock (make venv installs it), which knows more
 # warnings; the runs in parallel, one per core (scripts/lint.sh).  tb/lint/ holds lint-only stand-ins for vendor
 # primitives (the ECP5 PLL).  make test lints through LINT_OK, again only when a source or a Verilator changed.
-LINT_OK := build/lint.ok
 lint: tools-lint $(STAMP)
 	@bash scripts/lint.sh "$(LINT_SHAPES)" "$(VERILATOR)" \
 	  "$$($(PY) -c 'import os, verilator; print(os.path.dirname(verilator.__file__))')/bin/verilator"

@@ -108,3 +108,11 @@ def test_yosys_maps_k_particle_memories_to_block_ram(k: int) -> None:
     r = synth(k, 32, ROOT / "build" / "synth-test")
     assert r["ramb18"] == 2 * k and r["ramb36"] == 0, r    # particle + weight memory per sub-filter
     assert r["lutram_cells"] == k, r                        # IndR (spec 9: no IndD since version 4)
+
+
+def test_make_test_lints_first() -> None:
+    """make test's prerequisites include the lint stamp (a variable the Makefile defined after the rule that
+    used it once left make test without lint)."""
+    p = subprocess.run(["make", "-n", "-p", "test"], cwd=ROOT, capture_output=True, text=True)
+    rule = next((ln for ln in p.stdout.splitlines() if ln.startswith("test:")), "")
+    assert "build/lint.ok" in rule.split(), rule
