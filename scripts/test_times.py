@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """Where make test's time goes: the CPU time per test file of a run from a fresh clone (every build made) and of
-a run with the builds cached, and their difference, the builds.
+a run with the builds cached; their difference is the builds.
 
     PFHOST_TEST_TIMES=cold.jsonl make test     (in a fresh clone)
     PFHOST_TEST_TIMES=warm.jsonl make test     (again, in the same clone)
-    scripts/test_times.py cold.jsonl warm.jsonl
+    scripts/test_times.py cold.jsonl warm.jsonl [cold2.jsonl warm2.jsonl]
 
-Each line of a file is one test (tests/conftest.py writes them): its wall time and the CPU time of its pytest
-process and of every process it waited for.  Prints a Markdown table, files by CPU time.
+With four files, the first pair is "before" and the second "after", side by side.  Each line of a file is one
+test (tests/conftest.py writes them): its wall time and the CPU time of its pytest process and of the processes
+it waited for (and theirs).  Prints a Markdown table, files by the first run's CPU time.
 """
 from __future__ import annotations
 
@@ -26,20 +27,27 @@ def per_file(path: str) -> dict[str, float]:
 
 
 def main(argv: list[str]) -> int:
-    if len(argv) != 2:
+    if len(argv) not in (2, 4):
         print(__doc__, file=sys.stderr)
         return 2
-    cold, warm = per_file(argv[0]), per_file(argv[1])
-    files = sorted(set(cold) | set(warm), key=lambda f: -cold.get(f, 0.0))
-    print("| test file | CPU, fresh clone (s) | CPU, builds cached (s) | builds (s) |")
-    print("| --- | ---: | ---: | ---: |")
-    for f in files:
-        c, w = cold.get(f, 0.0), warm.get(f, 0.0)
-        print(f"| {f} | {c:.0f} | {w:.0f} | {max(c - w, 0.0):.0f} |")
-    tc, tw = sum(cold.values()), sum(warm.values())
-    print(f"| all | {tc:.0f} | {tw:.0f} | {tc - tw:.0f} |")
+    runs = [per_file(p) for p in argv]
+    pairs = [(runs[i], runs[i + 1]) for i in range(0, len(runs), 2)]
+    files = sorted(set().union(*runs), key=lambda f: (-runs[0].get(f, 0.0), f))
+    names = [""] if len(pairs) == 1 else [" before", " after"]
+    head = "| test file |" + "".join(f" fresh{n} | cached{n} | builds{n} |" for n in names)
+    print(head + "\n| --- |" + " ---: | ---: | ---: |" * len(pairs))
+    for f in files + ["all"]:
+        cells = []
+        for cold, warm in pairs:
+            c = sum(cold.values()) if f == "all" else cold.get(f, 0.0)
+            w = sum(warm.values()) if f == "all" else warm.get(f, 0.0)
+            cells += [f"{c:.0f}", f"{w:.0f}", f"{max(c - w, 0.0):.0f}"]
+        print(f"| {f.replace('tests/', '')} | " + " | ".join(cells) + " |")
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    try:
+        sys.exit(main(sys.argv[1:]))
+    except BrokenPipeError:
+        sys.exit(0)
