@@ -35,7 +35,8 @@ help:
 	@echo "make synth        yosys estimates: the bank per K and the whole board tops, docs/resources.md"
 	@echo "make bitstream BOARD=arty-a7-100t|nexys-video [N= K= MERGE= DIMS=]   Vivado batch flow"
 	@echo "make bitstream BOARD=ulx3s [N= K= MERGE= DIMS= MHZ=]   open flow: yosys, nextpnr-ecp5, ecppack (runs here; 75 MHz by default)"
-	@echo "make program BOARD=...   program the board with openFPGALoader"
+	@echo "make program BOARD=...   program the board with openFPGALoader (the ULX3S: only a build that met its clock)"
+	@echo "make timing       the README's ULX3S builds against their clocks: Fmax, met, critical path (exit 1 if one misses)"
 	@echo "make gatesim      the Arty top's netlist (yosys) through its UART pins against the golden model"
 	@echo "make formal       bounded proofs of the link blocks (yosys-smtbmc), and each failing on a broken copy"
 	@echo "make fuzz         100,000 adversarial frames into top beside the golden model (Verilator)"
@@ -230,7 +231,7 @@ BOARD_DIR = build/$(BOARD)-N$(BN)-K$(BK)$(if $(filter 2,$(MERGE)),-MERGE2)$(if $
 BOARD_TOP = $(if $(filter nexys-video,$(BOARD)),nexys_video_top,$(if $(filter ulx3s,$(BOARD)),ulx3s_top,arty_a7_100t_top))
 OFL_BOARD = $(if $(filter nexys-video,$(BOARD)),nexysVideo,$(if $(filter ulx3s,$(BOARD)),ulx3s,arty_a7_100t))
 
-.PHONY: bitstream program synth
+.PHONY: bitstream program synth timing
 bitstream: $(STAMP)
 	@case "$(BOARD)" in arty-a7-100t|nexys-video|ulx3s) ;; \
 	  *) echo "error: BOARD must be arty-a7-100t, nexys-video or ulx3s, not '$(BOARD)'"; exit 1;; esac
@@ -248,12 +249,25 @@ else
 	@echo "bitstream and reports in $(BOARD_DIR)/"
 endif
 
+# The ULX3S's build must have met its clock (its fmax.json); the Vivado flow writes no bitstream when it
+# does not.
 program:
+ifeq ($(BOARD),ulx3s)
+	@$(MAKE) -s venv
+	@$(VENV)/bin/pfhost bitstream --check $(BOARD_DIR) >/dev/null
+endif
 	$(call need_tool,openFPGALoader,openfpgaloader)
 	@test -f $(BOARD_DIR)/$(BOARD_TOP).bit || { \
 	  echo "error: no bitstream at $(BOARD_DIR)/$(BOARD_TOP).bit: run make bitstream BOARD=$(BOARD) N=$(BN) K=$(BK) first"; exit 1; }
 	openFPGALoader -b $(OFL_BOARD) $(BOARD_DIR)/$(BOARD_TOP).bit || { \
 	  echo "error: openFPGALoader could not program the $(BOARD): is it plugged in and powered, and may you use USB (plugdev group)?"; exit 1; }
+
+# The README's ULX3S builds through the open flow (2D N=256 K=8 with both merges, N=1024 K=8 MERGE=2, 3D
+# N=512 K=8), each against its default clock: one table line each, exit 1 if any misses.  Run it before an
+# RTL change lands (about 20 minutes on 2 cores); each build is left where make bitstream puts it.
+timing: $(STAMP) tools-yosys
+	@$(MAKE) -s fpga-tools
+	$(VENV)/bin/pfhost timing
 
 # The Arty top as yosys maps it, simulated from yosys's cell models through its UART pins (pfhost gatesim).
 gatesim: $(STAMP) tools tools-yosys

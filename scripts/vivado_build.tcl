@@ -36,6 +36,8 @@ proc stop_on_critical {stage} {
 }
 
 file mkdir $outdir
+# A bitstream of an earlier build must not outlive this one if this one fails.
+file delete -force $outdir/$top.bit
 # The design's files and this board's wrapper only (rtl/boards/ also holds the ULX3S's, for the open flow).
 foreach f [glob rtl/*.v] { read_verilog $f }
 read_verilog rtl/boards/$top.v

@@ -59,3 +59,63 @@ def test_a_missing_yowasp_tool_is_one_sentence(monkeypatch: pytest.MonkeyPatch, 
 def test_an_ecp5_flow_refuses_a_xilinx_board() -> None:
     with pytest.raises(ecp5.FlowError, match="the open flow is for ECP5 boards"):
         ecp5.bitstream(16, 2, board="arty-a7-100t")
+
+
+def _fake_flow(monkeypatch: pytest.MonkeyPatch, achieved: float) -> list[str]:
+    """bitstream() with its tools replaced: the PLL, a clean synthesis, a nextpnr that reaches `achieved`
+    MHz, an ecppack that writes a .bit; returns the tools run."""
+    from pfhost.rtl.chip import ChipReport
+    ran: list[str] = []
+    monkeypatch.setattr(ecp5, "tool", lambda name: name)
+    monkeypatch.setattr(ecp5, "pll", lambda mhz: ecp5.Pll(1, 4, 6, 2, mhz))
+    monkeypatch.setattr(ecp5, "synth_chip", lambda *a, **k: ChipReport("ulx3s", "ulx3s_top", 16, 2, {}, 1, 1, 4, 0, 0))
+
+    def run(cmd: list[str], log: Path, what: str) -> float:
+        ran.append(cmd[0])
+        if cmd[0] == "nextpnr-ecp5":
+            (log.parent / "nextpnr-report.json").write_text(
+                '{"fmax": {"$glbnet$clk": {"achieved": %g, "constraint": 100}}}' % achieved)
+            log.write_text(LOG)
+        else:
+            (log.parent / cmd[-1]).write_bytes(b"bit")
+        return 1.0
+    monkeypatch.setattr(ecp5, "_run", run)
+    return ran
+
+
+def test_a_build_that_misses_its_clock_leaves_no_bitstream(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    ran = _fake_flow(monkeypatch, 91.5)
+    (tmp_path / "ulx3s_top.bit").write_bytes(b"an earlier build's")
+    r = ecp5.bitstream(16, 2, 100.0, tmp_path)
+    assert not r.met and r.fmax_mhz == 91.5
+    assert ran == ["nextpnr-ecp5"]                         # no ecppack
+    assert not (tmp_path / "ulx3s_top.bit").exists()        # and the old one is gone
+    assert "bitstream" not in r.files
+    with pytest.raises(ecp5.FlowError, match=r"missed its clock \(91.5 MHz reached, 100 asked for\).*MHZ=91"):
+        ecp5.programmable(tmp_path)
+
+
+def test_a_build_that_meets_its_clock_is_packed_and_programmable(monkeypatch: pytest.MonkeyPatch,
+                                                                 tmp_path: Path) -> None:
+    ran = _fake_flow(monkeypatch, 104.2)
+    r = ecp5.bitstream(16, 2, 100.0, tmp_path)
+    assert r.met and ran == ["nextpnr-ecp5", "ecppack"]
+    assert ecp5.programmable(tmp_path) == tmp_path / "ulx3s_top.bit"
+
+
+def test_make_program_refuses_a_build_that_missed_its_clock(tmp_path: Path) -> None:
+    """A stand-in build folder whose fmax.json says not met, with a .bit beside it (as an old flow left
+    one): make program stops with one sentence naming the clock to ask for, before any programmer runs."""
+    import json
+    import subprocess
+
+    from pfhost.rtl.runner import repo_root
+    (tmp_path / "ulx3s_top.bit").write_bytes(b"not to be loaded")
+    (tmp_path / "fmax.json").write_text(json.dumps({"board": "ulx3s", "n": 256, "k": 8, "merge": 2, "dims": 2,
+                                                     "target_mhz": 100.0, "fmax_mhz": 87.31, "met": False}))
+    r = subprocess.run(["make", "-s", "program", "BOARD=ulx3s", f"BOARD_DIR={tmp_path}"], cwd=repo_root(),
+                       capture_output=True, text=True)
+    assert r.returncode != 0
+    assert "missed its clock (87.31 MHz reached, 100 asked for)" in r.stderr
+    assert "make bitstream BOARD=ulx3s N=256 K=8 MERGE=2 MHZ=87" in r.stderr
+    assert "openFPGALoader" not in r.stdout + r.stderr

@@ -497,11 +497,17 @@ def cmd_bitstream(a: argparse.Namespace) -> int:
     from dataclasses import asdict
 
     from .rtl.boards import get_board
-    from .rtl.ecp5 import bitstream
+    from .rtl.ecp5 import bitstream, programmable
     from .rtl.simulators import SimError
+    if a.check:
+        try:
+            print(programmable(Path(a.check)))
+        except SimError as e:
+            raise UserError(str(e)) from None
+        return 0
     _shape(a.n, a.k)
     try:
-        a.mhz = a.mhz or get_board(a.board).mhz_for(a.merge)
+        a.mhz = a.mhz or get_board(a.board).mhz_for(a.merge, a.dims)
     except ValueError as e:
         raise UserError(str(e)) from None
     shape = f"N={a.n} K={a.k} MERGE={a.merge}" + (" DIMS=3" if a.dims == 3 else "")
@@ -522,6 +528,30 @@ def cmd_bitstream(a: argparse.Namespace) -> int:
     return 0 if r.met else 1
 
 
+def cmd_timing(a: argparse.Namespace) -> int:
+    """The README's ULX3S builds through the open flow, each against its default clock (make timing)."""
+    from .rtl.ecp5 import TIMING_BUILDS, Fmax, timing, timing_line
+    from .rtl.simulators import SimError
+    head = ("| build | asked (MHz) | Fmax (MHz) | met | LUT4 | flip-flops | critical path |\n"
+            "| --- | ---: | ---: | --- | ---: | ---: | --- |")
+    print(f"pfhost timing: {len(TIMING_BUILDS)} ULX3S builds (ECP5-85F speed 6), {a.jobs} at a time: yosys, "
+          f"nextpnr-ecp5 (about 10 minutes each at these shapes)", file=sys.stderr, flush=True)
+
+    def heard(r: Fmax) -> None:
+        print(f"  done: {timing_line(r)}", file=sys.stderr, flush=True)
+    try:
+        rs = timing(jobs=a.jobs, progress=heard)
+    except (SimError, RuntimeError) as e:
+        raise UserError(str(e)) from None
+    print(head)
+    for r in rs:
+        print(timing_line(r))
+    missed = [r for r in rs if not r.met]
+    if missed:
+        print(f"{len(missed)} of {len(rs)} builds miss their clock", file=sys.stderr)
+    return 1 if missed else 0
+
+
 def cmd_trace_record(a: argparse.Namespace) -> int:
     """A golden trace: a closed-loop run of the golden model, written with every step's inputs and outputs."""
     a.backend, a.trace, a.plot, a.json, a.waves, a.port = "model", a.out, None, False, False, None
@@ -534,7 +564,8 @@ COMMANDS = {"run": cmd_run, "compare": cmd_compare, "info": cmd_info, "sim-serve
             "chaos-proxy": cmd_chaos_proxy, "fuzz": cmd_fuzz, "formal": cmd_formal,
             "trace record": cmd_trace_record, "bench model": cmd_bench_model, "bench link": cmd_bench_link, "bench soak": cmd_bench_soak,
             "bench montecarlo": cmd_bench_montecarlo, "bench cycles": cmd_bench_cycles, "sweep": cmd_sweep,
-            "gatesim": cmd_gatesim, "bitstream": cmd_bitstream}
+            "gatesim": cmd_gatesim, "bitstream": cmd_bitstream,
+            "timing": cmd_timing}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

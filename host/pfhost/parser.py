@@ -11,6 +11,17 @@ from .world.scenario import SCENARIOS
 BACKENDS = ("model", "reference", "rtl")
 
 
+def positive_int(text: str) -> int:
+    """argparse's type for a count of at least 1."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, not {v}")
+    return v
+
+
 def add_link_args(p: argparse.ArgumentParser, required: bool) -> None:
     p.add_argument("--port", required=required, metavar="URL",
                    help="the device: a serial port (/dev/ttyUSB1) or any pyserial URL (socket://127.0.0.1:PORT)")
@@ -266,7 +277,15 @@ def build_parser() -> argparse.ArgumentParser:
     bs.add_argument("--out", help="folder (default build/BOARD-N<N>-K<K>, -MERGE2 added for --merge 2, "
                                   "-3D for --dims 3)")
     bs.add_argument("--json", action="store_true")
+    bs.add_argument("--check", metavar="DIR",
+                    help="build nothing: print the bitstream of the build in DIR if it met its clock, else say "
+                         "why not and exit 1 (make program runs this before it loads a board)")
     bs.set_defaults(command="bitstream")
+
+    tm = sub.add_parser("timing", help="the README's ULX3S builds through the open flow, each against its "
+                                       "default clock: a table, exit 1 if any misses (make timing)")
+    tm.add_argument("--jobs", type=positive_int, default=2, help="builds at a time (nextpnr uses one core)")
+    tm.set_defaults(command="timing")
 
     _bench_parser(sub)
     _sweep_parser(sub)

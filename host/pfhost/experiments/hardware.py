@@ -171,19 +171,8 @@ def fmax_work(u: Unit) -> dict[str, Any]:
 
 def path_ends(r: dict[str, Any]) -> str:
     """Where nextpnr's critical path starts and ends, as the registers' blocks, and its length."""
-    import re
-
-    cp = r["critical_path"]
-    cells = [ln.split()[3] for ln in cp if len(ln.split()) == 4 and ln.split()[1] == "ns"]
-    if len(cells) < 2:
-        return ""
-
-    def where(pin: str) -> str:                 # u_top.u_link.u_rx.buf_q_TRELLIS_FF_Q_36.M -> u_rx.buf_q
-        parts = pin.split(".")[:-1]             # drop the pin
-        reg = re.split(r"_TRELLIS|_LUT4|_CCU2|_PFUMX|_L6MUX|_MULT|\$", parts[-1])[0]
-        return ".".join(parts[-2:-1] + [reg])
-    total = cp[-2].split()[0] if len(cp) >= 2 else ""
-    return f"{where(cells[0])} -> {where(cells[-1])} ({total} ns; {cp[-1]})"
+    from ..rtl.ecp5 import path_summary
+    return path_summary(r["critical_path"])
 
 
 class FmaxVsK:

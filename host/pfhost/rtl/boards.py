@@ -22,10 +22,16 @@ class Board:
     lut_ram: tuple[str, ...]   # the primitives of the small memories (IndR, the receive FIFO)
     openfpgaloader: str   # openFPGALoader -b NAME
     merge2_mhz: float | None = None   # the default clock with the two-step merge (MERGE = 2), if lower
+    dims3_mhz: float | None = None    # ... and of the 3D bank (DIMS = 3), if lower
 
-    def mhz_for(self, merge: int) -> float:
-        """The design's default clock for the bank's MERGE (docs/resources.md says what closes timing)."""
-        return self.merge2_mhz if merge == 2 and self.merge2_mhz is not None else self.design_mhz
+    def mhz_for(self, merge: int, dims: int = 2) -> float:
+        """The design's default clock for the bank's MERGE and DIMS (docs/resources.md: what closes timing)."""
+        mhz = [self.design_mhz]
+        if merge == 2 and self.merge2_mhz is not None:
+            mhz.append(self.merge2_mhz)
+        if dims == 3 and self.dims3_mhz is not None:
+            mhz.append(self.dims3_mhz)
+        return min(mhz)
 
 
 BOARDS: dict[str, Board] = {b.name: b for b in (

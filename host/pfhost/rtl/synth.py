@@ -25,10 +25,10 @@ PAPER = {1: (1437, 51, 1735, 2), 2: (2847, 102, 3259, 4), 4: (5494, 204, 6297, 8
          16: (21885, 816, 24460, 32), 32: (43804, 1632, 48645, 64), 64: (86101, 3264, 95570, 128)}
 
 
-def cache_file(kind: str, recipe: str, sources: list[Path]) -> Path:
+def cache_file(kind: str, recipe: str, sources: list[Path], yosys: str = "yosys") -> Path:
     """The cache file of a synthesis result: the same yosys, script and sources give the same netlist."""
     from .runner import repo_root
-    ver = subprocess.run(["yosys", "-V"], capture_output=True, text=True).stdout.strip()
+    ver = subprocess.run([yosys, "-V"], capture_output=True, text=True).stdout.strip()
     h = hashlib.sha256((ver + "\0" + recipe).encode())
     for f in sources:
         h.update(f.read_bytes())
@@ -46,7 +46,12 @@ def store(cache: Path, result: dict[str, object]) -> None:
 def cells_of(log: str) -> dict[str, int]:
     """The cell counts of yosys's last `stat` in a log."""
     stat = log[log.rindex("Printing statistics"):]
-    return {name: int(count) for name, count in re.findall(r"^\s+(\S+)\s+(\d+)\s*$", stat, flags=re.M)}
+    old = {name: int(count) for name, count in re.findall(r"^\s+(\S+)\s+(\d+)\s*$", stat, flags=re.M)}
+    if old:                                            # yosys 0.23: "     LUT4    10155"
+        return old
+    # yosys 0.70: "    10155   LUT4", the cells after the line counting them (wires and ports come before it)
+    stat = stat[re.search(r"^\s+\d+ cells\s*$", stat, flags=re.M).end():]
+    return {name: int(count) for count, name in re.findall(r"^\s+(\d+)\s+(\S+)\s*$", stat, flags=re.M)}
 
 
 def synth(k: int, m: int, outdir: Path, merge: int = 1, dims: int = 2) -> dict[str, object]:
