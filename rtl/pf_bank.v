@@ -114,16 +114,18 @@ module pf_bank #(
     reg  [11:0] heading_q;
     reg  [TW-1:0] cycles;                   // edges since the step was taken
     reg         rs_start;
+    reg         first;                      // the first slot's cycle (slot 0 issued), registered for the
+                                            // K sub-filters it clears (timing: no compare on their resets)
     reg         res_due;                    // the step's result is not yet raised
     reg         have_mean, have_sect;       // the trees' results, caught whenever they pulse
-    reg  [1:0]  dbg_pipe;                   // debug reads in flight: RAM read, output register
+    reg  [2:0]  dbg_pipe;                   // debug reads in flight: RAM read, the K words, the answer
 
     wire        idle    = (state == S_IDLE);
     wire        dbg_sel = idle;             // the debug address drives the memories only while idle
     wire        rs_fin  = (state == S_RESAMP) && (&rs_done) && !rs_start;
     assign start_ready = idle;
     assign dbg_ready   = idle;
-    assign s_ready     = idle && started && !start && !m_valid && !res_due && !dbg_valid && (dbg_pipe == 2'b00);
+    assign s_ready     = idle && started && !start && !m_valid && !res_due && !dbg_valid && (dbg_pipe == 3'b000);
 
     wire        issue   = (state == S_ISSUE) && (slot < M_SLOTS);
     wire        draw    = (state == S_ISSUE);           // M noise draws, then the U0 draw
@@ -154,7 +156,7 @@ module pf_bank #(
             localparam PREV = (k + K - 1) % K;
             subfilter #(.M(M), .MERGE(MERGE), .DIMS(DIMS)) u_sf (
                 .clk(clk), .rst(rst),
-                .a_valid(issue), .a_slot(slot[AW-1:0]), .a_last(slot == M_SLOTS - 1'b1),
+                .a_valid(issue), .a_first(first), .a_slot(slot[AW-1:0]), .a_last(slot == M_SLOTS - 1'b1),
                 .init(init_flag), .init_x(init_x), .init_y(init_y), .init_h(init_h),
                 .scale(init_flag ? cfg_init : cfg_noise),
                 .word(words[16*k +: 16]), .word_hi(words_hi[16*k +: 16]), .word_valid(words_valid),
@@ -199,6 +201,7 @@ module pf_bank #(
     // ------------------------------------------------------------ controller
     always @(posedge clk) begin
         rs_start <= 1'b0;
+        first    <= 1'b0;
         if (rst) begin
             state     <= S_IDLE;
             started   <= 1'b0;
@@ -243,6 +246,7 @@ module pf_bank #(
                         ugv_h_q   <= s_h;
                         heading_q <= s_heading;
                         slot      <= {(AW+1){1'b0}};
+                        first     <= 1'b1;
                         cycles    <= {{(TW-1){1'b0}}, 1'b1};
                         res_due   <= 1'b1;
                         have_mean <= 1'b0;
@@ -275,30 +279,43 @@ module pf_bank #(
 
     // ------------------------------------------------------------ debug read
     // Taken while idle (no step can start until it has been answered): the address is registered, the
-    // memories read it, and the chosen sub-filter's word is registered for the answer.
-    reg [KW-1:0] dbg_k_q, dbg_k_qq;
+    // memories read it, every sub-filter's word is registered as it leaves its memory (a block RAM's
+    // read leaves no time for the K-way select in its cycle), then the chosen one is registered for the
+    // answer.  The answer is a dbg_rvalid pulse, so its latency is nobody's assumption.
+    reg [KW-1:0] dbg_k_q, dbg_k_qq, dbg_k_q3;
     reg [AW-1:0] dbg_addr_q;
+    reg [K*16-1:0] dx_q, dy_q, dw_q;
     always @(posedge clk) begin
-        dbg_pipe   <= rst ? 2'b00 : {dbg_pipe[0], dbg_valid && dbg_ready};
-        dbg_rvalid <= rst ? 1'b0 : dbg_pipe[1];
+        dbg_pipe   <= rst ? 3'b000 : {dbg_pipe[1:0], dbg_valid && dbg_ready};
+        dbg_rvalid <= rst ? 1'b0 : dbg_pipe[2];
         if (dbg_valid && dbg_ready) begin
             dbg_k_q    <= dbg_k;
             dbg_addr_q <= dbg_addr;
         end
         dbg_k_qq <= dbg_k_q;
+        dbg_k_q3 <= dbg_k_qq;
         if (dbg_pipe[1]) begin
-            dbg_x <= dx[16*dbg_k_qq +: 16];
-            dbg_y <= dy[16*dbg_k_qq +: 16];
-            dbg_w <= dw[16*dbg_k_qq +: 16];
+            dx_q <= dx;
+            dy_q <= dy;
+            dw_q <= dw;
+        end
+        if (dbg_pipe[2]) begin
+            dbg_x <= dx_q[16*dbg_k_q3 +: 16];
+            dbg_y <= dy_q[16*dbg_k_q3 +: 16];
+            dbg_w <= dw_q[16*dbg_k_q3 +: 16];
         end
     end
 
     generate
         if (DIMS == 3) begin : g_dbg_h
-            reg [15:0] dbg_h_q;
+            reg [K*16-1:0] dh_q;
+            reg [15:0]     dbg_h_q;
             always @(posedge clk) begin
                 if (dbg_pipe[1]) begin
-                    dbg_h_q <= dh[16*dbg_k_qq +: 16];
+                    dh_q <= dh;
+                end
+                if (dbg_pipe[2]) begin
+                    dbg_h_q <= dh_q[16*dbg_k_q3 +: 16];
                 end
             end
             assign dbg_h = dbg_h_q;

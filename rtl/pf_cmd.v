@@ -162,6 +162,11 @@ module pf_cmd #(
     reg  [7:0]     r_type, r_seq, r_len;
     reg  [PLW-1:0] r_pl;                    // payload, first byte in the top 8 bits
     reg  [7:0]     j;                       // body byte being sent
+    // What j says, kept in flip-flops beside it (timing: no compare on j before the payload's enables):
+    reg            j0_q;                    // j == 0
+    reg            body_q;                  // j >= 3: a payload byte
+    reg  [7:0]     left;                    // body bytes after byte j
+    reg            last_q;                  // left == 0: byte j is the last
 
     // ----------------------------------------------------------- state
     reg                first_step, stepped;
@@ -181,7 +186,15 @@ module pf_cmd #(
 
     // A good RESET waiting while the bank is busy aborts the iteration.
     wire busy     = (st == S_STEP_RUN) || (st == S_STEP_WAIT);
-    wire f_reset  = f_valid && (f_kind == K_GOOD) && (f_type == T_RESET) && (f_len == 8'd0) && (f_nbytes == 8'd5);
+    // The frame offered is a good RESET: its fields' compares registered, a cycle after the frame is first
+    // offered (pf_frame_rx holds a frame until it is taken), so that the abort's enables start at a
+    // flip-flop (timing).  Cleared as a frame is taken: the next frame's fields are compared anew.
+    reg  f_reset_q;
+    always @(posedge clk) begin
+        f_reset_q <= !rst && f_valid && !f_ready && (f_kind == K_GOOD) && (f_type == T_RESET) && (f_len == 8'd0)
+                     && (f_nbytes == 8'd5);
+    end
+    wire f_reset  = f_valid && f_reset_q;
     assign bank_rst = rst | soft_rst;
     // Nothing is taken in the cycle a RESET's abort clears the state: a second RESET arriving then
     // waits for the first one's answer and gets its own (found by the formal harness's induction).
@@ -191,20 +204,37 @@ module pf_cmd #(
     wire [SNW-1:0] s_num = {pbyte(pl, 0), pbyte(pl, 1), pbyte(pl, 2), pbyte(pl, 3)};
     wire [RQW-1:0] s_req = pl[8*4 +: RQW];
 
-    // Cache lookup by step number.
-    reg            hit, hit_same;
-    reg  [RSW-1:0] hit_pay;
-    integer        c;
-    integer        e;                       // the cache entry written (sequential block)
+    // Cache lookup by step number: the entry that holds it (one-hot; the last in entry order should two
+    // hold it), whether its request is this one.  Each entry's compares are made as the frame is taken,
+    // from the frame decoder's registers (the cache does not change between S_IDLE and S_DECIDE), and
+    // registered; S_CHECK combines their bits and registers the result, and the payload is chosen by the
+    // registered one-hot when the response is loaded (timing).
+    wire [SNW-1:0]   f_num = {pbyte(f_payload, 0), pbyte(f_payload, 1), pbyte(f_payload, 2), pbyte(f_payload, 3)};
+    wire [RQW-1:0]   f_req = f_payload[8*4 +: RQW];
+    reg [WINDOW-1:0] m_num, m_req;          // entry c holds the frame's step number, its request
+    integer          mc;
+    always @(posedge clk) begin
+        if (st == S_IDLE) begin
+            for (mc = 0; mc < WINDOW; mc = mc + 1) begin
+                m_num[mc] <= c_val[mc] && (c_num[SNW*mc +: SNW] == f_num);
+                m_req[mc] <= (c_req[RQW*mc +: RQW] == f_req);
+            end
+        end
+    end
+    reg              hit, hit_same;
+    reg [WINDOW-1:0] hit_sel;
+    integer          c;
+    integer          e;                     // the cache entry written (sequential block)
     always @* begin
         hit      = 1'b0;
         hit_same = 1'b0;
-        hit_pay  = {RSW{1'b0}};
+        hit_sel  = {WINDOW{1'b0}};
         for (c = 0; c < WINDOW; c = c + 1) begin
-            if (c_val[c] && c_num[SNW*c +: SNW] == s_num) begin
+            if (m_num[c]) begin
                 hit      = 1'b1;
-                hit_same = (c_req[RQW*c +: RQW] == s_req);
-                hit_pay  = c_pay[RSW*c +: RSW];
+                hit_same = m_req[c];
+                hit_sel  = {WINDOW{1'b0}};
+                hit_sel[c] = 1'b1;
             end
         end
     end
@@ -231,7 +261,7 @@ module pf_cmd #(
     // sequence window settle in a cycle of their own, and S_DECIDE acts on flip-flops (timing: the
     // decision drives the enables of the whole response register).
     reg         q_len_bad, q_known, q_len_ok, q_hit, q_same, q_run, q_ahead, q_rd_bad, q_cfg_bad;
-    reg [RSW-1:0] q_hit_pay;
+    reg [WINDOW-1:0] pay_sel;               // the cache entry a STEP's answer sends: the hit, or the new one
     always @(posedge clk) begin
         if (st == S_CHECK) begin
             q_len_bad <= (nbytes > MAXBODY) || (len != nbytes - 8'd5);
@@ -239,7 +269,6 @@ module pf_cmd #(
             q_len_ok  <= (len == need_len);
             q_hit     <= hit;
             q_same    <= hit_same;
-            q_hit_pay <= hit_pay;
             q_run     <= (ahead == {SNW{1'b0}});
             q_ahead   <= !ahead[SNW-1];
             q_rd_bad  <= rd_bad;
@@ -297,27 +326,41 @@ module pf_cmd #(
 
     // Body byte j: type, seq, len, then the payload from the top of r_pl.
     assign t_valid = (st == S_SEND);
-    assign t_last  = (j == r_len + 8'd2);
+    assign t_last  = last_q;
     always @* begin
-        case (j)
-            8'd0:    t_data = r_type;
-            8'd1:    t_data = r_seq;
-            8'd2:    t_data = r_len;
-            default: t_data = r_pl[PLW-1 -: 8];
-        endcase
+        if (body_q) begin
+            t_data = r_pl[PLW-1 -: 8];
+        end else begin
+            case (j[1:0])
+                2'd0:    t_data = r_type;
+                2'd1:    t_data = r_seq;
+                default: t_data = r_len;
+            endcase
+        end
     end
 
-    // A response's header; its caller loads the payload r_pl beside it.  The payload is not an argument:
-    // yosys makes a task's inputs variables of the process, and a 400-bit one at each of the dozen calls
-    // made proc_mux the slowest pass of every whole-chip synthesis (20 s of the 30 s a check takes).
+    // A response: its header, and where its payload comes from (r_src).  The payload register r_pl is
+    // loaded from there in S_SEND's first cycle, while the header goes out (timing: one load enable, not one
+    // per decision).  Its sources hold still until then: the request, the cache (a STEP's answer is its new
+    // entry), the READ's particles, the counters.
+    localparam [2:0] SRC_ZERO = 3'd0, SRC_IDENT = 3'd1, SRC_NACK = 3'd2, SRC_CACHE = 3'd3, SRC_STATS = 3'd4,
+                     SRC_READ = 3'd5;
+    reg  [2:0]     r_src;
+    reg  [7:0]     r_code;                  // a NACK's error code
     task respond;
         input [7:0] rtype;
         input [7:0] rlen;
+        input [2:0] src;
         begin
             r_type <= rtype;
             r_seq  <= seq;
             r_len  <= rlen;
+            r_src  <= src;
             j      <= 8'd0;
+            j0_q   <= 1'b1;
+            body_q <= 1'b0;
+            left   <= rlen + 8'd2;
+            last_q <= 1'b0;
             st     <= S_SEND;
         end
     endtask
@@ -325,11 +368,60 @@ module pf_cmd #(
     task nack;
         input [7:0] code;
         begin
-            respond(T_NACK, 8'd2);
-            r_pl   <= {code, typ, {(PLW-16){1'b0}}};
+            respond(T_NACK, 8'd2, SRC_NACK);
+            r_code <= code;
             n_nack <= n_nack + 1'b1;
         end
     endtask
+
+    // The cache entry a STEP's answer sends (one-hot): the hit found in S_CHECK, or the entry its result
+    // is written to.
+    // (Loop variables of their own: one driven from two processes is two drivers.)
+    wire    step_done = (st == S_STEP_WAIT) && b_m_valid && !f_reset && !soft_rst;
+    integer ps, sp;
+    always @(posedge clk) begin
+        if (st == S_CHECK) begin
+            pay_sel <= hit_sel;
+        end else if (step_done) begin
+            for (ps = 0; ps < WINDOW; ps = ps + 1) begin
+                pay_sel[ps] <= (c_wp == ps[WPW-1:0]);
+            end
+        end
+    end
+    reg [RSW-1:0] sel_pay;
+    always @* begin
+        sel_pay = {RSW{1'b0}};
+        for (sp = 0; sp < WINDOW; sp = sp + 1) begin
+            sel_pay = sel_pay | (c_pay[RSW*sp +: RSW] & {RSW{pay_sel[sp]}});
+        end
+    end
+
+    // The payload register: loaded in S_SEND's first cycle, shifted as its bytes go out.
+    always @(posedge clk) begin
+        if (st == S_SEND && j0_q) begin
+            case (r_src)
+                SRC_IDENT: r_pl <= {IDENT, {(PLW-176){1'b0}}};
+                SRC_NACK:  r_pl <= {r_code, typ, {(PLW-16){1'b0}}};
+                SRC_CACHE: r_pl <= {s_num, sel_pay, {(PLW-SNW-RSW){1'b0}}};
+                SRC_STATS: r_pl <= {n_good, n_crc, n_framing, n_overrun, n_nack, n_steps, n_replay,
+                                    {(PLW-224){1'b0}}};
+                SRC_READ:  r_pl <= {rd_k, rd_addr, rd_count, rd_acc};
+                default:   r_pl <= {PLW{1'b0}};
+            endcase
+        end else if (st == S_SEND && t_ready && body_q) begin
+            r_pl <= {r_pl[PLW-9:0], 8'h00};
+        end
+    end
+
+    // The READ's particles: one at a time through the bank's debug handshake (the bank takes it once its
+    // resampling is done).  They shift in from the bottom, eight in all (zeros past the count), so that the
+    // first read ends at the top, where the response sends it first; eight shifts fill it, so it needs no
+    // clearing.
+    always @(posedge clk) begin
+        if (st == S_READ && rd_pend && dbg_rvalid && !soft_rst) begin
+            rd_acc <= {rd_acc[56*PB-1:0], ({4'd0, rd_i} < rd_count) ? rd_word : {(8*PB){1'b0}}};
+        end
+    end
 
     always @(posedge clk) begin
         soft_rst <= 1'b0;
@@ -398,8 +490,7 @@ module pf_cmd #(
                             end else begin
                                 case (typ)
                                     T_IDENTIFY: begin
-                                        respond(T_IDENTIFY | 8'h80, 8'd22);
-                                        r_pl <= {IDENT, {(PLW-176){1'b0}}};
+                                        respond(T_IDENTIFY | 8'h80, 8'd22, SRC_IDENT);
                                     end
                                     T_CONFIGURE: if (q_cfg_bad) begin
                                         nack(E_BAD_ARGUMENT);
@@ -409,8 +500,7 @@ module pf_cmd #(
                                         cfg_noise <= {pbyte(pl, 4), pbyte(pl, 5)};
                                         cfg_init  <= {pbyte(pl, 6), pbyte(pl, 7)};
                                         cfg_seed  <= {pbyte(pl, 8), pbyte(pl, 9), pbyte(pl, 10), pbyte(pl, 11)};
-                                        respond(T_CONFIGURE | 8'h80, 8'd0);
-                                        r_pl <= {PLW{1'b0}};
+                                        respond(T_CONFIGURE | 8'h80, 8'd0, SRC_ZERO);
                                     end
                                     T_START: st <= S_START;      // handed to the bank there
                                     T_STEP: begin
@@ -420,8 +510,7 @@ module pf_cmd #(
                                             st <= S_STEP_RUN;
                                         end else if (q_hit && q_same) begin
                                             n_replay <= n_replay + 1'b1;
-                                            respond(T_STEP | 8'h80, L_STEP_RSP);
-                                            r_pl <= {s_num, q_hit_pay, {(PLW-SNW-RSW){1'b0}}};
+                                            respond(T_STEP | 8'h80, L_STEP_RSP, SRC_CACHE);
                                         end else if (q_hit) begin
                                             nack(E_STEP_MISMATCH);
                                         end else if (q_ahead) begin
@@ -440,20 +529,22 @@ module pf_cmd #(
                                             rd_pend  <= 1'b0;
                                             dbg_k    <= rd_k[KW-1:0];
                                             dbg_addr <= rd_addr[AW-1:0];
-                                            rd_acc   <= {(64*PB){1'b0}};
                                             st       <= S_READ;
                                         end
                                     end
                                     T_STATS: begin
-                                        respond(T_STATS | 8'h80, 8'd28);
-                                        r_pl <= {n_good + 1'b1, n_crc, n_framing, n_overrun, n_nack, n_steps,
-                                                 n_replay, {(PLW-224){1'b0}}};
+                                        respond(T_STATS | 8'h80, 8'd28, SRC_STATS);   // n_good counts it
                                     end
                                     default: begin               // T_RESET
                                         r_type   <= T_RESET | 8'h80;
                                         r_seq    <= seq;
                                         r_len    <= 8'd0;
+                                        r_src    <= SRC_ZERO;
                                         j        <= 8'd0;
+                                        j0_q     <= 1'b1;
+                                        body_q   <= 1'b0;
+                                        left     <= 8'd2;
+                                        last_q   <= 1'b0;
                                         soft_rst <= 1'b1;
                                     end
                                 endcase
@@ -467,7 +558,12 @@ module pf_cmd #(
                         r_type   <= T_RESET | 8'h80;
                         r_seq    <= f_seq;
                         r_len    <= 8'd0;
+                        r_src    <= SRC_ZERO;
                         j        <= 8'd0;
+                        j0_q     <= 1'b1;
+                        body_q   <= 1'b0;
+                        left     <= 8'd2;
+                        last_q   <= 1'b0;
                         soft_rst <= 1'b1;
                     end else if (st == S_STEP_RUN) begin
                         if (b_s_ready) begin
@@ -488,18 +584,13 @@ module pf_cmd #(
                         stepped              <= 1'b1;
                         first_step           <= 1'b0;
                         last_max_sector      <= b_m_max_sector[2:0];
-                        respond(T_STEP | 8'h80, L_STEP_RSP);
-                        r_pl <= {s_num, step_pay, {(PLW-SNW-RSW){1'b0}}};
+                        respond(T_STEP | 8'h80, L_STEP_RSP, SRC_CACHE);   // the entry just written
                     end
                 end
                 S_READ: begin
-                    // One particle at a time through the bank's debug handshake (the bank takes it once its
-                    // resampling is done).  The particles shift in from the bottom, eight in all (zeros past
-                    // the count), so that the first read ends at the top, where the response sends it first.
                     if (!rd_pend) begin
                         rd_pend <= dbg_ready;                // dbg_valid is high: taken in this cycle
-                    end else if (dbg_rvalid) begin
-                        rd_acc   <= {rd_acc[56*PB-1:0], ({4'd0, rd_i} < rd_count) ? rd_word : {(8*PB){1'b0}}};
+                    end else if (dbg_rvalid) begin               // rd_acc takes the particle (above)
                         rd_pend  <= 1'b0;
                         rd_i     <= rd_i + 1'b1;
                         dbg_addr <= dbg_addr + 1'b1;
@@ -515,20 +606,19 @@ module pf_cmd #(
                         first_step <= 1'b1;
                         next_num   <= {pbyte(pl, SO), pbyte(pl, SO+1), pbyte(pl, SO+2), pbyte(pl, SO+3)};
                         c_val      <= {WINDOW{1'b0}};
-                        respond(T_START | 8'h80, 8'd0);
-                        r_pl <= {PLW{1'b0}};
+                        respond(T_START | 8'h80, 8'd0, SRC_ZERO);
                     end
                 end
                 S_READ_DONE: begin
-                    respond(T_READ | 8'h80, 8'd3 + PB8 * rd_count);
-                    r_pl <= {rd_k, rd_addr, rd_count, rd_acc};
+                    respond(T_READ | 8'h80, 8'd3 + PB8 * rd_count, SRC_READ);
                 end
                 default: begin                               // S_SEND
-                    if (t_ready) begin
-                        j <= j + 1'b1;
-                        if (j >= 8'd3) begin
-                            r_pl <= {r_pl[PLW-9:0], 8'h00};
-                        end
+                    if (t_ready) begin                       // r_pl shifts (above)
+                        j      <= j + 1'b1;
+                        j0_q   <= 1'b0;
+                        body_q <= (j >= 8'd2);
+                        left   <= left - 1'b1;
+                        last_q <= (left == 8'd1);
                         if (t_last) begin
                             st <= S_IDLE;
                         end

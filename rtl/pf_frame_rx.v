@@ -30,10 +30,11 @@ module pf_frame_rx #(
     localparam MAXB = 3 + MAXP;            // bytes kept: type, seq, len, payload (not the CRC)
     localparam [7:0] FLAG = 8'h7E, ESC = 8'h7D;
     localparam [1:0] K_GOOD = 2'd0, K_CRC = 2'd1, K_FRAMING = 2'd2, K_OVERFLOW = 2'd3;
-    localparam [7:0] MAXB8 = MAXB;
 
     reg  [8*MAXB-1:0] buf_q;               // body byte i in buf_q[8*i +: 8]
     reg  [7:0]        n_q;
+    reg  [MAXB-1:0]   wsel_q;              // one-hot: the byte n_q is written to (0 once n_q >= MAXB), so a
+                                           // byte's write enable is a register, not a decode of n_q (timing)
     reg               esc_q, ovf_q;
     reg  [15:0]       crc_q;
     wire [7:0]        b = esc_q ? (s_data ^ 8'h20) : s_data;
@@ -48,11 +49,13 @@ module pf_frame_rx #(
     assign f_payload = buf_q[24 +: 8*MAXP];
 
     wire take = s_valid && !f_valid;
+    integer i;
 
     always @(posedge clk) begin
         if (rst) begin
             f_valid <= 1'b0;
             n_q     <= 8'd0;
+            wsel_q  <= {{(MAXB-1){1'b0}}, 1'b1};
             esc_q   <= 1'b0;
             ovf_q   <= 1'b0;
             crc_q   <= 16'hFFFF;
@@ -64,6 +67,7 @@ module pf_frame_rx #(
                 f_valid <= 1'b0;
                 buf_q   <= {(8*MAXB){1'b0}};
                 n_q     <= 8'd0;
+                wsel_q  <= {{(MAXB-1){1'b0}}, 1'b1};
                 esc_q   <= 1'b0;
                 ovf_q   <= 1'b0;
                 crc_q   <= 16'hFFFF;
@@ -95,9 +99,12 @@ module pf_frame_rx #(
                     end else begin
                         esc_q <= 1'b0;
                         crc_q <= crc_next;
-                        if (n_q < MAXB8) begin
-                            buf_q[8*n_q +: 8] <= b;
+                        for (i = 0; i < MAXB; i = i + 1) begin
+                            if (wsel_q[i]) begin
+                                buf_q[8*i +: 8] <= b;
+                            end
                         end
+                        wsel_q <= wsel_q << 1;
                         if (n_q != 8'hFF) begin
                             n_q <= n_q + 1'b1;
                         end

@@ -110,12 +110,18 @@ module pf_importance #(
     // W0 and W1 with 0 made 1, registered: they hold for the whole iteration (set before the first
     // particle enters the CORDIC, 16 cycles ahead of its first use), so the particle's path from the
     // CORDIC is one bit of z and a 2-way select (timing).
+    // One copy in every sub-filter (`keep`: yosys would merge the K copies into one far from most).
     reg  [15:0] w0_nz, w1_nz;
-    always @(posedge clk) begin
+    (* keep *) always @(posedge clk) begin
         w0_nz <= (w0 == 16'd0) ? 16'd1 : w0;
         w1_nz <= (w1 == 16'd0) ? 16'd1 : w1;
     end
-    wire [15:0] w = z[sector] ? w1_nz : w0_nz;
+    wire        hit = z[sector];
+    wire [15:0] w   = hit ? w1_nz : w0_nz;
+    // The weight sum's two candidates, from registers only: the particle's bit of z then chooses one, so
+    // no carry chain follows the CORDIC's angle in its cycle (timing).
+    wire [AW+15:0] sum_w0 = sum_w + {{AW{1'b0}}, w0_nz};
+    wire [AW+15:0] sum_w1 = sum_w + {{AW{1'b0}}, w1_nz};
 
     integer j;
     always @(posedge clk) begin
@@ -130,11 +136,11 @@ module pf_importance #(
             w_waddr <= c_tag[AW-1:0];
             w_wdata <= w;
         end
-        if (rst || clear) begin
+        if (clear) begin                      // no reset: cleared before every iteration's first particle
             sum_w  <= {(AW+16){1'b0}};
             counts <= {(NS*CW){1'b0}};
         end else if (c_valid) begin
-            sum_w <= sum_w + {{AW{1'b0}}, w};
+            sum_w <= hit ? sum_w1 : sum_w0;
             for (j = 0; j < NS; j = j + 1) begin
                 if (sector == j[SB-1:0]) begin
                     counts[j*CW +: CW] <= counts[j*CW +: CW] + 1'b1;

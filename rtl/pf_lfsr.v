@@ -2,7 +2,7 @@
 //
 // One 32-bit Fibonacci LFSR, p(x) = x^32 + x^22 + x^2 + x + 1, advanced by
 // S = 16*K bits per draw: the XOR network below is the shift register
-// unrolled S times, so every output bit is an XOR of state bits.  Draw d
+// unrolled S times as a constant matrix, so every output bit is an XOR of state bits.  Draw d
 // gives sub-filter k the word words[16k +: 16], first sequence bit in the LSB.
 // The register advances only when `draw` is high.  The words leave tagged: words_valid says a draw's
 // words are out (for one cycle), words_tag repeats the tag the draw was asked with, so a consumer takes
@@ -42,29 +42,45 @@ module pf_lfsr #(
         end
     endgenerate
 
-    // The XOR network: the shift register unrolled S times.  seq[0..31] is the
-    // state window (bit 0 the oldest), seq[32 + m] the m-th new bit.  The
-    // nearest tap is 10 bits back, so 10 new bits depend only on bits already
-    // known and are computed together (fewer, wider steps for the simulator;
-    // the same XOR network for synthesis).
-    localparam SEQ_W = SN + 32 + 10;
+    // The XOR network: the shift register unrolled as a constant matrix.  seq[0..31] is the state window
+    // (bit 0 the oldest), seq[32 + m] the m-th new bit; b[n] = b[n-32] ^ b[n-31] ^ b[n-30] ^ b[n-10].
+    // Every sequence bit is a fixed XOR of state bits: MASKS[32p +: 32] says which for seq[p], computed at
+    // elaboration by running the recurrence on masks instead of bits.  Each bit is then one XOR of at
+    // most 32 state bits (three LUT4 levels), not a chain through the bits before it (timing).
+    localparam SEQ_W = SN + 32;
+
+    function [32*SEQ_W-1:0] lfsr_masks;
+        input integer n_bits;             // SEQ_W
+        integer p;
+        begin
+            for (p = 0; p < n_bits; p = p + 1) begin
+                if (p < 32) begin
+                    lfsr_masks[32*p +: 32] = 32'd1 << p;
+                end else begin
+                    lfsr_masks[32*p +: 32] = lfsr_masks[32*(p-32) +: 32] ^ lfsr_masks[32*(p-31) +: 32]
+                                           ^ lfsr_masks[32*(p-30) +: 32] ^ lfsr_masks[32*(p-10) +: 32];
+                end
+            end
+        end
+    endfunction
+
+    localparam [32*SEQ_W-1:0] MASKS = lfsr_masks(SEQ_W);
 
     reg  [31:0]      state;
-    reg  [SEQ_W-1:0] seq;
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [SEQ_W-1:0] seq;                          // the state bits a draw does not reach are unused
+    /* verilator lint_on UNUSEDSIGNAL */
     wire [S-1:0]     bits = seq[32 +: S];
     wire [31:0]      win  = seq[S +: 32];          // the window after a draw of S bits
     wire [31:0]      win_wide = seq[SN +: 32];     // ... and after one of SN bits (= win when not WIDE)
     wire [31:0]      seeded = seed ^ SEED_XOR;
-    integer          n;
 
-    always @* begin
-        seq = {SEQ_W{1'b0}};
-        seq[31:0] = state;
-        for (n = 0; n < SN; n = n + 10) begin
-            // b[n] = b[n-32] ^ b[n-31] ^ b[n-30] ^ b[n-10], ten at a time
-            seq[32 + n +: 10] = seq[n +: 10] ^ seq[n + 1 +: 10] ^ seq[n + 2 +: 10] ^ seq[n + 22 +: 10];
+    genvar gp;
+    generate
+        for (gp = 0; gp < SEQ_W; gp = gp + 1) begin : g_seq
+            assign seq[gp] = ^(state & MASKS[32*gp +: 32]);
         end
-    end
+    endgenerate
 
     always @(posedge clk) begin
         words_valid <= !rst && !load && draw;

@@ -49,7 +49,8 @@ module pf_resample #(
 
     localparam NB = MERGE;               // weight read ports, IndR banks
     localparam SW = AW + 16;             // Sum_w, A_w, s
-    localparam UW = SW + 1;              // U can pass Sum_w by A_w after the last entry
+    localparam EW = SW + 2;              // e = U - s - 1, signed: U can pass Sum_w by A_w after the last
+                                         // entry (U < 2^(SW+1)), s < 2^SW, so -2^SW - 1 < e < 2^(SW+1)
     localparam TWO = (MERGE == 2);
 
     localparam [AW:0]   P_M   = M[AW:0];
@@ -66,8 +67,10 @@ module pf_resample #(
 
     reg  [2:0]       state;
     reg  [SW-1:0]    a_w;
-    reg  [UW-1:0]    u;
-    reg  [SW-1:0]    s;
+    // The merge compares s < U; it keeps their difference instead, e = U - s - 1, so that s < U is e's sign
+    // bit (a register, not a comparison) and a step is one add: taking weight w makes e - w, emitting an
+    // entry e + A_w (timing; the same decisions as the spec's s and U).
+    reg  signed [EW-1:0] e;
     reg  [AW:0]      pc;                 // address of the next weight, 0..M
     reg  [16*NB-1:0] rw;                 // w[pc], w[pc+1] (MERGE = 2)
     reg  [AW:0]      i;                  // IndR entries emitted
@@ -101,29 +104,44 @@ module pf_resample #(
     endgenerate
 
     // ------------------------------------------------------------ the merge's steps in this cycle
-    // s + w never passes Sum_w < 2^SW, so SW bits hold it.
+    // Every candidate for the next e is a sum of registers, made in parallel; the steps' decisions only
+    // choose among them.
+    wire signed [EW-1:0] w0e  = {{(EW-16){1'b0}}, win0};
+    wire signed [EW-1:0] w1e  = {{(EW-16){1'b0}}, win1};
+    wire signed [EW-1:0] awe  = {{(EW-SW){1'b0}}, a_w};
+    wire signed [EW-1:0] e_a  = e - w0e;                   // step 1 takes w[pc]
+    wire signed [EW-1:0] e_b  = e + awe;                   // step 1 emits
     // Step 1, from the registers.
-    wire          need1  = ({1'b0, s} < u);             // s < U: take the next weight
-    wire [SW-1:0] s_add1 = s + {{(SW-16){1'b0}}, win0};
+    wire          need1  = !e[EW-1];                    // s < U: take the next weight
     wire          emit1  = !need1;
     wire          last1  = emit1 && (i == P_MM1);       // the last IndR entry
-    wire [SW-1:0] s1     = need1 ? s_add1 : s;
-    wire [UW-1:0] u1     = need1 ? u : u + {1'b0, a_w};
-    wire [AW:0]   pc1    = pc + {{AW{1'b0}}, need1};
+    wire [AW-1:0] pc1    = pc[AW-1:0] + {{(AW-1){1'b0}}, need1};   // (the IndR entry of step 2)
     wire [AW:0]   i1     = i + {{AW{1'b0}}, emit1};
+    wire signed [EW-1:0] e1 = need1 ? e_a : e_b;
     // Step 2 (MERGE = 2), from step 1's results: the next merge step, or, after the last IndR entry, the
-    // first tail weight (there is one: M + pc steps are done after an even number of them).
-    wire [15:0]   wv2    = need1 ? win1 : win0;         // w[pc1]
+    // first tail weight (there is one: M + pc steps are done after an even number of them).  Its weight is
+    // w[pc1]: w[pc + 1] after a take, w[pc] after an emit.
     wire          step2  = TWO && !last1;
-    wire          need2  = ({1'b0, s1} < u1);
-    wire [SW-1:0] s_add2 = s1 + {{(SW-16){1'b0}}, wv2};
+    wire          need2  = need1 ? !e_a[EW-1] : !e_b[EW-1];
     wire          add2   = step2 && need2;
     wire          emit2  = step2 && !need2;
     wire          tail2  = TWO && last1;
     wire          last2  = emit2 && (i1 == P_MM1);
-    wire [AW:0]   pc_n   = pc1 + {{AW{1'b0}}, add2 || tail2};
+    // pc_n = pc + adv, chosen among sums of registers (`keep`: not shared back into one adder after the
+    // decisions), and whether it reaches M, chosen among compares of registers (timing).
+    localparam [AW:0] P_1 = 1, P_2 = 2, P_MM2 = P_M - P_2;
+    (* keep *) wire [AW:0] pc_p1 = pc + P_1;
+    (* keep *) wire [AW:0] pc_p2 = pc + P_2;
+    wire [AW:0]   pc_n   = (adv == 2'd0) ? pc : (adv == 2'd1) ? pc_p1 : pc_p2;
+    wire          end_n  = (adv == 2'd0) ? (pc == P_M) : (adv == 2'd1) ? (pc == P_MM1) : (pc == P_MM2);
     wire          fin    = last1 || last2;              // the merge is over: the tail, or done
     wire [1:0]    adv    = {1'b0, need1} + {1'b0, add2 || tail2};   // weights taken: pc_n - pc
+    wire signed [EW-1:0] e_aa = e - w0e - w1e;             // take, take
+    wire signed [EW-1:0] e_ab = e_a + awe;                 // take, emit = emit, take (e + A_w - w[pc])
+    wire signed [EW-1:0] e_bb = e_b + awe;                 // emit, emit
+    wire signed [EW-1:0] e2   = !step2       ? e1 :
+                                need1 && add2 ? e_aa :
+                                need1 || add2 ? e_ab : e_bb;
 
     // ------------------------------------------------------------ weight reads
     // The next MERGE weights past the registers are read for the next cycle: w[p] (and w[p+1]), p = pc_n + NB.
@@ -131,7 +149,12 @@ module pf_resample #(
     // weights this cycle's steps take (0 to MERGE): the candidate addresses are sums of registers only,
     // and the steps' late decisions choose among them (timing: no adder after the comparisons).
     localparam [AW-1:0] A1 = 1, A2 = 2, A3 = 3;
-    wire [AW-1:0] pc_nb = pc[AW-1:0] + P_NB[AW-1:0];
+    // `keep`: yosys would otherwise share the four adders behind the select as one adder of a selected
+    // operand, which puts its carry chain after the steps' decisions again.
+    (* keep *) wire [AW-1:0] pc_nb  = pc[AW-1:0] + P_NB[AW-1:0];
+    (* keep *) wire [AW-1:0] pc_nb1 = pc[AW-1:0] + P_NB[AW-1:0] + A1;
+    (* keep *) wire [AW-1:0] pc_nb2 = pc[AW-1:0] + P_NB[AW-1:0] + A2;
+    (* keep *) wire [AW-1:0] pc_nb3 = pc[AW-1:0] + P_NB[AW-1:0] + A3;
     reg  [AW-1:0] p_rd, p_rd1;                          // w[p] and w[p + 1]
     always @* begin
         case (state)
@@ -141,9 +164,9 @@ module pf_resample #(
             end
             S_MERGE: begin
                 case (adv)
-                    2'd0:    begin p_rd = pc_nb;      p_rd1 = pc_nb + A1; end
-                    2'd1:    begin p_rd = pc_nb + A1; p_rd1 = pc_nb + A2; end
-                    default: begin p_rd = pc_nb + A2; p_rd1 = pc_nb + A3; end
+                    2'd0:    begin p_rd = pc_nb;  p_rd1 = pc_nb1; end
+                    2'd1:    begin p_rd = pc_nb1; p_rd1 = pc_nb2; end
+                    default: begin p_rd = pc_nb2; p_rd1 = pc_nb3; end
                 endcase
             end
             default: begin                               // w[0] and w[1], for the first merge step
@@ -167,7 +190,7 @@ module pf_resample #(
     reg  [AW-1:0] ra_a, rb_a, ra_d, rb_d;
     always @* begin
         ra_v = (state == S_MERGE) && emit1; ra_a = i[AW-1:0];  ra_d = pc[AW-1:0] - 1'b1;
-        rb_v = (state == S_MERGE) && emit2; rb_a = i1[AW-1:0]; rb_d = pc1[AW-1:0] - 1'b1;
+        rb_v = (state == S_MERGE) && emit2; rb_a = i1[AW-1:0]; rb_d = pc1 - 1'b1;
     end
 
     pf_ram_banked #(.W(AW), .D(M), .NB(NB)) u_indr (
@@ -175,6 +198,8 @@ module pf_resample #(
         .raddr(ir_raddr), .rdata(ir_rdata));
 
     // ------------------------------------------------------------ control
+    // The state and done have the reset; the datapath registers below follow the state without one (each
+    // is set before it is read in every resampling), so the reset is not part of their enables (timing).
     always @(posedge clk) begin
         if (rst) begin
             state <= S_IDLE;
@@ -184,38 +209,15 @@ module pf_resample #(
                 S_IDLE: begin
                     if (start) begin
                         done  <= 1'b0;
-                        a_w   <= a_w_in;
                         state <= S_U;
                     end
                 end
-                S_U: begin
-                    p_lo  <= p_lo_in[31:16];
-                    p_hi  <= p_hi_in;
-                    s     <= {SW{1'b0}};
-                    i     <= {(AW+1){1'b0}};
-                    state <= S_PRIME0;
-                end
-                S_PRIME0: begin
-                    u     <= {1'b0, p_hi} + {{(UW-16){1'b0}}, p_lo} + 1'b1;
-                    state <= S_PRIME1;
-                end
-                S_PRIME1: begin
-                    rw    <= w_rdata;            // w[0] (and w[1], one from each bank)
-                    pc    <= {(AW+1){1'b0}};
-                    state <= S_MERGE;
-                end
+                S_U:      state <= S_PRIME0;
+                S_PRIME0: state <= S_PRIME1;
+                S_PRIME1: state <= S_MERGE;
                 S_MERGE: begin
-                    s  <= add2 ? s_add2 : s1;
-                    u  <= emit2 ? u1 + {1'b0, a_w} : u1;
-                    i  <= i1 + {{AW{1'b0}}, emit2};
-                    pc <= pc_n;
-                    // the window moves on by the weights taken
-                    rw[15:0] <= (adv == 2'd0) ? win0 : (adv == 2'd1) ? win1 : win2;
-                    if (NB == 2) begin
-                        rw[16*NB-1 -: 16] <= (adv == 2'd0) ? win1 : (adv == 2'd1) ? win2 : win3;
-                    end
                     if (fin) begin
-                        if (pc_n == P_M) begin
+                        if (end_n) begin                  // pc_n == M
                             done  <= 1'b1;
                             state <= S_IDLE;
                         end else begin
@@ -224,7 +226,6 @@ module pf_resample #(
                     end
                 end
                 S_TAIL: begin
-                    pc <= pc + P_NB;
                     if (pc == P_TL) begin
                         done  <= 1'b1;
                         state <= S_IDLE;
@@ -233,6 +234,42 @@ module pf_resample #(
                 default: state <= S_IDLE;
             endcase
         end
+    end
+
+    always @(posedge clk) begin
+        case (state)
+            S_IDLE: begin
+                if (start) begin
+                    a_w <= a_w_in;
+                end
+            end
+            S_U: begin
+                p_lo <= p_lo_in[31:16];
+                p_hi <= p_hi_in;
+                i    <= {(AW+1){1'b0}};
+            end
+            S_PRIME0: begin
+                e <= {2'b00, p_hi} + {{(EW-16){1'b0}}, p_lo};    // U - 1 (s = 0)
+            end
+            S_PRIME1: begin
+                rw <= w_rdata;            // w[0] (and w[1], one from each bank)
+                pc <= {(AW+1){1'b0}};
+            end
+            S_MERGE: begin
+                e  <= e2;
+                i  <= i1 + {{AW{1'b0}}, emit2};
+                pc <= pc_n;
+                // the window moves on by the weights taken
+                rw[15:0] <= (adv == 2'd0) ? win0 : (adv == 2'd1) ? win1 : win2;
+                if (NB == 2) begin
+                    rw[16*NB-1 -: 16] <= (adv == 2'd0) ? win1 : (adv == 2'd1) ? win2 : win3;
+                end
+            end
+            S_TAIL: begin
+                pc <= pc + P_NB;
+            end
+            default: ;
+        endcase
     end
 
 endmodule

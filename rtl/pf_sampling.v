@@ -33,6 +33,7 @@ module pf_sampling #(
     input  wire              rst,
     // slot issue (A0)
     input  wire              a_valid,
+    input  wire              a_first,       // the first slot: the sums start again
     input  wire [$clog2(M)-1:0] a_slot,
     input  wire              a_last,
     input  wire              init,          // Sel Int: this iteration starts from the pose
@@ -157,9 +158,10 @@ module pf_sampling #(
 
     // The noise scale, registered here: the bank holds it for a whole iteration (it changes with
     // init only between iterations), and a copy per sub-filter keeps the bank's select off the
-    // multiplier's path and its fan-out local (timing).
+    // multiplier's path and its fan-out local (timing).  `keep`: yosys would otherwise merge the K
+    // copies (they have the same input) into one register driving every sub-filter's multipliers.
     reg [15:0] scale_q;
-    always @(posedge clk) begin
+    (* keep *) always @(posedge clk) begin
         scale_q <= scale;
     end
 
@@ -286,7 +288,7 @@ module pf_sampling #(
 
     // Position sums for the mean: cleared when slot 0 is issued.
     always @(posedge clk) begin
-        if (rst || (a_valid && a_slot == {AW{1'b0}})) begin
+        if (a_first) begin
             sum_x <= {(AW+16){1'b0}};
             sum_y <= {(AW+16){1'b0}};
         end else if (out_valid) begin
@@ -334,7 +336,7 @@ module pf_sampling #(
                 if (v4) begin
                     out_h_q <= sat16(acc_h[27:9]);
                 end
-                if (rst || (a_valid && a_slot == {AW{1'b0}})) begin
+                if (a_first) begin
                     sum_h_q <= {(AW+16){1'b0}};
                 end else if (out_valid) begin
                     sum_h_q <= sum_h_q + {{AW{out_h_q[15]}}, out_h_q};

@@ -74,29 +74,35 @@ module pf_sector_check #(
     // The tree over the P winners, combinational to the output register: each pass halves the field
     // in place, entry q the larger of entries 2q and 2q + 1 (the left one on a tie), until entry 0
     // holds the winner.
-    reg [P*16-1:0] lc;
-    reg [P*SB-1:0] li;
+    // The rest of the tournament in one step: pair winner p wins it if it is above every winner before it
+    // and not below any after it (ties go to the lower sector, as a tree of "right only if greater" does).
+    // Every comparison is made at once from registers, and only their bits are combined (timing: no
+    // comparison waits for another's select).
+    reg [P-1:0]  win;
+    reg [SB-1:0] li;
     integer w, q;
     always @* begin
-        lc = c1;
-        li = i1;
-        for (w = P / 2; w >= 1; w = w / 2) begin
-            for (q = 0; q < w; q = q + 1) begin
-                if (lc[(2*q+1)*16 +: 16] > lc[(2*q)*16 +: 16]) begin
-                    lc[q*16 +: 16] = lc[(2*q+1)*16 +: 16];
-                    li[q*SB +: SB] = li[(2*q+1)*SB +: SB];
-                end else begin
-                    lc[q*16 +: 16] = lc[(2*q)*16 +: 16];
-                    li[q*SB +: SB] = li[(2*q)*SB +: SB];
+        for (w = 0; w < P; w = w + 1) begin
+            win[w] = 1'b1;
+            for (q = 0; q < P; q = q + 1) begin
+                if (q < w && !(c1[w*16 +: 16] > c1[q*16 +: 16])) begin
+                    win[w] = 1'b0;
+                end
+                if (q > w && (c1[q*16 +: 16] > c1[w*16 +: 16])) begin
+                    win[w] = 1'b0;
                 end
             end
+        end
+        li = {SB{1'b0}};
+        for (w = 0; w < P; w = w + 1) begin
+            li = li | (i1[w*SB +: SB] & {SB{win[w]}});
         end
     end
 
     always @(posedge clk) begin
         out_valid  <= rst ? 1'b0 : v1;
         if (v1) begin
-            out_max    <= li[SB-1:0];
+            out_max    <= li;
         end
     end
 

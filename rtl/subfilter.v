@@ -14,6 +14,7 @@ module subfilter #(
     input  wire                rst,
     // controller (shared by all sub-filters)
     input  wire                a_valid,
+    input  wire                a_first,     // with a_valid: the first slot (0) of an iteration
     input  wire [$clog2(M)-1:0] a_slot,
     input  wire                a_last,
     input  wire                init,
@@ -66,7 +67,7 @@ module subfilter #(
 
     pf_sampling #(.M(M), .DIMS(DIMS)) u_sampling (
         .clk(clk), .rst(rst),
-        .a_valid(a_valid), .a_slot(a_slot), .a_last(a_last),
+        .a_valid(a_valid), .a_first(a_first), .a_slot(a_slot), .a_last(a_last),
         .init(init), .init_x(init_x), .init_y(init_y), .init_h(init_h), .scale(scale), .word(word),
         .word_hi(word_hi), .word_valid(word_valid && !word_u0),
         .ir_raddr(ir_raddr), .ir_rdata(ir_rdata),
@@ -84,7 +85,7 @@ module subfilter #(
 
     pf_importance #(.M(M), .DIMS(DIMS)) u_importance (
         .clk(clk), .rst(rst),
-        .clear(a_valid && a_slot == {AW{1'b0}}),
+        .clear(a_first),
         .in_valid(s_valid), .in_last(s_last), .in_x(s_x), .in_y(s_y), .in_h(s_h), .in_waddr(s_waddr),
         .ugv_x(ugv_x), .ugv_y(ugv_y), .ugv_h(ugv_h), .heading(heading), .z(z), .w0(w0), .w1(w1),
         .w_we(w_we), .w_waddr(w_waddr), .w_wdata(w_wdata),

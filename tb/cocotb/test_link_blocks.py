@@ -21,26 +21,32 @@ def rng() -> np.random.Generator:
 @cocotb.test()
 async def pf_fifo_keeps_every_word_in_order(dut) -> None:
     """Random s_valid and m_ready for 4000 cycles: what comes out is what went in, in order, and the
-    flags say exactly when the FIFO is full or empty (against a deque of depth D)."""
+    flags say exactly when the FIFO is full or holds a word to offer (against a model of depth D: a deque
+    of the words in the memory and the output register, which a word reaches a cycle after it is written
+    into an empty FIFO)."""
     d = param("D")
     w = param("W")
     await start_clock_and_reset(dut, {"s_valid": 0, "s_data": 0, "m_ready": 0})
     r = rng()
-    q: deque[int] = deque()
+    q: deque[int] = deque()                 # in the memory
+    out: int | None = None                  # in the output register
     for cyc in range(4000):
         sv, mr = int(r.random() < 0.6), int(r.random() < (0.3 if cyc % 800 < 400 else 0.8))
         data = int(r.integers(0, 1 << w))
         dut.s_valid.value, dut.s_data.value, dut.m_ready.value = sv, data, mr
         await ReadOnly()
-        assert int(dut.s_ready.value) == (len(q) < d), f"cycle {cyc}: s_ready with {len(q)} of {d} held"
-        assert int(dut.m_valid.value) == (len(q) > 0), f"cycle {cyc}: m_valid with {len(q)} held"
-        if q:
-            assert int(dut.m_data.value) == q[0], f"cycle {cyc}: m_data {int(dut.m_data.value):#x}, want {q[0]:#x}"
-        take = mr and len(q) > 0
-        put = sv and len(q) < d
+        held = len(q) + (out is not None)
+        assert int(dut.s_ready.value) == (held < d), f"cycle {cyc}: s_ready with {held} of {d} held"
+        assert int(dut.m_valid.value) == (out is not None), f"cycle {cyc}: m_valid with {held} held"
+        if out is not None:
+            assert int(dut.m_data.value) == out, f"cycle {cyc}: m_data {int(dut.m_data.value):#x}, want {out:#x}"
+        take = mr and out is not None
+        put = sv and held < d
         await RisingEdge(dut.clk)
-        if take:
-            q.popleft()
+        if q and (out is None or take):
+            out = q.popleft()
+        elif take:
+            out = None
         if put:
             q.append(data)
 

@@ -67,13 +67,14 @@ module formal_pf_cmd (
     // the frame decoder holds a frame until it is taken, as pf_frame_rx does
     reg        pv;
     reg [1:0]  pk;
-    reg [7:0]  pt, pl;
+    reg [7:0]  pt, pl, pn;
     always @(posedge clk) begin
         pv <= !rst && f_valid && !f_ready;
         pk <= f_kind;
         pt <= f_type;
         pl <= f_len;
+        pn <= f_nbytes;
     end
-    always @* if (pv) assume(f_valid && f_kind == pk && f_type == pt && f_len == pl);
+    always @* if (pv) assume(f_valid && f_kind == pk && f_type == pt && f_len == pl && f_nbytes == pn);
 
 endmodule
