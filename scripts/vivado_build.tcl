@@ -1,7 +1,8 @@
 # Non-project Vivado batch flow for one board.
-#   vivado -mode batch -source scripts/vivado_build.tcl -tclargs <board> <N> <K> <outdir> [<MERGE> [<DIMS>]]
+#   vivado -mode batch -source scripts/vivado_build.tcl -tclargs <board> <N> <K> <outdir> [<MERGE> [<DIMS> [<MHZ>]]]
 # board: arty-a7-100t | nexys-video; MERGE 1 (default) or 2, the bank's merge steps a cycle; DIMS 2 (default)
-# or 3, the 3D bank of docs/spec.md section 17.
+# or 3, the 3D bank of docs/spec.md section 17; MHZ the design's clock, 100 (default: the oscillator) or what
+# an MMCM makes of it (rtl/boards/xc7_clock.v), for a build that misses timing at 100.
 # Writes <outdir>/<top>.bit and the reports.
 #
 # The flow fails loudly: it exits non-zero, and says why in a line starting with
@@ -9,13 +10,14 @@
 # a constraint that matched nothing, ...), when the routed design has a DRC error
 # or critical warning, or when routed timing has negative setup or hold slack.
 # Nothing is written as a bitstream then.
-if {[llength $argv] < 4 || [llength $argv] > 6} {
-    puts "usage: vivado -mode batch -source scripts/vivado_build.tcl -tclargs <board> <N> <K> <outdir> \[<MERGE> \[<DIMS>\]\]"
+if {[llength $argv] < 4 || [llength $argv] > 7} {
+    puts "usage: vivado -mode batch -source scripts/vivado_build.tcl -tclargs <board> <N> <K> <outdir> \[<MERGE> \[<DIMS> \[<MHZ>\]\]\]"
     exit 1
 }
-lassign $argv board n k outdir merge dims
+lassign $argv board n k outdir merge dims mhz
 if {$merge eq ""} { set merge 1 }
 if {$dims eq ""} { set dims 2 }
+if {$mhz eq ""} { set mhz 100 }
 switch -- $board {
     arty-a7-100t { set part xc7a100tcsg324-1; set top arty_a7_100t_top; set xdc constraints/arty_a7_100t.xdc }
     nexys-video  { set part xc7a200tsbg484-1; set top nexys_video_top;  set xdc constraints/nexys_video.xdc }
@@ -42,8 +44,9 @@ file delete -force $outdir/$top.bit
 foreach f [glob rtl/*.v] { read_verilog $f }
 read_verilog rtl/boards/$top.v
 read_verilog rtl/boards/pf_reset_sync.v
+read_verilog rtl/boards/xc7_clock.v
 read_xdc $xdc
-synth_design -top $top -part $part -generic N=$n -generic K=$k -generic MERGE=$merge -generic DIMS=$dims
+synth_design -top $top -part $part -generic N=$n -generic K=$k -generic MERGE=$merge -generic DIMS=$dims -generic MHZ=$mhz
 report_utilization -file $outdir/utilization_synth.rpt
 stop_on_critical synth_design
 opt_design

@@ -116,3 +116,25 @@ def test_make_test_lints_first() -> None:
     p = subprocess.run(["make", "-n", "-p", "test"], cwd=ROOT, capture_output=True, text=True)
     rule = next((ln for ln in p.stdout.splitlines() if ln.startswith("test:")), "")
     assert "build/lint.ok" in rule.split(), rule
+
+
+@pytest.mark.parametrize("mhz", [50, 75, 80, 85, 90, 95, 100, 73])
+def test_the_artix_clock_is_the_one_asked_for(mhz: int, tmp_path: Path) -> None:
+    """xc7_clock's MMCM divisors (chosen at elaboration) make exactly MHZ from the 100 MHz oscillator with the
+    VCO in its range; 100 MHz is the oscillator itself; a clock no divisors make stops elaboration."""
+    tb = tmp_path / "tb.v"
+    tb.write_text(f"module tb; wire c, l; reg i = 0;\n  xc7_clock #(.MHZ({mhz})) u (.clk_100mhz(i), .clk(c), .locked(l));\n"
+                  "  initial $display(\"DIV %0d %0d %0d\", u.DIV_D, u.DIV_M, u.DIV_O);\nendmodule\n")
+    out = tmp_path / "tb.vvp"
+    r = subprocess.run(["iverilog", "-g2005", "-o", str(out), "-s", "tb", str(tb), str(ROOT / "rtl/boards/xc7_clock.v"),
+                        str(ROOT / "tb/lint/MMCME2_BASE.v"), str(ROOT / "tb/lint/BUFG.v")], capture_output=True, text=True)
+    if mhz == 73:                                   # 100 * M / (D * O) = 73 needs M a multiple of 73
+        assert r.returncode != 0 and "no_MMCM_divisors_make_MHZ_from_100_MHz" in r.stdout + r.stderr
+        return
+    assert r.returncode == 0, r.stderr
+    d, m, o = map(int, re.search(r"DIV (\d+) (\d+) (\d+)",
+                                 subprocess.run(["vvp", "-n", str(out)], capture_output=True, text=True).stdout).groups())
+    if mhz == 100:
+        return                                      # the oscillator, no MMCM
+    assert 100 * m == mhz * d * o, (d, m, o)
+    assert 600 <= 100 * m / d <= 1200 and 2 <= m <= 64 and 1 <= o <= 128, (d, m, o)

@@ -11,7 +11,8 @@ module arty_a7_100t_top #(
     parameter MERGE        = 1,            // the resampler's merge steps a cycle: 1 or 2 (pf_bank)
     parameter DIMS         = 2,            // 2, or 3: the 3D bank of docs/spec.md section 17
     parameter BAUD         = 115200,
-    parameter RESET_HOLD_W = 16            // the reset lasts 2^RESET_HOLD_W cycles after the button
+    parameter RESET_HOLD_W = 16,           // the reset lasts 2^RESET_HOLD_W cycles after the button
+    parameter MHZ          = 100           // the design's clock: the oscillator, or an MMCM's (xc7_clock)
 ) (
     input  wire       CLK100MHZ,
     input  wire       ck_rst,          // active low
@@ -20,18 +21,20 @@ module arty_a7_100t_top #(
     output wire [3:0] led
 );
 
-    wire       rst;
+    wire       clk, locked, rst;
     wire       started;
     wire [2:0] max_sector;
     reg  [26:0] beat;
 
-    pf_reset_sync #(.HOLD_W(RESET_HOLD_W)) u_rst (.clk(CLK100MHZ), .btn_n(ck_rst), .rst(rst));
+    xc7_clock #(.MHZ(MHZ)) u_clk (.clk_100mhz(CLK100MHZ), .clk(clk), .locked(locked));
 
-    top #(.N(N), .K(K), .MERGE(MERGE), .DIMS(DIMS), .CLOCK_HZ(100000000), .BAUD(BAUD)) u_top (
-        .clk(CLK100MHZ), .rst(rst), .uart_rxd(uart_txd_in), .uart_txd(uart_rxd_out),
+    pf_reset_sync #(.HOLD_W(RESET_HOLD_W)) u_rst (.clk(clk), .btn_n(locked & ck_rst), .rst(rst));
+
+    top #(.N(N), .K(K), .MERGE(MERGE), .DIMS(DIMS), .CLOCK_HZ(MHZ * 1000000), .BAUD(BAUD)) u_top (
+        .clk(clk), .rst(rst), .uart_rxd(uart_txd_in), .uart_txd(uart_rxd_out),
         .started(started), .max_sector(max_sector));
 
-    always @(posedge CLK100MHZ) begin
+    always @(posedge clk) begin
         if (rst) beat <= 27'd0;
         else     beat <= beat + 1'b1;
     end
