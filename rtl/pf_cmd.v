@@ -261,6 +261,7 @@ module pf_cmd #(
     // sequence window settle in a cycle of their own, and S_DECIDE acts on flip-flops (timing: the
     // decision drives the enables of the whole response register).
     reg         q_len_bad, q_known, q_len_ok, q_hit, q_same, q_run, q_ahead, q_rd_bad, q_cfg_bad;
+    reg [7:0]   q_rd_len;                   // a READ's response payload: 3 + PB per particle
     reg [WINDOW-1:0] pay_sel;               // the cache entry a STEP's answer sends: the hit, or the new one
     always @(posedge clk) begin
         if (st == S_CHECK) begin
@@ -272,6 +273,7 @@ module pf_cmd #(
             q_run     <= (ahead == {SNW{1'b0}});
             q_ahead   <= !ahead[SNW-1];
             q_rd_bad  <= rd_bad;
+            q_rd_len  <= 8'd3 + PB8 * rd_count;
             // docs/spec.md section 7: 1 <= W0 <= W1
             q_cfg_bad <= ({pbyte(pl, 0), pbyte(pl, 1)} == 16'd0) ||
                          ({pbyte(pl, 0), pbyte(pl, 1)} > {pbyte(pl, 2), pbyte(pl, 3)});
@@ -610,7 +612,7 @@ module pf_cmd #(
                     end
                 end
                 S_READ_DONE: begin
-                    respond(T_READ | 8'h80, 8'd3 + PB8 * rd_count, SRC_READ);
+                    respond(T_READ | 8'h80, q_rd_len, SRC_READ);
                 end
                 default: begin                               // S_SEND
                     if (t_ready) begin                       // r_pl shifts (above)

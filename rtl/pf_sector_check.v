@@ -20,7 +20,6 @@ module pf_sector_check #(
 );
 
     localparam SB = (S == 16) ? 4 : 3;  // sector index bits
-    localparam P  = S / 2;              // pairs compared at the first level
 
     generate
         if (S != 8 && S != 16) begin : g_bad_s
@@ -47,55 +46,68 @@ module pf_sector_check #(
     // The trees hold their sums until the next in_valid: the counts need no copy.
     assign out_counts = tot;
 
-    // Max: pairwise comparisons, registered after the first level, then a tree of the P winners
-    // to the output register; a strict "greater than" keeps the lower (left) index on every tie.
-    // Pair p's winner: its count at c1[16p +: 16], its sector at i1[SB*p +: SB] (vectors, not arrays:
-    // registers, never a memory).
-    reg [P*16-1:0] c1;
-    reg [P*SB-1:0] i1;
+    // Max, the lowest sector on a tie, in two stages of the same depth: the winner of each of 4 groups of
+    // G = S / 4 sectors, registered (its count at c1[16g +: 16], its sector at i1[SB*g +: SB]: vectors,
+    // not arrays, so registers, never a memory), then the winner of the 4.  In each, candidate w wins if it
+    // is above every candidate before it and not below any after it: every comparison is made at once from
+    // registers and only their bits are combined (timing: no comparison waits for another's select).
+    localparam G = S / 4;
+    reg [4*16-1:0] c1;
+    reg [4*SB-1:0] i1;
     reg            v1;
-    integer p;
+    reg [G-1:0]    gwin;
+    reg [4*16-1:0] c1_d;
+    reg [4*SB-1:0] i1_d;
+    integer g, w, q, sec;
+    always @* begin
+        c1_d = {(4*16){1'b0}};
+        i1_d = {(4*SB){1'b0}};
+        for (g = 0; g < 4; g = g + 1) begin
+            for (w = 0; w < G; w = w + 1) begin
+                gwin[w] = 1'b1;
+                for (q = 0; q < G; q = q + 1) begin
+                    if (q < w && !(tot[(G*g+w)*16 +: 16] > tot[(G*g+q)*16 +: 16])) begin
+                        gwin[w] = 1'b0;
+                    end
+                    if (q > w && (tot[(G*g+q)*16 +: 16] > tot[(G*g+w)*16 +: 16])) begin
+                        gwin[w] = 1'b0;
+                    end
+                end
+            end
+            for (w = 0; w < G; w = w + 1) begin
+                sec = G * g + w;
+                c1_d[16*g +: 16] = c1_d[16*g +: 16] | (tot[sec*16 +: 16] & {16{gwin[w]}});
+                i1_d[SB*g +: SB] = i1_d[SB*g +: SB] | (sec[SB-1:0] & {SB{gwin[w]}});
+            end
+        end
+    end
     wire t_all = &t_valid;                      // the trees run in lockstep
     always @(posedge clk) begin
         if (t_all) begin
-            for (p = 0; p < P; p = p + 1) begin
-                if (tot[(2*p+1)*16 +: 16] > tot[(2*p)*16 +: 16]) begin
-                    c1[16*p +: 16] <= tot[(2*p+1)*16 +: 16];
-                    i1[SB*p +: SB] <= {p[SB-2:0], 1'b1};
-                end else begin
-                    c1[16*p +: 16] <= tot[(2*p)*16 +: 16];
-                    i1[SB*p +: SB] <= {p[SB-2:0], 1'b0};
-                end
-            end
+            c1 <= c1_d;
+            i1 <= i1_d;
         end
         v1   <= rst ? 1'b0 : t_all;
     end
 
-    // The tree over the P winners, combinational to the output register: each pass halves the field
-    // in place, entry q the larger of entries 2q and 2q + 1 (the left one on a tie), until entry 0
-    // holds the winner.
-    // The rest of the tournament in one step: pair winner p wins it if it is above every winner before it
-    // and not below any after it (ties go to the lower sector, as a tree of "right only if greater" does).
-    // Every comparison is made at once from registers, and only their bits are combined (timing: no
-    // comparison waits for another's select).
-    reg [P-1:0]  win;
+    reg [3:0]    win;
     reg [SB-1:0] li;
-    integer w, q;
+    integer w2, q2;
     always @* begin
-        for (w = 0; w < P; w = w + 1) begin
-            win[w] = 1'b1;
-            for (q = 0; q < P; q = q + 1) begin
-                if (q < w && !(c1[w*16 +: 16] > c1[q*16 +: 16])) begin
-                    win[w] = 1'b0;
+        for (w2 = 0; w2 < 4; w2 = w2 + 1) begin
+            win[w2] = 1'b1;
+            for (q2 = 0; q2 < 4; q2 = q2 + 1) begin
+                if (q2 < w2 && !(c1[w2*16 +: 16] > c1[q2*16 +: 16])) begin
+                    win[w2] = 1'b0;
                 end
-                if (q > w && (c1[q*16 +: 16] > c1[w*16 +: 16])) begin
-                    win[w] = 1'b0;
+                if (q2 > w2 && (c1[q2*16 +: 16] > c1[w2*16 +: 16])) begin
+                    win[w2] = 1'b0;
                 end
             end
         end
         li = {SB{1'b0}};
-        for (w = 0; w < P; w = w + 1) begin
-            li = li | (i1[w*SB +: SB] & {SB{win[w]}});
+        for (w2 = 0; w2 < 4; w2 = w2 + 1) begin
+            li = li | (i1[w2*SB +: SB] & {SB{win[w2]}});
         end
     end
 
