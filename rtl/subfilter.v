@@ -78,6 +78,21 @@ module subfilter #(
         .dbg_sel(dbg_sel), .dbg_addr(dbg_addr), .dbg_x(dbg_x), .dbg_y(dbg_y), .dbg_h(dbg_h)
     );
 
+    // The step's measurement, copied next to this sub-filter's importance unit (the bank's registers
+    // reach every sub-filter; `keep`: yosys would merge the K copies back into one).  The bank takes
+    // them with the step and holds them for the iteration; the copy follows a cycle later, and the first
+    // particle reaches the importance unit five cycles after the step is taken, so it always sees them.
+    reg  [15:0]   ugv_x_q, ugv_y_q, ugv_h_q;
+    reg  [11:0]   heading_q;
+    reg  [8*(DIMS-1)-1:0] z_q;
+    (* keep *) always @(posedge clk) begin
+        ugv_x_q   <= ugv_x;
+        ugv_y_q   <= ugv_y;
+        ugv_h_q   <= ugv_h;
+        heading_q <= heading;
+        z_q       <= z;
+    end
+
     wire          w_we;
     wire [AW-1:0] w_waddr;
     wire [15:0]   w_wdata;
@@ -87,7 +102,7 @@ module subfilter #(
         .clk(clk), .rst(rst),
         .clear(a_first),
         .in_valid(s_valid), .in_last(s_last), .in_x(s_x), .in_y(s_y), .in_h(s_h), .in_waddr(s_waddr),
-        .ugv_x(ugv_x), .ugv_y(ugv_y), .ugv_h(ugv_h), .heading(heading), .z(z), .w0(w0), .w1(w1),
+        .ugv_x(ugv_x_q), .ugv_y(ugv_y_q), .ugv_h(ugv_h_q), .heading(heading_q), .z(z_q), .w0(w0), .w1(w1),
         .w_we(w_we), .w_waddr(w_waddr), .w_wdata(w_wdata),
         .sum_w(sum_w), .counts(counts), .done(imp_done)
     );
