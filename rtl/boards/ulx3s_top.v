@@ -15,14 +15,13 @@ module ulx3s_top #(
     parameter BAUD         = 115200,
     parameter RESET_HOLD_W = 16,           // the reset lasts 2^RESET_HOLD_W cycles after the button
     // The design's clock: what the PLL makes of 25 MHz with the divisors below (yowasp-ecppll's).
-    // 75 MHz by default: the whole top at N = 256, K = 8 reaches 82 MHz in nextpnr on the ECP5-85F
-    // at speed grade 6, not 100 (docs/resources.md says what limits it); 75 leaves a margin for
-    // placement.  `make bitstream BOARD=ulx3s MHZ=...` sets all five.
-    parameter CLOCK_HZ     = 75000000,
+    // 100 MHz by default: what the README's builds meet in nextpnr on the ECP5-85F at speed grade 6
+    // (`make timing`, docs/results.md section 8).  `make bitstream BOARD=ulx3s MHZ=...` sets all five.
+    parameter CLOCK_HZ     = 100000000,
     parameter CLKI_DIV     = 1,
-    parameter CLKFB_DIV    = 3,
-    parameter CLKOP_DIV    = 8,
-    parameter CLKOP_CPHASE = 4
+    parameter CLKFB_DIV    = 4,
+    parameter CLKOP_DIV    = 6,
+    parameter CLKOP_CPHASE = 2
 ) (
     input  wire       clk_25mhz,
     input  wire       btn_fire1,       // active high

@@ -43,8 +43,8 @@ class FormalJob:
 
 JOBS = (
     FormalJob("pf_fifo", "formal_pf_fifo", ("pf_fifo",), 24,
-              "no word lost or duplicated, order kept; valid/ready exactly as full/empty say (D = 4); for any "
-              "length of traffic", induction=2),
+              "no word lost or duplicated, order kept; ready exactly when not full, a word offered at most a "
+              "cycle after it is held (D = 4); for any length of traffic", induction=2),
     FormalJob("uart", "formal_uart", ("uart_tx", "uart_rx"), 50,
               "a byte sent is the byte received at the configured rate, nothing extra, ready again one frame later"),
     FormalJob("pf_frame_rx", "formal_pf_frame_rx", ("pf_frame_rx", "pf_crc16"), 22,
