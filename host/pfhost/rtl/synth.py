@@ -311,6 +311,9 @@ def write_md(rows: list[dict[str, object]], out: Path, cmd: str, tops: list[dict
         lines += [
             "## The ULX3S top per K (ECP5-85F, yosys synth_ecp5 + nextpnr-ecp5)",
             "",
+            "**These rows are the RTL before issue 27** (Debian's yosys 0.23); since then the README's builds",
+            "meet 100 MHz (the 3D one 75): `make timing`, docs/results.md section 8.",
+            "",
             "Command: `pfhost sweep fmax-vs-k --merges 1 2` (M = 32, N = 32K; the whole ULX3S top through",
             "`pfhost bitstream`'s flow without ecppack: nextpnr-ecp5 `--85k --package CABGA381 --speed 6",
             "--freq 100 --seed 1`), with both of the bank's merges. Fmax is nextpnr's figure for the",
