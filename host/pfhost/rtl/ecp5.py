@@ -142,8 +142,7 @@ def bitstream(n: int, k: int, mhz: float = 100.0, out: Path | None = None, board
     b: Board = get_board(board)
     if b.family != "ecp5":
         raise FlowError(f"the open flow is for ECP5 boards; {board} is {b.family} (make bitstream uses Vivado there)")
-    out = out or repo_root() / "build" / (f"{board}-N{n}-K{k}" + (f"-MERGE{merge}" if merge != 1 else "")
-                                          + ("-3D" if dims == 3 else ""))
+    out = out or build_dir(board, n, k, merge, dims)
     out.mkdir(parents=True, exist_ok=True)
     p = pll(mhz)
     netlist = out / f"{b.top}.json"
