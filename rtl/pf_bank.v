@@ -114,8 +114,9 @@ module pf_bank #(
     reg  [11:0] heading_q;
     reg  [TW-1:0] cycles;                   // edges since the step was taken
     reg         rs_start;
-    reg         first;                      // the first slot's cycle (slot 0 issued), registered for the
-                                            // K sub-filters it clears (timing: no compare on their resets)
+    reg         first;                      // the cycle after slot 0 is issued: the K sub-filters' sums
+                                            // clear (four cycles before the first sampled particle adds in),
+                                            // from the bank's own state, not from the step's handshake (timing)
     reg         res_due;                    // the step's result is not yet raised
     reg         have_mean, have_sect;       // the trees' results, caught whenever they pulse
     reg  [2:0]  dbg_pipe;                   // debug reads in flight: RAM read, the K words, the answer
@@ -245,8 +246,6 @@ module pf_bank #(
                         ugv_y_q   <= s_y;
                         ugv_h_q   <= s_h;
                         heading_q <= s_heading;
-                        slot      <= {(AW+1){1'b0}};
-                        first     <= 1'b1;
                         cycles    <= {{(TW-1){1'b0}}, 1'b1};
                         res_due   <= 1'b1;
                         have_mean <= 1'b0;
@@ -255,9 +254,14 @@ module pf_bank #(
                     end
                 end
                 S_ISSUE: begin
-                    slot <= slot + 1'b1;
+                    // slot runs 0..M_SLOTS and is 0 again for the next step (not set by the step's
+                    // handshake, whose logic would then reach the K sub-filters it drives: timing)
+                    first <= (slot == {(AW+1){1'b0}});
                     if (slot == M_SLOTS) begin
+                        slot  <= {(AW+1){1'b0}};
                         state <= S_WAIT_A;
+                    end else begin
+                        slot  <= slot + 1'b1;
                     end
                 end
                 S_WAIT_A: begin

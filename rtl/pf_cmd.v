@@ -113,8 +113,6 @@ module pf_cmd #(
     localparam [7:0] L_START = D3 ? 8'd10 : 8'd8;      // request payloads
     localparam [7:0] L_STEP  = D3 ? 8'd14 : 8'd11;
     localparam [7:0] L_STEP_RSP = D3 ? 8'd48 : 8'd30;  // STEP's response payload
-    localparam [31:0] PB32 = PB;
-    localparam [7:0] PB8 = PB32[7:0];
     localparam SO  = D3 ? 6 : 4;            // START: the byte of the first step number
     localparam HO  = D3 ? 12 : 9;           // STEP: the byte of the heading
     localparam [7:0] MAXBODY = 3 + MAXP + 2;
@@ -273,7 +271,8 @@ module pf_cmd #(
             q_run     <= (ahead == {SNW{1'b0}});
             q_ahead   <= !ahead[SNW-1];
             q_rd_bad  <= rd_bad;
-            q_rd_len  <= 8'd3 + PB8 * rd_count;
+            // 3 + PB * count in shifts, PB = 4 + 2^(DIMS - 1) (yosys maps a `*` by a constant to a DSP)
+            q_rd_len  <= 8'd3 + (rd_count << 2) + (rd_count << (DIMS - 1));
             // docs/spec.md section 7: 1 <= W0 <= W1
             q_cfg_bad <= ({pbyte(pl, 0), pbyte(pl, 1)} == 16'd0) ||
                          ({pbyte(pl, 0), pbyte(pl, 1)} > {pbyte(pl, 2), pbyte(pl, 3)});

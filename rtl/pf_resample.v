@@ -65,6 +65,24 @@ module pf_resample #(
                      S_MERGE  = 3'd4,
                      S_TAIL   = 3'd5;
 
+    // p + q + r + 1 + two, modulo 2^EW: sv + 2 cy (the carry-save of p, q, r) plus 1 + two in one adder:
+    // {sv, 1} + {2 cy + 1, two} = 2 (sv + 2 cy + 1 + two) + 1 - two, whose bit 0 is dropped.
+    function [EW-1:0] add3;
+        input [EW-1:0] p, q, r;
+        input          two;                  // 1: + 2; 0: + 1
+        reg   [EW-1:0] sv;
+        reg   [EW-2:0] cy;                   // its top bit would shift out
+        /* verilator lint_off UNUSEDSIGNAL */
+        reg   [EW:0]   t;
+        /* verilator lint_on UNUSEDSIGNAL */
+        begin
+            sv   = p ^ q ^ r;
+            cy   = (p[EW-2:0] & q[EW-2:0]) | (p[EW-2:0] & r[EW-2:0]) | (q[EW-2:0] & r[EW-2:0]);
+            t    = {sv, 1'b1} + {cy, 1'b1, two};
+            add3 = t[EW:1];
+        end
+    endfunction
+
     reg  [2:0]       state;
     reg  [SW-1:0]    a_w;
     // The merge compares s < U; it keeps their difference instead, e = U - s - 1, so that s < U is e's sign
@@ -76,16 +94,20 @@ module pf_resample #(
     reg  [AW:0]      i;                  // IndR entries emitted
 
     wire [SW-1:0] a_w_in  = sum_w >> AW;
-    // U = (U0 * A_w >> 16) + 1 over two cycles (timing): S_U registers the two partial products
-    // U0 * A_w[15:0] and U0 * A_w[SW-1:16] (each one multiplier), S_PRIME0 adds them:
+    // U = (U0 * A_w >> 16) + 1 over two cycles (timing): two multipliers (pf_mul, operands and product
+    // registered) take U0 and A_w with start and give, at the end of S_U, the partial products
+    // U0 * A_w[15:0] and U0 * A_w[SW-1:16]; S_PRIME0 adds them:
     // (p_lo + (p_hi << 16)) >> 16 = p_hi + (p_lo >> 16), as p_hi << 16 has no fraction bits.
     // U is first read in S_MERGE, so the cycle count does not change.
-    reg  [15:0]    p_lo;                        // U0 * A_w[15:0] >> 16
-    reg  [AW+15:0] p_hi;
+    wire take_u = (state == S_IDLE) && start;
     /* verilator lint_off UNUSEDSIGNAL */
-    wire [31:0]    p_lo_in = u0 * a_w[15:0];      // the low 16 bits are the fraction U drops
+    wire [31:0]    p_lo;                          // the low 16 bits are the fraction U drops
     /* verilator lint_on UNUSEDSIGNAL */
-    wire [AW+15:0] p_hi_in = u0 * a_w[SW-1:16];
+    wire [AW+15:0] p_hi;
+    pf_mul #(.AW(16), .BW(16), .PW(32), .SIGNED(0)) u_mul_lo (
+        .clk(clk), .a_ce(take_u), .p_ce(state == S_U), .a(u0), .b(a_w_in[15:0]), .p(p_lo));
+    pf_mul #(.AW(16), .BW(AW), .PW(AW + 16), .SIGNED(0)) u_mul_hi (
+        .clk(clk), .a_ce(take_u), .p_ce(state == S_U), .a(u0), .b(a_w_in[SW-1:16]), .p(p_hi));
 
     // ------------------------------------------------------------ the weights ahead: w[pc] ... w[pc+3]
     wire [15:0] win0, win1, win2, win3;
@@ -136,9 +158,12 @@ module pf_resample #(
     wire          end_n  = (adv == 2'd0) ? (pc == P_M) : (adv == 2'd1) ? (pc == P_MM1) : (pc == P_MM2);
     wire          fin    = last1 || last2;              // the merge is over: the tail, or done
     wire [1:0]    adv    = {1'b0, need1} + {1'b0, add2 || tail2};   // weights taken: pc_n - pc
-    wire signed [EW-1:0] e_aa = e - w0e - w1e;             // take, take
-    wire signed [EW-1:0] e_ab = e_a + awe;                 // take, emit = emit, take (e + A_w - w[pc])
-    wire signed [EW-1:0] e_bb = e_b + awe;                 // emit, emit
+    // The two-step candidates are each one adder after one LUT level: a carry-save layer takes the three
+    // operands to two, and -w = ~w + 1 puts the constant in the adder's free low bits (timing: not two
+    // carry chains one after the other).
+    wire signed [EW-1:0] e_aa = add3(e, ~w0e, ~w1e, 1'b1);    // take, take: e - w[pc] - w[pc+1]
+    wire signed [EW-1:0] e_ab = add3(e, awe, ~w0e, 1'b0);     // take, emit = emit, take: e + A_w - w[pc]
+    wire signed [EW-1:0] e_bb = e + {awe[EW-2:0], 1'b0};      // emit, emit: e + 2 A_w
     wire signed [EW-1:0] e2   = !step2       ? e1 :
                                 need1 && add2 ? e_aa :
                                 need1 || add2 ? e_ab : e_bb;
@@ -244,12 +269,10 @@ module pf_resample #(
                 end
             end
             S_U: begin
-                p_lo <= p_lo_in[31:16];
-                p_hi <= p_hi_in;
                 i    <= {(AW+1){1'b0}};
             end
             S_PRIME0: begin
-                e <= {2'b00, p_hi} + {{(EW-16){1'b0}}, p_lo};    // U - 1 (s = 0)
+                e <= {2'b00, p_hi} + {{(EW-16){1'b0}}, p_lo[31:16]};    // U - 1 (s = 0)
             end
             S_PRIME1: begin
                 rw <= w_rdata;            // w[0] (and w[1], one from each bank)

@@ -33,7 +33,7 @@ module pf_sampling #(
     input  wire              rst,
     // slot issue (A0)
     input  wire              a_valid,
-    input  wire              a_first,       // the first slot: the sums start again
+    input  wire              a_first,       // a pulse after slot 0's issue, before its particle is out: the sums start again
     input  wire [$clog2(M)-1:0] a_slot,
     input  wire              a_last,
     input  wire              init,          // Sel Int: this iteration starts from the pose
@@ -102,10 +102,8 @@ module pf_sampling #(
         end else begin
             v1 <= a_valid;
         end
-        if (a_valid) begin                      // data moves only with a valid slot
-            slot1 <= a_slot;
-            last1 <= a_last;
-        end
+        slot1 <= a_slot;                        // read only with v1: no enable (a_valid reaches every
+        last1 <= a_last;                        // sub-filter; timing)
     end
 
     // ------------------------------------------------------------- A1 -> A2
@@ -156,19 +154,10 @@ module pf_sampling #(
     assign route_out_x = src[31:16];
     assign route_out_y = src[15:0];
 
-    // The noise scale, registered here: the bank holds it for a whole iteration (it changes with
-    // init only between iterations), and a copy per sub-filter keeps the bank's select off the
-    // multiplier's path and its fan-out local (timing).  `keep`: yosys would otherwise merge the K
-    // copies (they have the same input) into one register driving every sub-filter's multipliers.
-    reg [15:0] scale_q;
-    (* keep *) always @(posedge clk) begin
-        scale_q <= scale;
-    end
-
     reg          v3, last3;
     reg [AW-1:0] wa3;
     reg [15:0]   in3_x, in3_y;
-    reg [15:0]   word3;
+    reg          neg3_x, neg3_y;          // PRN < 0: the rounding's tie goes toward zero
     always @(posedge clk) begin
         if (rst) begin
             v3 <= 1'b0;
@@ -178,7 +167,8 @@ module pf_sampling #(
         if (v2) begin
             last3 <= last2;
             wa3   <= slot2;
-            word3 <= word2;
+            neg3_x <= word2[7];
+            neg3_y <= word2[15];
             if (init) begin
                 in3_x <= init_x;
                 in3_y <= init_y;
@@ -192,22 +182,23 @@ module pf_sampling #(
         end
     end
 
-    // ------------------------------------------------------------- A3 -> A4
+    // ------------------------------------------------------------- A2 -> A3 -> A4: the noise products
     // n = (2 PRN + 1) * scale / 512, rounded to nearest, ties toward zero (spec 5): symmetric about 0.
-    // The product is registered whole; A4 adds it to the input shifted up by 9 bits, the rounding's
-    // 255 in the free low bits and the tie's 1 (PRN < 0) as the carry in: one adder for in + n.
-    wire signed [9:0]  u_x = {word3[7], word3[7:0], 1'b1};       // 2 PRN_x + 1
-    wire signed [9:0]  u_y = {word3[15], word3[15:8], 1'b1};
-    wire signed [16:0] scl = {1'b0, scale_q};
-    // |(2 PRN + 1) * scale| <= 255 * 65535 < 2^24: 26 bits hold the product.  (Declared 27 bits, the
-    // product's full width, yosys 0.23's DSP mapping left its top bit undefined, 'x in the netlist.)
-    wire signed [25:0] prod_x = u_x * scl;
-    wire signed [25:0] prod_y = u_y * scl;
+    // The multiplier takes 2 PRN + 1 and the scale with the slot's word (A2 -> A3) and its product
+    // (A3 -> A4) in registers of its own (pf_mul: the DSP's on the ECP5).  A4 adds the product to the
+    // input shifted up by 9 bits, the rounding's 255 in the free low bits and the tie's 1 (PRN < 0) as
+    // the carry in: one adder for in + n.  |(2 PRN + 1) * scale| <= 255 * 65535 < 2^24: 26 bits hold it.
+    // (The bank holds the scale for a whole iteration; it changes with init only between iterations.)
+    wire [16:0] scl = {1'b0, scale};
+    wire signed [25:0] prod_x, prod_y;
+    pf_mul #(.AW(10), .BW(17), .PW(26), .SIGNED(1)) u_mul_x (
+        .clk(clk), .a_ce(v2), .p_ce(v3), .a({word2[7], word2[7:0], 1'b1}), .b(scl), .p(prod_x));
+    pf_mul #(.AW(10), .BW(17), .PW(26), .SIGNED(1)) u_mul_y (
+        .clk(clk), .a_ce(v2), .p_ce(v3), .a({word2[15], word2[15:8], 1'b1}), .b(scl), .p(prod_y));
 
     reg               v4, last4;
     reg [AW-1:0]      wa4;
     reg signed [15:0] in4_x, in4_y;
-    reg signed [25:0] p4_x, p4_y;
     reg               neg4_x, neg4_y;
     always @(posedge clk) begin
         if (rst) begin
@@ -220,10 +211,8 @@ module pf_sampling #(
             wa4    <= wa3;
             in4_x  <= in3_x;
             in4_y  <= in3_y;
-            p4_x   <= prod_x;
-            p4_y   <= prod_y;
-            neg4_x <= word3[7];
-            neg4_y <= word3[15];
+            neg4_x <= neg3_x;
+            neg4_y <= neg3_y;
         end
     end
 
@@ -231,8 +220,8 @@ module pf_sampling #(
     // (in * 512 + 255 + prod + neg) >> 9 = in + n; |in + n| < 2^17, so 19 bits of the 28 hold it.
     // (the low 9 bits of the sums are the fraction the shift drops)
     /* verilator lint_off UNUSEDSIGNAL */
-    wire signed [27:0] acc_x = {{3{in4_x[15]}}, in4_x, 9'h0FF} + {{2{p4_x[25]}}, p4_x} + {27'd0, neg4_x};
-    wire signed [27:0] acc_y = {{3{in4_y[15]}}, in4_y, 9'h0FF} + {{2{p4_y[25]}}, p4_y} + {27'd0, neg4_y};
+    wire signed [27:0] acc_x = {{3{in4_x[15]}}, in4_x, 9'h0FF} + {{2{prod_x[25]}}, prod_x} + {27'd0, neg4_x};
+    wire signed [27:0] acc_y = {{3{in4_y[15]}}, in4_y, 9'h0FF} + {{2{prod_y[25]}}, prod_y} + {27'd0, neg4_y};
     /* verilator lint_on UNUSEDSIGNAL */
     wire signed [18:0] sum4_x = acc_x[27:9];
     wire signed [18:0] sum4_y = acc_y[27:9];
@@ -286,7 +275,7 @@ module pf_sampling #(
         end
     end
 
-    // Position sums for the mean: cleared when slot 0 is issued.
+    // Position sums for the mean: cleared by a_first, between slot 0's issue and its out_valid.
     always @(posedge clk) begin
         if (a_first) begin
             sum_x <= {(AW+16){1'b0}};
@@ -302,10 +291,10 @@ module pf_sampling #(
         if (DIMS == 3) begin : g_h
             wire [15:0] src_h = pram_rdata[15:0];
             reg  [15:0] in3_h;
-            reg  [7:0]  word3_hi;                                      // PRN_h
+            reg         neg3_h;                                        // PRN_h < 0
             always @(posedge clk) begin
                 if (v2) begin
-                    word3_hi <= word2_hi[7:0];
+                    neg3_h <= word2_hi[7];
                     if (init) begin
                         in3_h <= init_h;
                     end else if (routed) begin
@@ -315,20 +304,19 @@ module pf_sampling #(
                     end
                 end
             end
-            wire signed [9:0]  u_h    = {word3_hi[7], word3_hi[7:0], 1'b1};     // 2 PRN_h + 1
-            wire signed [25:0] prod_h = u_h * scl;
+            wire signed [25:0] prod_h;                                  // (2 PRN_h + 1) * scale
+            pf_mul #(.AW(10), .BW(17), .PW(26), .SIGNED(1)) u_mul_h (
+                .clk(clk), .a_ce(v2), .p_ce(v3), .a({word2_hi[7], word2_hi[7:0], 1'b1}), .b(scl), .p(prod_h));
             reg signed [15:0] in4_h;
-            reg signed [25:0] p4_h;
             reg               neg4_h;
             always @(posedge clk) begin
                 if (v3) begin
                     in4_h  <= in3_h;
-                    p4_h   <= prod_h;
-                    neg4_h <= word3_hi[7];
+                    neg4_h <= neg3_h;
                 end
             end
             /* verilator lint_off UNUSEDSIGNAL */
-            wire signed [27:0] acc_h = {{3{in4_h[15]}}, in4_h, 9'h0FF} + {{2{p4_h[25]}}, p4_h} + {27'd0, neg4_h};
+            wire signed [27:0] acc_h = {{3{in4_h[15]}}, in4_h, 9'h0FF} + {{2{prod_h[25]}}, prod_h} + {27'd0, neg4_h};
             /* verilator lint_on UNUSEDSIGNAL */
             reg [15:0] out_h_q;
             reg [AW+15:0] sum_h_q;

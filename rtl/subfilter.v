@@ -14,7 +14,7 @@ module subfilter #(
     input  wire                rst,
     // controller (shared by all sub-filters)
     input  wire                a_valid,
-    input  wire                a_first,     // with a_valid: the first slot (0) of an iteration
+    input  wire                a_first,     // the cycle after slot 0's issue: the iteration's sums clear
     input  wire [$clog2(M)-1:0] a_slot,
     input  wire                a_last,
     input  wire                init,

@@ -25,11 +25,13 @@ def link_params(n: int, k: int, window: int = 4, merge: int = 1, dims: int = 2) 
 
 def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object] | None = None,
                tag: str = "", extra_env: Mapping[str, str] | None = None, testcase: str | None = None,
-               waves: bool = False, wrapper: str | Sequence[str] | None = None, sim: str | None = None) -> None:
-    """run_cocotb as a pytest check: sim None is the suite's simulator (--sim, $PFHOST_SIM, else Icarus)."""
+               waves: bool = False, wrapper: str | Sequence[str] | None = None, sim: str | None = None,
+               build_args: Sequence[str] = ()) -> None:
+    """run_cocotb as a pytest check: sim None is the suite's simulator (--sim, $PFHOST_SIM, else Icarus);
+    build_args: more arguments for the simulator's build (a define: give the run a tag of its own)."""
     try:
         total, failed = _run(toplevel, test_module, parameters, tag, extra_env, testcase, waves, wrapper,
-                             sim=sim)
+                             sim=sim, build_args=build_args)
     except SimError as e:
         pytest.fail(str(e))
     assert failed == 0, f"{failed} of {total} cocotb tests failed for {toplevel} (the log above shows the first divergence)"

@@ -59,14 +59,20 @@ def sources() -> list[Path]:
 LEVELS = ("check", "memory", "full")
 
 
+# Defined in the ECP5 synthesis: pf_mul instantiates the MULT18X18D with its input and output registers
+# (yosys maps a `*` to the cell without them); every other build and simulation reads pf_mul's registers and `*`.
+ECP5_DSP_DEFINE = "PF_ECP5_DSP"
+
+
 def _script(board: Board, params: dict[str, int], netlist: Path | None, files: list[Path], level: str) -> str:
     sets = " ".join(f"-set {k} {v}" for k, v in params.items())
     stop = {"check": None, "memory": " -run begin:fine" if board.family == "xc7" else " -run begin:map_gates",
             "full": ""}[level]
     synth = "" if stop is None else (f"synth_xilinx -family xc7 -top {board.top} -flatten{stop}\n"
                                      if board.family == "xc7" else f"synth_ecp5 -top {board.top}{stop}\n")
-    lib = "read_verilog -lib +/ecp5/cells_bb.v\n" if board.family == "ecp5" else ""   # the PLL's black box
-    return (lib + f"read_verilog -defer {' '.join(str(f) for f in files)}\n"
+    lib = "read_verilog -lib +/ecp5/cells_bb.v\n" if board.family == "ecp5" else ""   # the PLL's, DSP's boxes
+    defines = "-D" + ECP5_DSP_DEFINE + " " if board.family == "ecp5" else ""       # pf_mul as a MULT18X18D
+    return (lib + f"read_verilog -defer {defines}{' '.join(str(f) for f in files)}\n"
             f"chparam {sets} {board.top}\n"
             f"hierarchy -check -top {board.top}\n"
             "proc\ntee -o {check1} check\n"

@@ -18,7 +18,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-BANK_FILES = ["pf_ram_dp", "pf_ram_tdp", "pf_ram_banked", "pf_lfsr", "pf_cordic", "pf_sampling", "pf_importance",
+BANK_FILES = ["pf_ram_dp", "pf_ram_tdp", "pf_ram_banked", "pf_lfsr", "pf_cordic", "pf_mul", "pf_sampling", "pf_importance",
               "pf_wram", "pf_resample", "subfilter", "pf_sum_tree", "pf_mean", "pf_sector_check", "pf_bank"]
 # The paper's Table "Resource utilization on Artix-7 FPGA" (M = 32): K -> (slice LUTs, LUTRAM, registers, BRAM18)
 PAPER = {1: (1437, 51, 1735, 2), 2: (2847, 102, 3259, 4), 4: (5494, 204, 6297, 8), 8: (10973, 408, 12356, 16),
