@@ -107,6 +107,7 @@ module pf_bank #(
 
     reg  [1:0]  state;
     reg  [AW:0] slot;                       // 0..M: M slots, then the U0 draw
+    reg  [AW:0] slot_p1;                    // slot + 1: the next slot, whose IndR entry is read a cycle ahead
     reg         init_flag;
     reg  [15:0] init_x, init_y, init_h;
     reg  [NS-1:0] z_q;
@@ -119,16 +120,19 @@ module pf_bank #(
                                             // from the bank's own state, not from the step's handshake (timing)
     reg         res_due;                    // the step's result is not yet raised
     reg         have_mean, have_sect;       // the trees' results, caught whenever they pulse
-    reg  [2:0]  dbg_pipe;                   // debug reads in flight: RAM read, the K words, the answer
+    reg  [3:0]  dbg_pipe;                   // debug reads in flight: RAM reads, the K words, the answer
 
     wire        idle    = (state == S_IDLE);
     wire        dbg_sel = idle;             // the debug address drives the memories only while idle
     wire        rs_fin  = (state == S_RESAMP) && (&rs_done) && !rs_start;
     assign start_ready = idle;
     assign dbg_ready   = idle;
-    assign s_ready     = idle && started && !start && !m_valid && !res_due && !dbg_valid && (dbg_pipe == 3'b000);
+    assign s_ready     = idle && started && !start && !m_valid && !res_due && !dbg_valid && (dbg_pipe == 4'b0000);
 
     wire        issue   = (state == S_ISSUE) && (slot < M_SLOTS);
+    // The slot issued in the next cycle (0 while not issuing: slot 0 is next): the sub-filters read its IndR
+    // entry a cycle ahead, so that the particle memory's read has a cycle more (pf_sampling).
+    wire [AW-1:0] a_next = (state == S_ISSUE) ? slot_p1[AW-1:0] : {AW{1'b0}};
     wire        draw    = (state == S_ISSUE);           // M noise draws, then the U0 draw
 
     // ------------------------------------------------------------ LFSR
@@ -157,7 +161,8 @@ module pf_bank #(
             localparam PREV = (k + K - 1) % K;
             subfilter #(.M(M), .MERGE(MERGE), .DIMS(DIMS)) u_sf (
                 .clk(clk), .rst(rst),
-                .a_valid(issue), .a_first(first), .a_slot(slot[AW-1:0]), .a_last(slot == M_SLOTS - 1'b1),
+                .a_valid(issue), .a_first(first), .a_slot(slot[AW-1:0]), .a_next(a_next),
+                .a_last(slot == M_SLOTS - 1'b1),
                 .init(init_flag), .init_x(init_x), .init_y(init_y), .init_h(init_h),
                 .scale(init_flag ? cfg_init : cfg_noise),
                 .word(words[16*k +: 16]), .word_hi(words_hi[16*k +: 16]), .word_valid(words_valid),
@@ -213,6 +218,7 @@ module pf_bank #(
             have_sect <= 1'b0;
             m_period  <= {TW{1'b0}};
             slot      <= {(AW+1){1'b0}};
+            slot_p1   <= {{AW{1'b0}}, 1'b1};
         end else begin
             if (state != S_IDLE || res_due) begin
                 cycles <= cycles + 1'b1;
@@ -258,10 +264,12 @@ module pf_bank #(
                     // handshake, whose logic would then reach the K sub-filters it drives: timing)
                     first <= (slot == {(AW+1){1'b0}});
                     if (slot == M_SLOTS) begin
-                        slot  <= {(AW+1){1'b0}};
-                        state <= S_WAIT_A;
+                        slot    <= {(AW+1){1'b0}};
+                        slot_p1 <= {{AW{1'b0}}, 1'b1};
+                        state   <= S_WAIT_A;
                     end else begin
-                        slot  <= slot + 1'b1;
+                        slot    <= slot + 1'b1;
+                        slot_p1 <= slot_p1 + 1'b1;
                     end
                 end
                 S_WAIT_A: begin
@@ -283,30 +291,34 @@ module pf_bank #(
 
     // ------------------------------------------------------------ debug read
     // Taken while idle (no step can start until it has been answered): the address is registered, the
-    // memories read it, every sub-filter's word is registered as it leaves its memory (a block RAM's
-    // read leaves no time for the K-way select in its cycle), then the chosen one is registered for the
-    // answer.  The answer is a dbg_rvalid pulse, so its latency is nobody's assumption.
-    reg [KW-1:0] dbg_k_q, dbg_k_qq, dbg_k_q3;
+    // memories read it (the weight is out a cycle later, the particle two: pf_sampling keeps its memory's
+    // word in flip-flops), every sub-filter's word is registered as it is out (a block RAM's read leaves
+    // no time for the K-way select in its cycle), then the chosen one is registered for the answer.  The
+    // answer is a dbg_rvalid pulse, so its latency is nobody's assumption.
+    reg [KW-1:0] dbg_k_q, dbg_k_qq, dbg_k_q3, dbg_k_q4;
     reg [AW-1:0] dbg_addr_q;
     reg [K*16-1:0] dx_q, dy_q, dw_q;
     always @(posedge clk) begin
-        dbg_pipe   <= rst ? 3'b000 : {dbg_pipe[1:0], dbg_valid && dbg_ready};
-        dbg_rvalid <= rst ? 1'b0 : dbg_pipe[2];
+        dbg_pipe   <= rst ? 4'b0000 : {dbg_pipe[2:0], dbg_valid && dbg_ready};
+        dbg_rvalid <= rst ? 1'b0 : dbg_pipe[3];
         if (dbg_valid && dbg_ready) begin
             dbg_k_q    <= dbg_k;
             dbg_addr_q <= dbg_addr;
         end
         dbg_k_qq <= dbg_k_q;
         dbg_k_q3 <= dbg_k_qq;
+        dbg_k_q4 <= dbg_k_q3;
         if (dbg_pipe[1]) begin
-            dx_q <= dx;
-            dy_q <= dy;
             dw_q <= dw;
         end
         if (dbg_pipe[2]) begin
-            dbg_x <= dx_q[16*dbg_k_q3 +: 16];
-            dbg_y <= dy_q[16*dbg_k_q3 +: 16];
-            dbg_w <= dw_q[16*dbg_k_q3 +: 16];
+            dx_q <= dx;
+            dy_q <= dy;
+        end
+        if (dbg_pipe[3]) begin
+            dbg_x <= dx_q[16*dbg_k_q4 +: 16];
+            dbg_y <= dy_q[16*dbg_k_q4 +: 16];
+            dbg_w <= dw_q[16*dbg_k_q4 +: 16];
         end
     end
 
@@ -315,11 +327,11 @@ module pf_bank #(
             reg [K*16-1:0] dh_q;
             reg [15:0]     dbg_h_q;
             always @(posedge clk) begin
-                if (dbg_pipe[1]) begin
+                if (dbg_pipe[2]) begin
                     dh_q <= dh;
                 end
-                if (dbg_pipe[2]) begin
-                    dbg_h_q <= dh_q[16*dbg_k_q3 +: 16];
+                if (dbg_pipe[3]) begin
+                    dbg_h_q <= dh_q[16*dbg_k_q4 +: 16];
                 end
             end
             assign dbg_h = dbg_h_q;

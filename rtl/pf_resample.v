@@ -94,16 +94,18 @@ module pf_resample #(
     reg  [AW:0]      i;                  // IndR entries emitted
 
     wire [SW-1:0] a_w_in  = sum_w >> AW;
-    // U = (U0 * A_w >> 16) + 1 over two cycles (timing): two multipliers (pf_mul, operands and product
+    // U = (U0 * A_w >> 16) + 1 over three cycles (timing): two multipliers (pf_mul, operands and product
     // registered) take U0 and A_w with start and give, at the end of S_U, the partial products
-    // U0 * A_w[15:0] and U0 * A_w[SW-1:16]; S_PRIME0 adds them:
-    // (p_lo + (p_hi << 16)) >> 16 = p_hi + (p_lo >> 16), as p_hi << 16 has no fraction bits.
-    // U is first read in S_MERGE, so the cycle count does not change.
+    // U0 * A_w[15:0] and U0 * A_w[SW-1:16]; S_PRIME0 takes them into flip-flops beside the adder and
+    // S_PRIME1 adds them: (p_lo + (p_hi << 16)) >> 16 = p_hi + (p_lo >> 16), as p_hi << 16 has no
+    // fraction bits.  U is first read in S_MERGE, so the cycle count does not change.
     wire take_u = (state == S_IDLE) && start;
     /* verilator lint_off UNUSEDSIGNAL */
     wire [31:0]    p_lo;                          // the low 16 bits are the fraction U drops
     /* verilator lint_on UNUSEDSIGNAL */
     wire [AW+15:0] p_hi;
+    reg  [15:0]    p_lo_q;
+    reg  [AW+15:0] p_hi_q;
     pf_mul #(.AW(16), .BW(16), .PW(32), .SIGNED(0)) u_mul_lo (
         .clk(clk), .a_ce(take_u), .p_ce(state == S_U), .a(u0), .b(a_w_in[15:0]), .p(p_lo));
     pf_mul #(.AW(16), .BW(AW), .PW(AW + 16), .SIGNED(0)) u_mul_hi (
@@ -272,9 +274,11 @@ module pf_resample #(
                 i    <= {(AW+1){1'b0}};
             end
             S_PRIME0: begin
-                e <= {2'b00, p_hi} + {{(EW-16){1'b0}}, p_lo[31:16]};    // U - 1 (s = 0)
+                p_lo_q <= p_lo[31:16];
+                p_hi_q <= p_hi;
             end
             S_PRIME1: begin
+                e  <= {2'b00, p_hi_q} + {{(EW-16){1'b0}}, p_lo_q};      // U - 1 (s = 0)
                 rw <= w_rdata;            // w[0] (and w[1], one from each bank)
                 pc <= {(AW+1){1'b0}};
             end

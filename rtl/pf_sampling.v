@@ -15,10 +15,11 @@
 // With DIMS = 2 the h ports are unused (outputs 0) and the unit is the 2D one.
 //
 // Pipeline, one slot per clock (A0 = the cycle a_valid is high):
-//   A0  IndR RAM read at the slot
-//   A1  particle RAM read at IndR[i] in the half `cur`
-//   A2  routing and initialisation muxes
-//   A3  noise products
+//   A-1 IndR RAM read at the slot (a_next: the bank's next slot)
+//   A0  particle RAM read at IndR[i] in the half `cur`
+//   A1  its word into flip-flops beside the memory (a block RAM's read leaves no time for more)
+//   A2  routing and initialisation muxes; the noise products (operands taken at A1)
+//   A3  the products into flip-flops beside A4's adder
 //   A4  sum and saturation
 //   A5  particle written at slot i of the other half, out_valid, position sums
 `resetall
@@ -35,6 +36,8 @@ module pf_sampling #(
     input  wire              a_valid,
     input  wire              a_first,       // a pulse after slot 0's issue, before its particle is out: the sums start again
     input  wire [$clog2(M)-1:0] a_slot,
+    input  wire [$clog2(M)-1:0] a_next,     // the slot issued in the next cycle, 0 while none is: IndR's
+                                            // read address, a cycle ahead
     input  wire              a_last,
     input  wire              init,          // Sel Int: this iteration starts from the pose
     input  wire [15:0]       init_x,
@@ -92,7 +95,7 @@ module pf_sampling #(
     endgenerate
 
     // ------------------------------------------------------------- A0 -> A1
-    assign ir_raddr = a_slot;
+    assign ir_raddr = a_next;                   // IndR[slot] is out at A0
 
     reg          v1, last1;
     reg [AW-1:0] slot1;
@@ -109,9 +112,9 @@ module pf_sampling #(
     // ------------------------------------------------------------- A1 -> A2
     reg          v2, last2;
     reg [AW-1:0] slot2;
-    reg [15:0]   word2;
+    reg          neg2_x, neg2_y;            // the noise words' signs (the words go to the multipliers)
     /* verilator lint_off UNUSEDSIGNAL */
-    reg [15:0]   word2_hi;                  // DIMS = 3 only, its low byte
+    reg          neg2_h;                    // DIMS = 3 only
     /* verilator lint_on UNUSEDSIGNAL */
     always @(posedge clk) begin
         if (rst) begin
@@ -124,15 +127,18 @@ module pf_sampling #(
             slot2 <= slot1;
         end
         if (word_valid) begin                   // the noise word, taken by its own valid
-            word2    <= word;
-            word2_hi <= word_hi;
+            neg2_x <= word[7];
+            neg2_y <= word[15];
+            neg2_h <= word_hi[7];
         end
     end
 
     // Particle RAM: X in the top 16 bits of a word, then Y (then h); address {half, slot}.  `cur` is the
-    // half the last iteration wrote: read now (and by the debug port), the other one written.
+    // half the last iteration wrote: read now (and by the debug port), the other one written.  Its word is
+    // taken into pram_q, flip-flops beside it, and used from there (A2).
     reg           cur;
     wire [PW-1:0] pram_rdata;
+    reg  [PW-1:0] pram_q;
     wire          pram_we;
     wire [AW:0]   pram_waddr;
     wire [PW-1:0] pram_wdata;
@@ -145,11 +151,15 @@ module pf_sampling #(
         .raddr ({cur, dbg_sel ? dbg_addr : ir_rdata}),
         .rdata (pram_rdata)
     );
-    assign dbg_x = pram_rdata[PW-1 -: 16];
-    assign dbg_y = pram_rdata[PW-17 -: 16];
+    always @(posedge clk) begin
+        pram_q <= pram_rdata;
+    end
+
+    assign dbg_x = pram_q[PW-1 -: 16];
+    assign dbg_y = pram_q[PW-17 -: 16];
 
     // ------------------------------------------------------------- A2 -> A3
-    wire [31:0]   src = pram_rdata[PW-1 -: 32];
+    wire [31:0]   src = pram_q[PW-1 -: 32];
     wire          routed = ~slot2[AW-1];         // slot < Q = M/2
     assign route_out_x = src[31:16];
     assign route_out_y = src[15:0];
@@ -167,8 +177,8 @@ module pf_sampling #(
         if (v2) begin
             last3 <= last2;
             wa3   <= slot2;
-            neg3_x <= word2[7];
-            neg3_y <= word2[15];
+            neg3_x <= neg2_x;
+            neg3_y <= neg2_y;
             if (init) begin
                 in3_x <= init_x;
                 in3_y <= init_y;
@@ -182,23 +192,25 @@ module pf_sampling #(
         end
     end
 
-    // ------------------------------------------------------------- A2 -> A3 -> A4: the noise products
+    // ------------------------------------------------------------- A1 -> A2 -> A3: the noise products
     // n = (2 PRN + 1) * scale / 512, rounded to nearest, ties toward zero (spec 5): symmetric about 0.
-    // The multiplier takes 2 PRN + 1 and the scale with the slot's word (A2 -> A3) and its product
-    // (A3 -> A4) in registers of its own (pf_mul: the DSP's on the ECP5).  A4 adds the product to the
-    // input shifted up by 9 bits, the rounding's 255 in the free low bits and the tie's 1 (PRN < 0) as
-    // the carry in: one adder for in + n.  |(2 PRN + 1) * scale| <= 255 * 65535 < 2^24: 26 bits hold it.
+    // The multiplier takes 2 PRN + 1 and the scale with the slot's word (A1 -> A2) and gives
+    // its product a stage ahead (A2 -> A3; pf_mul: the DSP's registers on the ECP5), so that A4's adder
+    // starts from flip-flops next to it, not from the DSP's output across the routing (timing).
+    // |(2 PRN + 1) * scale| <= 255 * 65535 < 2^24: 26 bits hold the product.
     // (The bank holds the scale for a whole iteration; it changes with init only between iterations.)
     wire [16:0] scl = {1'b0, scale};
     wire signed [25:0] prod_x, prod_y;
     pf_mul #(.AW(10), .BW(17), .PW(26), .SIGNED(1)) u_mul_x (
-        .clk(clk), .a_ce(v2), .p_ce(v3), .a({word2[7], word2[7:0], 1'b1}), .b(scl), .p(prod_x));
+        .clk(clk), .a_ce(word_valid), .p_ce(v2), .a({word[7], word[7:0], 1'b1}), .b(scl), .p(prod_x));
     pf_mul #(.AW(10), .BW(17), .PW(26), .SIGNED(1)) u_mul_y (
-        .clk(clk), .a_ce(v2), .p_ce(v3), .a({word2[15], word2[15:8], 1'b1}), .b(scl), .p(prod_y));
+        .clk(clk), .a_ce(word_valid), .p_ce(v2), .a({word[15], word[15:8], 1'b1}), .b(scl), .p(prod_y));
 
+    // ------------------------------------------------------------- A3 -> A4
     reg               v4, last4;
     reg [AW-1:0]      wa4;
     reg signed [15:0] in4_x, in4_y;
+    reg signed [25:0] p4_x, p4_y;
     reg               neg4_x, neg4_y;
     always @(posedge clk) begin
         if (rst) begin
@@ -211,17 +223,21 @@ module pf_sampling #(
             wa4    <= wa3;
             in4_x  <= in3_x;
             in4_y  <= in3_y;
+            p4_x   <= prod_x;
+            p4_y   <= prod_y;
             neg4_x <= neg3_x;
             neg4_y <= neg3_y;
         end
     end
 
     // ------------------------------------------------------------- A4 -> A5
+    // A4 adds the product to the input shifted up by 9 bits, the rounding's 255 in the free low bits and
+    // the tie's 1 (PRN < 0) as the carry in: one adder for in + n.
     // (in * 512 + 255 + prod + neg) >> 9 = in + n; |in + n| < 2^17, so 19 bits of the 28 hold it.
     // (the low 9 bits of the sums are the fraction the shift drops)
     /* verilator lint_off UNUSEDSIGNAL */
-    wire signed [27:0] acc_x = {{3{in4_x[15]}}, in4_x, 9'h0FF} + {{2{prod_x[25]}}, prod_x} + {27'd0, neg4_x};
-    wire signed [27:0] acc_y = {{3{in4_y[15]}}, in4_y, 9'h0FF} + {{2{prod_y[25]}}, prod_y} + {27'd0, neg4_y};
+    wire signed [27:0] acc_x = {{3{in4_x[15]}}, in4_x, 9'h0FF} + {{2{p4_x[25]}}, p4_x} + {27'd0, neg4_x};
+    wire signed [27:0] acc_y = {{3{in4_y[15]}}, in4_y, 9'h0FF} + {{2{p4_y[25]}}, p4_y} + {27'd0, neg4_y};
     /* verilator lint_on UNUSEDSIGNAL */
     wire signed [18:0] sum4_x = acc_x[27:9];
     wire signed [18:0] sum4_y = acc_y[27:9];
@@ -289,12 +305,12 @@ module pf_sampling #(
     // ------------------------------------------------------------- h (DIMS = 3), stage by stage as X, Y
     generate
         if (DIMS == 3) begin : g_h
-            wire [15:0] src_h = pram_rdata[15:0];
+            wire [15:0] src_h = pram_q[15:0];
             reg  [15:0] in3_h;
             reg         neg3_h;                                        // PRN_h < 0
             always @(posedge clk) begin
                 if (v2) begin
-                    neg3_h <= word2_hi[7];
+                    neg3_h <= neg2_h;
                     if (init) begin
                         in3_h <= init_h;
                     end else if (routed) begin
@@ -306,17 +322,20 @@ module pf_sampling #(
             end
             wire signed [25:0] prod_h;                                  // (2 PRN_h + 1) * scale
             pf_mul #(.AW(10), .BW(17), .PW(26), .SIGNED(1)) u_mul_h (
-                .clk(clk), .a_ce(v2), .p_ce(v3), .a({word2_hi[7], word2_hi[7:0], 1'b1}), .b(scl), .p(prod_h));
+                .clk(clk), .a_ce(word_valid), .p_ce(v2), .a({word_hi[7], word_hi[7:0], 1'b1}), .b(scl),
+                .p(prod_h));
             reg signed [15:0] in4_h;
+            reg signed [25:0] p4_h;
             reg               neg4_h;
             always @(posedge clk) begin
                 if (v3) begin
                     in4_h  <= in3_h;
+                    p4_h   <= prod_h;
                     neg4_h <= neg3_h;
                 end
             end
             /* verilator lint_off UNUSEDSIGNAL */
-            wire signed [27:0] acc_h = {{3{in4_h[15]}}, in4_h, 9'h0FF} + {{2{prod_h[25]}}, prod_h} + {27'd0, neg4_h};
+            wire signed [27:0] acc_h = {{3{in4_h[15]}}, in4_h, 9'h0FF} + {{2{p4_h[25]}}, p4_h} + {27'd0, neg4_h};
             /* verilator lint_on UNUSEDSIGNAL */
             reg [15:0] out_h_q;
             reg [AW+15:0] sum_h_q;
@@ -333,7 +352,7 @@ module pf_sampling #(
             assign out_h       = out_h_q;
             assign sum_h       = sum_h_q;
             assign route_out_h = src_h;
-            assign dbg_h       = pram_rdata[15:0];
+            assign dbg_h       = pram_q[15:0];
         end else begin : g_no_h
             assign out_h       = 16'd0;
             assign sum_h       = {(AW+16){1'b0}};

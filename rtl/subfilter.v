@@ -16,6 +16,7 @@ module subfilter #(
     input  wire                a_valid,
     input  wire                a_first,     // the cycle after slot 0's issue: the iteration's sums clear
     input  wire [$clog2(M)-1:0] a_slot,
+    input  wire [$clog2(M)-1:0] a_next,      // the slot issued in the next cycle (0 while none is)
     input  wire                a_last,
     input  wire                init,
     input  wire [15:0]         init_x,
@@ -49,7 +50,7 @@ module subfilter #(
     output wire [8*(DIMS-1)*($clog2(M)+1)-1:0] counts,
     output wire                imp_done,    // pulse: the last weight is written
     output wire                rs_done,     // level: resampling finished
-    // debug read while idle: particle and weight at dbg_addr, one cycle later
+    // debug read while idle: the weight at dbg_addr one cycle later, the particle two (pf_sampling's pram_q)
     input  wire                dbg_sel,
     input  wire [$clog2(M)-1:0] dbg_addr,
     output wire [15:0]         dbg_x,
@@ -67,7 +68,7 @@ module subfilter #(
 
     pf_sampling #(.M(M), .DIMS(DIMS)) u_sampling (
         .clk(clk), .rst(rst),
-        .a_valid(a_valid), .a_first(a_first), .a_slot(a_slot), .a_last(a_last),
+        .a_valid(a_valid), .a_first(a_first), .a_slot(a_slot), .a_next(a_next), .a_last(a_last),
         .init(init), .init_x(init_x), .init_y(init_y), .init_h(init_h), .scale(scale), .word(word),
         .word_hi(word_hi), .word_valid(word_valid && !word_u0),
         .ir_raddr(ir_raddr), .ir_rdata(ir_rdata),

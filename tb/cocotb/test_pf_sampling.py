@@ -19,7 +19,7 @@ from pfhost.model import fixed as fx
 from pfhost.model import blocks as md
 from tbutil import param, start_clock_and_reset, to_signed
 
-IDLE = {"ir_we": 0, "ind_waddr": 0, "ind_wdata": 0, "a_valid": 0, "a_first": 0, "a_slot": 0, "a_last": 0,
+IDLE = {"ir_we": 0, "ind_waddr": 0, "ind_wdata": 0, "a_valid": 0, "a_first": 0, "a_slot": 0, "a_next": 0, "a_last": 0,
         "init": 0, "init_x": 0, "init_y": 0, "init_h": 0, "scale": 0, "word": 0, "word_hi": 0, "word_valid": 0}
 
 
@@ -75,6 +75,7 @@ class Harness:
             await RisingEdge(d.clk)
             d.a_valid.value = 1 if i < m else 0
             d.a_slot.value = i % m
+            d.a_next.value = (i + 1) % m if i < m else 0   # the next slot's IndR entry is read a cycle ahead
             d.a_first.value = 1 if i == 0 else 0   # the first slot (pf_bank registers it beside a_valid)
             d.a_last.value = 1 if i == m - 1 else 0
             d.word_valid.value = 1 if i > 0 else 0   # the LFSR's word and its valid, the cycle after the draw

@@ -17,6 +17,7 @@ module tb_pf_sampling #(
     input  wire           a_valid,
     input  wire           a_first,
     input  wire [AW-1:0]  a_slot,
+    input  wire [AW-1:0]  a_next,
     input  wire           a_last,
     input  wire           init,
     input  wire [15:0]    init_x,
@@ -41,7 +42,7 @@ module tb_pf_sampling #(
     pf_ram_dp #(.W(AW), .D(M)) u_indr (
         .clk(clk), .we(ir_we), .waddr(ind_waddr), .wdata(ind_wdata), .re(1'b1), .raddr(ir_raddr), .rdata(ir_rdata));
     pf_sampling #(.M(M), .DIMS(DIMS)) u_dut (
-        .clk(clk), .rst(rst), .a_valid(a_valid), .a_first(a_first), .a_slot(a_slot), .a_last(a_last),
+        .clk(clk), .rst(rst), .a_valid(a_valid), .a_first(a_first), .a_slot(a_slot), .a_next(a_next), .a_last(a_last),
         .init(init), .init_x(init_x), .init_y(init_y), .init_h(init_h), .scale(scale), .word(word),
         .word_hi(word_hi), .word_valid(word_valid),
         .ir_raddr(ir_raddr), .ir_rdata(ir_rdata),
