@@ -70,6 +70,8 @@ module pf_sampling #(
     output reg  [15:0]       out_y,
     output wire [15:0]       out_h,         // DIMS = 3 (0 otherwise)
     output reg  [$clog2(M)-1:0] out_waddr,   // the slot: the weight memory's address too
+    output reg  [15:0]       imp_x,         // out_x and out_y again, for the importance unit (placed beside it)
+    output reg  [15:0]       imp_y,
     // position sums of this iteration, cleared at slot 0
     output reg  [$clog2(M)+15:0] sum_x,
     output reg  [$clog2(M)+15:0] sum_y,
@@ -269,6 +271,15 @@ module pf_sampling #(
             out_waddr <= wa4;
             out_x     <= sat16(sum4_x);
             out_y     <= sat16(sum4_y);
+        end
+    end
+
+    // A copy of X and Y for the importance unit's subtractors, kept apart from out_x and out_y (which the
+    // memory's write port and the sums take) so that each sits beside its users (timing).
+    (* keep *) always @(posedge clk) begin
+        if (v4) begin
+            imp_x <= sat16(sum4_x);
+            imp_y <= sat16(sum4_y);
         end
     end
 

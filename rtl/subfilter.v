@@ -63,7 +63,10 @@ module subfilter #(
 
     wire [AW-1:0] ir_raddr, ir_rdata;
     wire          s_valid, s_last;
-    wire [15:0]   s_x, s_y, s_h;
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [15:0]   s_x, s_y;                 // the sampled X, Y: the importance unit takes its own copy, i_x, i_y
+    /* verilator lint_on UNUSEDSIGNAL */
+    wire [15:0]   s_h, i_x, i_y;
     wire [AW-1:0] s_waddr;
 
     pf_sampling #(.M(M), .DIMS(DIMS)) u_sampling (
@@ -75,6 +78,7 @@ module subfilter #(
         .route_out_x(route_out_x), .route_out_y(route_out_y), .route_out_h(route_out_h),
         .route_in_x(route_in_x), .route_in_y(route_in_y), .route_in_h(route_in_h),
         .out_valid(s_valid), .out_last(s_last), .out_x(s_x), .out_y(s_y), .out_h(s_h), .out_waddr(s_waddr),
+        .imp_x(i_x), .imp_y(i_y),
         .sum_x(sum_x), .sum_y(sum_y), .sum_h(sum_h),
         .dbg_sel(dbg_sel), .dbg_addr(dbg_addr), .dbg_x(dbg_x), .dbg_y(dbg_y), .dbg_h(dbg_h)
     );
@@ -102,7 +106,7 @@ module subfilter #(
     pf_importance #(.M(M), .DIMS(DIMS)) u_importance (
         .clk(clk), .rst(rst),
         .clear(a_first),
-        .in_valid(s_valid), .in_last(s_last), .in_x(s_x), .in_y(s_y), .in_h(s_h), .in_waddr(s_waddr),
+        .in_valid(s_valid), .in_last(s_last), .in_x(i_x), .in_y(i_y), .in_h(s_h), .in_waddr(s_waddr),
         .ugv_x(ugv_x_q), .ugv_y(ugv_y_q), .ugv_h(ugv_h_q), .heading(heading_q), .z(z_q), .w0(w0), .w1(w1),
         .w_we(w_we), .w_waddr(w_waddr), .w_wdata(w_wdata),
         .sum_w(sum_w), .counts(counts), .done(imp_done)

@@ -63,6 +63,8 @@ class Harness:
                 await RisingEdge(d.clk)
                 await ReadOnly()
                 if int(d.out_valid.value):
+                    assert (int(d.imp_x.value), int(d.imp_y.value)) == (int(d.out_x.value), int(d.out_y.value)), \
+                        f"{what}: the importance unit's copy of X, Y differs from out_x, out_y at slot {len(got)}"
                     got.append((tuple(to_signed(int(o.value), 16) for o in outs), int(d.out_waddr.value),
                                 int(d.out_last.value)))
 

@@ -33,6 +33,8 @@ module tb_pf_sampling #(
     output wire [15:0]    out_y,
     output wire [15:0]    out_h,
     output wire [AW-1:0]  out_waddr,
+    output wire [15:0]    imp_x,
+    output wire [15:0]    imp_y,
     output wire [AW+15:0] sum_x,
     output wire [AW+15:0] sum_y,
     output wire [AW+15:0] sum_h
@@ -48,7 +50,7 @@ module tb_pf_sampling #(
         .ir_raddr(ir_raddr), .ir_rdata(ir_rdata),
         .route_out_x(rx), .route_out_y(ry), .route_out_h(rh), .route_in_x(rx), .route_in_y(ry), .route_in_h(rh),
         .out_valid(out_valid), .out_last(out_last), .out_x(out_x), .out_y(out_y), .out_h(out_h),
-        .out_waddr(out_waddr), .sum_x(sum_x), .sum_y(sum_y), .sum_h(sum_h),
+        .out_waddr(out_waddr), .imp_x(imp_x), .imp_y(imp_y), .sum_x(sum_x), .sum_y(sum_y), .sum_h(sum_h),
         .dbg_sel(1'b0), .dbg_addr({AW{1'b0}}), .dbg_x(dbg_x), .dbg_y(dbg_y), .dbg_h(dbg_h));
 endmodule
 
