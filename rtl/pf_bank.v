@@ -124,7 +124,10 @@ module pf_bank #(
 
     wire        idle    = (state == S_IDLE);
     wire        dbg_sel = idle;             // the debug address drives the memories only while idle
-    wire        rs_fin  = (state == S_RESAMP) && (&rs_done) && !rs_start;
+    // The K sub-filters' done flags each ANDed once (`keep`: not folded by ABC into the state's enable
+    // together with the step's handshake, a path from pf_cmd to the farthest sub-filter; timing).
+    (* keep *) wire rs_all = &rs_done;
+    wire        rs_fin  = (state == S_RESAMP) && rs_all && !rs_start;
     assign start_ready = idle;
     assign dbg_ready   = idle;
     assign s_ready     = idle && started && !start && !m_valid && !res_due && !dbg_valid && (dbg_pipe == 4'b0000);
@@ -188,7 +191,7 @@ module pf_bank #(
     wire [15:0] mean_x, mean_y, mean_h;
     wire [NS*16-1:0] sect_counts;
     wire [SB-1:0] sect_max;
-    wire        a_done = &imp_done;             // the sub-filters run in lockstep
+    (* keep *) wire a_done = &imp_done;         // the sub-filters run in lockstep
 
     pf_mean #(.K(K), .M(M), .DIMS(DIMS)) u_mean (
         .clk(clk), .rst(rst), .in_valid(a_done), .in_sum_x(sum_x), .in_sum_y(sum_y), .in_sum_h(sum_h),

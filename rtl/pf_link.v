@@ -76,7 +76,14 @@ module pf_link #(
     // -------------------------------------------------------- handler and bank
     wire        t_valid, t_ready, t_last;
     wire [7:0]  t_data;
-    wire        bank_rst;
+    wire        bank_rst;                  // the reset or pf_cmd's RESET
+    // The bank's reset, registered: its own flip-flop drives the K sub-filters, apart from the link's
+    // logic (timing).  A cycle later than pf_cmd's own: pf_cmd neither starts nor reads the bank in the
+    // cycle after its reset.
+    reg         bank_rst_q;
+    always @(posedge clk) begin
+        bank_rst_q <= bank_rst;
+    end
     wire [15:0] cfg_w0, cfg_w1, cfg_noise, cfg_init;
     wire [31:0] cfg_seed;
     wire        b_start, b_s_valid, b_s_ready, b_m_valid, b_m_ready, b_start_ready, b_started;
@@ -109,7 +116,7 @@ module pf_link #(
         .started(started), .last_max_sector(max_sector));
 
     pf_bank #(.N(N), .K(K), .MERGE(MERGE), .DIMS(DIMS)) u_bank (
-        .clk(clk), .rst(bank_rst),
+        .clk(clk), .rst(bank_rst_q),
         .cfg_w0(cfg_w0), .cfg_w1(cfg_w1), .cfg_noise(cfg_noise), .cfg_init(cfg_init), .cfg_seed(cfg_seed),
         .start(b_start), .start_x(b_start_x), .start_y(b_start_y), .start_h(b_start_h), .start_ready(b_start_ready),
         .started(b_started),
