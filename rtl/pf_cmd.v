@@ -367,13 +367,41 @@ module pf_cmd #(
     endtask
 
     task nack;
-        input [7:0] code;
+        /* verilator lint_off UNUSEDSIGNAL */
+        input [7:0] code;                        // documents the decision; r_code takes nack_code
+        /* verilator lint_on UNUSEDSIGNAL */
         begin
-            respond(T_NACK, 8'd2, SRC_NACK);
-            r_code <= code;
+            respond(T_NACK, 8'd2, SRC_NACK);     // (code: nack_code gives r_code the same, below)
             n_nack <= n_nack + 1'b1;
         end
     endtask
+
+    // The code of the NACK that S_DECIDE sends, if it sends one, flat: the same choices as its decisions
+    // below (test_pf_cmd checks every code), taken into r_code in every S_DECIDE (it is read only for a NACK),
+    // so that r_code's enable is the state alone, not the end of S_DECIDE's decisions (timing).
+    reg [7:0] nack_code;
+    always @* begin
+        if (kind == K_OVERFLOW) begin
+            nack_code = E_RX_OVERFLOW;
+        end else if (kind == K_CRC) begin
+            nack_code = E_BAD_CRC;
+        end else if (q_len_bad || (q_known && !q_len_ok)) begin
+            nack_code = E_BAD_LENGTH;
+        end else if (!q_known) begin
+            nack_code = E_UNKNOWN_TYPE;
+        end else if ((typ == T_STEP && !started) || (typ == T_READ && !stepped)) begin
+            nack_code = E_NOT_STARTED;
+        end else if (typ == T_STEP) begin
+            nack_code = q_hit ? E_STEP_MISMATCH : q_ahead ? E_OUT_OF_ORDER : E_STALE_STEP;
+        end else begin
+            nack_code = E_BAD_ARGUMENT;                // CONFIGURE's and READ's arguments
+        end
+    end
+    always @(posedge clk) begin
+        if (st == S_DECIDE) begin
+            r_code <= nack_code;
+        end
+    end
 
     // The cache entry a STEP's answer sends (one-hot): the hit found in S_CHECK, or the entry its result
     // is written to.
