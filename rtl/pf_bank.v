@@ -250,11 +250,6 @@ module pf_bank #(
                         init_h    <= start_h;
                         m_period  <= {TW{1'b0}};
                     end else if (s_valid && s_ready) begin
-                        z_q       <= s_z;
-                        ugv_x_q   <= s_x;
-                        ugv_y_q   <= s_y;
-                        ugv_h_q   <= s_h;
-                        heading_q <= s_heading;
                         cycles    <= {{(TW-1){1'b0}}, 1'b1};
                         res_due   <= 1'b1;
                         have_mean <= 1'b0;
@@ -289,6 +284,19 @@ module pf_bank #(
                     end
                 end
             endcase
+        end
+    end
+
+    // The step's measurement follows the step input while idle, so it holds the one taken when the bank
+    // leaves idle (s_* hold while s_valid waits): its enable is the state, not the handshake, whose logic
+    // would then reach every register it loads across the chip (timing).  Read only while a step runs.
+    always @(posedge clk) begin
+        if (idle) begin
+            z_q       <= s_z;
+            ugv_x_q   <= s_x;
+            ugv_y_q   <= s_y;
+            ugv_h_q   <= s_h;
+            heading_q <= s_heading;
         end
     end
 
