@@ -1,8 +1,8 @@
 // Pipelined CORDIC atan2 in vectoring mode (docs/spec.md section 6).
 //
 // theta = atan2(dy, dx) in 12-bit binary angle units, one result per clock,
-// latency 16 cycles: a quadrant stage, two normalisation stages (leading-zero
-// count, shift to 12 significant bits), 12 micro-rotations on a 17-bit
+// latency 16 cycles: an input stage, the quadrant's half turn with the
+// leading-zero count, the shift to 12 significant bits, 12 micro-rotations on a 17-bit
 // datapath with 2 guard bits, a rounding stage.  The angle accumulates in
 // 16-bit BAU and is rounded to 12 bits.  (0, 0) gives 0.  A side-band tag
 // travels with each sample.  The result is relative to in_ref: theta - in_ref
@@ -90,33 +90,29 @@ module pf_cordic #(
     endfunction
 
     // ---------------------------------------------------------------- stage Q
-    // Rotate the left half-plane by a half turn so that x >= 0.
-    wire [16:0] ndy = -in_dy;
-    // |dx| <= 65535, so the negated dx fits 16 bits.
-    /* verilator lint_off UNUSEDSIGNAL */
-    wire [16:0] ndx = -in_dx;
-    /* verilator lint_on UNUSEDSIGNAL */
-    reg  [15:0] xq;                        // 0..65535
-    reg  [16:0] yq;                        // signed
-    reg  [15:0] zq;
-    reg         vq, zeroq;
+    // The vector as it comes, into flip-flops of the CORDIC's own: the caller's subtraction (the
+    // importance unit's particle - UGV) is the only logic before them (timing).
+    reg  [16:0] dq, eq;                    // dx, dy, signed
+    reg         vq;
     reg  [TAG_W-1:0] tagq;
     always @(posedge clk) begin
         if (in_valid) begin
-            xq    <= in_dx[16] ? ndx[15:0] : in_dx[15:0];
-            yq    <= in_dx[16] ? ndy : in_dy;
-            zq    <= in_dx[16] ? 16'h8000 : 16'h0000;
-            zeroq <= (in_dx == 17'd0) && (in_dy == 17'd0);
-            tagq  <= in_tag;
+            dq   <= in_dx;
+            eq   <= in_dy;
+            tagq <= in_tag;
         end
         vq <= rst ? 1'b0 : in_valid;
     end
 
     // ---------------------------------------------------------------- stage L
-    // The shift that makes max(x, |y|) fill 16 bits.
-    // |y| <= 65535: 16 bits.
+    // Rotate the left half-plane by a half turn so that x >= 0, and find the shift that makes
+    // max(x, |y|) fill 16 bits; |y| is |dy| either way, made beside the rotation (not after it).
+    // |dx|, |dy| <= 65535: 16 bits.
+    wire [16:0] ndx = -dq;
+    wire [16:0] ndy = -eq;
     /* verilator lint_off UNUSEDSIGNAL */
-    wire [16:0] ayq = yq[16] ? -yq : yq;
+    wire [16:0] xa  = dq[16] ? ndx : dq;
+    wire [16:0] ya  = eq[16] ? ndy : eq;
     /* verilator lint_on UNUSEDSIGNAL */
     reg  [15:0] xl;
     reg  [16:0] yl;
@@ -126,11 +122,11 @@ module pf_cordic #(
     reg  [TAG_W-1:0] tagl;
     always @(posedge clk) begin
         if (vq) begin
-            xl    <= xq;
-            yl    <= yq;
-            zl    <= zq;
-            shl   <= clz16(xq | ayq[15:0]);
-            zerol <= zeroq;
+            xl    <= xa[15:0];
+            yl    <= dq[16] ? ndy : eq;
+            zl    <= dq[16] ? 16'h8000 : 16'h0000;
+            shl   <= clz16(xa[15:0] | ya[15:0]);
+            zerol <= (dq == 17'd0) && (eq == 17'd0);
             tagl  <= tagq;
         end
         vl <= rst ? 1'b0 : vq;
