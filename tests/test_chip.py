@@ -112,3 +112,36 @@ def test_a_ulx3s_clock_the_pll_does_not_make_stops_elaboration(tmp_path: Path) -
         synth_chip(get_board("ulx3s"), 16, 2, tmp_path,      # the divisors of 100 MHz, the UART told 75
                    {"CLKI_DIV": 1, "CLKFB_DIV": 4, "CLKOP_DIV": 6, "CLKOP_CPHASE": 2, "CLOCK_HZ": 75_000_000},
                    level="check")
+
+
+FAKE_YOSYS = """#!/usr/bin/env python3
+# A stand-in yosys: the netlist it writes is the digest of the sources its script reads.
+import hashlib, re, sys
+if sys.argv[1:] == ["-V"]:
+    print("Yosys 0.0 (stand-in)")
+    sys.exit(0)
+log, script = sys.argv[3], open(sys.argv[4]).read()
+files = re.search(r"read_verilog -defer (?:-D\\S+ )?(.*)", script).group(1).split()
+digest = hashlib.sha256(b"".join(open(f, "rb").read() for f in files)).hexdigest()
+open(re.search(r"write_json (\\S+)", script).group(1), "w").write(digest)
+open(log, "w").write("Printing statistics.\\n\\n   Number of cells:  1\\n     LUT4  1\\n")
+"""
+
+
+def test_a_folders_netlist_from_other_sources_is_made_again(tmp_path: Path) -> None:
+    """A synthesis cached for sources A, asked again where a build of sources B left its netlist, writes A's
+    netlist: the cache's report alone would leave B's netlist for nextpnr (make timing's folders held
+    netlists of an earlier RTL)."""
+    import hashlib
+    yosys = tmp_path / "yosys"
+    yosys.write_text(FAKE_YOSYS)
+    yosys.chmod(0o755)
+    a, b = tmp_path / "a" / "top.v", tmp_path / "b" / "top.v"
+    for f, text in ((a, "module top; endmodule // A\n"), (b, "module top; endmodule // B\n")):
+        f.parent.mkdir()
+        f.write_text(text)
+    out, netlist = tmp_path / "build", tmp_path / "build" / "top.json"
+    digest = {f: hashlib.sha256(f.read_bytes()).hexdigest() for f in (a, b)}
+    for f in (a, b, a):
+        synth_chip(get_board("ulx3s"), 8, 1, out, netlist=netlist, files=[f], level="check", yosys=str(yosys))
+        assert netlist.read_text() == digest[f], f"the netlist in {out} is not {f.parent.name}'s"

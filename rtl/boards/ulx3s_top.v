@@ -15,7 +15,7 @@ module ulx3s_top #(
     parameter BAUD         = 115200,
     parameter RESET_HOLD_W = 16,           // the reset lasts 2^RESET_HOLD_W cycles after the button
     // The design's clock: what the PLL makes of 25 MHz with the divisors below (yowasp-ecppll's).
-    // 100 MHz here; `make bitstream BOARD=ulx3s` asks for 85 MHz (75 for the 3D bank), what the
+    // 100 MHz here; `make bitstream BOARD=ulx3s` asks for 100 MHz too (85 for the 3D bank), what the
     // README's builds meet in nextpnr on the ECP5-85F at speed grade 6 (`make timing`, docs/results.md
     // section 8), and sets all five (`MHZ=...` for another clock).
     parameter CLOCK_HZ     = 100000000,

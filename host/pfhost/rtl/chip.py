@@ -138,9 +138,15 @@ def synth_chip(board: Board, n: int, k: int, outdir: Path, params: dict[str, int
     script = _script(board, p, None if netlist is None else rel(netlist), [rel(f) for f in files], level) \
         .replace("{check1}", str(rel(checks[0]))).replace("{check2}", str(rel(checks[1])))
     cache = cache_file(f"chip-{tag}", _script(board, p, None, [Path(f.name) for f in files], level), files, yosys)
+    # The netlist asked for is this synthesis's only if its stamp names this cache entry: a folder's netlist
+    # from other sources (an earlier build there) is made again, never taken for this one's.
+    stamp = None if netlist is None else netlist.with_name(netlist.name + ".synth")
     with locked(cache.with_suffix(".lock")):           # a parallel test may be making the same one
-        if cache.exists() and (netlist is None or netlist.exists()):
+        if cache.exists() and (stamp is None or (netlist is not None and netlist.exists() and stamp.exists()
+                                                 and stamp.read_text() == cache.name)):
             return ChipReport(**json.loads(cache.read_text()))
+        if stamp is not None and stamp.exists():
+            stamp.unlink()
         ys.write_text(script)
         t0 = time.perf_counter()
         r = subprocess.run([yosys, "-q", "-l", log.name, ys.name], capture_output=True, text=True, cwd=outdir)
@@ -162,4 +168,6 @@ def synth_chip(board: Board, n: int, k: int, outdir: Path, params: dict[str, int
                                    int(p.get("DIMS", 2))),
                          str(log), round(wall, 1))
         store(cache, asdict(rep))
+        if stamp is not None:
+            stamp.write_text(cache.name)
         return rep
