@@ -270,7 +270,8 @@ def build_parser() -> argparse.ArgumentParser:
     bs.add_argument("--k", type=int, default=8)
     bs.add_argument("--mhz", type=float, default=None,
                     help="the design's clock, which the PLL makes from 25 MHz (default: the board's, 100 MHz on "
-                         "the ULX3S, 85 for the 3D bank: what the README's builds meet, make timing)")
+                         "the ULX3S, 95 with --merge 2, 85 for the 3D bank: what the README's builds meet, "
+                         "make timing)")
     bs.add_argument("--seed", type=int, default=1, help="nextpnr's placement seed")
     add_merge_arg(bs)
     add_dims_arg(bs)
