@@ -46,19 +46,18 @@ module MULT18X18D #(
     wire [3:0]  ce  = {CE3, CE2, CE1, CE0};
     wire [3:0]  rst = {RST3, RST2, RST1, RST0};
 
-    // The enable and reset each register uses: "CE2" -> 2.
-    localparam [1:0] CE_A  = (REG_INPUTA_CE == "CE0") ? 2'd0 : (REG_INPUTA_CE == "CE1") ? 2'd1 :
-                             (REG_INPUTA_CE == "CE2") ? 2'd2 : 2'd3;
-    localparam [1:0] CE_B  = (REG_INPUTB_CE == "CE0") ? 2'd0 : (REG_INPUTB_CE == "CE1") ? 2'd1 :
-                             (REG_INPUTB_CE == "CE2") ? 2'd2 : 2'd3;
-    localparam [1:0] CE_P  = (REG_OUTPUT_CE == "CE0") ? 2'd0 : (REG_OUTPUT_CE == "CE1") ? 2'd1 :
-                             (REG_OUTPUT_CE == "CE2") ? 2'd2 : 2'd3;
-    localparam [1:0] RST_A = (REG_INPUTA_RST == "RST0") ? 2'd0 : (REG_INPUTA_RST == "RST1") ? 2'd1 :
-                             (REG_INPUTA_RST == "RST2") ? 2'd2 : 2'd3;
-    localparam [1:0] RST_B = (REG_INPUTB_RST == "RST0") ? 2'd0 : (REG_INPUTB_RST == "RST1") ? 2'd1 :
-                             (REG_INPUTB_RST == "RST2") ? 2'd2 : 2'd3;
-    localparam [1:0] RST_P = (REG_OUTPUT_RST == "RST0") ? 2'd0 : (REG_OUTPUT_RST == "RST1") ? 2'd1 :
-                             (REG_OUTPUT_RST == "RST2") ? 2'd2 : 2'd3;
+    // The enable or reset a register uses: the name's last character ("CE2", "RST2" -> 2).
+    function [1:0] pick;
+        /* verilator lint_off UNUSEDSIGNAL */
+        input [7:0] last;                      // its low 2 bits are the digit
+        /* verilator lint_on UNUSEDSIGNAL */
+        begin
+            pick = last[1:0];                  // "0".."3" are 8'h30..8'h33
+        end
+    endfunction
+    localparam [1:0] CE_A  = pick(REG_INPUTA_CE[7:0]),  CE_B  = pick(REG_INPUTB_CE[7:0]);
+    localparam [1:0] CE_P  = pick(REG_OUTPUT_CE[7:0]),  RST_A = pick(REG_INPUTA_RST[7:0]);
+    localparam [1:0] RST_B = pick(REG_INPUTB_RST[7:0]), RST_P = pick(REG_OUTPUT_RST[7:0]);
 
     initial begin
         if ((REG_INPUTA_CLK != "NONE" && REG_INPUTA_CLK != "CLK0")
