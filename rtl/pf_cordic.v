@@ -8,12 +8,18 @@
 // travels with each sample.  The result is relative to in_ref: theta - in_ref
 // modulo 4096, subtracted in the rounding stage's one adder (the importance
 // unit's heading; it must hold while samples are in flight).
+//
+// Beside the angle, out_bit is in_tab's bit at the result's octant (out_theta[11:9]), looked up in
+// the rounding stage so that a caller choosing by the octant (the importance unit's photodiode)
+// starts its cycle from a flip-flop.  TAB_W = 16: the table's upper half for a sample whose tag's
+// top bit is 1.  in_tab, like in_ref, must hold while samples are in flight.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
 
 module pf_cordic #(
-    parameter TAG_W = 1
+    parameter TAG_W = 1,
+    parameter TAB_W = 8                   // 8, or 16: the tag's top bit picks a half
 ) (
     input  wire             clk,
     input  wire             rst,
@@ -22,10 +28,18 @@ module pf_cordic #(
     input  wire [16:0]      in_dy,
     input  wire [TAG_W-1:0] in_tag,
     input  wire [11:0]      in_ref,       // subtracted from every result, modulo 4096
+    input  wire [TAB_W-1:0] in_tab,       // out_bit's table
     output reg              out_valid,
     output reg  [11:0]      out_theta,
+    output reg              out_bit,      // in_tab at the result's octant
     output reg  [TAG_W-1:0] out_tag
 );
+
+    generate
+        if (TAB_W != 8 && TAB_W != 16) begin : g_bad_tab
+            pf_cordic_parameter_error_TAB_W_must_be_8_or_16 u_err ();
+        end
+    endgenerate
 
     localparam NIT   = 12;
     localparam GUARD = 2;
@@ -208,12 +222,29 @@ module pf_cordic #(
 
     // Round to nearest 12-bit BAU and subtract in_ref: ((z + 8) >> 4) - ref = (z + 8 - 16 ref) >> 4
     // modulo 2^12, because 16 ref has no fraction bits; one 16-bit add.  (0, 0) gives 0 - ref.
-    wire [11:0] neg_ref = 12'd0 - in_ref;
+    // -in_ref and the table in flip-flops of each CORDIC's own, near its rounding stage: they hold
+    // while samples are in flight, so their registers follow the inputs a cycle behind (timing).
+    reg  [11:0]      neg_ref;
+    reg  [TAB_W-1:0] tab_q;
+    always @(posedge clk) begin
+        neg_ref <= 12'd0 - in_ref;
+        tab_q   <= in_tab;
+    end
     /* verilator lint_off UNUSEDSIGNAL */
     wire [15:0] z_round = z_w[NIT] + {neg_ref, 4'd8};
     wire [W-1:0] x_last = x_w[NIT];        // the last stage's x and y are not needed
     wire [W-1:0] y_last = y_w[NIT];
     /* verilator lint_on UNUSEDSIGNAL */
+
+    wire [11:0] theta = zero_w[NIT] ? neg_ref : z_round[15:4];
+    wire [7:0] tab_half;                   // the 8 entries this sample chooses from
+    generate
+        if (TAB_W == 16) begin : g_tab16
+            assign tab_half = tag_w[NIT][TAG_W-1] ? tab_q[TAB_W-1 -: 8] : tab_q[7:0];
+        end else begin : g_tab8
+            assign tab_half = tab_q;
+        end
+    endgenerate
 
     always @(posedge clk) begin
         if (rst) begin
@@ -222,7 +253,8 @@ module pf_cordic #(
             out_valid <= v_w[NIT];
         end
         if (v_w[NIT]) begin
-            out_theta <= zero_w[NIT] ? neg_ref : z_round[15:4];
+            out_theta <= theta;
+            out_bit   <= tab_half[theta[11:9]];
             out_tag   <= tag_w[NIT];
         end
     end

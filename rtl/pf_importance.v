@@ -83,7 +83,8 @@ module pf_importance #(
             assign in_tag = {in_last, in_waddr};
         end
     endgenerate
-    pf_cordic #(.TAG_W(TW)) u_cordic (
+    wire c_hit;                             // z at the particle's sector, from the CORDIC's table
+    pf_cordic #(.TAG_W(TW), .TAB_W(NS)) u_cordic (
         .clk       (clk),
         .rst       (rst),
         .in_valid  (in_valid),
@@ -91,8 +92,10 @@ module pf_importance #(
         .in_dy     (dy),
         .in_tag    (in_tag),
         .in_ref    (heading),               // the result is relative to the heading
+        .in_tab    (z),                     // 3D: the tag's top bit picks the upper sensors
         .out_valid (c_valid),
         .out_theta (c_theta),
+        .out_bit   (c_hit),
         .out_tag   (c_tag)
     );
 
@@ -109,17 +112,17 @@ module pf_importance #(
 
     // W0 and W1 with 0 made 1, registered: they hold for the whole iteration (set before the first
     // particle enters the CORDIC, 16 cycles ahead of its first use), so the particle's path from the
-    // CORDIC is one bit of z and a 2-way select (timing).
+    // CORDIC is a 2-way select by the photodiode's bit, which the CORDIC looked up (timing).
     // One copy in every sub-filter (`keep`: yosys would merge the K copies into one far from most).
     reg  [15:0] w0_nz, w1_nz;
     (* keep *) always @(posedge clk) begin
         w0_nz <= (w0 == 16'd0) ? 16'd1 : w0;
         w1_nz <= (w1 == 16'd0) ? 16'd1 : w1;
     end
-    wire        hit = z[sector];
+    wire        hit = c_hit;
     wire [15:0] w   = hit ? w1_nz : w0_nz;
     // The weight sum's two candidates, from registers only: the particle's bit of z then chooses one, so
-    // no carry chain follows the CORDIC's angle in its cycle (timing).
+    // no carry chain follows the CORDIC's result in its cycle (timing).
     wire [AW+15:0] sum_w0 = sum_w + {{AW{1'b0}}, w0_nz};
     wire [AW+15:0] sum_w1 = sum_w + {{AW{1'b0}}, w1_nz};
 

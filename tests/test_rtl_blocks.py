@@ -6,8 +6,10 @@ import pytest
 from rtl import run_cocotb
 
 
-def test_pf_cordic() -> None:
-    run_cocotb("pf_cordic", "test_pf_cordic", {"TAG_W": 16})
+@pytest.mark.parametrize("tab_w", [8, 16])
+def test_pf_cordic(tab_w: int) -> None:
+    """The angle, the tag and the table's bit at the octant (16 entries: the tag's top bit picks a half)."""
+    run_cocotb("pf_cordic", "test_pf_cordic", {"TAG_W": 16, "TAB_W": tab_w})
 
 
 @pytest.mark.parametrize("k", [1, 8, 64])

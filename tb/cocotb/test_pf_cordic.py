@@ -11,7 +11,7 @@ from pfhost.model.cordic import atan2_bau
 from tbutil import start_clock_and_reset
 
 LATENCY = 16   # cycles from in_valid high to out_valid high
-IDLE = {"in_valid": 0, "in_dx": 0, "in_dy": 0, "in_tag": 0, "in_ref": 0}
+IDLE = {"in_valid": 0, "in_dx": 0, "in_dy": 0, "in_tag": 0, "in_ref": 0, "in_tab": 0}
 
 
 def corner_vectors() -> list[tuple[int, int]]:
@@ -26,33 +26,49 @@ def corner_vectors() -> list[tuple[int, int]]:
     return [(max(-65535, min(65535, x)), max(-65535, min(65535, y))) for x, y in v]
 
 
-async def stream(dut, vecs: list[tuple[int, int]], ref: int = 0) -> None:
-    """Feed one vector per clock, collect the outputs, compare with the model (relative to ref)."""
+def tags_of(n: int, tag_w: int) -> list[int]:
+    """A tag per sample: the sample's number, with the top bit (the table's half) set on every third."""
+    top = 1 << (tag_w - 1)
+    return [(i % top) | (top if i % 3 == 1 else 0) for i in range(n)]
+
+
+async def stream(dut, vecs: list[tuple[int, int]], ref: int = 0, tab: int = 0xB4) -> None:
+    """Feed one vector per clock, collect the outputs, compare with the model (relative to ref);
+    out_bit against tab's bit at the expected octant (the upper half of a 16-entry tab for a tag
+    with its top bit set)."""
+    tag_w = len(dut.in_tag)
+    tab_w = len(dut.in_tab)
     dx = np.array([a for a, _ in vecs])
     dy = np.array([b for _, b in vecs])
     want = (atan2_bau(dy, dx) - ref) & 0xFFF
+    tags = tags_of(len(vecs), tag_w)
     dut.in_ref.value = ref
-    got: list[tuple[int, int]] = []
+    dut.in_tab.value = tab & ((1 << tab_w) - 1)
+    got: list[tuple[int, int, int]] = []
 
     async def collect() -> None:
         while len(got) < len(vecs):
             await RisingEdge(dut.clk)
             await ReadOnly()
             if int(dut.out_valid.value):
-                got.append((int(dut.out_tag.value), int(dut.out_theta.value)))
+                got.append((int(dut.out_tag.value), int(dut.out_theta.value), int(dut.out_bit.value)))
 
     task = cocotb.start_soon(collect())
     for i, (a, b) in enumerate(vecs):
         dut.in_valid.value = 1
         dut.in_dx.value = a & 0x1FFFF
         dut.in_dy.value = b & 0x1FFFF
-        dut.in_tag.value = i & 0xFFFF
+        dut.in_tag.value = tags[i]
         await RisingEdge(dut.clk)
     dut.in_valid.value = 0
     await task
-    for i, (tag, th) in enumerate(got):
-        assert tag == i & 0xFFFF, f"sample {i}: tag {tag} out of order"
+    for i, (tag, th, bit) in enumerate(got):
+        assert tag == tags[i], f"sample {i}: tag {tag} out of order"
         assert th == int(want[i]), f"first divergence at sample {i}: dx={vecs[i][0]} dy={vecs[i][1]} expected {int(want[i])} got {th}"
+        octant = int(want[i]) >> 9
+        half = 8 if tab_w == 16 and tags[i] >> (tag_w - 1) else 0
+        expected_bit = (tab >> (half + octant)) & 1
+        assert bit == expected_bit, f"sample {i}: octant {octant}, table half {half // 8}: out_bit expected {expected_bit} got {bit}"
 
 
 @cocotb.test()
@@ -78,8 +94,8 @@ async def relative_to_a_reference_angle(dut) -> None:
     await start_clock_and_reset(dut, IDLE)
     rng = np.random.default_rng(12)
     vecs = corner_vectors() + [(int(a), int(b)) for a, b in rng.integers(-65535, 65536, size=(1000, 2))]
-    for ref in (1, 0x9A5, 0xFFF):
-        await stream(dut, vecs, ref)       # ends with every result out: the pipeline is empty
+    for ref, tab in ((1, 0x5A3C), (0x9A5, 0x00FF), (0xFFF, 0xC381)):
+        await stream(dut, vecs, ref, tab)       # ends with every result out: the pipeline is empty
         await RisingEdge(dut.clk)          # leave the read-only phase before the next in_ref
 
 
