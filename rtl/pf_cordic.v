@@ -3,14 +3,14 @@
 // theta = atan2(dy, dx) in 12-bit binary angle units, one result per clock,
 // latency 16 cycles: an input stage, the quadrant's half turn with the
 // leading-zero count, the shift to 12 significant bits, 12 micro-rotations on a 17-bit
-// datapath with 2 guard bits, a rounding stage.  The angle accumulates in
-// 16-bit BAU and is rounded to 12 bits.  (0, 0) gives 0.  A side-band tag
-// travels with each sample.  The result is relative to in_ref: theta - in_ref
-// modulo 4096, subtracted in the rounding stage's one adder (the importance
-// unit's heading; it must hold while samples are in flight).
+// datapath with 2 guard bits, an output stage.  The angle accumulates in
+// 16-bit BAU and is rounded to 12 bits.  A side-band tag travels with each sample.
+// The result is relative to in_ref: theta - in_ref modulo 4096, (0, 0) giving
+// 0 - in_ref; the rounding's 8 and -16 in_ref start the angle's accumulation (the
+// importance unit's heading; it must hold while samples are in flight).
 //
 // Beside the angle, out_bit is in_tab's bit at the result's octant (out_theta[11:9]), looked up in
-// the rounding stage so that a caller choosing by the octant (the importance unit's photodiode)
+// the output stage so that a caller choosing by the octant (the importance unit's photodiode)
 // starts its cycle from a flip-flop.  TAB_W = 16: the table's upper half for a sample whose tag's
 // top bit is 1.  in_tab, like in_ref, must hold while samples are in flight.
 `resetall
@@ -118,6 +118,15 @@ module pf_cordic #(
         vq <= rst ? 1'b0 : in_valid;
     end
 
+    // -in_ref and the table in flip-flops of each CORDIC's own: they hold while samples are in flight,
+    // so their registers follow the inputs a cycle behind (timing).
+    reg  [11:0]      neg_ref;
+    reg  [TAB_W-1:0] tab_q;
+    always @(posedge clk) begin
+        neg_ref <= 12'd0 - in_ref;
+        tab_q   <= in_tab;
+    end
+
     // ---------------------------------------------------------------- stage L
     // Rotate the left half-plane by a half turn so that x >= 0, and find the shift that makes
     // max(x, |y|) fill 16 bits; |y| is |dy| either way, made beside the rotation (not after it).
@@ -138,7 +147,7 @@ module pf_cordic #(
         if (vq) begin
             xl    <= xa[15:0];
             yl    <= dq[16] ? ndy : eq;
-            zl    <= dq[16] ? 16'h8000 : 16'h0000;
+            zl    <= {neg_ref[11] ^ dq[16], neg_ref[10:0], 4'd8};     // half turn + 8 - 16 ref (see the rounding)
             shl   <= clz16(xa[15:0] | ya[15:0]);
             zerol <= (dq == 17'd0) && (eq == 17'd0);
             tagl  <= tagq;
@@ -220,18 +229,12 @@ module pf_cordic #(
         end
     endgenerate
 
-    // Round to nearest 12-bit BAU and subtract in_ref: ((z + 8) >> 4) - ref = (z + 8 - 16 ref) >> 4
-    // modulo 2^12, because 16 ref has no fraction bits; one 16-bit add.  (0, 0) gives 0 - ref.
-    // -in_ref and the table in flip-flops of each CORDIC's own, near its rounding stage: they hold
-    // while samples are in flight, so their registers follow the inputs a cycle behind (timing).
-    reg  [11:0]      neg_ref;
-    reg  [TAB_W-1:0] tab_q;
-    always @(posedge clk) begin
-        neg_ref <= 12'd0 - in_ref;
-        tab_q   <= in_tab;
-    end
+    // Rounded to nearest 12-bit BAU and relative to in_ref: ((z + 8) >> 4) - ref = (z + 8 - 16 ref) >> 4
+    // modulo 2^12, because 16 ref has no fraction bits.  The angle's micro-rotations only add modulo
+    // 2^16, so 8 - 16 ref is added at the start (stage L) and the last stage's angle is the result:
+    // no adder between it and the table's lookup.  (0, 0) gives 0 - ref.
     /* verilator lint_off UNUSEDSIGNAL */
-    wire [15:0] z_round = z_w[NIT] + {neg_ref, 4'd8};
+    wire [15:0] z_round = z_w[NIT];
     wire [W-1:0] x_last = x_w[NIT];        // the last stage's x and y are not needed
     wire [W-1:0] y_last = y_w[NIT];
     /* verilator lint_on UNUSEDSIGNAL */

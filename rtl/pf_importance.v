@@ -100,7 +100,7 @@ module pf_importance #(
     );
 
     // Sector relative to the heading, counter-clockwise: the top 3 bits of the CORDIC's result,
-    // which is the bearing minus the heading already (its rounding stage subtracts in_ref; timing).
+    // which is the bearing minus the heading already (the CORDIC takes the heading as in_ref; timing).
     wire [SB-1:0] sector;
     generate
         if (DIMS == 3) begin : g_sector3
