@@ -76,6 +76,7 @@ def _fake_flow(monkeypatch: pytest.MonkeyPatch, achieved: float) -> list[str]:
             (log.parent / "nextpnr-report.json").write_text(
                 '{"fmax": {"$glbnet$clk": {"achieved": %g, "constraint": 100}}}' % achieved)
             log.write_text(LOG)
+            (log.parent / cmd[cmd.index("--textcfg") + 1]).write_text("config")
         else:
             (log.parent / cmd[-1]).write_bytes(b"bit")
         return 1.0
@@ -101,6 +102,31 @@ def test_a_build_that_meets_its_clock_is_packed_and_programmable(monkeypatch: py
     r = ecp5.bitstream(16, 2, 100.0, tmp_path)
     assert r.met and ran == ["nextpnr-ecp5", "ecppack"]
     assert ecp5.programmable(tmp_path) == tmp_path / "ulx3s_top.bit"
+
+
+def test_a_build_is_placed_again_only_when_its_netlist_or_clock_changed(monkeypatch: pytest.MonkeyPatch,
+                                                                         tmp_path: Path) -> None:
+    """The same stamped netlist and clock in one folder: nextpnr runs once; a new synthesis (another stamp),
+    another clock or a deleted bitstream: it runs again."""
+    ran = _fake_flow(monkeypatch, 104.2)
+    stamp = tmp_path / "ulx3s_top.json.synth"
+    (tmp_path / "ulx3s_top.json").write_text("{}")
+    stamp.write_text("chip-a.json")
+    first = ecp5.bitstream(16, 2, 100.0, tmp_path)
+    again = ecp5.bitstream(16, 2, 100.0, tmp_path)
+    assert ran == ["nextpnr-ecp5", "ecppack"] and again == first
+    stamp.write_text("chip-b.json")                          # other sources
+    ecp5.bitstream(16, 2, 100.0, tmp_path)
+    assert ran.count("nextpnr-ecp5") == 2
+    ecp5.bitstream(16, 2, 90.0, tmp_path)                    # another clock
+    assert ran.count("nextpnr-ecp5") == 3
+    ecp5.bitstream(16, 2, 90.0, tmp_path)
+    (tmp_path / "ulx3s_top.bit").unlink()                    # a bitstream removed by hand
+    ecp5.bitstream(16, 2, 90.0, tmp_path)
+    assert ran.count("nextpnr-ecp5") == 4
+    stamp.unlink()                                           # no stamp: nothing to compare, placed again
+    ecp5.bitstream(16, 2, 90.0, tmp_path)
+    assert ran.count("nextpnr-ecp5") == 5
 
 
 def test_make_program_refuses_a_build_that_missed_its_clock(tmp_path: Path) -> None:
