@@ -105,10 +105,7 @@ module pf_bank #(
                      S_WAIT_A = 2'd2,       // until every sub-filter wrote its last weight
                      S_RESAMP = 2'd3;       // the resampling; the result leaves as soon as the trees have it
 
-    reg  [1:0]  state;                      // the controller's
-    reg  [1:0]  sf_state;                   // the same, for the K sub-filters and the LFSR it drives: the
-                                            // controller's state stays near the controller (timing)
-    reg  [1:0]  state_d;
+    reg  [1:0]  state;
     reg  [AW:0] slot;                       // 0..M: M slots, then the U0 draw
     reg  [AW:0] slot_p1;                    // slot + 1: the next slot, whose IndR entry is read a cycle ahead
     reg         init_flag;
@@ -126,7 +123,7 @@ module pf_bank #(
     reg  [3:0]  dbg_pipe;                   // debug reads in flight: RAM reads, the K words, the answer
 
     wire        idle    = (state == S_IDLE);
-    wire        dbg_sel = (sf_state == S_IDLE);     // the debug address drives the memories only while idle
+    wire        dbg_sel = idle;             // the debug address drives the memories only while idle
     // The K sub-filters' done flags each ANDed once (`keep`: not folded by ABC into the state's enable
     // together with the step's handshake, a path from pf_cmd to the farthest sub-filter; timing).
     (* keep *) wire rs_all = &rs_done;
@@ -135,11 +132,11 @@ module pf_bank #(
     assign dbg_ready   = idle;
     assign s_ready     = idle && started && !start && !m_valid && !res_due && !dbg_valid && (dbg_pipe == 4'b0000);
 
-    wire        issue   = (sf_state == S_ISSUE) && (slot < M_SLOTS);
+    wire        issue   = (state == S_ISSUE) && (slot < M_SLOTS);
     // The slot issued in the next cycle (0 while not issuing: slot 0 is next): the sub-filters read its IndR
     // entry a cycle ahead, so that the particle memory's read has a cycle more (pf_sampling).
-    wire [AW-1:0] a_next = (sf_state == S_ISSUE) ? slot_p1[AW-1:0] : {AW{1'b0}};
-    wire        draw    = (sf_state == S_ISSUE);        // M noise draws, then the U0 draw
+    wire [AW-1:0] a_next = (state == S_ISSUE) ? slot_p1[AW-1:0] : {AW{1'b0}};
+    wire        draw    = (state == S_ISSUE);           // M noise draws, then the U0 draw
 
     // ------------------------------------------------------------ LFSR
     wire [16*K-1:0] words, words_hi;
@@ -147,7 +144,7 @@ module pf_bank #(
     // is two of the spec's draws (2i and 2i + 1: words and words_hi), the U0 draw one.
     wire        words_valid, words_u0;
     pf_lfsr #(.K(K), .WIDE(DIMS == 3 ? 1 : 0)) u_lfsr (
-        .clk(clk), .rst(rst), .load(start && sf_state == S_IDLE), .seed(cfg_seed),
+        .clk(clk), .rst(rst), .load(start && state == S_IDLE), .seed(cfg_seed),
         .draw(draw), .draw_tag(slot == M_SLOTS), .words(words), .words_hi(words_hi),
         .words_valid(words_valid), .words_tag(words_u0));
 
@@ -211,28 +208,11 @@ module pf_bank #(
     assign m_max_sector = sect_max;
 
     // ------------------------------------------------------------ controller
-    always @* begin
-        state_d = state;
-        case (state)
-            S_IDLE:   if (!start && s_valid && s_ready) state_d = S_ISSUE;
-            S_ISSUE:  if (slot == M_SLOTS) state_d = S_WAIT_A;
-            S_WAIT_A: if (a_done) state_d = S_RESAMP;
-            default:  if (rs_fin) state_d = S_IDLE;     // S_RESAMP
-        endcase
-    end
-
-    // `keep`: yosys would merge the two registers of one next state into one
-    (* keep *) always @(posedge clk) begin
-        state <= rst ? S_IDLE : state_d;
-    end
-    (* keep *) always @(posedge clk) begin
-        sf_state <= rst ? S_IDLE : state_d;
-    end
-
     always @(posedge clk) begin
         rs_start <= 1'b0;
         first    <= 1'b0;
         if (rst) begin
+            state     <= S_IDLE;
             started   <= 1'b0;
             init_flag <= 1'b0;
             m_valid   <= 1'b0;
@@ -274,6 +254,7 @@ module pf_bank #(
                         res_due   <= 1'b1;
                         have_mean <= 1'b0;
                         have_sect <= 1'b0;
+                        state     <= S_ISSUE;
                     end
                 end
                 S_ISSUE: begin
@@ -283,6 +264,7 @@ module pf_bank #(
                     if (slot == M_SLOTS) begin
                         slot    <= {(AW+1){1'b0}};
                         slot_p1 <= {{AW{1'b0}}, 1'b1};
+                        state   <= S_WAIT_A;
                     end else begin
                         slot    <= slot + 1'b1;
                         slot_p1 <= slot_p1 + 1'b1;
@@ -292,11 +274,13 @@ module pf_bank #(
                     if (a_done) begin
                         rs_start  <= 1'b1;
                         init_flag <= 1'b0;          // sampling is over; the next step moves the particles
+                        state     <= S_RESAMP;
                     end
                 end
                 default: begin                       // S_RESAMP
                     if (rs_fin) begin
                         m_period <= cycles + 1'b1;   // the next step can be taken at the following edge
+                        state    <= S_IDLE;
                     end
                 end
             endcase
