@@ -34,7 +34,7 @@ help:
 	@echo "make bench-cycles the RTL bank's cycles per iteration (pfhost bench cycles, SIM=)"
 	@echo "make synth        yosys estimates: the bank per K and the whole board tops, docs/resources.md"
 	@echo "make bitstream BOARD=arty-a7-100t|nexys-video [N= K= MERGE= DIMS= MHZ=]   Vivado batch flow (MHZ: an MMCM's clock, 100 by default)"
-	@echo "make bitstream BOARD=ulx3s [N= K= MERGE= DIMS= MHZ=]   open flow: yosys, nextpnr-ecp5, ecppack (runs here; 85 MHz by default, 75 in 3D; no .bit if the clock is missed)"
+	@echo "make bitstream BOARD=ulx3s [N= K= MERGE= DIMS= MHZ=]   open flow: yosys, nextpnr-ecp5, ecppack (runs here; the board's default clock: pfhost bitstream --help; no .bit if the clock is missed)"
 	@echo "make program BOARD=...   program the board with openFPGALoader (the ULX3S: only a build that met its clock)"
 	@echo "make timing       the README's ULX3S builds against their clocks: Fmax, met, critical path (exit 1 if one misses)"
 	@echo "make gatesim      the Arty top's netlist (yosys) through its UART pins against the golden model"

@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 
 from .loop.batch import FILTERS
+from .rtl.boards import get_board
 from .rtl.runner import default_simulator
 from .rtl.simulators import SIMULATORS
 from .world.scenario import SCENARIOS
@@ -268,10 +269,11 @@ def build_parser() -> argparse.ArgumentParser:
     bs.add_argument("--board", default="ulx3s")
     bs.add_argument("--n", type=int, default=256)
     bs.add_argument("--k", type=int, default=8)
+    u = get_board("ulx3s")
     bs.add_argument("--mhz", type=float, default=None,
-                    help="the design's clock, which the PLL makes from 25 MHz (default: the board's, 100 MHz on "
-                         "the ULX3S, 95 with --merge 2, 85 for the 3D bank: what the README's builds meet, "
-                         "make timing)")
+                    help=f"the design's clock, which the PLL makes from 25 MHz (default: the board's, "
+                         f"{u.mhz_for(1):g} MHz on the ULX3S, {u.mhz_for(2):g} with --merge 2, {u.mhz_for(1, 3):g} "
+                         f"for the 3D bank: what the README's builds meet, make timing)")
     bs.add_argument("--seed", type=int, default=1, help="nextpnr's placement seed")
     add_merge_arg(bs)
     add_dims_arg(bs)

@@ -15,9 +15,9 @@ module ulx3s_top #(
     parameter BAUD         = 115200,
     parameter RESET_HOLD_W = 16,           // the reset lasts 2^RESET_HOLD_W cycles after the button
     // The design's clock: what the PLL makes of 25 MHz with the divisors below (yowasp-ecppll's).
-    // 100 MHz here; `make bitstream BOARD=ulx3s` asks for 100 MHz too (85 for the 3D bank), what the
-    // README's builds meet in nextpnr on the ECP5-85F at speed grade 6 (`make timing`, docs/results.md
-    // section 8), and sets all five (`MHZ=...` for another clock).
+    // 100 MHz here; `make bitstream BOARD=ulx3s` asks for the board's default clock for the shape
+    // (host/pfhost/rtl/boards.py: what the README's builds meet in nextpnr on the ECP5-85F at speed
+    // grade 6, `make timing`, docs/results.md section 8) and sets all five (`MHZ=...` for another).
     parameter CLOCK_HZ     = 100000000,
     parameter CLKI_DIV     = 1,
     parameter CLKFB_DIV    = 4,
