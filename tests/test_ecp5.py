@@ -145,3 +145,20 @@ def test_make_program_refuses_a_build_that_missed_its_clock(tmp_path: Path) -> N
     assert "missed its clock (87.31 MHz reached, 100 asked for)" in r.stderr
     assert "make bitstream BOARD=ulx3s N=256 K=8 MERGE=2 MHZ=87" in r.stderr
     assert "openFPGALoader" not in r.stdout + r.stderr
+
+
+def test_fmax_vs_k_gives_each_row_its_time_per_iteration_and_draws_it(tmp_path: Path) -> None:
+    """period / Fmax at the sweep's M, per merge: 3M + 28 and 2M + 28 cycles (docs/spec.md section 14)."""
+    from pfhost.experiments.hardware import FmaxVsK
+    sw = FmaxVsK()
+    c = {"ks": [1, 2], "m": 32, "mhz": 100.0, "seed": 1, "merges": [1, 2]}
+    units = sw.units(c, tmp_path)
+    fake = {"luts": 1, "ffs": 1, "block_rams": 0, "dsps": 0, "synth_s": 1.0, "pnr_s": 1.0, "critical_path": []}
+    res = {u["key"]: {**fake, "fmax_mhz": 80.0 * u["k"], "met": u["k"] == 2} for u in units}
+    rows = {(r["k"], r["merge"]): r for r in sw.summarize(c, units, res)}
+    assert rows[(1, 1)]["period_cycles"] == 124 and rows[(1, 1)]["us_per_iteration"] == 1.55    # 124 / 80
+    assert rows[(2, 2)]["period_cycles"] == 92 and rows[(2, 2)]["us_per_iteration"] == 0.575    # 92 / 160
+    assert rows[(1, 2)]["meets_mhz"] is None and rows[(2, 1)]["meets_mhz"] == 100.0
+    pytest.importorskip("matplotlib")
+    sw.plot(c, list(rows.values()), tmp_path / "f.png")
+    assert (tmp_path / "f.png").stat().st_size > 0

@@ -208,20 +208,25 @@ class FmaxVsK:
         for u in units:
             r = res[u["key"]]
             rows.append({"k": u["k"], "n": u["n"], "m": c["m"], "merge": u.get("merge", 1), "fmax_mhz": r["fmax_mhz"],
-                         "meets_mhz": c["mhz"] if r["met"] else None, "lut4": r["luts"], "ffs": r["ffs"],
+                         "meets_mhz": c["mhz"] if r["met"] else None,
+                         "period_cycles": period_cycles(c["m"], u.get("merge", 1)),
+                         "us_per_iteration": round(period_cycles(c["m"], u.get("merge", 1)) / r["fmax_mhz"], 3),
+                         "lut4": r["luts"], "ffs": r["ffs"],
                          "dp16kd": r["block_rams"], "mult18": r["dsps"], "yosys_s": r["synth_s"],
                          "nextpnr_s": r["pnr_s"], "critical_path": path_ends(r)})
         return rows
 
     def plot(self, c: dict[str, Any], rows: list[Row], path: Path) -> None:
         plt = pyplot()
-        fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 5))
+        fig, (ax, ax3, ax2) = plt.subplots(1, 3, figsize=(17, 5))
         merges = c.get("merges", [1])
         for mg in merges:
             rs = [r for r in rows if r.get("merge", 1) == mg]
             ks = [r["k"] for r in rs]
             tag = f", MERGE = {mg}" if len(merges) > 1 else ""
             ax.plot(ks, [r["fmax_mhz"] for r in rs], "o-", label=f"nextpnr-ecp5, ECP5-85F speed 6{tag}")
+            ax3.plot(ks, [r["us_per_iteration"] for r in rs], "o-",
+                     label=f"{period_cycles(c['m'], mg)} cycles / Fmax{tag}")
             ax2.plot(ks, [r["lut4"] for r in rs], "o-", label=f"LUT4{tag}")
             ax2.plot(ks, [r["ffs"] for r in rs], "s-", label=f"flip-flops{tag}")
         ks = sorted({r["k"] for r in rows})
@@ -229,7 +234,9 @@ class FmaxVsK:
         ax.set_ylabel("Fmax (MHz)")
         ax2.set_yscale("log")
         ax2.set_ylabel("cells")
-        for a_ in (ax, ax2):
+        ax3.set_ylabel("µs per iteration (period / Fmax)")
+        ax3.set_ylim(bottom=0)
+        for a_ in (ax, ax3, ax2):
             a_.set_xscale("log", base=2)
             a_.set_xticks(ks, [str(k) for k in ks])
             a_.set_xlabel(f"sub-filters K (M = {c['m']} particles each)")
