@@ -162,3 +162,21 @@ def test_fmax_vs_k_gives_each_row_its_time_per_iteration_and_draws_it(tmp_path: 
     pytest.importorskip("matplotlib")
     sw.plot(c, list(rows.values()), tmp_path / "f.png")
     assert (tmp_path / "f.png").stat().st_size > 0
+
+
+def test_make_synth_ecp5_writes_only_the_ecp5_sections_again() -> None:
+    from pfhost.rtl import synth
+    row = {"k": "16", "n": "512", "merge": "2", "fmax_mhz": "91.5", "meets_mhz": "", "us_per_iteration": "1.005",
+           "lut4": "1", "ffs": "2", "dp16kd": "3", "mult18": "4", "critical_path": "a -> b", "yosys_s": "5",
+           "nextpnr_s": "6"}
+    u3 = {"dims": 3, "merge": 1, "target_mhz": 100.0, "fmax_mhz": 101.0, "met": True, "luts": 7, "ffs": 8,
+          "block_rams": 9, "dsps": 10, "critical_path": [], "synth_s": 1.0, "pnr_s": 2.0}
+    old = ("# Resources\n\n## The bank per K\n\nyosys's table\n\n## The ULX3S top per K (old)\n\nold rows\n\n"
+           "## The 3D bank\n\nits table\n\nThe ULX3S top built 3D at N = 512, K = 8 old paragraph\n| old |\n")
+    new = synth.splice_ecp5(old, [row], [u3])
+    assert new.startswith("# Resources\n\n## The bank per K\n\nyosys's table\n\n## The ULX3S top per K (ECP5")
+    assert "| 16 | 512 | 2 | 91.5 | no | 1.005 | 1 | 2 | 3 | 4 | a -> b | 5 s | 6 s |" in new
+    assert "\n\n## The 3D bank\n\nits table\n\n" in new and "old rows" not in new and "old paragraph" not in new
+    assert new.rstrip().endswith("| 3 | 1 | 100.0 | 101.0 | yes | 7 | 8 | 9 | 10 |  | 1.0 s | 2.0 s |")
+    with pytest.raises(ValueError, match="run make synth"):
+        synth.splice_ecp5("# something else\n", [row], [u3])
