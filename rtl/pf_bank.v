@@ -133,12 +133,9 @@ module pf_bank #(
     assign s_ready     = idle && started && !start && !m_valid && !res_due && !dbg_valid && (dbg_pipe == 4'b0000);
 
     wire        issue   = (state == S_ISSUE) && (slot < M_SLOTS);
-    wire        go      = s_valid && s_ready;   // a step taken (s_ready holds only in S_IDLE without start)
     // The slot issued in the next cycle (0 while not issuing: slot 0 is next): the sub-filters read its IndR
-    // entry a cycle ahead, so that the particle memory's read has a cycle more (pf_sampling).  It is
-    // (state == S_ISSUE) ? slot_p1 : 0, kept in a register of its own from the state's next value, so
-    // that it reaches the K IndR memories from a flip-flop rather than through a select (timing).
-    reg  [AW-1:0] a_next;
+    // entry a cycle ahead, so that the particle memory's read has a cycle more (pf_sampling).
+    wire [AW-1:0] a_next = (state == S_ISSUE) ? slot_p1[AW-1:0] : {AW{1'b0}};
     wire        draw    = (state == S_ISSUE);           // M noise draws, then the U0 draw
 
     // ------------------------------------------------------------ LFSR
@@ -252,7 +249,7 @@ module pf_bank #(
                         init_y    <= start_y;
                         init_h    <= start_h;
                         m_period  <= {TW{1'b0}};
-                    end else if (go) begin
+                    end else if (s_valid && s_ready) begin
                         cycles    <= {{(TW-1){1'b0}}, 1'b1};
                         res_due   <= 1'b1;
                         have_mean <= 1'b0;
@@ -287,18 +284,6 @@ module pf_bank #(
                     end
                 end
             endcase
-        end
-    end
-
-    // a_next's register: slot_p1 of the next cycle while the bank issues in it, else 0.  slot_p1 is 1 outside
-    // S_ISSUE, so the first slot's successor is 1; the last slot's (M_SLOTS, truncated to AW bits) is read by no one.
-    always @(posedge clk) begin
-        if (rst) begin
-            a_next <= {AW{1'b0}};
-        end else if (state == S_ISSUE && slot != M_SLOTS) begin
-            a_next <= slot_p1[AW-1:0] + 1'b1;
-        end else begin
-            a_next <= {{(AW-1){1'b0}}, go};
         end
     end
 
