@@ -207,10 +207,10 @@ class FmaxVsK:
         rows = []
         for u in units:
             r = res[u["key"]]
+            period = period_cycles(c["m"], u.get("merge", 1))
             rows.append({"k": u["k"], "n": u["n"], "m": c["m"], "merge": u.get("merge", 1), "fmax_mhz": r["fmax_mhz"],
                          "meets_mhz": c["mhz"] if r["met"] else None,
-                         "period_cycles": period_cycles(c["m"], u.get("merge", 1)),
-                         "us_per_iteration": round(period_cycles(c["m"], u.get("merge", 1)) / r["fmax_mhz"], 3),
+                         "period_cycles": period, "us_per_iteration": round(period / r["fmax_mhz"], 3),
                          "lut4": r["luts"], "ffs": r["ffs"],
                          "dp16kd": r["block_rams"], "mult18": r["dsps"], "yosys_s": r["synth_s"],
                          "nextpnr_s": r["pnr_s"], "critical_path": path_ends(r)})

@@ -217,8 +217,7 @@ def ulx3s_3d_rows(results: Path) -> list[dict[str, object]]:
 
 def ecp5_lines(ecp5: list[dict[str, str]]) -> list[str]:
     """docs/resources.md's section of `pfhost sweep fmax-vs-k`'s rows (`make synth`, `make synth-ecp5`)."""
-    lines: list[str] = []
-    lines += [
+    lines = [
         "## The ULX3S top per K (ECP5-85F, yosys synth_ecp5 + nextpnr-ecp5)",
         "",
         "Command: `pfhost sweep fmax-vs-k --merges 1 2` (M = 32, N = 32K; the whole ULX3S top through",
@@ -242,8 +241,7 @@ def ecp5_lines(ecp5: list[dict[str, str]]) -> list[str]:
 
 def ulx3s3_lines(ulx3s3: list[dict[str, object]]) -> list[str]:
     """docs/resources.md's paragraph of the ULX3S 3D build (its fmax.json in docs/results/)."""
-    lines: list[str] = []
-    lines += [
+    lines = [
         f"The ULX3S top built 3D at N = {SHAPE_3D[0]}, K = {SHAPE_3D[1]} through the whole open flow",
         f"(`make bitstream BOARD=ulx3s N={SHAPE_3D[0]} K={SHAPE_3D[1]} DIMS=3`: yosys synth_ecp5, nextpnr-ecp5",
         "`--85k --package CABGA381 --speed 6 --seed 1` asked for the board's clock, ecppack; the build's",
