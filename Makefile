@@ -110,7 +110,7 @@ tools-formal: tools-yosys
 	$(call need_tool,yosys-smtbmc,yosys)
 	$(call need_tool,z3,z3)
 
-# Proofs of the link blocks, bounded and (pf_fifo, pf_cmd) by induction (tb/formal/, yosys-smtbmc with Yices; SOLVER_FORMAL=z3 for Debian's z3): FORMAL_JOBS= picks some.
+# Proofs of the link blocks and the bank's s_ready, bounded and (pf_fifo, pf_cmd, pf_bank) by induction (tb/formal/, yosys-smtbmc with Yices; SOLVER_FORMAL=z3 for Debian's z3): FORMAL_JOBS= picks some.
 FORMAL_JOBS ?=
 SOLVER_FORMAL ?= yices
 formal: $(STAMP) tools-formal

@@ -130,12 +130,27 @@ module pf_bank #(
     wire        rs_fin  = (state == S_RESAMP) && rs_all && !rs_start;
     assign start_ready = idle;
     assign dbg_ready   = idle;
-    assign s_ready     = idle && started && !start && !m_valid && !res_due && !dbg_valid && (dbg_pipe == 4'b0000);
+    // A step is taken when the bank is idle and started, no result is pending and no debug read is in
+    // flight: idle && started && !m_valid && !res_due && dbg_pipe == 0, kept in a register of its own
+    // (ready_q) set from those registers' next values, so that the step's handshake is one LUT before the
+    // state's enable (timing).  Cycle for cycle the same as the expression.
+    reg         ready_q;
+    assign s_ready     = ready_q && !start && !dbg_valid;
 
     wire        issue   = (state == S_ISSUE) && (slot < M_SLOTS);
+    wire        go      = s_valid && s_ready;   // a step taken (s_ready holds only in S_IDLE without start)
+    // ready_q's next value.  A step taken now leaves idle and raises res_due, so the next is 0; otherwise
+    // the state is idle next if it is now or the resampling ends, started stays or is set by start,
+    // m_valid and res_due are both low next exactly when no result is pending now (res_due low) and none
+    // is held (m_valid low or taken), and the debug pipeline is empty next if its first three stages are
+    // and no read is taken now (dbg_ready is idle).
+    wire        ready_n = !go && (idle || rs_fin) && (started || (idle && start)) && !res_due &&
+                          !(m_valid && !m_ready) && (dbg_pipe[2:0] == 3'b000) && !(dbg_valid && idle);
     // The slot issued in the next cycle (0 while not issuing: slot 0 is next): the sub-filters read its IndR
-    // entry a cycle ahead, so that the particle memory's read has a cycle more (pf_sampling).
-    wire [AW-1:0] a_next = (state == S_ISSUE) ? slot_p1[AW-1:0] : {AW{1'b0}};
+    // entry a cycle ahead, so that the particle memory's read has a cycle more (pf_sampling).  It is
+    // (state == S_ISSUE) ? slot_p1 : 0, kept in a register of its own from the state's next value, so
+    // that it reaches the K IndR memories from a flip-flop rather than through a select (timing).
+    reg  [AW-1:0] a_next;
     wire        draw    = (state == S_ISSUE);           // M noise draws, then the U0 draw
 
     // ------------------------------------------------------------ LFSR
@@ -249,7 +264,7 @@ module pf_bank #(
                         init_y    <= start_y;
                         init_h    <= start_h;
                         m_period  <= {TW{1'b0}};
-                    end else if (s_valid && s_ready) begin
+                    end else if (go) begin
                         cycles    <= {{(TW-1){1'b0}}, 1'b1};
                         res_due   <= 1'b1;
                         have_mean <= 1'b0;
@@ -287,6 +302,18 @@ module pf_bank #(
         end
     end
 
+    // a_next's register: slot_p1 of the next cycle while the bank issues in it, else 0.  slot_p1 is 1 outside
+    // S_ISSUE, so the first slot's successor is 1; the last slot's (M_SLOTS, truncated to AW bits) is read by no one.
+    always @(posedge clk) begin
+        if (rst) begin
+            a_next <= {AW{1'b0}};
+        end else if (state == S_ISSUE && slot != M_SLOTS) begin
+            a_next <= slot_p1[AW-1:0] + 1'b1;
+        end else begin
+            a_next <= {{(AW-1){1'b0}}, go};
+        end
+    end
+
     // The step's measurement follows the step input while idle, so it holds the one taken when the bank
     // leaves idle (s_* hold while s_valid waits): its enable is the state, not the handshake, whose logic
     // would then reach every register it loads across the chip (timing).  Read only while a step runs.
@@ -311,6 +338,7 @@ module pf_bank #(
     reg [K*16-1:0] dx_q, dy_q, dw_q;
     always @(posedge clk) begin
         dbg_pipe   <= rst ? 4'b0000 : {dbg_pipe[2:0], dbg_valid && dbg_ready};
+        ready_q    <= !rst && ready_n;
         dbg_rvalid <= rst ? 1'b0 : dbg_pipe[3];
         if (dbg_valid && dbg_ready) begin
             dbg_k_q    <= dbg_k;
@@ -332,6 +360,22 @@ module pf_bank #(
             dbg_w <= dw_q[16*dbg_k_q4 +: 16];
         end
     end
+
+`ifdef FORMAL
+    // ------------------------------------------------------------------ formal property
+    // Checked by tb/formal/formal_pf_bank.v (make formal), whatever the inputs and the sub-filters do:
+    // ready_q is the expression it stands for, so s_ready is cycle for cycle the same as without the
+    // register.  (It is its own induction invariant: it holds after any run.)
+    reg fv_init = 1'b1;
+    always @(posedge clk) begin
+        fv_init <= 1'b0;
+    end
+    always @* begin
+        if (!fv_init) begin
+            assert(ready_q == (idle && started && !m_valid && !res_due && (dbg_pipe == 4'b0000)));
+        end
+    end
+`endif
 
     generate
         if (DIMS == 3) begin : g_dbg_h

@@ -259,6 +259,10 @@ module pf_cmd #(
     // sequence window settle in a cycle of their own, and S_DECIDE acts on flip-flops (timing: the
     // decision drives the enables of the whole response register).
     reg         q_len_bad, q_known, q_len_ok, q_hit, q_same, q_run, q_ahead, q_rd_bad, q_cfg_bad;
+    reg         q_req_bad;                  // any of the three length and type checks: a NACK
+    // The request's type decoded (one-hot; none set for an unknown type): S_DECIDE branches on flip-flops,
+    // not on compares of the type byte (timing: the decision drives r_src and the response's header).
+    reg         q_ident, q_cfg, q_start, q_step, q_read, q_stats;
     reg [7:0]   q_rd_len;                   // a READ's response payload: 3 + PB per particle
     reg [WINDOW-1:0] pay_sel;               // the cache entry a STEP's answer sends: the hit, or the new one
     always @(posedge clk) begin
@@ -266,6 +270,13 @@ module pf_cmd #(
             q_len_bad <= (nbytes > MAXBODY) || (len != nbytes - 8'd5);
             q_known   <= known;
             q_len_ok  <= (len == need_len);
+            q_req_bad <= (nbytes > MAXBODY) || (len != nbytes - 8'd5) || !known || (len != need_len);
+            q_ident   <= (typ == T_IDENTIFY);
+            q_cfg     <= (typ == T_CONFIGURE);
+            q_start   <= (typ == T_START);
+            q_step    <= (typ == T_STEP);
+            q_read    <= (typ == T_READ);
+            q_stats   <= (typ == T_STATS);
             q_hit     <= hit;
             q_same    <= hit_same;
             q_run     <= (ahead == {SNW{1'b0}});
@@ -389,9 +400,9 @@ module pf_cmd #(
             nack_code = E_BAD_LENGTH;
         end else if (!q_known) begin
             nack_code = E_UNKNOWN_TYPE;
-        end else if ((typ == T_STEP && !started) || (typ == T_READ && !stepped)) begin
+        end else if ((q_step && !started) || (q_read && !stepped)) begin
             nack_code = E_NOT_STARTED;
-        end else if (typ == T_STEP) begin
+        end else if (q_step) begin
             nack_code = q_hit ? E_STEP_MISMATCH : q_ahead ? E_OUT_OF_ORDER : E_STALE_STEP;
         end else begin
             nack_code = E_BAD_ARGUMENT;                // CONFIGURE's and READ's arguments
@@ -510,18 +521,14 @@ module pf_cmd #(
                         end
                         default: begin
                             n_good <= n_good + 1'b1;
-                            if (q_len_bad) begin
-                                nack(E_BAD_LENGTH);
-                            end else if (!q_known) begin
-                                nack(E_UNKNOWN_TYPE);
-                            end else if (!q_len_ok) begin
-                                nack(E_BAD_LENGTH);
+                            if (q_req_bad) begin
+                                nack(q_len_bad || q_known ? E_BAD_LENGTH : E_UNKNOWN_TYPE);
                             end else begin
-                                case (typ)
-                                    T_IDENTIFY: begin
-                                        respond(T_IDENTIFY | 8'h80, 8'd22, SRC_IDENT);
-                                    end
-                                    T_CONFIGURE: if (q_cfg_bad) begin
+                                // one of the seven types (q_req_bad holds for any other)
+                                if (q_ident) begin
+                                    respond(T_IDENTIFY | 8'h80, 8'd22, SRC_IDENT);
+                                end else if (q_cfg) begin
+                                    if (q_cfg_bad) begin
                                         nack(E_BAD_ARGUMENT);
                                     end else begin
                                         cfg_w0    <= {pbyte(pl, 0), pbyte(pl, 1)};
@@ -531,52 +538,49 @@ module pf_cmd #(
                                         cfg_seed  <= {pbyte(pl, 8), pbyte(pl, 9), pbyte(pl, 10), pbyte(pl, 11)};
                                         respond(T_CONFIGURE | 8'h80, 8'd0, SRC_ZERO);
                                     end
-                                    T_START: st <= S_START;      // handed to the bank there
-                                    T_STEP: begin
-                                        if (!started) begin
-                                            nack(E_NOT_STARTED);
-                                        end else if (q_run) begin
-                                            st <= S_STEP_RUN;
-                                        end else if (q_hit && q_same) begin
-                                            n_replay <= n_replay + 1'b1;
-                                            respond(T_STEP | 8'h80, L_STEP_RSP, SRC_CACHE);
-                                        end else if (q_hit) begin
-                                            nack(E_STEP_MISMATCH);
-                                        end else if (q_ahead) begin
-                                            nack(E_OUT_OF_ORDER);
-                                        end else begin
-                                            nack(E_STALE_STEP);
-                                        end
+                                end else if (q_start) begin
+                                    st <= S_START;              // handed to the bank there
+                                end else if (q_step) begin
+                                    if (!started) begin
+                                        nack(E_NOT_STARTED);
+                                    end else if (q_run) begin
+                                        st <= S_STEP_RUN;
+                                    end else if (q_hit && q_same) begin
+                                        n_replay <= n_replay + 1'b1;
+                                        respond(T_STEP | 8'h80, L_STEP_RSP, SRC_CACHE);
+                                    end else if (q_hit) begin
+                                        nack(E_STEP_MISMATCH);
+                                    end else if (q_ahead) begin
+                                        nack(E_OUT_OF_ORDER);
+                                    end else begin
+                                        nack(E_STALE_STEP);
                                     end
-                                    T_READ: begin
-                                        if (!stepped) begin
-                                            nack(E_NOT_STARTED);
-                                        end else if (q_rd_bad) begin
-                                            nack(E_BAD_ARGUMENT);
-                                        end else begin
-                                            rd_i     <= 4'd0;
-                                            rd_pend  <= 1'b0;
-                                            dbg_k    <= rd_k[KW-1:0];
-                                            dbg_addr <= rd_addr[AW-1:0];
-                                            st       <= S_READ;
-                                        end
+                                end else if (q_read) begin
+                                    if (!stepped) begin
+                                        nack(E_NOT_STARTED);
+                                    end else if (q_rd_bad) begin
+                                        nack(E_BAD_ARGUMENT);
+                                    end else begin
+                                        rd_i     <= 4'd0;
+                                        rd_pend  <= 1'b0;
+                                        dbg_k    <= rd_k[KW-1:0];
+                                        dbg_addr <= rd_addr[AW-1:0];
+                                        st       <= S_READ;
                                     end
-                                    T_STATS: begin
-                                        respond(T_STATS | 8'h80, 8'd28, SRC_STATS);   // n_good counts it
-                                    end
-                                    default: begin               // T_RESET
-                                        r_type   <= T_RESET | 8'h80;
-                                        r_seq    <= seq;
-                                        r_len    <= 8'd0;
-                                        r_src    <= SRC_ZERO;
-                                        j        <= 8'd0;
-                                        j0_q     <= 1'b1;
-                                        body_q   <= 1'b0;
-                                        left     <= 8'd2;
-                                        last_q   <= 1'b0;
-                                        soft_rst <= 1'b1;
-                                    end
-                                endcase
+                                end else if (q_stats) begin
+                                    respond(T_STATS | 8'h80, 8'd28, SRC_STATS);   // n_good counts it
+                                end else begin                  // T_RESET
+                                    r_type   <= T_RESET | 8'h80;
+                                    r_seq    <= seq;
+                                    r_len    <= 8'd0;
+                                    r_src    <= SRC_ZERO;
+                                    j        <= 8'd0;
+                                    j0_q     <= 1'b1;
+                                    body_q   <= 1'b0;
+                                    left     <= 8'd2;
+                                    last_q   <= 1'b0;
+                                    soft_rst <= 1'b1;
+                                end
                             end
                         end
                     endcase

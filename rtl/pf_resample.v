@@ -173,15 +173,28 @@ module pf_resample #(
     // ------------------------------------------------------------ weight reads
     // The next MERGE weights past the registers are read for the next cycle: w[p] (and w[p+1]), p = pc_n + NB.
     // (Modulo M: an address past the last weight reads one that is never used.)  pc_n = pc + adv, adv the
-    // weights this cycle's steps take (0 to MERGE): the candidate addresses are sums of registers only,
-    // and the steps' late decisions choose among them (timing: no adder after the comparisons).
+    // weights this cycle's steps take (0 to MERGE), so p = pb[adv] with pb[j] = pc + NB + j (modulo 2^AW).
+    // The four pb[j] are registers of their own, moved on with pc by the weights taken, and the steps'
+    // late decisions only choose among them (timing: the memories' address is one select after
+    // flip-flops, no carry chain).  Set with pc in S_PRIME1, read only in S_MERGE.
     localparam [AW-1:0] A1 = 1, A2 = 2, A3 = 3;
-    // `keep`: yosys would otherwise share the four adders behind the select as one adder of a selected
-    // operand, which puts its carry chain after the steps' decisions again.
-    (* keep *) wire [AW-1:0] pc_nb  = pc[AW-1:0] + P_NB[AW-1:0];
-    (* keep *) wire [AW-1:0] pc_nb1 = pc[AW-1:0] + P_NB[AW-1:0] + A1;
-    (* keep *) wire [AW-1:0] pc_nb2 = pc[AW-1:0] + P_NB[AW-1:0] + A2;
-    (* keep *) wire [AW-1:0] pc_nb3 = pc[AW-1:0] + P_NB[AW-1:0] + A3;
+    reg  [AW-1:0] pb0, pb1, pb2, pb3;
+    wire [AW-1:0] pb4 = pb3 + A1;
+    wire [AW-1:0] pb5 = pb3 + A2;
+    always @(posedge clk) begin
+        if (state == S_PRIME1) begin
+            pb0 <= P_NB[AW-1:0];
+            pb1 <= P_NB[AW-1:0] + A1;
+            pb2 <= P_NB[AW-1:0] + A2;
+            pb3 <= P_NB[AW-1:0] + A3;
+        end else if (state == S_MERGE) begin
+            case (adv)
+                2'd0:    begin pb0 <= pb0; pb1 <= pb1; pb2 <= pb2; pb3 <= pb3; end
+                2'd1:    begin pb0 <= pb1; pb1 <= pb2; pb2 <= pb3; pb3 <= pb4; end
+                default: begin pb0 <= pb2; pb1 <= pb3; pb2 <= pb4; pb3 <= pb5; end
+            endcase
+        end
+    end
     reg  [AW-1:0] p_rd, p_rd1;                          // w[p] and w[p + 1]
     always @* begin
         case (state)
@@ -191,9 +204,9 @@ module pf_resample #(
             end
             S_MERGE: begin
                 case (adv)
-                    2'd0:    begin p_rd = pc_nb;  p_rd1 = pc_nb1; end
-                    2'd1:    begin p_rd = pc_nb1; p_rd1 = pc_nb2; end
-                    default: begin p_rd = pc_nb2; p_rd1 = pc_nb3; end
+                    2'd0:    begin p_rd = pb0; p_rd1 = pb1; end
+                    2'd1:    begin p_rd = pb1; p_rd1 = pb2; end
+                    default: begin p_rd = pb2; p_rd1 = pb3; end
                 endcase
             end
             default: begin                               // w[0] and w[1], for the first merge step

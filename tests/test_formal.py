@@ -24,6 +24,8 @@ BREAKAGES = {
     "uart": ("uart_tx", "txd  <= sh[0];", "txd  <= sh[1];", 50),
     # a STEP runs whatever its number: a retried one would run twice
     "pf_cmd": ("pf_cmd", "q_run     <= (ahead == {SNW{1'b0}});", "q_run     <= 1'b1;", 24),
+    # s_ready's register ignores a result taken in this cycle: the next step would wait a cycle more
+    "pf_bank": ("pf_bank", "!(m_valid && !m_ready)", "!m_valid", 12),
 }
 
 

@@ -12,9 +12,9 @@ from reset (bounded model check).  Where a job has `induction` > 0, a k-inductio
 step follows (yosys-smtbmc -i, k = induction): every run of k + 1 cycles whose
 first k satisfy the assertions satisfies them in the last, so with the bounded
 check as its base the properties hold however long the run.  That needs
-invariants on the block's inner state beside the properties; pf_fifo and
-pf_cmd keep both in an `ifdef FORMAL section of their own (uart and
-pf_frame_rx are bounded only).  `rtl` can point at another copy
+invariants on the block's inner state beside the properties; pf_fifo,
+pf_cmd and pf_bank keep both in an `ifdef FORMAL section of their own (uart
+and pf_frame_rx are bounded only).  `rtl` can point at another copy
 of rtl/ (the tests give it deliberately broken blocks and expect a failure).
 """
 from __future__ import annotations
@@ -53,6 +53,12 @@ JOBS = (
               "the bank starts only for the run's next step number (a cached or stale STEP never); one answer "
               "per frame taken (but a STEP a RESET aborts), none unasked; a START waits for the bank's start_ready; "
               "for any run length", induction=4),
+    FormalJob("pf_bank", "formal_pf_bank", ("pf_bank", "subfilter", "pf_lfsr", "pf_mean", "pf_sector_check",
+                                            "pf_sampling", "pf_importance", "pf_resample", "pf_cordic", "pf_mul",
+                                            "pf_ram_banked", "pf_ram_dp", "pf_ram_tdp", "pf_wram", "pf_sum_tree"),
+              12, "the bank's registered s_ready is its expression (idle, started, no result pending or held, no "
+              "debug read in flight) in every cycle: the step's handshake as without the register (N = 8, K = 1)",
+              induction=2),
 )
 SOLVERS = {"yices": "yices-smt2", "z3": "z3"}
 
