@@ -41,6 +41,14 @@ def test_thecritical_path_is_the_clocks_last_report() -> None:
     assert path_ends({"critical_path": cp}) == "u_rx.n_q -> u_rx.buf_q (12.16 ns; 5.20 ns logic, 6.97 ns routing)"
 
 
+def test_a_path_into_a_block_ram_ends_at_its_memory_not_at_its_tile_number() -> None:
+    cp = ["  0.52 ns  clk-to-q u_top.u_link.u_bank.g_sf[4].u_sf.u_resample.e_TRELLIS_FF_Q_6.Q",
+          "  6.08 ns  logic    u_top.u_link.u_bank.g_sf[4].u_sf.u_resample.pb0_LUT4_C_Z_PFUMX_ALUT_BLUT_LUT4_Z.OFX",
+          "  9.47 ns  setup    u_top.u_link.u_bank.g_sf[4].u_sf.u_wram.g_two.u_ram.mem.0.0.ADA4",
+          "2.91 ns logic, 6.56 ns routing"]
+    assert ecp5.path_summary(cp) == "u_resample.e -> u_ram.mem (9.47 ns; 2.91 ns logic, 6.56 ns routing)"
+
+
 def test_fmax_is_the_design_clocks_not_the_oscillators() -> None:
     rep = {"fmax": {"$glbnet$clk_25mhz$TRELLIS_IO_IN": {"achieved": 400.0, "constraint": 25},
                     "$glbnet$clk": {"achieved": 82.2, "constraint": 100}}}

@@ -288,6 +288,8 @@ def path_summary(cp: list[str]) -> str:
 
     def where(pin: str) -> str:                 # u_top.u_link.u_rx.buf_q_TRELLIS_FF_Q_36.M -> u_rx.buf_q
         parts = pin.split(".")[:-1]             # drop the pin
+        while len(parts) > 1 and parts[-1].isdigit():
+            parts.pop()                         # a block RAM's tile of a memory: u_ram.mem.0.0.ADA4 -> u_ram.mem
         reg = re.split(r"_TRELLIS|_LUT4|_CCU2|_PFUMX|_L6MUX|_MULT|\$", parts[-1])[0]
         return ".".join(parts[-2:-1] + [reg])
     total = cp[-2].split()[0] if len(cp) >= 2 else ""

@@ -174,7 +174,7 @@ def ecp5_rows(csv_path: Path) -> list[dict[str, str]]:
 ECP5_LIMITS = [
     "**These rows are the RTL before issue 27** (Debian's yosys 0.23, so no time per iteration is",
     "recorded): the sweep has not been run again on issue 27's RTL. Since then the README's builds meet",
-    "their default clocks, 100 MHz (96.875 with MERGE = 2): `make timing`, docs/results.md section 8.",
+    "their default clocks, 100 MHz (96.875 in 3D): `make timing`, docs/results.md section 8.",
     "",
     "**Spec version 4 (the K = 8 rows last in the table, 2026-12-17): the one-step top reached only",
     "62.9 MHz, below the ULX3S's 75 MHz default.** Its critical path is the reset's fan-out: the",
