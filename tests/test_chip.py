@@ -145,3 +145,27 @@ def test_a_folders_netlist_from_other_sources_is_made_again(tmp_path: Path) -> N
     for f in (a, b, a):
         synth_chip(get_board("ulx3s"), 8, 1, out, netlist=netlist, files=[f], level="check", yosys=str(yosys))
         assert netlist.read_text() == digest[f], f"the netlist in {out} is not {f.parent.name}'s"
+
+
+DYING_YOSYS = """#!/usr/bin/env python3
+# A stand-in yosys killed half-way (out of memory): part of a log, no ERROR line, a word on stderr.
+import sys
+if sys.argv[1:] == ["-V"]:
+    print("Yosys 0.0 (stand-in)")
+    sys.exit(0)
+open(sys.argv[3], "w").write("37.34.11. Executing OPT_EXPR pass (perform const folding).\\n")
+sys.stderr.write("wasm trap: out of bounds memory access\\n")
+sys.exit(137)
+"""
+
+
+def test_a_yosys_that_dies_without_an_error_line_is_reported_with_its_status(tmp_path: Path) -> None:
+    """A yosys killed (or out of memory) writes no ERROR line: the message gives its exit status and its last
+    words, not only the log's path."""
+    yosys = tmp_path / "yosys"
+    yosys.write_text(DYING_YOSYS)
+    yosys.chmod(0o755)
+    f = tmp_path / "top.v"
+    f.write_text("module top; endmodule\n")
+    with pytest.raises(RuntimeError, match=r"exited with status 137 \(wasm trap: out of bounds memory access\)"):
+        synth_chip(get_board("ulx3s"), 8, 1, tmp_path / "out", files=[f], level="check", yosys=str(yosys))

@@ -45,3 +45,13 @@ def test_a_broken_block_fails_its_proof(tmp_path: Path, job: str) -> None:
     j = next(x for x in JOBS if x.name == job)
     r = run_job(j, broken_copy(tmp_path, module, old, new), tmp_path / "out", depth=depth)
     assert not r.passed and "Assert failed" in (tmp_path / "out" / f"{job}.log").read_text(), r
+
+
+def test_the_formal_help_names_every_job(capsys: pytest.CaptureFixture[str]) -> None:
+    """`pfhost formal --help` lists the jobs from JOBS (it once named four of five)."""
+    from pfhost.parser import build_parser
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(["formal", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    for j in JOBS:
+        assert j.name in text, f"{j.name} is not in pfhost formal's help"

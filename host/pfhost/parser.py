@@ -5,6 +5,7 @@ import argparse
 
 from .loop.batch import FILTERS
 from .rtl.boards import get_board
+from .rtl.formal import JOBS as FORMAL_JOBS
 from .rtl.runner import default_simulator
 from .rtl.simulators import SIMULATORS
 from .world.scenario import SCENARIOS
@@ -205,7 +206,7 @@ def build_parser() -> argparse.ArgumentParser:
     ss.set_defaults(command="sim-server")
 
     fm = sub.add_parser("formal", help="bounded proofs of the link blocks (yosys-smtbmc, z3)")
-    fm.add_argument("jobs", nargs="*", help="which (default: all): pf_fifo, uart, pf_frame_rx, pf_cmd")
+    fm.add_argument("jobs", nargs="*", help=f"which (default: all): {', '.join(j.name for j in FORMAL_JOBS)}")
     fm.add_argument("--solver", choices=("yices", "z3"), default="yices")
     fm.add_argument("--rtl", metavar="DIR", help="prove this copy of rtl/ instead")
     fm.add_argument("--json", action="store_true")

@@ -154,8 +154,10 @@ def synth_chip(board: Board, n: int, k: int, outdir: Path, params: dict[str, int
         text = log.read_text() if log.exists() else ""
         if r.returncode != 0:
             err = [ln for ln in (r.stderr + text).splitlines() if "ERROR" in ln][:1]
-            raise RuntimeError(f"yosys could not synthesize {board.top} at N={n}, K={k}: "
-                               f"{err[0] if err else 'see ' + str(log)}")
+            # a yosys killed or out of memory writes no ERROR line: its exit status and last words instead
+            tail = (r.stderr.strip().splitlines() or ["no message"])[-1]
+            why = err[0] if err else f"it exited with status {r.returncode} ({tail}); see {log}"
+            raise RuntimeError(f"yosys could not synthesize {board.top} at N={n}, K={k}: {why}")
         cells = cells_of(text)
         xc7 = board.family == "xc7"
         luts = sum(v for c, v in cells.items() if re.fullmatch(r"LUT[1-6]" if xc7 else r"LUT4", c))
