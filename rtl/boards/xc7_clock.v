@@ -1,7 +1,7 @@
 // The design's clock on the Artix-7 boards: the 100 MHz oscillator itself (MHZ = 100, the default), or
 // an MMCM's output at MHZ (a whole number of MHz), for a Vivado run that misses timing at 100 MHz
 // (`make bitstream BOARD=arty-a7-100t MHZ=90`).  The MMCM's divisors are chosen at elaboration: the
-// first D = 1..4, M = 2..64, O = 1..128 with 100 * M / D in the VCO's 600..1200 MHz (speed grade -1)
+// first D = 1..4, M = 2..64 (O = 1..128 follows) with 100 * M / D in the VCO's 600..1200 MHz (speed grade -1)
 // and 100 * M / (D * O) = MHZ; a clock no divisors make stops elaboration.  locked stays low until the
 // MMCM has locked (the board's reset waits for it).
 `resetall
@@ -16,7 +16,9 @@ module xc7_clock #(
     output wire locked
 );
 
-    // {D, M, O} packed as 8 bits each; 0 when none fits.
+    // {D, M, O} packed as 8 bits each; 0 when none fits.  For each D and M the only O that can fit is
+    // 100 * M / (MHZ * D), so O is computed, not searched (a search over O made every synthesis of an
+    // Artix-7 top spend seconds in this function).
     function [23:0] divisors;
         input integer mhz;
         integer d, m, o;
@@ -24,10 +26,9 @@ module xc7_clock #(
             divisors = 24'd0;
             for (d = 4; d >= 1; d = d - 1) begin
                 for (m = 64; m >= 2; m = m - 1) begin
-                    for (o = 128; o >= 1; o = o - 1) begin
-                        if (100 * m >= 600 * d && 100 * m <= 1200 * d && 100 * m == mhz * d * o) begin
-                            divisors = {d[7:0], m[7:0], o[7:0]};    // the last found: the smallest d, m, o
-                        end
+                    o = (mhz >= 1) ? (100 * m) / (mhz * d) : 0;
+                    if (100 * m >= 600 * d && 100 * m <= 1200 * d && o >= 1 && o <= 128 && mhz * d * o == 100 * m) begin
+                        divisors = {d[7:0], m[7:0], o[7:0]};        // the last found: the smallest d, then m
                     end
                 end
             end
