@@ -29,7 +29,7 @@ from pathlib import Path
 
 from .boards import Board
 from .runner import locked, repo_root
-from .synth import cache_file, cells_of, store
+from .yosys import cache_file, cells_of, store
 
 
 @dataclass

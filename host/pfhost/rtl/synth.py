@@ -9,49 +9,20 @@ placed-and-routed utilisation.
 from __future__ import annotations
 
 import argparse
-import hashlib
 import json
-import os
 import re
 import subprocess
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+from .yosys import cache_file, cells_of, store
+
 BANK_FILES = ["pf_ram_dp", "pf_ram_tdp", "pf_ram_banked", "pf_lfsr", "pf_cordic", "pf_mul", "pf_sampling", "pf_importance",
               "pf_wram", "pf_resample", "subfilter", "pf_sum_tree", "pf_mean", "pf_sector_check", "pf_bank"]
 # The paper's Table "Resource utilization on Artix-7 FPGA" (M = 32): K -> (slice LUTs, LUTRAM, registers, BRAM18)
 PAPER = {1: (1437, 51, 1735, 2), 2: (2847, 102, 3259, 4), 4: (5494, 204, 6297, 8), 8: (10973, 408, 12356, 16),
          16: (21885, 816, 24460, 32), 32: (43804, 1632, 48645, 64), 64: (86101, 3264, 95570, 128)}
-
-
-def cache_file(kind: str, recipe: str, sources: list[Path], yosys: str = "yosys") -> Path:
-    """The cache file of a synthesis result: the same yosys, script and sources give the same netlist."""
-    from .runner import repo_root
-    ver = subprocess.run([yosys, "-V"], capture_output=True, text=True).stdout.strip()
-    h = hashlib.sha256((ver + "\0" + recipe).encode())
-    for f in sources:
-        h.update(f.read_bytes())
-    return repo_root() / "build" / "synth-cache" / f"{kind}-{h.hexdigest()[:16]}.json"
-
-
-def store(cache: Path, result: dict[str, object]) -> None:
-    """Write a result into its cache file atomically (parallel syntheses may share the cache)."""
-    cache.parent.mkdir(parents=True, exist_ok=True)
-    tmp = cache.with_suffix(f".{os.getpid()}.tmp")
-    tmp.write_text(json.dumps(result))
-    os.replace(tmp, cache)
-
-
-def cells_of(log: str) -> dict[str, int]:
-    """The cell counts of yosys's last `stat` in a log."""
-    stat = log[log.rindex("Printing statistics"):]
-    old = {name: int(count) for name, count in re.findall(r"^\s+(\S+)\s+(\d+)\s*$", stat, flags=re.M)}
-    if old:                                            # yosys 0.23: "     LUT4    10155"
-        return old
-    # yosys 0.70: "    10155   LUT4", the cells after the line counting them (wires and ports come before it)
-    stat = stat[re.search(r"^\s+\d+ cells\s*$", stat, flags=re.M).end():]
-    return {name: int(count) for count, name in re.findall(r"^\s+(\d+)\s+(\S+)\s*$", stat, flags=re.M)}
 
 
 def synth(k: int, m: int, outdir: Path, merge: int = 1, dims: int = 2) -> dict[str, object]:
