@@ -119,3 +119,27 @@ def test_trace_record_writes_a_golden_trace(tmp_path: Path) -> None:
     assert "golden trace written" in p.stdout
     t = read_trace(out)
     assert t.header["backend"] == "model" and t.header["seed"] == 4 and len(t.steps) == 12
+
+
+def test_the_chaos_proxy_announces_the_port_it_listens_on(tmp_path: Path) -> None:
+    """--announce FILE: the port appears in FILE whole (written atomically) once the proxy listens; a client
+    connects there.  The proxy serves that one client (--clients 1: its device refuses) and exits."""
+    import socket
+    import time
+    announce = tmp_path / "port"
+    proc = subprocess.Popen(pfhost_cmd() + ["chaos-proxy", "--listen", "0", "--to", "socket://127.0.0.1:1",
+                                            "--announce", str(announce), "--clients", "1"],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        while not announce.exists():                  # the observable state: the file, written once listening
+            assert proc.poll() is None, f"the proxy ended before listening: {proc.communicate()[0]}"
+            time.sleep(0.05)
+        port = int(announce.read_text())
+        with socket.create_connection(("127.0.0.1", port), timeout=30):
+            pass
+        proc.wait(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        proc.communicate()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["port"]

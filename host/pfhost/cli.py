@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any, Sequence
 
 from .experiments.progress import Progress
+from .files import write_atomic
 from .loop.backends import DeviceBackend, ModelBackend, ReferenceBackend
 from .loop.closed_loop import Backend, RunResult, StepRecord, run_closed_loop
 from .model.blocks import ParamError, check_shape
@@ -328,9 +329,7 @@ def cmd_chaos_proxy(a: argparse.Namespace) -> int:
           f"(faults {a.direction}: loss {a.loss}, flip {a.flip}, dup {a.dup}, reorder {a.reorder}, "
           f"burst {a.burst} x {a.burst_len}, delay {a.delay} ms + {a.jitter} ms; seed {a.seed})", flush=True)
     if a.announce:
-        with open(a.announce + ".tmp", "w") as f:
-            f.write(str(px.port))
-        os.replace(a.announce + ".tmp", a.announce)
+        write_atomic(a.announce, str(px.port))
     totals: dict[str, Any] = {}
     served = 0
     try:

@@ -15,7 +15,6 @@ from __future__ import annotations
 import contextlib
 import csv
 import json
-import os
 import shutil
 import sys
 import time
@@ -24,6 +23,7 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 from pathlib import Path
 from typing import Any, Callable, Iterator, Protocol
 
+from ..files import write_atomic
 from .progress import Progress
 
 Unit = dict[str, Any]
@@ -55,9 +55,7 @@ class Sweep(Protocol):
 
 
 def write_json(path: Path, obj: Any) -> None:
-    tmp = path.with_suffix(path.suffix + f".{os.getpid()}.tmp")
-    tmp.write_text(json.dumps(obj, indent=1))
-    os.replace(tmp, path)                    # a unit file is whole or absent, even after a kill
+    write_atomic(path, json.dumps(obj, indent=1))      # a unit file is whole or absent, even after a kill
 
 
 def _init_worker() -> None:

@@ -33,6 +33,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from ..files import write_atomic
 from .boards import Board, get_board
 from .chip import ChipReport, synth_chip
 from .runner import locked, repo_root
@@ -202,7 +203,7 @@ def bitstream(n: int, k: int, mhz: float = 100.0, out: Path | None = None, board
         files["bitstream"] = str(bit)
     res = Fmax(board, n, k, p.mhz, round(fmax, 2), met, seed, rep.luts, rep.ffs, rep.block_rams, rep.dsps,
                rep.wall_s, round(pnr, 1), critical_path(log.read_text()), files, merge, dims)
-    (out / "fmax.json").write_text(json.dumps({**asdict(res), "pnr_key": key}, indent=1))
+    write_atomic(out / "fmax.json", json.dumps({**asdict(res), "pnr_key": key}, indent=1))   # make program reads it
     return res
 
 

@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 import re
 import subprocess
 from pathlib import Path
 
+from ..files import write_atomic
 from .runner import repo_root
 
 
@@ -24,10 +24,7 @@ def cache_file(kind: str, recipe: str, sources: list[Path], yosys: str = "yosys"
 
 def store(cache: Path, result: dict[str, object]) -> None:
     """Write a result into its cache file atomically (parallel syntheses may share the cache)."""
-    cache.parent.mkdir(parents=True, exist_ok=True)
-    tmp = cache.with_suffix(f".{os.getpid()}.tmp")
-    tmp.write_text(json.dumps(result))
-    os.replace(tmp, cache)
+    write_atomic(cache, json.dumps(result))
 
 
 def cells_of(log: str) -> dict[str, int]:
