@@ -15,7 +15,10 @@ from __future__ import annotations
 import contextlib
 import csv
 import json
+import multiprocessing
+import os
 import shutil
+import signal
 import sys
 import time
 import uuid
@@ -58,12 +61,12 @@ def write_json(path: Path, obj: Any) -> None:
     write_atomic(path, json.dumps(obj, indent=1))      # a unit file is whole or absent, even after a kill
 
 
-def _init_worker() -> None:
-    import signal
+def _init_worker(pids: Any) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)   # Ctrl-C is the parent's to handle: it stops the workers
     # and it stops them with SIGTERM: they end quietly, not through the CLI's SIGTERM handler they were forked
     # with (that one turns SIGTERM into KeyboardInterrupt, and each worker printed its traceback)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    pids.put(os.getpid())                          # so that the parent can stop it (the pool has no public way)
 
 
 def _in_process(todo: list[Unit], work: Work) -> Done:
@@ -73,7 +76,9 @@ def _in_process(todo: list[Unit], work: Work) -> Done:
 
 def _process_pool(todo: list[Unit], work: Work, jobs: int) -> Done:
     """Units on `jobs` local processes, at most 2 per process queued at a time."""
-    with ProcessPoolExecutor(max_workers=jobs, initializer=_init_worker) as ex:
+    ctx = multiprocessing.get_context()
+    pids = ctx.SimpleQueue()                       # each worker's pid, put there as it starts
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx, initializer=_init_worker, initargs=(pids,)) as ex:
         pending: dict[Future[dict[str, Any]], Unit] = {}
         queue = list(todo)
         try:
@@ -88,8 +93,9 @@ def _process_pool(todo: list[Unit], work: Work, jobs: int) -> Done:
             if queue or pending:               # interrupted or failed: a unit in flight is lost, finished ones are kept
                 for fu in pending:
                     fu.cancel()
-                for proc in list((getattr(ex, "_processes", None) or {}).values()):
-                    proc.terminate()
+                while not pids.empty():
+                    with contextlib.suppress(ProcessLookupError):
+                        os.kill(pids.get(), signal.SIGTERM)
                 ex.shutdown(wait=False, cancel_futures=True)
 
 
