@@ -326,3 +326,25 @@ def test_a_refusal_of_a_frame_never_sent_is_retried() -> None:
     port.write = damage_first                        # type: ignore[method-assign]
     r = link.step(1, 2, 3, 4)
     assert r.number == 0 and port.model.steps_run == 1 and link.counters.nack_codes == {"BAD_LENGTH": 1}
+
+
+def test_a_socket_url_sends_without_waiting_for_the_last_ack() -> None:
+    """socket:// opens through pfhost's own URL handler (registered with serial.protocol_handler_packages), which
+    sets TCP_NODELAY: with Nagle's algorithm a small request waits for the ACK of the one before it."""
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(1)
+    try:
+        port = open_port(f"socket://127.0.0.1:{srv.getsockname()[1]}", 115200, 0.1)
+        try:
+            assert type(port).__module__ == "pfhost.link.urls.protocol_socket"
+            assert port.nodelay
+        finally:
+            port.close()
+    finally:
+        srv.close()
+
+
+def test_types_and_codes_the_protocol_does_not_have_are_named_by_number() -> None:
+    assert (pr.type_name(0x04), pr.type_name(0x42)) == ("STEP", "type 0x42")
+    assert (pr.error_name(0x09), pr.error_name(0x55)) == ("OUT_OF_ORDER", "code 85")

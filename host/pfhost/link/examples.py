@@ -71,7 +71,7 @@ def _examples(model: DeviceModel, reqs: list[tuple[str, bytes]]) -> list[str]:
         frames = pr.Decoder().feed(resp)
         if frames:
             f = frames[0]
-            name = "NACK " + pr.E(f.payload[0]).name if f.type == pr.T.NACK else f"type {f.type:#04x}"
+            name = "NACK " + pr.error_name(f.payload[0]) if f.type == pr.T.NACK else f"type {f.type:#04x}"
             out.append(f"({name}, seq {f.seq}, payload {len(f.payload)} bytes)")
         out.append("")
     return out

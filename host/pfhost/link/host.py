@@ -2,7 +2,7 @@
 
 `/dev/ttyUSB1` for the Artix-7 board, `socket://127.0.0.1:PORT` for the
 simulation behind `pfhost sim-server`, `loop://` for tests.  The link speaks
-docs/protocol.md (version 2) through pfhost.link.protocol: it numbers frames
+docs/protocol.md (the version of pfhost.link.protocol) through it: it numbers frames
 and steps, waits for the matching response, and sends a request again when
 its answer is lost or damaged or the device says it did not run (BAD_CRC,
 RX_OVERFLOW, OUT_OF_ORDER), with a wait that adapts to the measured round
@@ -23,6 +23,7 @@ from typing import Any, Callable, Iterable
 
 from ..model import fixed as fx
 from . import protocol as pr
+from . import urls
 
 
 READ_GRAIN_S = 0.02           # a read returns after this long without a byte, so the link's own deadlines rule
@@ -97,13 +98,9 @@ def open_port(url: str, baud: int, timeout: float) -> Any:
     """serial.serial_for_url with the failures a user meets turned into one clear sentence each."""
     import serial
 
+    urls.register()                                  # socket:// with TCP_NODELAY, pfhost's own handlers
     try:
-        port = serial.serial_for_url(url, baudrate=baud, timeout=timeout, write_timeout=max(5.0, timeout))
-        sock = getattr(port, "_socket", None)        # socket://: a request goes out now, not after an ACK
-        if sock is not None:
-            import socket
-            sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-        return port
+        return serial.serial_for_url(url, baudrate=baud, timeout=timeout, write_timeout=max(5.0, timeout))
     except serial.SerialException as e:
         cause = e.__cause__ or e.__context__
         err = getattr(e, "errno", None) or getattr(cause, "errno", None)
@@ -220,7 +217,7 @@ class Link:
         code = self._nack_code(f)
         if code is not None:
             self.counters.nacks += 1
-            name = pr.E(code).name if code in pr.E._value2member_map_ else f"code {code}"
+            name = pr.error_name(code)
             self.counters.nack_codes[name] = self.counters.nack_codes.get(name, 0) + 1
 
     def _did_not_run(self, req: pr.Frame, f: pr.Frame) -> bool:
@@ -235,7 +232,7 @@ class Link:
 
     def _give_up(self, req: pr.Frame, tries: int, seen: dict[str, int]) -> LinkError:
         """The sentence for a request that got no usable answer: what arrived says what is wrong."""
-        what = pr.T(req.type).name if req.type in pr.T._value2member_map_ else f"type {req.type:#x}"
+        what = pr.type_name(req.type)
         p = self.policy
         answered = {k: n for k, n in seen.items() if n and k != "silences"}
         if not answered:
@@ -287,7 +284,7 @@ class Link:
                     if tries == 1 and not resend:
                         self.rtt.add(req.type, time.monotonic() - t_sent)
                     return got
-                name = f"NACK {pr.E(self._nack_code(got)).name}"
+                name = f"NACK {pr.error_name(got.payload[0])}"    # a NACK with a code: _did_not_run
                 seen[name] = seen.get(name, 0) + 1
             elif why == "damaged":
                 seen["damaged frames"] += 1
@@ -364,7 +361,7 @@ class Link:
     def check(self, resp: pr.Frame, what: str) -> pr.Frame:
         if resp.type == pr.T.NACK:
             code = resp.payload[0] if resp.payload else 0
-            name = pr.E(code).name if code in pr.E._value2member_map_ else f"code {code}"
+            name = pr.error_name(code)
             raise LinkError(f"the device refused {what}: {name}")
         return resp
 

@@ -61,6 +61,22 @@ class E(IntEnum):
     OUT_OF_ORDER = 0x09
 
 
+def type_name(value: int) -> str:
+    """A frame type's name, or its number for a type the protocol does not have."""
+    try:
+        return T(value).name
+    except ValueError:
+        return f"type {value:#x}"
+
+
+def error_name(code: int) -> str:
+    """A NACK code's name, or its number for a code the protocol does not have."""
+    try:
+        return E(code).name
+    except ValueError:
+        return f"code {code}"
+
+
 # NACKs after which the request did not run: sending it again is safe (and is what the host does).
 DID_NOT_RUN = frozenset({E.BAD_CRC, E.RX_OVERFLOW, E.OUT_OF_ORDER})
 
