@@ -5,7 +5,8 @@ from typing import Mapping, Sequence
 
 import pytest
 
-from pfhost.rtl.runner import SimError, repo_root
+from pfhost.errors import ToolError
+from pfhost.rtl.runner import repo_root
 from pfhost.rtl.runner import run_cocotb as _run
 
 ROOT = repo_root()
@@ -32,6 +33,6 @@ def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object]
     try:
         total, failed = _run(toplevel, test_module, parameters, tag, extra_env, testcase, waves, wrapper,
                              sim=sim, build_args=build_args)
-    except SimError as e:
+    except ToolError as e:
         pytest.fail(str(e))
     assert failed == 0, f"{failed} of {total} cocotb tests failed for {toplevel} (the log above shows the first divergence)"

@@ -9,32 +9,26 @@ import sys
 from pathlib import Path
 from typing import Any, Sequence
 
+from .errors import PfhostError
 from .experiments.progress import Progress
 from .files import write_atomic
 from .loop.backends import DeviceBackend, ModelBackend, ReferenceBackend
 from .loop.closed_loop import Backend, RunResult, StepRecord, run_closed_loop
-from .model.blocks import ParamError, check_shape
+from .model.blocks import check_shape
 from .world.scenario import Scenario, get_scenario
 
 
-class UserError(Exception):
-    """A mistake the user can fix; printed as one sentence, exit status 2."""
+class UserError(PfhostError):
+    """A mistake in the command line the user can fix (the parser's own checks are argparse's)."""
 
 
 def _shape(n: int, k: int) -> None:
-    """N and K as the RTL accepts them, or one sentence."""
-    try:
-        check_shape(n, k)
-    except ParamError as e:
-        raise UserError(str(e)) from None
+    """N and K as the RTL accepts them, or one sentence (ParamError)."""
+    check_shape(n, k)
 
 
 def _scenario_from_args(a: argparse.Namespace) -> Scenario:
-    try:
-        sc = get_scenario(a.scenario)
-    except ValueError as e:
-        raise UserError(str(e)) from None
-    sc = sc.replace(n=a.n, k=a.k, steps=a.steps, alpha=a.alpha, beta=a.beta)
+    sc = get_scenario(a.scenario).replace(n=a.n, k=a.k, steps=a.steps, alpha=a.alpha, beta=a.beta)
     _shape(sc.n, sc.k)
     if not 0.0 < sc.alpha < 1.0:
         raise UserError(f"--alpha must lie strictly between 0 and 1, got {sc.alpha}")
@@ -46,12 +40,9 @@ def _scenario_from_args(a: argparse.Namespace) -> Scenario:
 
 
 def _open_link(a: argparse.Namespace):  # type: ignore[no-untyped-def]
-    from .link.host import Link, LinkError
+    from .link.host import Link
     timeout = a.timeout if a.timeout is not None else (5.0 if a.port.startswith("socket://") else 1.0)
-    try:
-        link = Link(a.port, baud=a.baud, timeout=timeout, deadline=a.deadline, window=a.window)
-    except LinkError as e:
-        raise UserError(str(e)) from None
+    link = Link(a.port, baud=a.baud, timeout=timeout, deadline=a.deadline, window=a.window)
     if a.window < 1:
         link.close()
         raise UserError(f"--window must be at least 1, got {a.window}")
@@ -81,33 +72,26 @@ def print_summary(s: dict[str, Any]) -> None:
 
 
 def _backend(a: argparse.Namespace, sc: Scenario) -> Backend:
-    from .link.host import LinkError
-    from .rtl.runner import SimError
     if a.port:
         link = _open_link(a)
         try:
             link.expect(sc.n, sc.k, sc.dims)
-        except LinkError as e:
+        except PfhostError:
             link.close()
-            raise UserError(str(e)) from None
+            raise
         return DeviceBackend(sc, a.seed, link)
     if a.backend == "model":
         return ModelBackend(sc, a.seed)
     if a.backend == "reference":
         return ReferenceBackend(sc, a.seed)
     from .rtl.backend import RtlBackend
-    try:
-        return RtlBackend(sc, a.seed, sim=a.sim, waves=a.waves, merge=a.merge, on_build=None if a.quiet else
-                          (lambda s: print(f"pfhost: {s}", file=sys.stderr, flush=True)))
-    except (SimError, LinkError) as e:
-        raise UserError(str(e)) from None
+    return RtlBackend(sc, a.seed, sim=a.sim, waves=a.waves, merge=a.merge, on_build=None if a.quiet else
+                      (lambda s: print(f"pfhost: {s}", file=sys.stderr, flush=True)))
 
 
 def cmd_run(a: argparse.Namespace) -> int:
-    from .link.host import LinkError
     from .loop.lockstep import Diverged
     from .loop.trace import TraceWriter, header, report_fields
-    from .rtl.runner import SimError
     sc = _scenario_from_args(a)
     writer = None
     if a.trace:
@@ -134,10 +118,10 @@ def cmd_run(a: argparse.Namespace) -> int:
         backend.close()
         print(f"pfhost: the design diverged from the golden model: {e}", file=sys.stderr)
         return 1
-    except (LinkError, SimError) as e:
+    except PfhostError:
         bar.close()
         backend.close()
-        raise UserError(str(e)) from None
+        raise
     finally:
         if writer is not None:
             writer.close()
@@ -166,9 +150,9 @@ def cmd_compare(a: argparse.Namespace) -> int:
     try:
         link.expect(sc.n, sc.k, sc.dims)
         be, _, div = compare(sc, a.seed, link, a.deep_every if a.deep else 0, lambda r: bar.update(r.t + 1))
-    except LinkError as e:
+    except PfhostError:
         link.close()
-        raise UserError(str(e)) from None
+        raise
     finally:
         bar.close()
     out: dict[str, Any] = {"port": a.port, "scenario": sc.name, "n": sc.n, "k": sc.k, "seed": a.seed, "steps": be.t,
@@ -202,13 +186,10 @@ def cmd_compare(a: argparse.Namespace) -> int:
 
 
 def cmd_info(a: argparse.Namespace) -> int:
-    from .link.host import LinkError
     link = _open_link(a)
     try:
         ident = link.identify()
         st = link.stats()
-    except LinkError as e:
-        raise UserError(str(e)) from None
     finally:
         link.close()
     print(f"device at {a.port}")
@@ -227,16 +208,12 @@ def cmd_info(a: argparse.Namespace) -> int:
 
 
 def cmd_sim_server(a: argparse.Namespace) -> int:
-    from .rtl.runner import SimError
     from .rtl.simserver import serve
     _shape(a.n, a.k)
     _check_loopback(a.host, a.allow_remote)
-    try:
-        return serve(a.n, a.k, a.port, a.host, status=a.status, accept_timeout=a.accept_timeout, sim=a.sim,
-                     announce=lambda s: print(s, flush=True), idle_timeout=a.idle_timeout, window=a.window,
-                     merge=a.merge, dims=a.dims)
-    except SimError as e:
-        raise UserError(str(e)) from None
+    return serve(a.n, a.k, a.port, a.host, status=a.status, accept_timeout=a.accept_timeout, sim=a.sim,
+                 announce=lambda s: print(s, flush=True), idle_timeout=a.idle_timeout, window=a.window,
+                 merge=a.merge, dims=a.dims)
 
 
 def _check_loopback(host: str, allow_remote: bool) -> None:
@@ -248,14 +225,9 @@ def _check_loopback(host: str, allow_remote: bool) -> None:
 
 
 def cmd_bench_soak(a: argparse.Namespace) -> int:
-    from .experiments.soak import SoakMismatch, bench_soak
-    from .link.host import LinkError
-    from .rtl.runner import SimError
+    from .experiments.soak import bench_soak
     _shape(a.n, a.k)
-    try:
-        r = bench_soak(a.steps, a.n, a.k, a.window, a.loss, a.flip, a.seed, a.sim, progress=not a.quiet)
-    except (SoakMismatch, LinkError, SimError) as e:
-        raise UserError(str(e)) from None
+    r = bench_soak(a.steps, a.n, a.k, a.window, a.loss, a.flip, a.seed, a.sim, progress=not a.quiet)
     h = r["host"]
     print(f"pfhost bench soak: {r['steps']} steps through {a.loss:.0%} loss and {a.flip:.0%} bit flips both ways, "
           f"W={r['window']}, {r['checked_responses']} answers equal to the golden model; the device ran "
@@ -270,15 +242,11 @@ def cmd_bench_soak(a: argparse.Namespace) -> int:
 
 def cmd_formal(a: argparse.Namespace) -> int:
     from .rtl.formal import FormalResult, run_all
-    from .rtl.runner import SimError
 
     def show(r: FormalResult) -> None:
         how = f"to depth {r.depth}" + (f" and by induction (k = {r.induction})" if r.induction else "")
         print(f"{r.job:<12} {'PROVED' if r.passed else 'FAILED'} {how} in {r.seconds} s: {r.detail}", flush=True)
-    try:
-        results = run_all(a.jobs or None, Path(a.rtl) if a.rtl else None, show, a.solver)
-    except SimError as e:
-        raise UserError(str(e)) from None
+    results = run_all(a.jobs or None, Path(a.rtl) if a.rtl else None, show, a.solver)
     if a.json:
         print(json.dumps([r.__dict__ for r in results]))
     return 0 if all(r.passed for r in results) else 1
@@ -286,13 +254,9 @@ def cmd_formal(a: argparse.Namespace) -> int:
 
 def cmd_fuzz(a: argparse.Namespace) -> int:
     from .experiments.fuzz import FULL_FRAMES, QUICK_FRAMES, run_fuzz
-    from .rtl.runner import SimError
     _shape(a.n, a.k)
     frames = a.frames or (QUICK_FRAMES if a.quick else FULL_FRAMES)
-    try:
-        r = run_fuzz(frames, a.seed, a.n, a.k, a.window, a.sim, progress=not a.quiet)
-    except SimError as e:
-        raise UserError(str(e)) from None
+    r = run_fuzz(frames, a.seed, a.n, a.k, a.window, a.sim, progress=not a.quiet)
     if r.get("mismatches") == 0 and r["passed"]:
         print(f"pfhost fuzz: {r['frames']} frames in {r['bursts']} bursts into top (N={a.n} K={a.k} W={a.window}, "
               f"{a.sim}): 0 mismatches with the golden model, 0 hangs; worst wait for a burst's answers "
@@ -313,10 +277,7 @@ def cmd_chaos_proxy(a: argparse.Namespace) -> int:
 
     from .link.chaos import ChaosProxy, FaultSpec
     _check_loopback(a.host, False)
-    try:
-        spec = FaultSpec(a.loss, a.flip, a.dup, a.reorder, a.burst, a.burst_len, a.delay, a.jitter)
-    except ValueError as e:
-        raise UserError(str(e)) from None
+    spec = FaultSpec(a.loss, a.flip, a.dup, a.reorder, a.burst, a.burst_len, a.delay, a.jitter)
     clean = FaultSpec(delay_ms=a.delay, jitter_ms=a.jitter)
     up = spec if a.direction in ("both", "to-device") else clean
     down = spec if a.direction in ("both", "from-device") else clean
@@ -355,13 +316,10 @@ def cmd_chaos_proxy(a: argparse.Namespace) -> int:
 
 def cmd_bench_link(a: argparse.Namespace) -> int:
     from .experiments.bench import bench_link
-    from .link.host import LinkError
     sc = _scenario_from_args(a)
     link = _open_link(a)
     try:
         r = bench_link(link, sc, a.seed, a.steps or 40, a.window, a.sim_status)
-    except (LinkError, RuntimeError) as e:
-        raise UserError(str(e)) from None
     finally:
         link.close()
     print(f"link {r['port']}: {r['baud']} baud, STEP request {r['request_bytes']} bytes, response "
@@ -417,12 +375,8 @@ def cmd_bench_montecarlo(a: argparse.Namespace) -> int:
 
 def cmd_bench_cycles(a: argparse.Namespace) -> int:
     from .experiments.bench import bench_cycles
-    from .rtl.runner import SimError
     _shape(a.n, a.k)
-    try:
-        r = bench_cycles(a.n, a.k, a.iterations, a.seed, sim=a.sim, merge=a.merge, dims=a.dims)
-    except SimError as e:
-        raise UserError(str(e)) from None
+    r = bench_cycles(a.n, a.k, a.iterations, a.seed, sim=a.sim, merge=a.merge, dims=a.dims)
     print(f"N={r['n']} K={r['k']} M={r['m']} MERGE={r['merge']}{' DIMS=3' if r['dims'] == 3 else ''}: "
           f"{r['iterations']} iterations in {r['sim']}, bit-exact against the model")
     print(f"  latency               {r['latency_cycles']} cycles, a step taken to its result "
@@ -438,7 +392,7 @@ def cmd_bench_cycles(a: argparse.Namespace) -> int:
 
 
 def cmd_sweep(a: argparse.Namespace) -> int:
-    from .experiments.runner import SweepError, SweepInterrupted, run_sweep
+    from .experiments.runner import SweepInterrupted, run_sweep
     from .experiments.sweeps import SWEEPS
     sw = SWEEPS[a.sweep]
     for flag, vals in (("--runs", [a.runs]), ("--steps", [a.steps]), ("--ns", a.ns), ("--ks", a.ks),
@@ -454,8 +408,6 @@ def cmd_sweep(a: argparse.Namespace) -> int:
     jobs = a.jobs or (os.cpu_count() or 1)
     try:
         r = run_sweep(sw, sw.config(a), out, jobs, fresh=a.fresh, quiet=a.quiet, scheduler=a.scheduler)
-    except SweepError as e:
-        raise UserError(str(e)) from None
     except SweepInterrupted as e:
         print(f"pfhost: {e}", file=sys.stderr)
         return 130
@@ -480,12 +432,8 @@ def cmd_sweep(a: argparse.Namespace) -> int:
 
 def cmd_gatesim(a: argparse.Namespace) -> int:
     from .rtl.gatesim import gatesim
-    from .rtl.runner import SimError
     _shape(a.n, a.k)
-    try:
-        total, failed = gatesim(a.n, a.k, a.steps, source=a.source)
-    except (SimError, RuntimeError) as e:
-        raise UserError(str(e)) from None
+    total, failed = gatesim(a.n, a.k, a.steps, source=a.source)
     what = "RTL" if a.source else "netlist"
     print(f"pfhost gatesim: the Arty top's {what} at N={a.n} K={a.k}, {a.steps} closed-loop steps over its "
           f"UART pins: {'every response equal to the golden model' if not failed else 'a response differed'}")
@@ -497,25 +445,15 @@ def cmd_bitstream(a: argparse.Namespace) -> int:
 
     from .rtl.boards import get_board
     from .rtl.ecp5 import bitstream, programmable
-    from .rtl.simulators import SimError
     if a.check:
-        try:
-            print(programmable(Path(a.check)))
-        except SimError as e:
-            raise UserError(str(e)) from None
+        print(programmable(Path(a.check)))
         return 0
     _shape(a.n, a.k)
-    try:
-        a.mhz = a.mhz or get_board(a.board).mhz_for(a.merge, a.dims)
-    except ValueError as e:
-        raise UserError(str(e)) from None
+    a.mhz = a.mhz or get_board(a.board).mhz_for(a.merge, a.dims)
     shape = f"N={a.n} K={a.k} MERGE={a.merge}" + (" DIMS=3" if a.dims == 3 else "")
     print(f"pfhost bitstream: {a.board} {shape} at {a.mhz:g} MHz: yosys, nextpnr-ecp5, ecppack "
           f"(minutes at the paper's shape)", file=sys.stderr, flush=True)
-    try:
-        r = bitstream(a.n, a.k, a.mhz, Path(a.out) if a.out else None, a.board, a.seed, merge=a.merge, dims=a.dims)
-    except (SimError, RuntimeError, ValueError) as e:
-        raise UserError(str(e)) from None
+    r = bitstream(a.n, a.k, a.mhz, Path(a.out) if a.out else None, a.board, a.seed, merge=a.merge, dims=a.dims)
     verdict = "meets" if r.met else "does NOT meet"
     print(f"{a.board} {shape}: Fmax {r.fmax_mhz} MHz, {verdict} {r.target_mhz:g} MHz "
           f"(nextpnr, ECP5-85F speed grade 6, seed {r.seed})")
@@ -530,7 +468,6 @@ def cmd_bitstream(a: argparse.Namespace) -> int:
 def cmd_timing(a: argparse.Namespace) -> int:
     """The README's ULX3S builds through the open flow, each against its default clock (make timing)."""
     from .rtl.ecp5 import TIMING_BUILDS, Fmax, timing, timing_line
-    from .rtl.simulators import SimError
     head = ("| build | asked (MHz) | Fmax (MHz) | met | LUT4 | flip-flops | critical path |\n"
             "| --- | ---: | ---: | --- | ---: | ---: | --- |")
     print(f"pfhost timing: {len(TIMING_BUILDS)} ULX3S builds (ECP5-85F speed 6), {a.jobs} at a time: yosys, "
@@ -538,10 +475,7 @@ def cmd_timing(a: argparse.Namespace) -> int:
 
     def heard(r: Fmax) -> None:
         print(f"  done: {timing_line(r)}", file=sys.stderr, flush=True)
-    try:
-        rs = timing(jobs=a.jobs, progress=heard)
-    except (SimError, RuntimeError) as e:
-        raise UserError(str(e)) from None
+    rs = timing(jobs=a.jobs, progress=heard)
     print(head)
     for r in rs:
         print(timing_line(r))
@@ -577,7 +511,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     a = build_parser().parse_args(argv)
     try:
         return int(COMMANDS[a.command](a))
-    except UserError as e:
+    except PfhostError as e:                    # the one place a failure becomes a sentence (pfhost.errors)
         print(f"pfhost: error: {e}", file=sys.stderr)
         return 2
     except ModuleNotFoundError as e:            # a part of pfhost whose extra is not installed

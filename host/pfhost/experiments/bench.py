@@ -8,6 +8,7 @@ from __future__ import annotations
 import time
 from typing import TYPE_CHECKING, Any
 
+from ..errors import PfhostError
 from ..loop.backends import ModelBackend, ReferenceBackend
 from ..loop.batch import run_batch
 from ..loop.closed_loop import run_closed_loop
@@ -76,7 +77,8 @@ def bench_cycles(n: int, k: int, iterations: int = 20, seed: int = 1, sim: str |
     import os
     import tempfile
 
-    from ..rtl.runner import SimError, default_simulator, run_cocotb, run_dir
+    from ..errors import ToolError
+    from ..rtl.runner import default_simulator, run_cocotb, run_dir
 
     m = n // k
     sim = sim or default_simulator()
@@ -90,13 +92,13 @@ def bench_cycles(n: int, k: int, iterations: int = 20, seed: int = 1, sim: str |
                                    extra_env={"PF_STEPS": str(iterations), "PF_SEED": str(seed), "PF_RESULT": out})
         wall = time.perf_counter() - t0
         if failed:
-            raise SimError(f"the bank diverged from the golden model or broke its cycle budget (N={n}, K={k}, "
+            raise ToolError(f"the bank diverged from the golden model or broke its cycle budget (N={n}, K={k}, "
                            f"MERGE={merge}, DIMS={dims}); see {run_dir(tag, sim) / 'sim.log'}")
         with open(out) as f:
             r = json.load(f)
     lat, per = r["latency"], r["period"]
     if not per:
-        raise SimError(f"bench cycles needs at least 2 iterations to see a period (N={n}, K={k})")
+        raise ToolError(f"bench cycles needs at least 2 iterations to see a period (N={n}, K={k})")
     return {"bench": "cycles", "sim": sim, "n": n, "k": k, "m": m, "merge": merge, "dims": dims,
             "iterations": len(lat),
             "latency_cycles": max(lat), "period_cycles": max(per), "cycles_per_iteration": max(per),
@@ -115,7 +117,7 @@ def _sim_ns(status: str | None, bytes_in: int) -> int | None:
     if not status:
         return None
     if not os.path.exists(status):
-        raise RuntimeError(f"the sim-server's status file {status} does not exist: pass the file given to --status")
+        raise PfhostError(f"the sim-server's status file {status} does not exist: pass the file given to --status")
     deadline = time.monotonic() + 120.0      # a ceiling for a busy machine, not the expected wait
     while time.monotonic() < deadline:
         try:
@@ -126,7 +128,7 @@ def _sim_ns(status: str | None, bytes_in: int) -> int | None:
         except (OSError, ValueError):
             pass
         time.sleep(0.01)
-    raise RuntimeError(f"the status file {status} did not catch up with the bytes received")
+    raise PfhostError(f"the status file {status} did not catch up with the bytes received")
 
 
 def bench_link(link: Link, sc: Scenario, seed: int, steps: int, window: int,
@@ -155,7 +157,7 @@ def bench_link(link: Link, sc: Scenario, seed: int, steps: int, window: int,
         s1 = _sim_ns(status, link.counters.bytes_in)
         bad = [g for g in got if g.type != pr.T.STEP | pr.RESPONSE]
         if bad:
-            raise RuntimeError(f"{len(bad)} steps were refused during the benchmark")
+            raise PfhostError(f"{len(bad)} steps were refused during the benchmark")
         dt = (s1 - s0) * 1e-9 if s0 is not None and s1 is not None else wall
         sps = len(reqs) / dt
         rows.append({"window": w, "steps": len(reqs), "seconds": round(dt, 6),

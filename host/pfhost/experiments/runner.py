@@ -26,6 +26,7 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 from pathlib import Path
 from typing import Any, Callable, Iterator, Protocol
 
+from ..errors import PfhostError
 from ..files import write_atomic
 from .progress import Progress
 
@@ -35,7 +36,7 @@ Work = Callable[[Unit], dict[str, Any]]
 Done = Iterator[tuple[Unit, Callable[[], dict[str, Any]]]]   # finished units, each with its result's getter
 
 
-class SweepError(Exception):
+class SweepError(PfhostError):
     """A sweep that cannot run as asked; one sentence for the user."""
 
 

@@ -14,6 +14,7 @@ import time
 from dataclasses import asdict
 from typing import Any
 
+from ..errors import PfhostError
 from ..link import protocol as pr
 from ..link.chaos import ChaosProxy, FaultSpec
 from ..link.device_model import DeviceModel, DeviceParams
@@ -25,8 +26,8 @@ from ..world.scenario import get_scenario
 from .progress import Progress
 
 
-class SoakMismatch(RuntimeError):
-    pass
+class SoakMismatch(PfhostError):
+    """An answer through the faults that differs from the golden model's."""
 
 
 def bench_soak(steps: int, n: int = 256, k: int = 8, window: int = 4, loss: float = 0.01, flip: float = 0.01,

@@ -17,6 +17,8 @@ from typing import Callable, TextIO
 
 import numpy as np
 
+from ..errors import UsageError
+
 
 @dataclass
 class FaultSpec:
@@ -35,9 +37,9 @@ class FaultSpec:
         for f in ("loss", "flip", "dup", "reorder", "burst"):
             v = getattr(self, f)
             if not 0.0 <= v <= 1.0:
-                raise ValueError(f"the {f} probability must lie in [0, 1], got {v}")
+                raise UsageError(f"the {f} probability must lie in [0, 1], got {v}")
         if self.burst_len < 1 or self.delay_ms < 0 or self.jitter_ms < 0:
-            raise ValueError("burst length must be at least 1 and delays not negative")
+            raise UsageError("burst length must be at least 1 and delays not negative")
 
 
 @dataclass

@@ -21,6 +21,7 @@ from collections import deque
 from dataclasses import dataclass, field
 from typing import Any, Callable, Iterable
 
+from ..errors import PfhostError
 from ..model import fixed as fx
 from . import protocol as pr
 from . import urls
@@ -29,7 +30,7 @@ from . import urls
 READ_GRAIN_S = 0.02           # a read returns after this long without a byte, so the link's own deadlines rule
 
 
-class LinkError(RuntimeError):
+class LinkError(PfhostError):
     """A failure a user can meet; the message is one sentence saying what to do."""
 
 

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterator
 
+from ..errors import UsageError
 from ..link.protocol import PROTOCOL_VERSION, STEP_COMPATIBLE_VERSIONS
 from ..model.bank import Measurement, Settings
 from ..model.fixed import SPEC_VERSION
@@ -20,7 +21,7 @@ TRACE_FORMAT = "pfhost-trace"
 TRACE_VERSION = 1
 
 
-class TraceError(ValueError):
+class TraceError(UsageError):
     """A trace file that cannot be used; the message names the file and the reason."""
 
 

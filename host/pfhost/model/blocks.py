@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import UsageError
 from . import fixed as fx
 from .cordic import atan2_bau
 
@@ -23,7 +24,7 @@ def log2(v: int) -> int:
     return v.bit_length() - 1
 
 
-class ParamError(ValueError):
+class ParamError(UsageError):
     """An impossible filter shape (N, K, M)."""
 
 

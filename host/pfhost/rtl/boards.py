@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..errors import UsageError
+
 
 @dataclass(frozen=True)
 class Board:
@@ -48,4 +50,4 @@ def get_board(name: str) -> Board:
     try:
         return BOARDS[name]
     except KeyError:
-        raise ValueError(f"unknown board '{name}' (known: {', '.join(BOARDS)})") from None
+        raise UsageError(f"unknown board '{name}' (known: {', '.join(BOARDS)})") from None

@@ -27,6 +27,7 @@ import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from ..errors import ToolError
 from .boards import Board
 from .runner import locked, repo_root
 from .yosys import cache_file, cells_of, store
@@ -157,7 +158,7 @@ def synth_chip(board: Board, n: int, k: int, outdir: Path, params: dict[str, int
             # a yosys killed or out of memory writes no ERROR line: its exit status and last words instead
             tail = (r.stderr.strip().splitlines() or ["no message"])[-1]
             why = err[0] if err else f"it exited with status {r.returncode} ({tail}); see {log}"
-            raise RuntimeError(f"yosys could not synthesize {board.top} at N={n}, K={k}: {why}")
+            raise ToolError(f"yosys could not synthesize {board.top} at N={n}, K={k}: {why}")
         cells = cells_of(text)
         xc7 = board.family == "xc7"
         luts = sum(v for c, v in cells.items() if re.fullmatch(r"LUT[1-6]" if xc7 else r"LUT4", c))

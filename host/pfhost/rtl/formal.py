@@ -28,7 +28,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
-from .runner import SimError, repo_root
+from ..errors import ToolError
+from .runner import repo_root
 
 
 @dataclass(frozen=True)
@@ -91,7 +92,7 @@ def run_job(job: FormalJob, rtl: Path | None = None, out: Path | None = None,
             depth: int | None = None, solver: str = "yices") -> FormalResult:
     problem = tools_problem(solver)
     if problem:
-        raise SimError(problem)
+        raise ToolError(problem)
     root = repo_root()
     rtl = rtl or root / "rtl"
     out = out or root / "build" / "formal"
@@ -132,7 +133,7 @@ def run_all(names: list[str] | None = None, rtl: Path | None = None,
     jobs = [j for j in JOBS if not names or j.name in names]
     unknown = set(names or []) - {j.name for j in JOBS}
     if unknown:
-        raise SimError(f"no formal job {', '.join(sorted(unknown))}; there are {', '.join(j.name for j in JOBS)}")
+        raise ToolError(f"no formal job {', '.join(sorted(unknown))}; there are {', '.join(j.name for j in JOBS)}")
     results = []
     for j in jobs:
         r = run_job(j, rtl, solver=solver)

@@ -19,7 +19,8 @@ from pathlib import Path
 
 from .boards import get_board
 from .chip import sources, synth_chip
-from .runner import SimError, repo_root, run_cocotb
+from ..errors import ToolError
+from .runner import repo_root, run_cocotb
 
 CELLS_SIM = Path("/usr/share/yosys/xilinx/cells_sim.v")
 NO_BEHAVIOUR = ("RAMB18E1", "RAMB36E1")     # declared in cells_sim.v with timing only
@@ -33,7 +34,7 @@ def cell_models(out: Path) -> list[Path]:
     for name in NO_BEHAVIOUR:
         m = re.search(rf"^module {name}\b.*?^endmodule\b", text, flags=re.M | re.S)
         if not m:
-            raise SimError(f"{CELLS_SIM} has no module {name}: is this yosys's Xilinx cells_sim.v?")
+            raise ToolError(f"{CELLS_SIM} has no module {name}: is this yosys's Xilinx cells_sim.v?")
         text = text[:m.start()] + f"// {name}: left out by pfhost.rtl.gatesim (no behaviour here)\n" + text[m.end():]
     f = out / "cells_sim_without_bram.v"
     if not f.exists() or f.read_text() != text:
@@ -51,15 +52,15 @@ def gatesim(n: int = 16, k: int = 2, steps: int = 4, quiet: bool = False, source
         return run_cocotb("tb_arty_gates", "test_gates", hdl, tag=f"gates_source_N{n}_K{k}",
                           design=sources(), **common)
     if not CELLS_SIM.exists():
-        raise SimError(f"yosys's Xilinx cell models are not at {CELLS_SIM}: sudo apt-get install -y yosys")
+        raise ToolError(f"yosys's Xilinx cell models are not at {CELLS_SIM}: sudo apt-get install -y yosys")
     out = repo_root() / "build" / "gatesim"
     netlist = out / f"arty_a7_100t_top-N{n}-K{k}.v"
     params = {"BAUD": 100_000_000 // GATE_CPB, "RESET_HOLD_W": GATE_HOLD_W}
     rep = synth_chip(get_board("arty-a7-100t"), n, k, out, params, netlist=netlist)
     if rep.problems:
-        raise SimError(f"the netlist has problems: {'; '.join(rep.problems)}")
+        raise ToolError(f"the netlist has problems: {'; '.join(rep.problems)}")
     if rep.cells.get("RAMB36E1"):
-        raise SimError(f"the netlist at N={n}, K={k} has {rep.cells['RAMB36E1']} RAMB36E1, which the gate-level "
+        raise ToolError(f"the netlist at N={n}, K={k} has {rep.cells['RAMB36E1']} RAMB36E1, which the gate-level "
                        f"simulation has no model of (tb/cocotb/hdl/xilinx_ramb18e1.v models RAMB18E1): a smaller N")
     return run_cocotb("tb_arty_gates", "test_gates", hdl, tag=f"gates_N{n}_K{k}",
                       design=[netlist, *cell_models(out)], build_args=["-g2012", "-DGATES"], **common)

@@ -21,7 +21,8 @@ import sys
 from pathlib import Path
 from typing import Any, Iterator, Mapping, Sequence
 
-from .simulators import SIMULATORS, SimError
+from ..errors import ToolError
+from .simulators import SIMULATORS
 from .simulators import get as get_simulator
 
 PARAMS_ENV = "PFHOST_HDL_PARAMS"      # the HDL parameters, as JSON, for the testbench
@@ -29,7 +30,7 @@ SIM_ENV = "PFHOST_SIM"                # the simulator of the pytest RTL tests an
 CLOCK_NS = 10                         # the clock period of every testbench (tb/cocotb/tbutil.py)
 # rtl/top.v with the host's UART in HDL on its pins (tb/cocotb/hdl/tb_top.v and the models it uses)
 TOP_WRAPPER = ("tb_top", "tb_uart_tx", "tb_uart_rx")
-__all__ = ["SIMULATORS", "SimError", "run_cocotb", "SimProcess", "default_simulator"]
+__all__ = ["SIMULATORS", "ToolError", "run_cocotb", "SimProcess", "default_simulator"]
 
 
 def repo_root() -> Path:
@@ -40,13 +41,13 @@ def repo_root() -> Path:
     if env:
         root = Path(env)
         if not (root / "rtl" / "pf_bank.v").is_file():
-            raise SimError(f"PFHOST_ROOT is {root}, which holds no rtl/pf_bank.v: set it to the repository's folder")
+            raise ToolError(f"PFHOST_ROOT is {root}, which holds no rtl/pf_bank.v: set it to the repository's folder")
         return root
     here = Path.cwd().resolve()
     for root in (Path(__file__).resolve().parents[3], here, *here.parents):
         if (root / "rtl" / "pf_bank.v").is_file():
             return root
-    raise SimError("the RTL is not here: run pfhost in a clone of the repository, or set PFHOST_ROOT to one")
+    raise ToolError("the RTL is not here: run pfhost in a clone of the repository, or set PFHOST_ROOT to one")
 
 
 def run_dir(tag: str, sim: str | None = None) -> Path:
@@ -60,7 +61,7 @@ def default_simulator() -> str:
 
 
 def check_simulator(sim: str) -> None:
-    """One sentence (SimError) if the simulator cannot run here."""
+    """One sentence (ToolError) if the simulator cannot run here."""
     get_simulator(sim).check()
 
 
@@ -111,7 +112,7 @@ def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object]
     tb/cocotb/<test_module>.py
     in run_dir(tag, sim).  The build is cached per shape and simulator in build/sim/_builds/ and made
     again only when an RTL file, a parameter or the simulator changes.  Returns (tests, failed);
-    raises SimError when nothing ran.  sim: "icarus" or "verilator" (default: default_simulator()).
+    raises ToolError when nothing ran.  sim: "icarus" or "verilator" (default: default_simulator()).
     design: the design's files instead of rtl/*.v (a gate-level netlist and its cell models);
     build_args: more arguments for the simulator's build, after its own."""
     sim = sim or default_simulator()
@@ -147,7 +148,7 @@ def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object]
                                  build_args=simulator.build_args(waves) + args + list(build_args),
                                  log_file=bdir / "build.log" if quiet else None)
                 except (RuntimeError, SystemExit) as e:
-                    raise SimError(f"the {sim} build of {toplevel} failed ({e})"
+                    raise ToolError(f"the {sim} build of {toplevel} failed ({e})"
                                    + (f"; see {bdir / 'build.log'}" if quiet else "")) from None
                 (bdir / "built").write_text(key)
         xml = tdir / "results.xml"
@@ -163,10 +164,10 @@ def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object]
         except SystemExit:
             pass                  # the runner exits when a test failed; the results file says which
     if not xml.exists():
-        raise SimError(f"the simulation of {toplevel} ended without results" + (f"; see {log}" if log else ""))
+        raise ToolError(f"the simulation of {toplevel} ended without results" + (f"; see {log}" if log else ""))
     total, failed = get_results(xml)
     if total == 0:
-        raise SimError(f"no cocotb test ran for {toplevel}")
+        raise ToolError(f"no cocotb test ran for {toplevel}")
     return total, failed
 
 
@@ -196,7 +197,7 @@ class SimProcess:
         return self.proc.poll() is None
 
     def wait(self) -> tuple[int, int]:
-        """Wait for the end; (tests, failed), or SimError with the child's sentence."""
+        """Wait for the end; (tests, failed), or ToolError with the child's sentence."""
         self.proc.wait()
         return self._result(self.out.read_text())
 
@@ -205,10 +206,10 @@ class SimProcess:
         try:
             r = json.loads(last[0])
         except ValueError:
-            raise SimError(f"the simulator process ended with status {self.proc.returncode}; "
+            raise ToolError(f"the simulator process ended with status {self.proc.returncode}; "
                            f"see {self.out} and {self.log}") from None
         if "error" in r:
-            raise SimError(r["error"])
+            raise ToolError(r["error"])
         return int(r["tests"]), int(r["failed"])
 
     def stop(self) -> None:

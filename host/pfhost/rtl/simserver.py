@@ -17,7 +17,8 @@ from pathlib import Path
 from typing import Any, Callable
 
 from ..model.cycles import check_dims, check_merge
-from .runner import TOP_WRAPPER, SimError, SimProcess
+from ..errors import ToolError
+from .runner import TOP_WRAPPER, SimProcess
 
 SIM_CLKS_PER_BIT = 4          # the UART runs at CLOCK_HZ / 4 in simulation: 25 Mbaud at 100 MHz
 
@@ -82,7 +83,7 @@ class SimServer:
             time.sleep(0.05)
         if not os.path.exists(self._ann):
             self.proc.wait()                          # raises the child's sentence, if it has one
-            raise SimError(f"the sim-server's simulation ended before it listened; see {self.log}")
+            raise ToolError(f"the sim-server's simulation ended before it listened; see {self.log}")
         self.port = int(Path(self._ann).read_text().strip())
         os.unlink(self._ann)
         return self.url

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from ..errors import ToolError
 from ..extras import missing_extra
 
 SIMULATORS = ("icarus", "verilator")
@@ -29,11 +30,7 @@ VERILATOR_MIN = (5, 36)
 VERILATOR_CXX_OPT = "OPT_FAST=-O1 OPT_SLOW=-O1 OPT_GLOBAL=-O1"
 
 
-class SimError(RuntimeError):
-    """The simulator is missing, a build failed or a cocotb test failed; the message says which."""
-
-
-class SimulatorMissing(SimError):
+class SimulatorMissing(ToolError):
     """The simulator cannot run here; the message is the sentence that says what to do."""
 
 

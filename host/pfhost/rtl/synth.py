@@ -16,6 +16,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+from ..errors import ToolError
 from .yosys import cache_file, cells_of, store
 
 BANK_FILES = ["pf_ram_dp", "pf_ram_tdp", "pf_ram_banked", "pf_lfsr", "pf_cordic", "pf_mul", "pf_sampling", "pf_importance",
@@ -48,7 +49,7 @@ def synth(k: int, m: int, outdir: Path, merge: int = 1, dims: int = 2) -> dict[s
         p = subprocess.run(["yosys", "-q", "-l", str(log), str(ys)], capture_output=True, text=True)
         wall = time.perf_counter() - t0
         if p.returncode != 0:
-            raise RuntimeError(f"yosys failed for K={k}, MERGE={merge}; see {log}")
+            raise ToolError(f"yosys failed for K={k}, MERGE={merge}; see {log}")
         cells = cells_of(log.read_text())
         luts = sum(v for c, v in cells.items() if re.fullmatch(r"LUT[1-6]", c))
         ffs = sum(v for c, v in cells.items() if re.fullmatch(r"FD[CPRS]E?(_1)?", c))

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..errors import UsageError
 from ..model import fixed as fx
 from ..model.bank import Settings
 
@@ -68,4 +69,4 @@ def get_scenario(name: str) -> Scenario:
     try:
         return SCENARIOS[name]
     except KeyError:
-        raise ValueError(f"unknown scenario '{name}' (known: {', '.join(sorted(SCENARIOS))})") from None
+        raise UsageError(f"unknown scenario '{name}' (known: {', '.join(sorted(SCENARIOS))})") from None
