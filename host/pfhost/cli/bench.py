@@ -1,0 +1,92 @@
+"""`pfhost bench model`, `bench montecarlo`, `bench cycles` and `sweep`: speed and the figures."""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+from ..world.scenario import get_scenario
+from .common import UserError, require_shape, emit_json, table
+
+
+def cmd_bench_model(a: argparse.Namespace) -> int:
+    from ..experiments.bench import bench_model
+    ns = a.n or [256, 1024]
+    for n in ns:
+        require_shape(n, a.k)
+    rows = bench_model(get_scenario("paper-2d"), ns, a.k, repeat=a.repeat)
+    print("time per SIR iteration, paper-2d measurements, one run (ratio = model / plain numpy SIR)")
+    table(rows, [("n", "N"), ("k", "K"), ("model_us", "model (us)"), ("plain_numpy_us", "plain numpy (us)"),
+                  ("ratio", "ratio")])
+    emit_json(a, {"bench": "model", "rows": rows})
+    return 0
+
+
+def cmd_bench_montecarlo(a: argparse.Namespace) -> int:
+    from ..experiments.bench import bench_montecarlo
+    for n in a.n:
+        require_shape(n, a.k)
+    rows = bench_montecarlo(get_scenario("paper-2d").replace(k=a.k), a.n, runs=a.runs, steps=a.steps)
+    print("closed-loop time per run-step: the sweeps' batched runs beside the same runs one at a time")
+    table(rows, [("n", "N"), ("k", "K"), ("filter", "filter"), ("batched_us_per_run_step", "batched (us)"),
+                  ("one_at_a_time_us_per_run_step", "one at a time (us)"), ("ratio", "ratio")])
+    emit_json(a, {"bench": "montecarlo", "rows": rows})
+    return 0
+
+
+def cmd_bench_cycles(a: argparse.Namespace) -> int:
+    from ..experiments.bench import bench_cycles
+    require_shape(a.n, a.k)
+    r = bench_cycles(a.n, a.k, a.iterations, a.seed, sim=a.sim, merge=a.merge, dims=a.dims)
+    print(f"N={r['n']} K={r['k']} M={r['m']} MERGE={r['merge']}{' DIMS=3' if r['dims'] == 3 else ''}: "
+          f"{r['iterations']} iterations in {r['sim']}, bit-exact against the model")
+    print(f"  latency               {r['latency_cycles']} cycles, a step taken to its result "
+          f"(largest seen; smallest {r['latency_min']}; schedule {r['latency_schedule']})")
+    print(f"  period                {r['period_cycles']} cycles, a step taken to the next "
+          f"(largest seen; smallest {r['period_min']}; schedule {r['period_schedule']})")
+    print(f"  paper's budget        {r['paper_cycles']} (4M + 50)")
+    print(f"  at 100 MHz            {r['latency_us_at_100mhz']} us latency, {r['period_us_at_100mhz']} us "
+          f"per iteration")
+    print(f"  simulation            {r['sim_wall_s']} s wall, build included")
+    emit_json(a, r)
+    return 0
+
+
+def cmd_sweep(a: argparse.Namespace) -> int:
+    from ..experiments.runner import SweepInterrupted, run_sweep
+    from ..experiments.sweeps import SWEEPS
+    sw = SWEEPS[a.sweep]
+    for flag, vals in (("--runs", [a.runs]), ("--steps", [a.steps]), ("--ns", a.ns), ("--ks", a.ks),
+                       ("--runs-per-unit", [a.runs_per_unit])):
+        if any(v is not None and v < 1 for v in vals or []):
+            raise UserError(f"{flag} must be at least 1")
+    for flag, vals in (("--alphas", a.alphas), ("--betas", a.betas), ("--alpha", [a.alpha]), ("--beta", [a.beta])):
+        if any(v is not None and not 0.0 < v < 1.0 for v in vals or []):
+            raise UserError(f"{flag} values must lie strictly between 0 and 1")
+    if a.scheduler and not a.scheduler.startswith(("tcp://", "tls://", "inproc://", "ws://", "wss://")):
+        raise UserError(f"--scheduler takes a Dask scheduler's address such as tcp://HOST:8786, got '{a.scheduler}'")
+    out = Path(a.out) if a.out else Path("build") / "sweep" / (a.sweep + ("-quick" if a.quick else ""))
+    jobs = a.jobs or (os.cpu_count() or 1)
+    try:
+        r = run_sweep(sw, sw.config(a), out, jobs, fresh=a.fresh, quiet=a.quiet, scheduler=a.scheduler)
+    except SweepInterrupted as e:
+        print(f"pfhost: {e}", file=sys.stderr)
+        return 130
+    where = f"on the Dask cluster at {a.scheduler}" if a.scheduler else f"on {jobs} processes"
+    print(f"{a.sweep}: {r['units']} units ({r['resumed']} from disk) in {r['wall_s']} s {where} "
+          f"({r['compute_s']} s of compute)")
+    rows = r["rows"]
+    if rows:
+        keys: list[str] = []
+        for row in rows:
+            keys += [k for k in row if k not in keys and k != "divergence"]
+        table(rows, [(k, k) for k in keys])
+    for kind, f in r["files"].items():
+        print(f"{kind:>4}: {f}")
+    ok = True
+    if hasattr(sw, "verdict"):
+        text, ok = sw.verdict(rows)
+        print(f"{a.sweep}: {text}")
+    emit_json(a, r)
+    return 0 if ok else 1

@@ -1,0 +1,110 @@
+"""What every command family uses: the checks of a shape and a scenario, opening a link, a loopback
+guard, a run's summary, JSON and table output."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+from ..errors import PfhostError
+from ..loop.backends import DeviceBackend, ModelBackend, ReferenceBackend
+from ..loop.closed_loop import Backend
+from ..model.blocks import check_shape
+from ..world.scenario import Scenario, get_scenario
+
+
+class UserError(PfhostError):
+    """A mistake in the command line the user can fix (the parser's own checks are argparse's)."""
+
+
+def require_shape(n: int, k: int) -> None:
+    """N and K as the RTL accepts them, or one sentence (ParamError)."""
+    check_shape(n, k)
+
+
+def scenario_from_args(a: argparse.Namespace) -> Scenario:
+    sc = get_scenario(a.scenario).replace(n=a.n, k=a.k, steps=a.steps, alpha=a.alpha, beta=a.beta)
+    require_shape(sc.n, sc.k)
+    if not 0.0 < sc.alpha < 1.0:
+        raise UserError(f"--alpha must lie strictly between 0 and 1, got {sc.alpha}")
+    if not 0.0 < sc.beta < 1.0:
+        raise UserError(f"--beta must lie strictly between 0 and 1, got {sc.beta}")
+    if sc.steps < 1:
+        raise UserError(f"--steps must be at least 1, got {sc.steps}")
+    return sc
+
+
+def open_link(a: argparse.Namespace):  # type: ignore[no-untyped-def]
+    from ..link.host import Link
+    timeout = a.timeout if a.timeout is not None else (5.0 if a.port.startswith("socket://") else 1.0)
+    link = Link(a.port, baud=a.baud, timeout=timeout, deadline=a.deadline, window=a.window)
+    if a.window < 1:
+        link.close()
+        raise UserError(f"--window must be at least 1, got {a.window}")
+    return link
+
+
+def check_loopback(host: str, allow_remote: bool) -> None:
+    import socket
+    if host not in ("127.0.0.1", "localhost", "::1") and not allow_remote:
+        raise UserError(f"--host {host} would accept connections from other machines; add --allow-remote if you mean it")
+    if ":" in host and not socket.has_ipv6:
+        raise UserError(f"--host {host} is IPv6, which this machine's Python cannot use; use 127.0.0.1")
+
+
+def print_summary(s: dict[str, Any]) -> None:
+    """A run's summary, the same for every backend (lines for figures the backend has)."""
+    loc = s["localized_step"]
+    print(f"{s['scenario']} on {s['backend']}: N={s['n']} K={s['k']} seed={s['seed']} steps={s['steps']}")
+    print(f"  final error      {s['final_error']:.3f}  ({'localized' if s['localized'] else 'NOT localized'}, "
+          f"threshold {get_scenario(s['scenario']).localized_below:g})")
+    print(f"  first localized  {'step ' + str(loc) if loc else 'never'}")
+    print(f"  speed            {s['steps_per_s']} steps/s")
+    if s["cycles_per_iteration"] is not None:
+        print(f"  cycles/iteration {s['cycles_per_iteration']}, latency {s['latency_cycles']}, MERGE {s['merge']} "
+              f"(paper's budget 4M + 50 = {s['paper_cycles']})")
+    if s["requests"] is not None:
+        print(f"  link             {s['requests']} requests, {s['retries']} retries, {s['timeouts']} timeouts"
+              + (f", {s['damaged_frames']} damaged answers" if s.get("damaged_frames") else "")
+              + (", NACKs " + ", ".join(f"{k} {v}" for k, v in s["nacks"].items()) if s.get("nacks") else ""))
+    if s["checked_responses"] is not None:
+        print(f"  golden model     {s['checked_responses']} responses, every one equal to the model's")
+    if s["simulator"] is not None:
+        print(f"  simulation       {s['sim_cycles']} clock cycles in {s['sim_wall_s']} s "
+              f"({s['sim_cycles_per_wall_s']} cycles per wall second, {s['simulator']})")
+
+
+def backend_for(a: argparse.Namespace, sc: Scenario) -> Backend:
+    if a.port:
+        link = open_link(a)
+        try:
+            link.expect(sc.n, sc.k, sc.dims)
+        except PfhostError:
+            link.close()
+            raise
+        return DeviceBackend(sc, a.seed, link)
+    if a.backend == "model":
+        return ModelBackend(sc, a.seed)
+    if a.backend == "reference":
+        return ReferenceBackend(sc, a.seed)
+    from ..rtl.backend import RtlBackend
+    return RtlBackend(sc, a.seed, sim=a.sim, waves=a.waves, merge=a.merge, on_build=None if a.quiet else
+                      (lambda s: print(f"pfhost: {s}", file=sys.stderr, flush=True)))
+
+
+def emit_json(a: argparse.Namespace, obj: Any) -> None:
+    if a.json:
+        print(json.dumps(obj))
+
+
+def table(rows: list[dict[str, Any]], cols: list[tuple[str, str]]) -> None:
+    """rows as a right-aligned table: cols are (key, heading)."""
+    w = [max(len(h), *(len(fmt(r.get(k))) for r in rows)) for k, h in cols]
+    print("  ".join(f"{h:>{n}}" for (_, h), n in zip(cols, w)))
+    for r in rows:
+        print("  ".join(f"{fmt(r.get(k)):>{n}}" for (k, _), n in zip(cols, w)))
+
+
+def fmt(v: Any) -> str:
+    return "-" if v is None else (f"{v:g}" if isinstance(v, float) else str(v))
