@@ -56,7 +56,7 @@ def test_resynchronises_after_garbage_before_answers() -> None:
     assert ident.n == 64
     started(link)
     assert link.step(1, 2, 3, 4).max_sector in range(8)
-    assert link.dec.crc_errors + link.dec.framing_errors > 0
+    assert link.port.dec.crc_errors + link.port.dec.framing_errors > 0
 
 
 def test_nothing_answers_names_the_likely_causes() -> None:
