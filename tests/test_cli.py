@@ -66,9 +66,19 @@ def test_run_is_deterministic() -> None:
     (["--beta", "0"], "beta"),
     (["--scenario", "paper-9d"], "unknown scenario"),
     (["--steps", "0"], "steps"),
+    (["--alpha", "x"], "not a number"),
+    (["--port", "socket://127.0.0.1:9", "--window", "0"], "--window: must be at least 1"),
+    (["--port", "socket://127.0.0.1:9", "--deadline", "0"], "--deadline: must be more than 0"),
+    (["--nope"], "unrecognized arguments"),
+    (["sweep", "error-vs-n", "--scheduler", "localhost:8786"], "Dask scheduler's address"),
+    (["sweep", "steps-vs-noise", "--betas", "0.5", "1"], "--betas: must lie strictly between 0 and 1"),
+    (["sweep", "error-vs-n", "--runs-per-unit", "0"], "--runs-per-unit: must be at least 1"),
+    (["bench", "soak", "--loss", "1.5"], "--loss: must lie between 0 and 1"),
+    (["chaos-proxy", "--to", "socket://127.0.0.1:9", "--delay", "-1"], "--delay: must not be negative"),
 ])
 def test_bad_arguments_end_in_one_sentence(args: list[str], words: str) -> None:
-    p = run("run", *args, check=False)
+    cmd = [] if args[0] in ("sweep", "bench", "chaos-proxy") else ["run"]
+    p = run(*cmd, *args, check=False)
     assert p.returncode == 2
     err = p.stderr.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("pfhost: error:") and words in err[0], p.stderr

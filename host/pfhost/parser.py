@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+from typing import NoReturn
 
 from .loop.batch import FILTERS
 from .rtl.boards import get_board
@@ -11,6 +12,13 @@ from .rtl.simulators import SIMULATORS
 from .world.scenario import SCENARIOS
 
 BACKENDS = ("model", "reference", "rtl")
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse's parser whose mistakes read as every pfhost error does: one line, `pfhost: error: ...`."""
+
+    def error(self, message: str) -> "NoReturn":
+        self.exit(2, f"pfhost: error: {message} (see {self.prog} --help)\n")
 
 
 def positive_int(text: str) -> int:
@@ -24,16 +32,62 @@ def positive_int(text: str) -> int:
     return v
 
 
+def _number(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+
+
+def open_fraction(text: str) -> float:
+    """argparse's type for a noise level: strictly between 0 and 1."""
+    v = _number(text)
+    if not 0.0 < v < 1.0:
+        raise argparse.ArgumentTypeError(f"must lie strictly between 0 and 1, not {v:g}")
+    return v
+
+
+def probability(text: str) -> float:
+    """argparse's type for a probability per byte: 0 to 1."""
+    v = _number(text)
+    if not 0.0 <= v <= 1.0:
+        raise argparse.ArgumentTypeError(f"must lie between 0 and 1, not {v:g}")
+    return v
+
+
+def positive_number(text: str) -> float:
+    """argparse's type for a time or a frequency: more than 0."""
+    v = _number(text)
+    if not v > 0.0:
+        raise argparse.ArgumentTypeError(f"must be more than 0, not {v:g}")
+    return v
+
+
+def non_negative(text: str) -> float:
+    """argparse's type for a delay that may be 0."""
+    v = _number(text)
+    if v < 0.0:
+        raise argparse.ArgumentTypeError(f"must not be negative, not {v:g}")
+    return v
+
+
+def dask_address(text: str) -> str:
+    """argparse's type for a Dask scheduler's address."""
+    if not text.startswith(("tcp://", "tls://", "inproc://", "ws://", "wss://")):
+        raise argparse.ArgumentTypeError(f"takes a Dask scheduler's address such as tcp://HOST:8786, not {text!r}")
+    return text
+
+
 def add_link_args(p: argparse.ArgumentParser, required: bool) -> None:
     p.add_argument("--port", required=required, metavar="URL",
                    help="the device: a serial port (/dev/ttyUSB1) or any pyserial URL (socket://127.0.0.1:PORT)")
-    p.add_argument("--baud", type=int, default=115200)
-    p.add_argument("--timeout", type=float, help="seconds to wait for an answer before sending the request again, "
+    p.add_argument("--baud", type=positive_int, default=115200)
+    p.add_argument("--timeout", type=positive_number, help="seconds to wait for an answer before sending the request again, "
                    "until round trips are measured (default 1, 5 for socket://); every silence doubles it")
-    p.add_argument("--deadline", type=float, default=60.0,
+    p.add_argument("--deadline", type=positive_number, default=60.0,
                    help="seconds a request may take in all, retries included, before the link gives up "
                         "(default %(default)s)")
-    p.add_argument("--window", type=int, default=1, metavar="W",
+    p.add_argument("--window", type=positive_int, default=1, metavar="W",
                    help="requests in flight where they do not depend on each other (the deep check's READs); "
                         "at most the device's W (default 1)")
 
@@ -56,11 +110,11 @@ def add_dims_arg(p: argparse.ArgumentParser) -> None:
 def add_scenario_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--scenario", default="paper-2d", help=f"one of: {', '.join(sorted(SCENARIOS))}")
     p.add_argument("--seed", type=int, default=1)
-    p.add_argument("--steps", type=int, help="time-steps (default: the scenario's)")
+    p.add_argument("--steps", type=positive_int, help="time-steps (default: the scenario's)")
     p.add_argument("--n", type=int, help="particles N, a power of two")
     p.add_argument("--k", type=int, help="sub-filters K, a power of two dividing N")
-    p.add_argument("--alpha", type=float)
-    p.add_argument("--beta", type=float)
+    p.add_argument("--alpha", type=open_fraction)
+    p.add_argument("--beta", type=open_fraction)
 
 
 def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -71,14 +125,14 @@ def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
                                     "the same command again to resume.")
     sw.add_argument("sweep", choices=sorted(SWEEPS), help="which figure")
     sw.add_argument("--quick", action="store_true", help="a small size that runs in under a minute (tests)")
-    sw.add_argument("--runs", type=int, help="Monte Carlo runs per point (default 1000 / 500)")
-    sw.add_argument("--steps", type=int, help="time-steps per run (time-vs-k: RTL iterations per shape)")
-    sw.add_argument("--ns", type=int, nargs="+", help="values of N")
-    sw.add_argument("--ks", type=int, nargs="+", help="values of K (time-vs-k, luts-vs-k)")
+    sw.add_argument("--runs", type=positive_int, help="Monte Carlo runs per point (default 1000 / 500)")
+    sw.add_argument("--steps", type=positive_int, help="time-steps per run (time-vs-k: RTL iterations per shape)")
+    sw.add_argument("--ns", type=positive_int, nargs="+", help="values of N")
+    sw.add_argument("--ks", type=positive_int, nargs="+", help="values of K (time-vs-k, luts-vs-k)")
     sw.add_argument("--merges", type=int, nargs="+", choices=(1, 2),
                     help="the bank's MERGE values (time-vs-k: 1 2 by default; fmax-vs-k: 1 by default)")
-    sw.add_argument("--alphas", type=float, nargs="+", help="steps-vs-noise: alpha values")
-    sw.add_argument("--betas", type=float, nargs="+", help="steps-vs-noise: beta values")
+    sw.add_argument("--alphas", type=open_fraction, nargs="+", help="steps-vs-noise: alpha values")
+    sw.add_argument("--betas", type=open_fraction, nargs="+", help="steps-vs-noise: beta values")
     sw.add_argument("--filters", nargs="+", choices=FILTERS,
                     help="error-vs-n: filters to compare; steps-vs-noise: the filter (default fixed)")
     sw.add_argument("--variants", nargs="+", metavar="STAGES",
@@ -89,15 +143,15 @@ def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     sw.add_argument("--n", type=int, help="steps-vs-noise, rtl-vs-model: particles (default 256, the scenario's)")
     sw.add_argument("--m", type=int, help="luts-vs-k: particles per sub-filter (default 32)")
     sw.add_argument("--scenario", choices=sorted(SCENARIOS), help="world of the Monte Carlo sweeps (paper-2d)")
-    sw.add_argument("--alpha", type=float, help="error-vs-n: alpha (default the scenario's)")
-    sw.add_argument("--beta", type=float, help="error-vs-n: beta (default the scenario's)")
+    sw.add_argument("--alpha", type=open_fraction, help="error-vs-n: alpha (default the scenario's)")
+    sw.add_argument("--beta", type=open_fraction, help="error-vs-n: beta (default the scenario's)")
     sw.add_argument("--seed0", type=int, default=1, help="seed of the first run; run i has seed0 + i")
-    sw.add_argument("--runs-per-unit", type=int, help="runs per unit of work, the grain of resuming "
+    sw.add_argument("--runs-per-unit", type=positive_int, help="runs per unit of work, the grain of resuming "
                     "(default: about 2^17 particles' worth, 16..250)")
     sw.add_argument("--sim", choices=SIMULATORS, help="time-vs-k, rtl-vs-model: the simulator of the RTL "
                     "(default: Icarus for time-vs-k, Verilator for rtl-vs-model)")
-    sw.add_argument("--jobs", type=int, help="worker processes (default: every core)")
-    sw.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+    sw.add_argument("--jobs", type=positive_int, help="worker processes (default: every core)")
+    sw.add_argument("--scheduler", type=dask_address, metavar="tcp://HOST:PORT",
                     help="run the units on the workers of this Dask scheduler instead of local processes")
     sw.add_argument("--out", help="results folder (default build/sweep/NAME[-quick])")
     sw.add_argument("--fresh", action="store_true", help="discard results on disk instead of resuming")
@@ -112,7 +166,7 @@ def _bench_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     bm = bsub.add_parser("model", help="model time per iteration beside a plain numpy SIR")
     bm.add_argument("--n", type=int, action="append", help="N to time (repeatable; default 256 and 1024)")
     bm.add_argument("--k", type=int, default=8)
-    bm.add_argument("--repeat", type=int, default=3, help="runs per figure; the best is kept")
+    bm.add_argument("--repeat", type=positive_int, default=3, help="runs per figure; the best is kept")
     bm.add_argument("--json", action="store_true")
     bm.set_defaults(command="bench model")
     bl = bsub.add_parser("link", help="steps per second over a link, with and without a request window")
@@ -124,12 +178,12 @@ def _bench_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     bl.set_defaults(command="bench link")
     bs = bsub.add_parser("soak", help="a long run of steps through the chaos proxy into the RTL's sim-server, "
                          "every answer checked")
-    bs.add_argument("--steps", type=int, default=100_000)
+    bs.add_argument("--steps", type=positive_int, default=100_000)
     bs.add_argument("--n", type=int, default=256)
     bs.add_argument("--k", type=int, default=8)
     bs.add_argument("--window", type=int, default=4, choices=range(1, 17), metavar="W")
-    bs.add_argument("--loss", type=float, default=0.01, help="per byte, both ways (default 0.01)")
-    bs.add_argument("--flip", type=float, default=0.01, help="per byte, both ways (default 0.01)")
+    bs.add_argument("--loss", type=probability, default=0.01, help="per byte, both ways (default 0.01)")
+    bs.add_argument("--flip", type=probability, default=0.01, help="per byte, both ways (default 0.01)")
     bs.add_argument("--seed", type=int, default=1)
     add_sim_arg(bs, default="verilator")
     bs.add_argument("--json", action="store_true")
@@ -138,14 +192,14 @@ def _bench_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     bmc = bsub.add_parser("montecarlo", help="the sweeps' batched closed loop beside runs one at a time")
     bmc.add_argument("--n", type=int, nargs="+", default=[256, 1024])
     bmc.add_argument("--k", type=int, default=8)
-    bmc.add_argument("--runs", type=int, default=100, help="runs advanced together")
-    bmc.add_argument("--steps", type=int, default=50)
+    bmc.add_argument("--runs", type=positive_int, default=100, help="runs advanced together")
+    bmc.add_argument("--steps", type=positive_int, default=50)
     bmc.add_argument("--json", action="store_true")
     bmc.set_defaults(command="bench montecarlo")
     bc = bsub.add_parser("cycles", help="the RTL bank's latency and period in clock cycles, from the simulator")
     bc.add_argument("--n", type=int, default=256)
     bc.add_argument("--k", type=int, default=8)
-    bc.add_argument("--iterations", type=int, default=20)
+    bc.add_argument("--iterations", type=positive_int, default=20)
     bc.add_argument("--seed", type=int, default=1)
     add_merge_arg(bc)
     add_dims_arg(bc)
@@ -155,7 +209,7 @@ def _bench_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="pfhost", description="Particle-filter source-localization bench: "
+    p = Parser(prog="pfhost", description="Particle-filter source-localization bench: "
                                 "golden model, float reference, world, the RTL in a simulator and the board.")
     sub = p.add_subparsers(dest="cmd", required=True)
 
@@ -178,7 +232,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_scenario_args(c)
     add_link_args(c, required=True)
     c.add_argument("--deep", action="store_true", help="also compare the particle memory (READ)")
-    c.add_argument("--deep-every", type=int, default=10, metavar="S", help="with --deep: every S steps")
+    c.add_argument("--deep-every", type=positive_int, default=10, metavar="S", help="with --deep: every S steps")
     c.add_argument("--json", action="store_true")
     c.add_argument("--quiet", action="store_true")
     c.set_defaults(command="compare")
@@ -195,8 +249,8 @@ def build_parser() -> argparse.ArgumentParser:
     ss.add_argument("--n", type=int, default=256)
     ss.add_argument("--k", type=int, default=8)
     ss.add_argument("--status", metavar="FILE", help="keep the simulated time in this JSON file")
-    ss.add_argument("--accept-timeout", type=float, default=600.0, help="seconds to wait for the client")
-    ss.add_argument("--idle-timeout", type=float, default=600.0,
+    ss.add_argument("--accept-timeout", type=positive_number, default=600.0, help="seconds to wait for the client")
+    ss.add_argument("--idle-timeout", type=positive_number, default=600.0,
                     help="end when the client has sent nothing this long (seconds)")
     ss.add_argument("--window", type=int, default=4, choices=range(4, 17), metavar="W",
                     help="the design's step window W, 4 to 16 (default 4)")
@@ -214,7 +268,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     fz = sub.add_parser("fuzz", help="the link's fuzz campaign: adversarial frames into top, every answer "
                         "compared with the golden model, no hang allowed")
-    fz.add_argument("--frames", type=int, help="frames to send (default 100000; --quick: 2500)")
+    fz.add_argument("--frames", type=positive_int, help="frames to send (default 100000; --quick: 2500)")
     fz.add_argument("--quick", action="store_true", help="the size make test runs")
     fz.add_argument("--seed", type=int, default=1)
     fz.add_argument("--n", type=int, default=64)
@@ -233,20 +287,20 @@ def build_parser() -> argparse.ArgumentParser:
     cp.add_argument("--listen", type=int, default=0, metavar="PORT", help="TCP port (default: any free one, announced)")
     cp.add_argument("--host", default="127.0.0.1", help="where to listen: 127.0.0.1 (default) or ::1")
     cp.add_argument("--to", required=True, metavar="URL", help="the device: socket://HOST:PORT or a serial port")
-    cp.add_argument("--baud", type=int, default=115200, help="for a serial --to")
+    cp.add_argument("--baud", type=positive_int, default=115200, help="for a serial --to")
     for name, what in [("loss", "a byte is lost"), ("flip", "a bit of a byte is flipped"),
                        ("dup", "a byte arrives twice"), ("reorder", "a byte swaps with the next"),
                        ("burst", "a burst of --burst-len bytes is lost")]:
-        cp.add_argument(f"--{name}", type=float, default=0.0, metavar="P", help=f"probability per byte that {what}")
-    cp.add_argument("--burst-len", type=int, default=16)
-    cp.add_argument("--delay", type=float, default=0.0, metavar="MS", help="every chunk held this long")
-    cp.add_argument("--jitter", type=float, default=0.0, metavar="MS", help="plus up to this much at random")
+        cp.add_argument(f"--{name}", type=probability, default=0.0, metavar="P", help=f"probability per byte that {what}")
+    cp.add_argument("--burst-len", type=positive_int, default=16)
+    cp.add_argument("--delay", type=non_negative, default=0.0, metavar="MS", help="every chunk held this long")
+    cp.add_argument("--jitter", type=non_negative, default=0.0, metavar="MS", help="plus up to this much at random")
     cp.add_argument("--direction", choices=("both", "to-device", "from-device"), default="both",
                     help="where the faults apply (default both)")
     cp.add_argument("--seed", type=int, default=1)
     cp.add_argument("--clients", type=int, default=0, help="serve this many clients, then exit (default: until Ctrl-C)")
     cp.add_argument("--announce", metavar="FILE", help="write the listening port to FILE once listening")
-    cp.add_argument("--report-every", type=float, default=10.0, metavar="S", help="a line of counts every S seconds")
+    cp.add_argument("--report-every", type=positive_number, default=10.0, metavar="S", help="a line of counts every S seconds")
     cp.add_argument("--json", action="store_true", help="print the totals as one JSON line at the end")
     cp.set_defaults(command="chaos-proxy")
 
@@ -261,7 +315,7 @@ def build_parser() -> argparse.ArgumentParser:
     g = sub.add_parser("gatesim", help="the Arty top as yosys maps it, through its UART pins, against the model")
     g.add_argument("--n", type=int, default=16)
     g.add_argument("--k", type=int, default=2)
-    g.add_argument("--steps", type=int, default=4, help="closed-loop steps on the netlist")
+    g.add_argument("--steps", type=positive_int, default=4, help="closed-loop steps on the netlist")
     g.add_argument("--source", action="store_true",
                    help="the same test on the board top's RTL instead of its netlist (the control)")
     g.set_defaults(command="gatesim")
@@ -271,7 +325,7 @@ def build_parser() -> argparse.ArgumentParser:
     bs.add_argument("--n", type=int, default=256)
     bs.add_argument("--k", type=int, default=8)
     u = get_board("ulx3s")
-    bs.add_argument("--mhz", type=float, default=None,
+    bs.add_argument("--mhz", type=positive_number, default=None,
                     help=f"the design's clock, which the PLL makes from 25 MHz (default: the board's, "
                          f"{u.mhz_for(1):g} MHz on the ULX3S, {u.mhz_for(2):g} with --merge 2, {u.mhz_for(1, 3):g} "
                          f"for the 3D bank: what the README's builds meet, make timing)")

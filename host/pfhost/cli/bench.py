@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from ..world.scenario import get_scenario
-from .common import UserError, require_shape, emit_json, table
+from .common import require_shape, emit_json, table
 
 
 def cmd_bench_model(a: argparse.Namespace) -> int:
@@ -57,15 +57,6 @@ def cmd_sweep(a: argparse.Namespace) -> int:
     from ..experiments.runner import SweepInterrupted, run_sweep
     from ..experiments.sweeps import SWEEPS
     sw = SWEEPS[a.sweep]
-    for flag, vals in (("--runs", [a.runs]), ("--steps", [a.steps]), ("--ns", a.ns), ("--ks", a.ks),
-                       ("--runs-per-unit", [a.runs_per_unit])):
-        if any(v is not None and v < 1 for v in vals or []):
-            raise UserError(f"{flag} must be at least 1")
-    for flag, vals in (("--alphas", a.alphas), ("--betas", a.betas), ("--alpha", [a.alpha]), ("--beta", [a.beta])):
-        if any(v is not None and not 0.0 < v < 1.0 for v in vals or []):
-            raise UserError(f"{flag} values must lie strictly between 0 and 1")
-    if a.scheduler and not a.scheduler.startswith(("tcp://", "tls://", "inproc://", "ws://", "wss://")):
-        raise UserError(f"--scheduler takes a Dask scheduler's address such as tcp://HOST:8786, got '{a.scheduler}'")
     out = Path(a.out) if a.out else Path("build") / "sweep" / (a.sweep + ("-quick" if a.quick else ""))
     jobs = a.jobs or (os.cpu_count() or 1)
     try:

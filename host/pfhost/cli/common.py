@@ -25,24 +25,14 @@ def require_shape(n: int, k: int) -> None:
 
 def scenario_from_args(a: argparse.Namespace) -> Scenario:
     sc = get_scenario(a.scenario).replace(n=a.n, k=a.k, steps=a.steps, alpha=a.alpha, beta=a.beta)
-    require_shape(sc.n, sc.k)
-    if not 0.0 < sc.alpha < 1.0:
-        raise UserError(f"--alpha must lie strictly between 0 and 1, got {sc.alpha}")
-    if not 0.0 < sc.beta < 1.0:
-        raise UserError(f"--beta must lie strictly between 0 and 1, got {sc.beta}")
-    if sc.steps < 1:
-        raise UserError(f"--steps must be at least 1, got {sc.steps}")
+    require_shape(sc.n, sc.k)                    # --alpha, --beta, --steps: the parser's types check them
     return sc
 
 
 def open_link(a: argparse.Namespace):  # type: ignore[no-untyped-def]
     from ..link.host import Link
     timeout = a.timeout if a.timeout is not None else (5.0 if a.port.startswith("socket://") else 1.0)
-    link = Link(a.port, baud=a.baud, timeout=timeout, deadline=a.deadline, window=a.window)
-    if a.window < 1:
-        link.close()
-        raise UserError(f"--window must be at least 1, got {a.window}")
-    return link
+    return Link(a.port, baud=a.baud, timeout=timeout, deadline=a.deadline, window=a.window)
 
 
 def check_loopback(host: str, allow_remote: bool) -> None:
