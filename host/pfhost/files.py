@@ -1,8 +1,10 @@
-"""Files written whole or not at all."""
+"""Files written whole or not at all, and the keys that name cached results."""
 from __future__ import annotations
 
+import hashlib
 import os
 from pathlib import Path
+from typing import Iterable
 
 
 def write_atomic(path: Path | str, data: str | bytes) -> None:
@@ -19,3 +21,14 @@ def write_atomic(path: Path | str, data: str | bytes) -> None:
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
+
+
+def content_key(parts: Iterable[str], files: Iterable[Path] = (), length: int = 16) -> str:
+    """The name of a cached result: a digest of what it was made from, text (a tool's version, a script,
+    flags) and the bytes of files, each after its path. The same inputs give the same key in any process."""
+    h = hashlib.sha256()
+    for p in parts:
+        h.update(p.encode() + b"\0")
+    for f in files:
+        h.update(str(f).encode() + b"\0" + Path(f).read_bytes() + b"\0")
+    return h.hexdigest()[:length]

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
-import hashlib
 import json
 import os
 import signal
@@ -22,6 +21,7 @@ from pathlib import Path
 from typing import Any, Iterator, Mapping, Sequence
 
 from ..errors import ToolError
+from ..files import content_key
 from .simulators import SIMULATORS
 from .simulators import get as get_simulator
 
@@ -83,11 +83,8 @@ def _environment(extra: Mapping[str, str]) -> Iterator[None]:
 def _build_key(sim: str, toplevel: str, sources: list[Path], params: Mapping[str, object], waves: bool,
                extra: list[str]) -> str:
     s = get_simulator(sim)
-    h = hashlib.sha256(json.dumps([s.identity(), toplevel, sorted((k, str(v)) for k, v in params.items()),
-                                   waves, s.build_args(waves) + extra]).encode())
-    for f in sources:
-        h.update(str(f).encode() + b"\0" + f.read_bytes() + b"\0")
-    return h.hexdigest()[:16]
+    return content_key([json.dumps([s.identity(), toplevel, sorted((k, str(v)) for k, v in params.items()),
+                                    waves, s.build_args(waves) + extra])], sources)
 
 
 @contextlib.contextmanager

@@ -12,13 +12,14 @@ BUILD_DIR CACHE_DIR` into Verilator's build commands).
 """
 from __future__ import annotations
 
-import hashlib
 import os
 import re
 import shutil
 import sys
 import tempfile
 from pathlib import Path
+
+from ..files import content_key
 
 
 def _names(classes: str) -> list[str]:
@@ -36,11 +37,8 @@ def _key(bdir: Path) -> str:
     # size), not how the run-time library is
     flags = [f for f in re.findall(r"^VM_\w+ = .*$", classes, flags=re.M) if not f.startswith("VM_PARALLEL_BUILDS")]
     cflags = re.search(r"^VM_USER_CFLAGS = \\\n((?:  .* \\\n)*)", mk, flags=re.M)
-    h = hashlib.sha256("\n".join(flags + _names(classes) + [cflags.group(1) if cflags else "",
-                                                           os.environ.get("MAKEFLAGS", ""),
-                                                           os.environ.get("CXXFLAGS", ""),
-                                                           os.environ.get("VERILATOR_ROOT", "")]).encode())
-    return h.hexdigest()[:16]
+    return content_key(flags + _names(classes) + [cflags.group(1) if cflags else "", os.environ.get("MAKEFLAGS", ""),
+                                                 os.environ.get("CXXFLAGS", ""), os.environ.get("VERILATOR_ROOT", "")])
 
 
 def restore(bdir: Path, cache: Path) -> bool:

@@ -3,23 +3,19 @@ its atomic write, and the cell counts of a log.  pfhost.rtl.chip (the whole-chip
 pfhost.rtl.synth (the bank's figures) both use it."""
 from __future__ import annotations
 
-import hashlib
 import json
 import re
 import subprocess
 from pathlib import Path
 
-from ..files import write_atomic
+from ..files import content_key, write_atomic
 from .runner import repo_root
 
 
 def cache_file(kind: str, recipe: str, sources: list[Path], yosys: str = "yosys") -> Path:
     """The cache file of a synthesis result: the same yosys, script and sources give the same netlist."""
     ver = subprocess.run([yosys, "-V"], capture_output=True, text=True).stdout.strip()
-    h = hashlib.sha256((ver + "\0" + recipe).encode())
-    for f in sources:
-        h.update(f.read_bytes())
-    return repo_root() / "build" / "synth-cache" / f"{kind}-{h.hexdigest()[:16]}.json"
+    return repo_root() / "build" / "synth-cache" / f"{kind}-{content_key([ver, recipe], sources)}.json"
 
 
 def store(cache: Path, result: dict[str, object]) -> None:
