@@ -348,3 +348,44 @@ def test_a_socket_url_sends_without_waiting_for_the_last_ack() -> None:
 def test_types_and_codes_the_protocol_does_not_have_are_named_by_number() -> None:
     assert (pr.type_name(0x04), pr.type_name(0x42)) == ("STEP", "type 0x42")
     assert (pr.error_name(0x09), pr.error_name(0x55)) == ("OUT_OF_ORDER", "code 85")
+
+
+def test_fake_url_is_the_device_model_with_its_shape_and_faults() -> None:
+    with Link("fake://") as link:                        # the defaults: N = 256, K = 8, W = 4
+        ident = link.expect(256, 8)
+        assert (ident.window, ident.dims) == (4, 2)
+    steps = []
+    for url in ("fake://?n=64&k=2&merge=2", "fake://?n=64&k=2&merge=2&loss=0.02&flip=0.02&seed=5"):
+        with Link(url, timeout=0.05, deadline=5.0) as link:
+            assert link.expect(64, 2).merge == 2
+            started(link)
+            steps.append([link.step(i, 2 * i, 3, 4) for i in range(20)])
+            faulty = link.counters.retries
+    assert steps[0] == steps[1] and faulty > 0           # the same answers through faults, which cost retries
+
+
+def test_chaos_url_puts_seeded_faults_before_any_port() -> None:
+    runs = []
+    for seed in (3, 3, 4):
+        with Link(f"chaos://?loss=0.03&flip=0.01&seed={seed}&to=fake://?n=64&k=2", timeout=0.05,
+                  deadline=5.0) as link:
+            link.expect(64, 2)
+            started(link)
+            answers = [link.step(i, i, 1, 2) for i in range(15)]
+            runs.append((answers, link.counters.retries, link.port.dec.crc_errors))
+    assert runs[0] == runs[1]                            # the same seed, the same damage
+    assert runs[0][0] == runs[2][0] and runs[0][1:] != runs[2][1:] and runs[0][1] > 0
+
+
+@pytest.mark.parametrize("url,words", [
+    ("fake://?q=1", "has no option 'q'"),
+    ("fake://?n=many", "n='many' is not a whole number"),
+    ("fake://?n=64&k=3", "K must be a power of two"),
+    ("fake://?loss=2", "loss probability must lie in [0, 1]"),
+    ("chaos://?loss=0.1", "needs the port behind it"),
+    ("chaos://?lost=0.1&to=fake://", "has no option 'lost'"),
+])
+def test_a_bad_fake_or_chaos_url_is_one_sentence(url: str, words: str) -> None:
+    with pytest.raises(LinkError, match="cannot open") as e:
+        Link(url)
+    assert words in str(e.value)

@@ -4,6 +4,10 @@ package first in `serial.protocol_handler_packages`.
 - `socket://HOST:PORT`: pyserial's, with TCP_NODELAY set as it connects, so that a request goes out at
   once instead of waiting for the ACK of the one before it (Nagle's algorithm); the simulation behind
   `pfhost sim-server` and the chaos proxy are reached this way.
+- `fake://?n=N&k=K...`: the device's golden model behind a port (protocol_fake).
+- `chaos://?loss=P...&to=URL`: any other port with seeded faults both ways (protocol_chaos).
+
+`options` reads their `?name=value` options.
 """
 from __future__ import annotations
 
