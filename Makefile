@@ -18,7 +18,7 @@ PYTEST_ARGS ?=
 LINT_OK     := build/lint.ok
 
 .PHONY: help venv tools tools-lint tools-yosys test test-verilator regress sim sim-server sim-model lock clean \
-        bench-model figures fpga-tools gatesim formal fuzz tools-formal
+        bench-model figures fpga-tools gatesim formal fuzz tools-formal protocol-include
 
 help:
 	@echo "make venv         create .venv/ from pinned versions (done by every target on first use)"
@@ -40,6 +40,7 @@ help:
 	@echo "make timing       the README's ULX3S builds against their clocks: Fmax, met, critical path (exit 1 if one misses)"
 	@echo "make gatesim      the Arty top's netlist (yosys) through its UART pins against the golden model"
 	@echo "make formal       bounded proofs of the link blocks (yosys-smtbmc), and each failing on a broken copy"
+	@echo "make protocol-include  rtl/pf_protocol.vh from host/pfhost/link/protocol.py (the protocol's numbers, written once)"
 	@echo "make fuzz         100,000 adversarial frames into top beside the golden model (Verilator)"
 	@echo "make fpga-tools   install the open ECP5 flow's tools into .venv/ (make bitstream BOARD=ulx3s does)"
 	@echo "make tools        check (and as root on Debian, install) iverilog"
@@ -211,9 +212,13 @@ lint: tools-lint $(STAMP)
 	@bash scripts/lint.sh "$(LINT_SHAPES)" "$(VERILATOR)" \
 	  "$$($(PY) -c 'import os, verilator; print(os.path.dirname(verilator.__file__))')/bin/verilator"
 
-$(LINT_OK): rtl/*.v rtl/boards/*.v tb/lint/*.v tb/cocotb/hdl/MULT18X18D.v scripts/lint.sh $(LOCK) $(shell command -v $(VERILATOR)) | tools-lint $(STAMP)
+$(LINT_OK): rtl/*.v rtl/*.vh rtl/boards/*.v tb/lint/*.v tb/cocotb/hdl/MULT18X18D.v scripts/lint.sh $(LOCK) $(shell command -v $(VERILATOR)) | tools-lint $(STAMP)
 	@$(MAKE) -s lint
 	@mkdir -p build && touch $@
+
+# rtl/pf_protocol.vh from host/pfhost/link/protocol.py (after a change to the protocol; make test checks it).
+protocol-include: $(STAMP)
+	$(PY) -m pfhost.link.rtl_include
 
 tools-lint:
 	$(call need_tool,$(VERILATOR),verilator)

@@ -144,7 +144,7 @@ module pf_bank #(
     // m_valid and res_due are both low next exactly when no result is pending now (res_due low) and none
     // is held (m_valid low or taken), and the debug pipeline is empty next if its first three stages are
     // and no read is taken now (dbg_ready is idle).
-    wire        ready_n = !go && (idle || rs_fin) && (started || (idle && start)) && !res_due &&
+    wire        ready_next = !go && (idle || rs_fin) && (started || (idle && start)) && !res_due &&
                           !(m_valid && !m_ready) && (dbg_pipe[2:0] == 3'b000) && !(dbg_valid && idle);
     // The slot issued in the next cycle (0 while not issuing: slot 0 is next): the sub-filters read its IndR
     // entry a cycle ahead, so that the particle memory's read has a cycle more (pf_sampling).  It is
@@ -338,7 +338,7 @@ module pf_bank #(
     reg [K*16-1:0] dx_q, dy_q, dw_q;
     always @(posedge clk) begin
         dbg_pipe   <= rst ? 4'b0000 : {dbg_pipe[2:0], dbg_valid && dbg_ready};
-        ready_q    <= !rst && ready_n;
+        ready_q    <= !rst && ready_next;
         dbg_rvalid <= rst ? 1'b0 : dbg_pipe[3];
         if (dbg_valid && dbg_ready) begin
             dbg_k_q    <= dbg_k;

@@ -24,14 +24,14 @@ module pf_cmd #(
     input  wire              clk,
     input  wire              rst,
     // frames from pf_frame_rx
-    input  wire              f_valid,
-    output wire              f_ready,
-    input  wire [1:0]        f_kind,
-    input  wire [7:0]        f_type,
-    input  wire [7:0]        f_seq,
-    input  wire [7:0]        f_len,
-    input  wire [7:0]        f_nbytes,
-    input  wire [8*MAXP-1:0] f_payload,
+    input  wire              rq_valid,
+    output wire              rq_ready,
+    input  wire [1:0]        rq_kind,
+    input  wire [7:0]        rq_type,
+    input  wire [7:0]        rq_seq,
+    input  wire [7:0]        rq_len,
+    input  wire [7:0]        rq_nbytes,
+    input  wire [8*MAXP-1:0] rq_payload,
     input  wire              overrun,        // a received byte was lost (FIFO full)
     // response body to pf_frame_tx
     output wire              t_valid,
@@ -97,25 +97,22 @@ module pf_cmd #(
     localparam M  = N / K;
     localparam AW = $clog2(M);
     localparam KW = (K > 1) ? $clog2(K) : 1;
-    localparam [7:0] T_IDENTIFY = 8'h01, T_CONFIGURE = 8'h02, T_START = 8'h03, T_STEP = 8'h04,
-                     T_READ = 8'h05, T_STATS = 8'h06, T_RESET = 8'h07, T_NACK = 8'h7F;
-    localparam [7:0] E_BAD_CRC = 8'h01, E_UNKNOWN_TYPE = 8'h02, E_BAD_LENGTH = 8'h03, E_NOT_STARTED = 8'h04,
-                     E_RX_OVERFLOW = 8'h05, E_STALE_STEP = 8'h06, E_BAD_ARGUMENT = 8'h07,
-                     E_STEP_MISMATCH = 8'h08, E_OUT_OF_ORDER = 8'h09;
+`include "pf_protocol.vh"
     localparam D3  = (DIMS == 3);
     localparam NS  = 8 * (DIMS - 1);        // sensors, sectors
-    localparam SNW = 32;                    // step number width
-    localparam RQW = D3 ? 80 : 56;          // a STEP's request after its number: z, X, Y (, Z), heading
-    localparam RSW = D3 ? 352 : 208;        // a STEP's response after its number
-    localparam [1:0] K_GOOD = 2'd0, K_CRC = 2'd1, K_FRAMING = 2'd2, K_OVERFLOW = 2'd3;
+    localparam [7:0] L_START = D3 ? L_START_3D : L_START_2D;      // request payloads
+    localparam [7:0] L_STEP  = D3 ? L_STEP_3D : L_STEP_2D;
+    localparam [7:0] L_STEP_RSP = D3 ? L_STEP_RSP_3D : L_STEP_RSP_2D;  // STEP's response payload
+    localparam SNW = 32;                    // step number width: the u32 that starts STEP and its answer
+    localparam RQW = 8 * (L_STEP - 4);      // a STEP's request after its number: z, X, Y (, Z), heading
+    localparam RSW = 8 * (L_STEP_RSP - 4);  // a STEP's response after its number
     localparam PB  = 2 * DIMS + 2;          // READ bytes per particle: X, Y (, Z), weight
-    localparam PLW = 8 * (3 + PB * 8);      // longest response payload: READ of 8 particles, 51 (67) bytes
-    localparam [7:0] L_START = D3 ? 8'd10 : 8'd8;      // request payloads
-    localparam [7:0] L_STEP  = D3 ? 8'd14 : 8'd11;
-    localparam [7:0] L_STEP_RSP = D3 ? 8'd48 : 8'd30;  // STEP's response payload
-    localparam SO  = D3 ? 6 : 4;            // START: the byte of the first step number
-    localparam HO  = D3 ? 12 : 9;           // STEP: the byte of the heading
-    localparam [7:0] MAXBODY = 3 + MAXP + 2;
+    localparam [31:0] RDH32 = {24'd0, L_READ_RSP_HEAD};
+    localparam [31:0] RDM32 = {24'd0, READ_MAX};
+    localparam PLW = 8 * (RDH32 + PB * RDM32);  // longest response payload: a full READ
+    localparam SO  = L_START - 4;           // START: the byte of the first step number (its last four)
+    localparam HO  = L_STEP - 2;            // STEP: the byte of the heading (its last two)
+    localparam [7:0] MAXBODY = FRAME_OVERHEAD + MAXP;
     localparam [31:0] N32   = N;
     localparam [31:0] K32   = K;
     localparam [31:0] W32   = WINDOW;
@@ -134,9 +131,8 @@ module pf_cmd #(
     wire [15:0]  id_cpb = CPB32[15:0];
     wire [31:0]  id_bid = BID32;
     wire [7:0]   id_mg  = MG32[7:0];
-    // protocol version 4, docs/spec.md version 4
-    wire [175:0] IDENT  = {8'd4, 8'd4, id_n, id_k, 8'd16, 8'd7, 8'd12, 8'd16, id_w, id_mg, id_clk, id_cpb, id_bid,
-                           DIMS8};
+    wire [8*L_IDENTIFY_RSP-1:0] IDENT = {PROTOCOL_VERSION, SPEC_VERSION, id_n, id_k, ID_POS_W, ID_POS_FRAC,
+                                         ID_ANGLE_W, ID_WEIGHT_W, id_w, id_mg, id_clk, id_cpb, id_bid, DIMS8};
     wire [9:0]   m10    = M32[9:0];
     wire [8:0]   k9     = K32[8:0];
 
@@ -187,16 +183,16 @@ module pf_cmd #(
     // The frame offered is a good RESET: its fields' compares registered, a cycle after the frame is first
     // offered (pf_frame_rx holds a frame until it is taken), so that the abort's enables start at a
     // flip-flop (timing).  Cleared as a frame is taken: the next frame's fields are compared anew.
-    reg  f_reset_q;
+    reg  rq_reset_q;
     always @(posedge clk) begin
-        f_reset_q <= !rst && f_valid && !f_ready && (f_kind == K_GOOD) && (f_type == T_RESET) && (f_len == 8'd0)
-                     && (f_nbytes == 8'd5);
+        rq_reset_q <= !rst && rq_valid && !rq_ready && (rq_kind == K_GOOD) && (rq_type == T_RESET) && (rq_len == L_RESET)
+                     && (rq_nbytes == FRAME_OVERHEAD);
     end
-    wire f_reset  = f_valid && f_reset_q;
+    wire rq_reset  = rq_valid && rq_reset_q;
     assign bank_rst = rst | soft_rst;
     // Nothing is taken in the cycle a RESET's abort clears the state: a second RESET arriving then
     // waits for the first one's answer and gets its own (found by the formal harness's induction).
-    assign f_ready  = !soft_rst && ((st == S_IDLE) || (busy && f_reset));
+    assign rq_ready  = !soft_rst && ((st == S_IDLE) || (busy && rq_reset));
 
     // The STEP being decided: its number and its request.
     wire [SNW-1:0] s_num = {pbyte(pl, 0), pbyte(pl, 1), pbyte(pl, 2), pbyte(pl, 3)};
@@ -207,15 +203,15 @@ module pf_cmd #(
     // from the frame decoder's registers (the cache does not change between S_IDLE and S_DECIDE), and
     // registered; S_CHECK combines their bits and registers the result, and the payload is chosen by the
     // registered one-hot when the response is loaded (timing).
-    wire [SNW-1:0]   f_num = {pbyte(f_payload, 0), pbyte(f_payload, 1), pbyte(f_payload, 2), pbyte(f_payload, 3)};
-    wire [RQW-1:0]   f_req = f_payload[8*4 +: RQW];
+    wire [SNW-1:0]   rq_num = {pbyte(rq_payload, 0), pbyte(rq_payload, 1), pbyte(rq_payload, 2), pbyte(rq_payload, 3)};
+    wire [RQW-1:0]   rq_req = rq_payload[8*4 +: RQW];
     reg [WINDOW-1:0] m_num, m_req;          // entry c holds the frame's step number, its request
     integer          mc;
     always @(posedge clk) begin
         if (st == S_IDLE) begin
             for (mc = 0; mc < WINDOW; mc = mc + 1) begin
-                m_num[mc] <= c_val[mc] && (c_num[SNW*mc +: SNW] == f_num);
-                m_req[mc] <= (c_req[RQW*mc +: RQW] == f_req);
+                m_num[mc] <= c_val[mc] && (c_num[SNW*mc +: SNW] == rq_num);
+                m_req[mc] <= (c_req[RQW*mc +: RQW] == rq_req);
             end
         end
     end
@@ -242,50 +238,50 @@ module pf_cmd #(
     reg  [7:0]  need_len;
     always @* begin
         case (typ)
-            T_CONFIGURE: need_len = 8'd12;
+            T_CONFIGURE: need_len = L_CONFIGURE;
             T_START:     need_len = L_START;
             T_STEP:      need_len = L_STEP;
-            T_READ:      need_len = 8'd3;
-            default:     need_len = 8'd0;
+            T_READ:      need_len = L_READ;
+            default:     need_len = L_IDENTIFY;     // IDENTIFY, STATS, RESET: no payload
         endcase
     end
     wire [7:0]  rd_k     = pbyte(pl, 0);
     wire [7:0]  rd_addr  = pbyte(pl, 1);
     wire [7:0]  rd_count = pbyte(pl, 2);
-    wire        rd_bad   = ({1'b0, rd_k} >= k9) || (rd_count == 8'd0) || (rd_count > 8'd8) ||
+    wire        rd_bad   = ({1'b0, rd_k} >= k9) || (rd_count == 8'd0) || (rd_count > READ_MAX) ||
                            ({2'b00, rd_addr} + {2'b00, rd_count} > m10);
 
     // The request's checks, registered in S_CHECK for S_DECIDE: the compares, the cache lookup and the
     // sequence window settle in a cycle of their own, and S_DECIDE acts on flip-flops (timing: the
     // decision drives the enables of the whole response register).
-    reg         q_len_bad, q_known, q_len_ok, q_hit, q_same, q_run, q_ahead, q_rd_bad, q_cfg_bad;
-    reg         q_req_bad;                  // any of the three length and type checks: a NACK
+    reg         len_bad_q, known_q, len_ok_q, hit_q, same_q, run_q, ahead_q, rd_bad_q, cfg_bad_q;
+    reg         req_bad_q;                  // any of the three length and type checks: a NACK
     // The request's type decoded (one-hot; none set for an unknown type): S_DECIDE branches on flip-flops,
     // not on compares of the type byte (timing: the decision drives r_src and the response's header).
-    reg         q_ident, q_cfg, q_start, q_step, q_read, q_stats;
-    reg [7:0]   q_rd_len;                   // a READ's response payload: 3 + PB per particle
+    reg         ident_q, cfg_q, start_q, step_q, read_q, stats_q;
+    reg [7:0]   rd_len_q;                   // a READ's response payload: its head and PB per particle
     reg [WINDOW-1:0] pay_sel;               // the cache entry a STEP's answer sends: the hit, or the new one
     always @(posedge clk) begin
         if (st == S_CHECK) begin
-            q_len_bad <= (nbytes > MAXBODY) || (len != nbytes - 8'd5);
-            q_known   <= known;
-            q_len_ok  <= (len == need_len);
-            q_req_bad <= (nbytes > MAXBODY) || (len != nbytes - 8'd5) || !known || (len != need_len);
-            q_ident   <= (typ == T_IDENTIFY);
-            q_cfg     <= (typ == T_CONFIGURE);
-            q_start   <= (typ == T_START);
-            q_step    <= (typ == T_STEP);
-            q_read    <= (typ == T_READ);
-            q_stats   <= (typ == T_STATS);
-            q_hit     <= hit;
-            q_same    <= hit_same;
-            q_run     <= (ahead == {SNW{1'b0}});
-            q_ahead   <= !ahead[SNW-1];
-            q_rd_bad  <= rd_bad;
-            // 3 + PB * count in shifts, PB = 4 + 2^(DIMS - 1) (yosys maps a `*` by a constant to a DSP)
-            q_rd_len  <= 8'd3 + (rd_count << 2) + (rd_count << (DIMS - 1));
+            len_bad_q <= (nbytes > MAXBODY) || (len != nbytes - FRAME_OVERHEAD);
+            known_q   <= known;
+            len_ok_q  <= (len == need_len);
+            req_bad_q <= (nbytes > MAXBODY) || (len != nbytes - FRAME_OVERHEAD) || !known || (len != need_len);
+            ident_q   <= (typ == T_IDENTIFY);
+            cfg_q     <= (typ == T_CONFIGURE);
+            start_q   <= (typ == T_START);
+            step_q    <= (typ == T_STEP);
+            read_q    <= (typ == T_READ);
+            stats_q   <= (typ == T_STATS);
+            hit_q     <= hit;
+            same_q    <= hit_same;
+            run_q     <= (ahead == {SNW{1'b0}});
+            ahead_q   <= !ahead[SNW-1];
+            rd_bad_q  <= rd_bad;
+            // the head + PB * count in shifts, PB = 4 + 2^(DIMS - 1) (yosys maps a `*` by a constant to a DSP)
+            rd_len_q  <= L_READ_RSP_HEAD + (rd_count << 2) + (rd_count << (DIMS - 1));
             // docs/spec.md section 7: 1 <= W0 <= W1
-            q_cfg_bad <= ({pbyte(pl, 0), pbyte(pl, 1)} == 16'd0) ||
+            cfg_bad_q <= ({pbyte(pl, 0), pbyte(pl, 1)} == 16'd0) ||
                          ({pbyte(pl, 0), pbyte(pl, 1)} > {pbyte(pl, 2), pbyte(pl, 3)});
         end
     end
@@ -371,7 +367,7 @@ module pf_cmd #(
             j      <= 8'd0;
             j0_q   <= 1'b1;
             body_q <= 1'b0;
-            left   <= rlen + 8'd2;
+            left   <= rlen + HEAD_BYTES - 8'd1;   // bytes after the first: the head's others, payload
             last_q <= 1'b0;
             st     <= S_SEND;
         end
@@ -382,7 +378,7 @@ module pf_cmd #(
         input [7:0] code;                        // documents the decision; r_code takes nack_code
         /* verilator lint_on UNUSEDSIGNAL */
         begin
-            respond(T_NACK, 8'd2, SRC_NACK);     // (code: nack_code gives r_code the same, below)
+            respond(T_NACK, L_NACK_RSP, SRC_NACK);   // (code: nack_code gives r_code the same, below)
             n_nack <= n_nack + 1'b1;
         end
     endtask
@@ -396,14 +392,14 @@ module pf_cmd #(
             nack_code = E_RX_OVERFLOW;
         end else if (kind == K_CRC) begin
             nack_code = E_BAD_CRC;
-        end else if (q_len_bad || (q_known && !q_len_ok)) begin
+        end else if (len_bad_q || (known_q && !len_ok_q)) begin
             nack_code = E_BAD_LENGTH;
-        end else if (!q_known) begin
+        end else if (!known_q) begin
             nack_code = E_UNKNOWN_TYPE;
-        end else if ((q_step && !started) || (q_read && !stepped)) begin
+        end else if ((step_q && !started) || (read_q && !stepped)) begin
             nack_code = E_NOT_STARTED;
-        end else if (q_step) begin
-            nack_code = q_hit ? E_STEP_MISMATCH : q_ahead ? E_OUT_OF_ORDER : E_STALE_STEP;
+        end else if (step_q) begin
+            nack_code = hit_q ? E_STEP_MISMATCH : ahead_q ? E_OUT_OF_ORDER : E_STALE_STEP;
         end else begin
             nack_code = E_BAD_ARGUMENT;                // CONFIGURE's and READ's arguments
         end
@@ -417,7 +413,7 @@ module pf_cmd #(
     // The cache entry a STEP's answer sends (one-hot): the hit found in S_CHECK, or the entry its result
     // is written to.
     // (Loop variables of their own: one driven from two processes is two drivers.)
-    wire    step_done = (st == S_STEP_WAIT) && b_m_valid && !f_reset && !soft_rst;
+    wire    step_done = (st == S_STEP_WAIT) && b_m_valid && !rq_reset && !soft_rst;
     integer ps, sp;
     always @(posedge clk) begin
         if (st == S_CHECK) begin
@@ -444,7 +440,7 @@ module pf_cmd #(
                 SRC_NACK:  r_pl <= {r_code, typ, {(PLW-16){1'b0}}};
                 SRC_CACHE: r_pl <= {s_num, sel_pay, {(PLW-SNW-RSW){1'b0}}};
                 SRC_STATS: r_pl <= {n_good, n_crc, n_framing, n_overrun, n_nack, n_steps, n_replay,
-                                    {(PLW-224){1'b0}}};
+                                    {(PLW-8*L_STATS_RSP){1'b0}}};
                 SRC_READ:  r_pl <= {rd_k, rd_addr, rd_count, rd_acc};
                 default:   r_pl <= {PLW{1'b0}};
             endcase
@@ -497,13 +493,13 @@ module pf_cmd #(
             end
             case (st)
                 S_IDLE: begin
-                    if (f_valid) begin
-                        kind   <= f_kind;
-                        typ    <= f_type;
-                        seq    <= f_seq;
-                        len    <= f_len;
-                        nbytes <= f_nbytes;
-                        pl     <= f_payload;
+                    if (rq_valid) begin
+                        kind   <= rq_kind;
+                        typ    <= rq_type;
+                        seq    <= rq_seq;
+                        len    <= rq_len;
+                        nbytes <= rq_nbytes;
+                        pl     <= rq_payload;
                         st     <= S_CHECK;
                     end
                 end
@@ -521,14 +517,14 @@ module pf_cmd #(
                         end
                         default: begin
                             n_good <= n_good + 1'b1;
-                            if (q_req_bad) begin
-                                nack(q_len_bad || q_known ? E_BAD_LENGTH : E_UNKNOWN_TYPE);
+                            if (req_bad_q) begin
+                                nack(len_bad_q || known_q ? E_BAD_LENGTH : E_UNKNOWN_TYPE);
                             end else begin
-                                // one of the seven types (q_req_bad holds for any other)
-                                if (q_ident) begin
-                                    respond(T_IDENTIFY | 8'h80, 8'd22, SRC_IDENT);
-                                end else if (q_cfg) begin
-                                    if (q_cfg_bad) begin
+                                // one of the seven types (req_bad_q holds for any other)
+                                if (ident_q) begin
+                                    respond(T_IDENTIFY | T_RESPONSE, L_IDENTIFY_RSP, SRC_IDENT);
+                                end else if (cfg_q) begin
+                                    if (cfg_bad_q) begin
                                         nack(E_BAD_ARGUMENT);
                                     end else begin
                                         cfg_w0    <= {pbyte(pl, 0), pbyte(pl, 1)};
@@ -536,29 +532,29 @@ module pf_cmd #(
                                         cfg_noise <= {pbyte(pl, 4), pbyte(pl, 5)};
                                         cfg_init  <= {pbyte(pl, 6), pbyte(pl, 7)};
                                         cfg_seed  <= {pbyte(pl, 8), pbyte(pl, 9), pbyte(pl, 10), pbyte(pl, 11)};
-                                        respond(T_CONFIGURE | 8'h80, 8'd0, SRC_ZERO);
+                                        respond(T_CONFIGURE | T_RESPONSE, 8'd0, SRC_ZERO);
                                     end
-                                end else if (q_start) begin
+                                end else if (start_q) begin
                                     st <= S_START;              // handed to the bank there
-                                end else if (q_step) begin
+                                end else if (step_q) begin
                                     if (!started) begin
                                         nack(E_NOT_STARTED);
-                                    end else if (q_run) begin
+                                    end else if (run_q) begin
                                         st <= S_STEP_RUN;
-                                    end else if (q_hit && q_same) begin
+                                    end else if (hit_q && same_q) begin
                                         n_replay <= n_replay + 1'b1;
-                                        respond(T_STEP | 8'h80, L_STEP_RSP, SRC_CACHE);
-                                    end else if (q_hit) begin
+                                        respond(T_STEP | T_RESPONSE, L_STEP_RSP, SRC_CACHE);
+                                    end else if (hit_q) begin
                                         nack(E_STEP_MISMATCH);
-                                    end else if (q_ahead) begin
+                                    end else if (ahead_q) begin
                                         nack(E_OUT_OF_ORDER);
                                     end else begin
                                         nack(E_STALE_STEP);
                                     end
-                                end else if (q_read) begin
+                                end else if (read_q) begin
                                     if (!stepped) begin
                                         nack(E_NOT_STARTED);
-                                    end else if (q_rd_bad) begin
+                                    end else if (rd_bad_q) begin
                                         nack(E_BAD_ARGUMENT);
                                     end else begin
                                         rd_i     <= 4'd0;
@@ -567,17 +563,17 @@ module pf_cmd #(
                                         dbg_addr <= rd_addr[AW-1:0];
                                         st       <= S_READ;
                                     end
-                                end else if (q_stats) begin
-                                    respond(T_STATS | 8'h80, 8'd28, SRC_STATS);   // n_good counts it
+                                end else if (stats_q) begin
+                                    respond(T_STATS | T_RESPONSE, L_STATS_RSP, SRC_STATS);   // n_good counts it
                                 end else begin                  // T_RESET
-                                    r_type   <= T_RESET | 8'h80;
+                                    r_type   <= T_RESET | T_RESPONSE;
                                     r_seq    <= seq;
                                     r_len    <= 8'd0;
                                     r_src    <= SRC_ZERO;
                                     j        <= 8'd0;
                                     j0_q     <= 1'b1;
                                     body_q   <= 1'b0;
-                                    left     <= 8'd2;
+                                    left     <= HEAD_BYTES - 8'd1;
                                     last_q   <= 1'b0;
                                     soft_rst <= 1'b1;
                                 end
@@ -586,16 +582,16 @@ module pf_cmd #(
                     endcase
                 end
                 S_STEP_RUN, S_STEP_WAIT: begin
-                    if (f_reset) begin
+                    if (rq_reset) begin
                         // RESET while the bank is busy: abort the iteration, then acknowledge
-                        r_type   <= T_RESET | 8'h80;
-                        r_seq    <= f_seq;
+                        r_type   <= T_RESET | T_RESPONSE;
+                        r_seq    <= rq_seq;
                         r_len    <= 8'd0;
                         r_src    <= SRC_ZERO;
                         j        <= 8'd0;
                         j0_q     <= 1'b1;
                         body_q   <= 1'b0;
-                        left     <= 8'd2;
+                        left     <= HEAD_BYTES - 8'd1;
                         last_q   <= 1'b0;
                         soft_rst <= 1'b1;
                     end else if (st == S_STEP_RUN) begin
@@ -617,7 +613,7 @@ module pf_cmd #(
                         stepped              <= 1'b1;
                         first_step           <= 1'b0;
                         last_max_sector      <= b_m_max_sector[2:0];
-                        respond(T_STEP | 8'h80, L_STEP_RSP, SRC_CACHE);   // the entry just written
+                        respond(T_STEP | T_RESPONSE, L_STEP_RSP, SRC_CACHE);   // the entry just written
                     end
                 end
                 S_READ: begin
@@ -639,17 +635,17 @@ module pf_cmd #(
                         first_step <= 1'b1;
                         next_num   <= {pbyte(pl, SO), pbyte(pl, SO+1), pbyte(pl, SO+2), pbyte(pl, SO+3)};
                         c_val      <= {WINDOW{1'b0}};
-                        respond(T_START | 8'h80, 8'd0, SRC_ZERO);
+                        respond(T_START | T_RESPONSE, 8'd0, SRC_ZERO);
                     end
                 end
                 S_READ_DONE: begin
-                    respond(T_READ | 8'h80, q_rd_len, SRC_READ);
+                    respond(T_READ | T_RESPONSE, rd_len_q, SRC_READ);
                 end
                 default: begin                               // S_SEND
                     if (t_ready) begin                       // r_pl shifts (above)
                         j      <= j + 1'b1;
                         j0_q   <= 1'b0;
-                        body_q <= (j >= 8'd2);
+                        body_q <= (j >= HEAD_BYTES - 8'd1);
                         left   <= left - 1'b1;
                         last_q <= (left == 8'd1);
                         if (t_last) begin
@@ -670,14 +666,14 @@ module pf_cmd #(
     // (none), and a STEP aborted by a RESET before its answer began (the RESET's answer only); no answer
     // nobody asked for.  The invariants after them tie the shadow to the state above, so that the proof
     // closes by induction for any run length, not only within the bounded depth.
-    wire        fv_take  = f_valid && f_ready;
-    wire        fv_good  = (f_kind == K_GOOD) && (f_nbytes == f_len + 8'd5) && (f_nbytes <= MAXBODY);
-    wire        fv_start = fv_take && fv_good && (f_type == T_START) && (f_len == L_START);
-    wire        fv_reset = fv_take && fv_good && (f_type == T_RESET) && (f_len == 8'd0);
-    wire        fv_isstep = fv_good && (f_type == T_STEP) && (f_len == L_STEP);
-    wire [31:0] fv_num   = {f_payload[7:0], f_payload[15:8], f_payload[23:16], f_payload[31:24]};
-    wire [31:0] fv_first = {f_payload[8*SO +: 8], f_payload[8*(SO+1) +: 8], f_payload[8*(SO+2) +: 8],
-                            f_payload[8*(SO+3) +: 8]};
+    wire        fv_take  = rq_valid && rq_ready;
+    wire        fv_good  = (rq_kind == K_GOOD) && (rq_nbytes == rq_len + FRAME_OVERHEAD) && (rq_nbytes <= MAXBODY);
+    wire        fv_start = fv_take && fv_good && (rq_type == T_START) && (rq_len == L_START);
+    wire        fv_reset = fv_take && fv_good && (rq_type == T_RESET) && (rq_len == L_RESET);
+    wire        fv_isstep = fv_good && (rq_type == T_STEP) && (rq_len == L_STEP);
+    wire [31:0] fv_num   = {rq_payload[7:0], rq_payload[15:8], rq_payload[23:16], rq_payload[31:24]};
+    wire [31:0] fv_first = {rq_payload[8*SO +: 8], rq_payload[8*(SO+1) +: 8], rq_payload[8*(SO+2) +: 8],
+                            rq_payload[8*(SO+3) +: 8]};
     wire        fv_done  = t_valid && t_ready && t_last;
     reg         fv_run;                  // a START was taken since the last RESET
     reg  [31:0] fv_next;                 // the run's next step number, counted from the bank's answers
@@ -706,14 +702,14 @@ module pf_cmd #(
             if (b_m_valid && b_m_ready) fv_next <= fv_next + 1'b1;
             if (t_valid && t_ready) fv_began <= !t_last;
             fv_start_held <= b_start && !b_start_ready;
-            fv_owed <= fv_owed + ((fv_take && f_kind != K_FRAMING && !(fv_reset && fv_owed != 2'd0)) ? 2'd1 : 2'd0)
+            fv_owed <= fv_owed + ((fv_take && rq_kind != K_FRAMING && !(fv_reset && fv_owed != 2'd0)) ? 2'd1 : 2'd0)
                                - (fv_done ? 2'd1 : 2'd0);
         end
     end
     wire fv_chk     = (st == S_CHECK) || (st == S_DECIDE);
-    wire fv_p_start = (fv_chk || st == S_START) && (kind == K_GOOD) && (typ == T_START) && (len == L_START) && (nbytes == L_START + 8'd5);
-    wire fv_p_reset = fv_chk && (kind == K_GOOD) && (typ == T_RESET) && (len == 8'd0) && (nbytes == 8'd5);
-    wire fv_p_step  = (kind == K_GOOD) && (typ == T_STEP) && (len == L_STEP) && (nbytes == L_STEP + 8'd5);
+    wire fv_p_start = (fv_chk || st == S_START) && (kind == K_GOOD) && (typ == T_START) && (len == L_START) && (nbytes == L_START + FRAME_OVERHEAD);
+    wire fv_p_reset = fv_chk && (kind == K_GOOD) && (typ == T_RESET) && (len == L_RESET) && (nbytes == FRAME_OVERHEAD);
+    wire fv_p_step  = (kind == K_GOOD) && (typ == T_STEP) && (len == L_STEP) && (nbytes == L_STEP + FRAME_OVERHEAD);
     always @* begin
         if (!rst) begin
             // the properties
@@ -762,8 +758,8 @@ module pf_cmd #(
                     assert(fv_p_step && started && s_num == next_num);
                 end
                 if (st == S_DECIDE) begin
-                    assert(q_len_bad == ((nbytes > MAXBODY) || (len != nbytes - 8'd5)));
-                    assert(q_known == known && q_len_ok == (len == need_len) && q_run == (ahead == {SNW{1'b0}}));
+                    assert(len_bad_q == ((nbytes > MAXBODY) || (len != nbytes - FRAME_OVERHEAD)));
+                    assert(known_q == known && len_ok_q == (len == need_len) && run_q == (ahead == {SNW{1'b0}}));
                 end
             end
         end

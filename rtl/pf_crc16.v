@@ -9,11 +9,12 @@ module pf_crc16 (
     output reg  [15:0] crc_out
 );
 
+`include "pf_protocol.vh"
     integer i;
     always @* begin
         crc_out = crc_in ^ {data, 8'h00};
         for (i = 0; i < 8; i = i + 1) begin
-            crc_out = crc_out[15] ? ({crc_out[14:0], 1'b0} ^ 16'h1021) : {crc_out[14:0], 1'b0};
+            crc_out = crc_out[15] ? ({crc_out[14:0], 1'b0} ^ CRC_POLY) : {crc_out[14:0], 1'b0};
         end
     end
 

@@ -17,7 +17,7 @@ module pf_frame_tx (
     output reg  [7:0] m_data
 );
 
-    localparam [7:0] FLAG = 8'h7E, ESC = 8'h7D;
+`include "pf_protocol.vh"
     localparam [2:0] S_IDLE = 3'd0, S_SOF = 3'd1, S_LOAD = 3'd2, S_BYTE = 3'd3, S_ESC2 = 3'd4, S_EOF = 3'd5;
     localparam [1:0] P_BODY = 2'd0, P_CRC_HI = 2'd1, P_CRC_LO = 2'd2, P_DONE = 2'd3;
 
@@ -37,7 +37,7 @@ module pf_frame_tx (
         case (st)
             S_SOF, S_EOF: m_data = FLAG;
             S_BYTE:       m_data = special ? ESC : cur;
-            S_ESC2:       m_data = cur ^ 8'h20;
+            S_ESC2:       m_data = cur ^ ESC_XOR;
             default: begin
                 m_valid = 1'b0;
                 m_data  = 8'h00;
@@ -48,7 +48,7 @@ module pf_frame_tx (
     always @(posedge clk) begin
         if (rst) begin
             st    <= S_IDLE;
-            crc_q <= 16'hFFFF;
+            crc_q <= CRC_INIT;
         end else begin
             case (st)
                 S_IDLE: begin
@@ -85,7 +85,7 @@ module pf_frame_tx (
                 end
                 default: begin                     // S_EOF
                     if (m_ready) begin
-                        crc_q <= 16'hFFFF;
+                        crc_q <= CRC_INIT;
                         st    <= S_IDLE;
                     end
                 end

@@ -32,9 +32,9 @@ module pf_link #(
 
     // The receive FIFO holds a full window of the longest request, every body byte stuffed (docs/protocol.md):
     // a host that keeps at most WINDOW requests in flight never loses a byte, however slow the answers.
-    localparam MAXP         = 16;
-    localparam FRAME_MAX    = 2 * (3 + MAXP + 2) + 2;
-    localparam FIFO_NEED    = WINDOW * FRAME_MAX;
+`include "pf_protocol.vh"
+    localparam MAXP         = MAX_REQUEST_PAYLOAD;
+    localparam FIFO_NEED    = WINDOW * MAX_STUFFED_REQUEST;
     localparam FIFO_DEPTH   = 1 << $clog2(FIFO_NEED);
     localparam M  = N / K;
     localparam AW = $clog2(M);
@@ -44,8 +44,8 @@ module pf_link #(
 
     // -------------------------------------------------------- receive FIFO
     reg        lost;                       // bytes were lost since the last stored byte
-    wire       fifo_full_n;
-    wire       overrun = s_rx_valid && !fifo_full_n;
+    wire       fifo_room;
+    wire       overrun = s_rx_valid && !fifo_room;
     always @(posedge clk) begin
         if (rst) begin
             lost <= 1'b0;
@@ -55,23 +55,23 @@ module pf_link #(
             lost <= 1'b0;
         end
     end
-    assign s_rx_ready = fifo_full_n;
+    assign s_rx_ready = fifo_room;
 
-    wire       q_valid, q_ready;
-    wire [8:0] q_data;
+    wire       fifo_valid, fifo_ready;
+    wire [8:0] fifo_data;
     pf_fifo #(.W(9), .D(FIFO_DEPTH)) u_fifo (
-        .clk(clk), .rst(rst), .s_valid(s_rx_valid), .s_ready(fifo_full_n), .s_data({lost, s_rx_data}),
-        .m_valid(q_valid), .m_ready(q_ready), .m_data(q_data));
+        .clk(clk), .rst(rst), .s_valid(s_rx_valid), .s_ready(fifo_room), .s_data({lost, s_rx_data}),
+        .m_valid(fifo_valid), .m_ready(fifo_ready), .m_data(fifo_data));
 
     // -------------------------------------------------------- frames in
-    wire         f_valid, f_ready;
-    wire [1:0]   f_kind;
-    wire [7:0]   f_type, f_seq, f_len, f_nbytes;
-    wire [8*MAXP-1:0] f_payload;
+    wire         rq_valid, rq_ready;
+    wire [1:0]   rq_kind;
+    wire [7:0]   rq_type, rq_seq, rq_len, rq_nbytes;
+    wire [8*MAXP-1:0] rq_payload;
     pf_frame_rx #(.MAXP(MAXP)) u_rx (
-        .clk(clk), .rst(rst), .s_valid(q_valid), .s_ready(q_ready), .s_data(q_data[7:0]), .s_poison(q_data[8]),
-        .f_valid(f_valid), .f_ready(f_ready), .f_kind(f_kind), .f_type(f_type), .f_seq(f_seq), .f_len(f_len),
-        .f_nbytes(f_nbytes), .f_payload(f_payload));
+        .clk(clk), .rst(rst), .s_valid(fifo_valid), .s_ready(fifo_ready), .s_data(fifo_data[7:0]), .s_poison(fifo_data[8]),
+        .rq_valid(rq_valid), .rq_ready(rq_ready), .rq_kind(rq_kind), .rq_type(rq_type), .rq_seq(rq_seq), .rq_len(rq_len),
+        .rq_nbytes(rq_nbytes), .rq_payload(rq_payload));
 
     // -------------------------------------------------------- handler and bank
     wire        t_valid, t_ready, t_last;
@@ -101,8 +101,8 @@ module pf_link #(
     pf_cmd #(.N(N), .K(K), .MERGE(MERGE), .WINDOW(WINDOW), .CLOCK_HZ(CLOCK_HZ), .CLKS_PER_BIT(CLKS_PER_BIT),
              .BUILD_ID(BUILD_ID), .MAXP(MAXP), .DIMS(DIMS)) u_cmd (
         .clk(clk), .rst(rst),
-        .f_valid(f_valid), .f_ready(f_ready), .f_kind(f_kind), .f_type(f_type), .f_seq(f_seq), .f_len(f_len),
-        .f_nbytes(f_nbytes), .f_payload(f_payload), .overrun(overrun),
+        .rq_valid(rq_valid), .rq_ready(rq_ready), .rq_kind(rq_kind), .rq_type(rq_type), .rq_seq(rq_seq), .rq_len(rq_len),
+        .rq_nbytes(rq_nbytes), .rq_payload(rq_payload), .overrun(overrun),
         .t_valid(t_valid), .t_ready(t_ready), .t_data(t_data), .t_last(t_last),
         .bank_rst(bank_rst), .cfg_w0(cfg_w0), .cfg_w1(cfg_w1), .cfg_noise(cfg_noise), .cfg_init(cfg_init),
         .cfg_seed(cfg_seed), .b_start(b_start), .b_start_ready(b_start_ready),

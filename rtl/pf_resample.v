@@ -151,15 +151,15 @@ module pf_resample #(
     wire          emit2  = step2 && !need2;
     wire          tail2  = TWO && last1;
     wire          last2  = emit2 && (i1 == P_MM1);
-    // pc_n = pc + adv, chosen among sums of registers (`keep`: not shared back into one adder after the
+    // pc_next = pc + adv, chosen among sums of registers (`keep`: not shared back into one adder after the
     // decisions), and whether it reaches M, chosen among compares of registers (timing).
     localparam [AW:0] P_1 = 1, P_2 = 2, P_MM2 = P_M - P_2;
     (* keep *) wire [AW:0] pc_p1 = pc + P_1;
     (* keep *) wire [AW:0] pc_p2 = pc + P_2;
-    wire [AW:0]   pc_n   = (adv == 2'd0) ? pc : (adv == 2'd1) ? pc_p1 : pc_p2;
-    wire          end_n  = (adv == 2'd0) ? (pc == P_M) : (adv == 2'd1) ? (pc == P_MM1) : (pc == P_MM2);
+    wire [AW:0]   pc_next = (adv == 2'd0) ? pc : (adv == 2'd1) ? pc_p1 : pc_p2;
+    wire          end_next = (adv == 2'd0) ? (pc == P_M) : (adv == 2'd1) ? (pc == P_MM1) : (pc == P_MM2);
     wire          fin    = last1 || last2;              // the merge is over: the tail, or done
-    wire [1:0]    adv    = {1'b0, need1} + {1'b0, add2 || tail2};   // weights taken: pc_n - pc
+    wire [1:0]    adv    = {1'b0, need1} + {1'b0, add2 || tail2};   // weights taken: pc_next - pc
     // The two-step candidates are each one adder after one LUT level: a carry-save layer takes the three
     // operands to two, and -w = ~w + 1 puts the constant in the adder's free low bits (timing: not two
     // carry chains one after the other).
@@ -171,8 +171,8 @@ module pf_resample #(
                                 need1 || add2 ? e_ab : e_bb;
 
     // ------------------------------------------------------------ weight reads
-    // The next MERGE weights past the registers are read for the next cycle: w[p] (and w[p+1]), p = pc_n + NB.
-    // (Modulo M: an address past the last weight reads one that is never used.)  pc_n = pc + adv, adv the
+    // The next MERGE weights past the registers are read for the next cycle: w[p] (and w[p+1]), p = pc_next + NB.
+    // (Modulo M: an address past the last weight reads one that is never used.)  pc_next = pc + adv, adv the
     // weights this cycle's steps take (0 to MERGE), so p = pb[adv] with pb[j] = pc + NB + j (modulo 2^AW).
     // The four pb[j] are registers of their own, moved on with pc by the weights taken, and the steps'
     // late decisions only choose among them (timing: the memories' address is one select after
@@ -257,7 +257,7 @@ module pf_resample #(
                 S_PRIME1: state <= S_MERGE;
                 S_MERGE: begin
                     if (fin) begin
-                        if (end_n) begin                  // pc_n == M
+                        if (end_next) begin                  // pc_next == M
                             done  <= 1'b1;
                             state <= S_IDLE;
                         end else begin
@@ -298,7 +298,7 @@ module pf_resample #(
             S_MERGE: begin
                 e  <= e2;
                 i  <= i1 + {{AW{1'b0}}, emit2};
-                pc <= pc_n;
+                pc <= pc_next;
                 // the window moves on by the weights taken
                 rw[15:0] <= (adv == 2'd0) ? win0 : (adv == 2'd1) ? win1 : win2;
                 if (NB == 2) begin

@@ -46,7 +46,7 @@ read_verilog rtl/boards/$top.v
 read_verilog rtl/boards/pf_reset_sync.v
 read_verilog rtl/boards/xc7_clock.v
 read_xdc $xdc
-synth_design -top $top -part $part -generic N=$n -generic K=$k -generic MERGE=$merge -generic DIMS=$dims -generic MHZ=$mhz
+synth_design -top $top -part $part -include_dirs rtl -generic N=$n -generic K=$k -generic MERGE=$merge -generic DIMS=$dims -generic MHZ=$mhz
 report_utilization -file $outdir/utilization_synth.rpt
 stop_on_critical synth_design
 opt_design

@@ -12,8 +12,9 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 VENV_BIN = ROOT / ".venv" / "bin"
 
-from pfhost.rtl.runner import SIM_ENV, default_simulator, locked  # noqa: E402
-from pfhost.rtl.simulators import SIMULATORS  # noqa: E402
+from pfhost.files import locked  # noqa: E402
+from pfhost.sim.runner import SIM_ENV, default_simulator  # noqa: E402
+from pfhost.sim.simulators import SIMULATORS  # noqa: E402
 
 
 def pfhost_cmd() -> list[str]:

@@ -1,4 +1,4 @@
-"""Run an RTL block's cocotb tests from pytest (through pfhost.rtl.runner, shared with pfhost bench)."""
+"""Run an RTL block's cocotb tests from pytest (through pfhost.sim.runner, shared with pfhost bench)."""
 from __future__ import annotations
 
 from typing import Mapping, Sequence
@@ -6,8 +6,8 @@ from typing import Mapping, Sequence
 import pytest
 
 from pfhost.errors import ToolError
-from pfhost.rtl.runner import repo_root
-from pfhost.rtl.runner import run_cocotb as _run
+from pfhost.repo import repo_root
+from pfhost.sim.runner import run_cocotb as _run
 
 ROOT = repo_root()
 

@@ -94,6 +94,8 @@ def test_fusesoc_core_lists_every_source_and_constraint() -> None:
     assert core.startswith("CAPI=2:")
     for f in sorted((ROOT / "rtl").glob("*.v")) + sorted((ROOT / "rtl" / "boards").glob("*.v")):
         assert f"- {f.relative_to(ROOT)}" in core, f"{f.name} missing from pf_fpga.core"
+    for f in sorted((ROOT / "rtl").glob("*.vh")):
+        assert f"- {f.relative_to(ROOT)}: {{is_include_file: true}}" in core, f"{f.name} missing from pf_fpga.core"
     for x in ("constraints/arty_a7_100t.xdc", "constraints/nexys_video.xdc", "constraints/ulx3s.lpf"):
         assert x in core
     for t in ("sim:", "synth_arty:", "synth_nexys:", "synth_ulx3s:"):
@@ -104,7 +106,7 @@ def test_fusesoc_core_lists_every_source_and_constraint() -> None:
 def test_yosys_maps_k_particle_memories_to_block_ram(k: int) -> None:
     if shutil.which("yosys") is None:
         pytest.fail("yosys is not installed: run 'make synth' once as root, or 'sudo apt-get install -y yosys'")
-    from pfhost.rtl.synth import synth
+    from pfhost.flows.synth import synth
     r = synth(k, 32, ROOT / "build" / "synth-test")
     assert r["ramb18"] == 2 * k and r["ramb36"] == 0, r    # particle + weight memory per sub-filter
     assert r["lutram_cells"] == k, r                        # IndR (spec 9: no IndD since version 4)

@@ -19,8 +19,8 @@ import pytest
 
 from rtl import ROOT
 
-from pfhost.rtl.boards import BOARDS, get_board
-from pfhost.rtl.chip import ChipReport, sources, synth_chip
+from pfhost.flows.boards import BOARDS, get_board
+from pfhost.flows.chip import ChipReport, sources, synth_chip
 
 OUT = ROOT / "build" / "chip-test"
 
@@ -121,7 +121,7 @@ if sys.argv[1:] == ["-V"]:
     print("Yosys 0.0 (stand-in)")
     sys.exit(0)
 log, script = sys.argv[3], open(sys.argv[4]).read()
-files = re.search(r"read_verilog -defer (?:-D\\S+ )?(.*)", script).group(1).split()
+files = re.search(r"read_verilog -defer -I\\S+ (?:-D\\S+ )?(.*)", script).group(1).split()
 digest = hashlib.sha256(b"".join(open(f, "rb").read() for f in files)).hexdigest()
 open(re.search(r"write_json (\\S+)", script).group(1), "w").write(digest)
 open(log, "w").write("Printing statistics.\\n\\n   Number of cells:  1\\n     LUT4  1\\n")

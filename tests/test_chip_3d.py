@@ -1,4 +1,4 @@
-"""The board tops built with the 3D bank (DIMS = 3) through the whole-chip check of pfhost.rtl.chip.
+"""The board tops built with the 3D bank (DIMS = 3) through the whole-chip check of pfhost.flows.chip.
 
 A file of its own, so that the test runner can put it beside tests/test_chip.py's syntheses instead of after
 them.  The block RAMs of the 3D tops are checked where they are mapped anyway: `make synth` (the Artix-7 tops
@@ -12,8 +12,8 @@ import pytest
 
 from rtl import ROOT
 
-from pfhost.rtl.boards import get_board
-from pfhost.rtl.chip import expected_block_rams, synth_chip
+from pfhost.flows.boards import get_board
+from pfhost.flows.chip import expected_block_rams, synth_chip
 
 OUT = ROOT / "build" / "chip-test"
 

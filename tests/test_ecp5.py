@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from pfhost.experiments.hardware import path_ends
-from pfhost.rtl import ecp5
+from pfhost.flows import ecp5
 
 # The shape of nextpnr-ecp5's log (0.11): the last critical path report for the design's clock.
 LOG = """Info: Max frequency for clock '$glbnet$clk': 82.20 MHz (PASS at 75.00 MHz)
@@ -103,7 +103,7 @@ def test_an_ecp5_flow_refuses_a_xilinx_board() -> None:
 def _fake_flow(monkeypatch: pytest.MonkeyPatch, achieved: float) -> list[str]:
     """bitstream() with its tools replaced: the PLL, a clean synthesis, a nextpnr that reaches `achieved`
     MHz, an ecppack that writes a .bit; returns the tools run."""
-    from pfhost.rtl.chip import ChipReport
+    from pfhost.flows.chip import ChipReport
     ran: list[str] = []
     monkeypatch.setattr(ecp5, "tool", lambda name: name)
     monkeypatch.setattr(ecp5, "pll", lambda mhz: ecp5.Pll(1, 4, 6, 2, mhz))
@@ -174,7 +174,7 @@ def test_make_program_refuses_a_build_that_missed_its_clock(tmp_path: Path) -> N
     import json
     import subprocess
 
-    from pfhost.rtl.runner import repo_root
+    from pfhost.repo import repo_root
     (tmp_path / "ulx3s_top.bit").write_bytes(b"not to be loaded")
     (tmp_path / "fmax.json").write_text(json.dumps({"board": "ulx3s", "n": 256, "k": 8, "merge": 2, "dims": 2,
                                                      "target_mhz": 100.0, "fmax_mhz": 87.31, "met": False}))
@@ -204,7 +204,7 @@ def test_fmax_vs_k_gives_each_row_its_time_per_iteration_and_draws_it(tmp_path: 
 
 
 def test_make_synth_ecp5_writes_only_the_ecp5_sections_again() -> None:
-    from pfhost.rtl import synth
+    from pfhost.flows import reports
     row = {"k": "16", "n": "512", "merge": "2", "fmax_mhz": "91.5", "meets_mhz": "", "us_per_iteration": "1.005",
            "lut4": "1", "ffs": "2", "dp16kd": "3", "mult18": "4", "critical_path": "a -> b", "yosys_s": "5",
            "nextpnr_s": "6"}
@@ -212,10 +212,10 @@ def test_make_synth_ecp5_writes_only_the_ecp5_sections_again() -> None:
           "block_rams": 9, "dsps": 10, "critical_path": [], "synth_s": 1.0, "pnr_s": 2.0}
     old = ("# Resources\n\n## The bank per K\n\nyosys's table\n\n## The ULX3S top per K (old)\n\nold rows\n\n"
            "## The 3D bank\n\nits table\n\nThe ULX3S top built 3D at N = 512, K = 8 old paragraph\n| old |\n")
-    new = synth.splice_ecp5(old, [row], [u3])
+    new = reports.splice_ecp5(old, [row], [u3])
     assert new.startswith("# Resources\n\n## The bank per K\n\nyosys's table\n\n## The ULX3S top per K (ECP5")
     assert "| 16 | 512 | 2 | 91.5 | no | 1.005 | 1 | 2 | 3 | 4 | a -> b | 5 s | 6 s |" in new
     assert "\n\n## The 3D bank\n\nits table\n\n" in new and "old rows" not in new and "old paragraph" not in new
     assert new.rstrip().endswith("| 3 | 1 | 100.0 | 101.0 | yes | 7 | 8 | 9 | 10 |  | 1.0 s | 2.0 s |")
     with pytest.raises(ValueError, match="run make synth"):
-        synth.splice_ecp5("# something else\n", [row], [u3])
+        reports.splice_ecp5("# something else\n", [row], [u3])

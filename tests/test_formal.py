@@ -11,19 +11,19 @@ from pathlib import Path
 
 import pytest
 
-from pfhost.rtl.formal import JOBS, run_job
-from pfhost.rtl.runner import repo_root
+from pfhost.flows.formal import JOBS, run_job
+from pfhost.repo import repo_root
 
 BREAKAGES = {
     # the read pointer skips a word: a word is lost
     "pf_fifo": ("pf_fifo", "rp <= rp + 1'b1;", "rp <= rp + 2'd2;", 8),
     # the CRC is not restarted for the next frame: a good frame after any other is refused
-    "pf_frame_rx": ("pf_frame_rx", "                ovf_q   <= 1'b0;\n                crc_q   <= 16'hFFFF;",
+    "pf_frame_rx": ("pf_frame_rx", "                ovf_q   <= 1'b0;\n                crc_q   <= CRC_INIT;",
                     "                ovf_q   <= 1'b0;", 22),
     # the transmitter sends the bits one place off
     "uart": ("uart_tx", "txd  <= sh[0];", "txd  <= sh[1];", 50),
     # a STEP runs whatever its number: a retried one would run twice
-    "pf_cmd": ("pf_cmd", "q_run     <= (ahead == {SNW{1'b0}});", "q_run     <= 1'b1;", 24),
+    "pf_cmd": ("pf_cmd", "run_q     <= (ahead == {SNW{1'b0}});", "run_q     <= 1'b1;", 24),
     # s_ready's register ignores a result taken in this cycle: the next step would wait a cycle more
     "pf_bank": ("pf_bank", "!(m_valid && !m_ready)", "!m_valid", 12),
 }

@@ -1,7 +1,7 @@
 """Gate-level simulation (make gatesim): the Arty top's netlist, as yosys maps it to Xilinx primitives,
 runs a short closed loop through its UART pins with every response equal to the golden model's.
 
-The netlist comes from pfhost.rtl.chip (cached by its sources); the primitives are simulated from
+The netlist comes from pfhost.flows.chip (cached by its sources); the primitives are simulated from
 yosys's cells_sim.v, except the block RAMs, which it declares without behaviour
 (tb/cocotb/hdl/xilinx_ramb18e1.v models them).
 """
@@ -11,7 +11,7 @@ import shutil
 
 import pytest
 
-from pfhost.rtl.gatesim import CELLS_SIM, NO_BEHAVIOUR, cell_models, gatesim
+from pfhost.sim.gatesim import CELLS_SIM, NO_BEHAVIOUR, cell_models, gatesim
 from rtl import ROOT
 
 

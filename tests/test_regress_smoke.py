@@ -8,8 +8,8 @@ import pytest
 
 from rtl import ROOT, link_params, run_cocotb
 
-from pfhost.rtl.runner import run_cocotb as run_raw
-from pfhost.rtl.runner import run_dir
+from pfhost.sim.runner import run_cocotb as run_raw
+from pfhost.sim.runner import run_dir
 
 TRACE = ROOT / "tests" / "golden" / "paper-2d_seed1.jsonl"
 

@@ -67,7 +67,7 @@ def test_bank_debug_port() -> None:
 ])
 def test_impossible_parameters_stop_elaboration(n: int, k: int, dims: int, words: str, tmp_path) -> None:
     srcs = sorted(str(p) for p in (ROOT / "rtl").glob("*.v"))
-    p = subprocess.run(["iverilog", "-g2005", "-o", str(tmp_path / "x.vvp"), "-s", "pf_bank",
+    p = subprocess.run(["iverilog", "-g2005", "-I", str(ROOT / "rtl"), "-o", str(tmp_path / "x.vvp"), "-s", "pf_bank",
                         f"-Ppf_bank.N={n}", f"-Ppf_bank.K={k}", f"-Ppf_bank.DIMS={dims}", *srcs],
                        capture_output=True, text=True)
     assert p.returncode != 0, "elaboration accepted impossible parameters"

@@ -5,8 +5,8 @@ import pytest
 
 from rtl import LONG_SIM, link_params, run_cocotb
 
-from pfhost.rtl.runner import TOP_WRAPPER
-from pfhost.rtl.simserver import top_params
+from pfhost.sim.runner import TOP_WRAPPER
+from pfhost.sim.simserver import top_params
 
 
 @pytest.mark.parametrize("testcase", ["every_request_type", "every_error_code", "overflow_of_the_receive_fifo",

@@ -429,7 +429,7 @@ def test_cycle_budgets_are_the_papers_and_this_designs() -> None:
 
 
 def test_a_missing_or_old_verilator_is_one_sentence(monkeypatch: pytest.MonkeyPatch) -> None:
-    from pfhost.rtl import simulators
+    from pfhost.sim import simulators
     monkeypatch.setattr(simulators, "verilator_version", lambda: (5, 6))
     with pytest.raises(simulators.ToolError, match=r"the Verilator in this environment is 5\.6; cocotb needs 5\.36 "
                                                    r"or newer: run 'make venv'"):

@@ -1,10 +1,12 @@
-"""Files written whole or not at all, and the keys that name cached results."""
+"""Files written whole or not at all, the keys that name cached results, and a lock across processes."""
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import hashlib
 import os
 from pathlib import Path
-from typing import Iterable
+from typing import Iterable, Iterator
 
 
 def write_atomic(path: Path | str, data: str | bytes) -> None:
@@ -32,3 +34,16 @@ def content_key(parts: Iterable[str], files: Iterable[Path] = (), length: int = 
     for f in files:
         h.update(str(f).encode() + b"\0" + Path(f).read_bytes() + b"\0")
     return h.hexdigest()[:length]
+
+
+@contextlib.contextmanager
+def locked(path: Path) -> Iterator[None]:
+    """Hold an exclusive lock on `path` (made if missing), across processes: one build of a shape, or one
+    synthesis of a recipe, at a time; the others wait and then find its result."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)

@@ -5,10 +5,10 @@ import argparse
 from typing import NoReturn
 
 from .loop.batch import FILTERS
-from .rtl.boards import get_board
-from .rtl.formal import JOBS as FORMAL_JOBS
-from .rtl.runner import default_simulator
-from .rtl.simulators import SIMULATORS
+from .flows.boards import get_board
+from .flows.formal import JOBS as FORMAL_JOBS
+from .sim.runner import default_simulator
+from .sim.simulators import SIMULATORS
 from .world.scenario import SCENARIOS
 
 BACKENDS = ("model", "reference", "rtl")

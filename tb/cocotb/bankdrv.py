@@ -9,7 +9,7 @@ from cocotb.triggers import ReadOnly, RisingEdge
 from cocotb.utils import get_sim_time
 
 from pfhost.model.bank import Measurement, Settings
-from pfhost.rtl.runner import CLOCK_NS
+from pfhost.sim.runner import CLOCK_NS
 from tbutil import start_clock_and_reset, to_signed, until_taken
 
 IDLE_INPUTS = {"cfg_w0": 0, "cfg_w1": 0, "cfg_noise": 0, "cfg_init": 0, "cfg_seed": 0, "start": 0,

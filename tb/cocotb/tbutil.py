@@ -5,7 +5,7 @@ import cocotb
 from cocotb.clock import Clock
 from cocotb.triggers import ReadOnly, RisingEdge
 
-from pfhost.rtl.runner import CLOCK_NS
+from pfhost.sim.runner import CLOCK_NS
 
 
 async def start_clock_and_reset(dut, inputs: dict[str, int] | None = None, rst_cycles: int = 3) -> None:
@@ -38,12 +38,12 @@ def to_signed(v: int, width: int) -> int:
 
 
 def param(name: str, default: int | None = None) -> int:
-    """An HDL parameter of this build, as the runner passed it (pfhost.rtl.runner derives the environment);
+    """An HDL parameter of this build, as the runner passed it (pfhost.sim.runner derives the environment);
     `default` is the HDL's own default, for a parameter the build may leave out."""
     import json
     import os
 
-    from pfhost.rtl.runner import PARAMS_ENV
+    from pfhost.sim.runner import PARAMS_ENV
     params = json.loads(os.environ.get(PARAMS_ENV, "{}"))
     if name not in params:
         if default is not None:

@@ -85,7 +85,7 @@ async def pf_frame_rx_decodes_as_the_codec_does(dut) -> None:
     every frame it hands out is classified and filled in as the codec's decoder (and the device model's
     rules: a short frame or one ending in an escape is a framing error) says."""
     maxp = param("MAXP")
-    await start_clock_and_reset(dut, {"s_valid": 0, "s_data": 0, "s_poison": 0, "f_ready": 0})
+    await start_clock_and_reset(dut, {"s_valid": 0, "s_data": 0, "s_poison": 0, "rq_ready": 0})
     r = rng()
     stream = b"".join(frames_and_noise(r))
     want = []                                             # (kind, body) of every frame the stream completes
@@ -108,14 +108,14 @@ async def pf_frame_rx_decodes_as_the_codec_does(dut) -> None:
 
     async def handler() -> None:
         while True:
-            dut.f_ready.value = int(r.random() < 0.5)
+            dut.rq_ready.value = int(r.random() < 0.5)
             await ReadOnly()
-            if int(dut.f_valid.value) and int(dut.f_ready.value):
-                n = int(dut.f_nbytes.value)
-                p = int(dut.f_payload.value)
-                fields = bytes((int(dut.f_type.value), int(dut.f_seq.value), int(dut.f_len.value)))
+            if int(dut.rq_valid.value) and int(dut.rq_ready.value):
+                n = int(dut.rq_nbytes.value)
+                p = int(dut.rq_payload.value)
+                fields = bytes((int(dut.rq_type.value), int(dut.rq_seq.value), int(dut.rq_len.value)))
                 pay = bytes((p >> (8 * i)) & 0xFF for i in range(min(maxp, max(0, n - 5))))
-                got.append((int(dut.f_kind.value), n, fields, pay))
+                got.append((int(dut.rq_kind.value), n, fields, pay))
             await RisingEdge(dut.clk)
     cocotb.start_soon(handler())
     for b in stream:

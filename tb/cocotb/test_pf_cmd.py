@@ -151,12 +151,12 @@ class Cmd:
         d = self.dut
         b = body + bytes(max(0, 19 - len(body)))
         payload = int.from_bytes(b[3:19][::-1], "big")
-        d.f_kind.value, d.f_type.value, d.f_seq.value, d.f_len.value = kind, b[0], b[1], b[2]
-        d.f_nbytes.value = min(255, len(body))
-        d.f_payload.value = payload
-        d.f_valid.value = 1
-        await until_taken(d.clk, d.f_ready)
-        d.f_valid.value = 0
+        d.rq_kind.value, d.rq_type.value, d.rq_seq.value, d.rq_len.value = kind, b[0], b[1], b[2]
+        d.rq_nbytes.value = min(255, len(body))
+        d.rq_payload.value = payload
+        d.rq_valid.value = 1
+        await until_taken(d.clk, d.rq_ready)
+        d.rq_valid.value = 0
 
     def expect(self, raw: bytes, lose_after: int | None = None) -> list[bytes]:
         """The model's response bodies (without CRC) to raw bytes (bytes lost after the first lose_after)."""
@@ -188,8 +188,8 @@ class Cmd:
 async def pf_cmd_answers_as_the_device_model(dut) -> None:
     n, k, w = param("N"), param("K"), param("WINDOW")
     rng = np.random.default_rng(int(os.environ.get("PF_SEED", "1")))
-    await start_clock_and_reset(dut, {"f_valid": 0, "f_kind": 0, "f_type": 0, "f_seq": 0, "f_len": 0, "f_nbytes": 0,
-                                      "f_payload": 0, "overrun": 0, "t_ready": 1, "b_s_ready": 0, "b_m_valid": 0,
+    await start_clock_and_reset(dut, {"rq_valid": 0, "rq_kind": 0, "rq_type": 0, "rq_seq": 0, "rq_len": 0, "rq_nbytes": 0,
+                                      "rq_payload": 0, "overrun": 0, "t_ready": 1, "b_s_ready": 0, "b_m_valid": 0,
                                       "b_start_ready": 1,
                                       "b_m_est_x": 0, "b_m_est_y": 0, "b_m_max_sector": 0, "b_m_counts": 0,
                                       "b_m_latency": 0, "b_m_period": 0, "dbg_ready": 0, "dbg_rvalid": 0,

@@ -14,7 +14,7 @@ import cocotb
 from cocotb.clock import Clock
 from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge
 
-from pfhost.rtl.runner import CLOCK_NS
+from pfhost.sim.runner import CLOCK_NS
 from tbutil import param, to_signed
 
 CYCLES = 3000

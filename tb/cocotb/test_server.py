@@ -8,7 +8,7 @@ without spending simulated time.  It ends when the client goes away, when the
 client has sent nothing for PF_IDLE_TIMEOUT seconds, or when the client stops
 reading (more than OUT_LIMIT bytes of answers waiting for it): each with a
 sentence in the log.  A second client is told the server is busy and closed.
-Environment (pfhost.rtl.simserver sets it): PF_HOST (IPv4 or IPv6), PF_PORT (0:
+Environment (pfhost.sim.simserver sets it): PF_HOST (IPv4 or IPv6), PF_PORT (0:
 any free port), PF_ANNOUNCE (a file that receives the port once listening),
 PF_STATUS (a JSON file: the bytes sent back and the simulated time of the
 last, written whenever the design falls quiet, and at the end the whole

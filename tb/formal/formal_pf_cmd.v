@@ -15,13 +15,13 @@
 module formal_pf_cmd (
     input wire         clk,
     input wire         rst,
-    input wire         f_valid,
-    input wire [1:0]   f_kind,
-    input wire [7:0]   f_type,
-    input wire [7:0]   f_seq,
-    input wire [7:0]   f_len,
-    input wire [7:0]   f_nbytes,
-    input wire [127:0] f_payload,
+    input wire         rq_valid,
+    input wire [1:0]   rq_kind,
+    input wire [7:0]   rq_type,
+    input wire [7:0]   rq_seq,
+    input wire [7:0]   rq_len,
+    input wire [7:0]   rq_nbytes,
+    input wire [127:0] rq_payload,
     input wire         overrun,
     input wire         t_ready,
     input wire         b_s_ready,
@@ -39,7 +39,7 @@ module formal_pf_cmd (
     input wire [15:0]  dbg_y,
     input wire [15:0]  dbg_w
 );
-    wire        f_ready, t_valid, t_last, bank_rst, b_start, b_s_valid, b_m_ready, started, dbg_valid;
+    wire        rq_ready, t_valid, t_last, bank_rst, b_start, b_s_valid, b_m_ready, started, dbg_valid;
     wire [7:0]  t_data, b_s_z;
     wire [15:0] cfg_w0, cfg_w1, cfg_noise, cfg_init, b_start_x, b_start_y, b_s_x, b_s_y;
     wire [31:0] cfg_seed;
@@ -47,8 +47,8 @@ module formal_pf_cmd (
     wire [0:0]  dbg_k;
     wire [2:0]  dbg_addr, last_max_sector;
     pf_cmd #(.N(16), .K(2), .WINDOW(4), .CLOCK_HZ(100000000), .CLKS_PER_BIT(4), .MAXP(16)) dut (
-        .clk(clk), .rst(rst), .f_valid(f_valid), .f_ready(f_ready), .f_kind(f_kind), .f_type(f_type),
-        .f_seq(f_seq), .f_len(f_len), .f_nbytes(f_nbytes), .f_payload(f_payload), .overrun(overrun),
+        .clk(clk), .rst(rst), .rq_valid(rq_valid), .rq_ready(rq_ready), .rq_kind(rq_kind), .rq_type(rq_type),
+        .rq_seq(rq_seq), .rq_len(rq_len), .rq_nbytes(rq_nbytes), .rq_payload(rq_payload), .overrun(overrun),
         .t_valid(t_valid), .t_ready(t_ready), .t_data(t_data), .t_last(t_last), .bank_rst(bank_rst),
         .cfg_w0(cfg_w0), .cfg_w1(cfg_w1), .cfg_noise(cfg_noise), .cfg_init(cfg_init), .cfg_seed(cfg_seed),
         .b_start(b_start), .b_start_ready(b_start_ready), .b_start_x(b_start_x), .b_start_y(b_start_y),
@@ -69,12 +69,12 @@ module formal_pf_cmd (
     reg [1:0]  pk;
     reg [7:0]  pt, pl, pn;
     always @(posedge clk) begin
-        pv <= !rst && f_valid && !f_ready;
-        pk <= f_kind;
-        pt <= f_type;
-        pl <= f_len;
-        pn <= f_nbytes;
+        pv <= !rst && rq_valid && !rq_ready;
+        pk <= rq_kind;
+        pt <= rq_type;
+        pl <= rq_len;
+        pn <= rq_nbytes;
     end
-    always @* if (pv) assume(f_valid && f_kind == pk && f_type == pt && f_len == pl && f_nbytes == pn);
+    always @* if (pv) assume(rq_valid && rq_kind == pk && rq_type == pt && rq_len == pl && rq_nbytes == pn);
 
 endmodule

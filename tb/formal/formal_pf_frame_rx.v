@@ -12,7 +12,7 @@ module formal_pf_frame_rx (
     input wire       g_valid,
     input wire [7:0] g_data,
     input wire       g_poison,
-    input wire       f_ready
+    input wire       rq_ready
 );
     (* anyconst *) reg which;              // which of the two frames the harness sends
     reg init = 1'b1;
@@ -40,14 +40,14 @@ module formal_pf_frame_rx (
     wire       s_valid  = harness ? 1'b1 : g_valid;
     wire [7:0] s_data   = harness ? hb : g_data;
     wire       s_poison = harness ? 1'b0 : g_poison;
-    wire       s_ready, f_valid;
-    wire [1:0] f_kind;
-    wire [7:0] f_type, f_seq, f_len, f_nbytes;
-    wire [127:0] f_payload;
+    wire       s_ready, rq_valid;
+    wire [1:0] rq_kind;
+    wire [7:0] rq_type, rq_seq, rq_len, rq_nbytes;
+    wire [127:0] rq_payload;
     pf_frame_rx #(.MAXP(16)) dut (.clk(clk), .rst(rst), .s_valid(s_valid), .s_ready(s_ready), .s_data(s_data),
-                                  .s_poison(s_poison), .f_valid(f_valid), .f_ready(f_ready), .f_kind(f_kind),
-                                  .f_type(f_type), .f_seq(f_seq), .f_len(f_len), .f_nbytes(f_nbytes),
-                                  .f_payload(f_payload));
+                                  .s_poison(s_poison), .rq_valid(rq_valid), .rq_ready(rq_ready), .rq_kind(rq_kind),
+                                  .rq_type(rq_type), .rq_seq(rq_seq), .rq_len(rq_len), .rq_nbytes(rq_nbytes),
+                                  .rq_payload(rq_payload));
     reg done;                              // the closing FLAG was taken in the last cycle
     always @(posedge clk) begin
         if (rst) begin
@@ -65,12 +65,12 @@ module formal_pf_frame_rx (
     end
     always @* begin
         if (!init && done) begin
-            assert(f_valid && f_kind == 2'd0);
+            assert(rq_valid && rq_kind == 2'd0);
             if (!which) begin
-                assert(f_type == 8'h05 && f_seq == 8'h22 && f_len == 8'h03 && f_nbytes == 8'd8);
-                assert(f_payload[23:0] == 24'h030201);
+                assert(rq_type == 8'h05 && rq_seq == 8'h22 && rq_len == 8'h03 && rq_nbytes == 8'd8);
+                assert(rq_payload[23:0] == 24'h030201);
             end else begin
-                assert(f_type == 8'h01 && f_seq == 8'h7D && f_len == 8'h00 && f_nbytes == 8'd5);
+                assert(rq_type == 8'h01 && rq_seq == 8'h7D && rq_len == 8'h00 && rq_nbytes == 8'd5);
             end
         end
     end

@@ -78,7 +78,7 @@ def backend_for(a: argparse.Namespace, sc: Scenario) -> Backend:
         return ModelBackend(sc, a.seed)
     if a.backend == "reference":
         return ReferenceBackend(sc, a.seed)
-    from ..rtl.backend import RtlBackend
+    from ..sim.backend import RtlBackend
     return RtlBackend(sc, a.seed, sim=a.sim, waves=a.waves, merge=a.merge, on_build=None if a.quiet else
                       (lambda s: print(f"pfhost: {s}", file=sys.stderr, flush=True)))
 

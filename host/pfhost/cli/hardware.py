@@ -11,7 +11,7 @@ from .common import require_shape, check_loopback, emit_json
 
 
 def cmd_sim_server(a: argparse.Namespace) -> int:
-    from ..rtl.simserver import serve
+    from ..sim.simserver import serve
     require_shape(a.n, a.k)
     check_loopback(a.host, a.allow_remote)
     return serve(a.n, a.k, a.port, a.host, status=a.status, accept_timeout=a.accept_timeout, sim=a.sim,
@@ -20,7 +20,7 @@ def cmd_sim_server(a: argparse.Namespace) -> int:
 
 
 def cmd_formal(a: argparse.Namespace) -> int:
-    from ..rtl.formal import FormalResult, run_all
+    from ..flows.formal import FormalResult, run_all
 
     def show(r: FormalResult) -> None:
         how = f"to depth {r.depth}" + (f" and by induction (k = {r.induction})" if r.induction else "")
@@ -32,7 +32,7 @@ def cmd_formal(a: argparse.Namespace) -> int:
 
 
 def cmd_gatesim(a: argparse.Namespace) -> int:
-    from ..rtl.gatesim import gatesim
+    from ..sim.gatesim import gatesim
     require_shape(a.n, a.k)
     total, failed = gatesim(a.n, a.k, a.steps, source=a.source)
     what = "RTL" if a.source else "netlist"
@@ -44,8 +44,8 @@ def cmd_gatesim(a: argparse.Namespace) -> int:
 def cmd_bitstream(a: argparse.Namespace) -> int:
     from dataclasses import asdict
 
-    from ..rtl.boards import get_board
-    from ..rtl.ecp5 import bitstream, programmable
+    from ..flows.boards import get_board
+    from ..flows.ecp5 import bitstream, programmable
     if a.check:
         print(programmable(Path(a.check)))
         return 0
@@ -68,7 +68,7 @@ def cmd_bitstream(a: argparse.Namespace) -> int:
 
 def cmd_timing(a: argparse.Namespace) -> int:
     """The README's ULX3S builds through the open flow, each against its default clock (make timing)."""
-    from ..rtl.ecp5 import TIMING_BUILDS, Fmax, timing, timing_line
+    from ..flows.ecp5 import TIMING_BUILDS, Fmax, timing, timing_line
     head = ("| build | asked (MHz) | Fmax (MHz) | met | LUT4 | flip-flops | critical path |\n"
             "| --- | ---: | ---: | --- | ---: | ---: | --- |")
     print(f"pfhost timing: {len(TIMING_BUILDS)} ULX3S builds (ECP5-85F speed 6), {a.jobs} at a time: yosys, "

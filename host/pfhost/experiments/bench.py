@@ -78,7 +78,7 @@ def bench_cycles(n: int, k: int, iterations: int = 20, seed: int = 1, sim: str |
     import tempfile
 
     from ..errors import ToolError
-    from ..rtl.runner import default_simulator, run_cocotb, run_dir
+    from ..sim.runner import default_simulator, run_cocotb, run_dir
 
     m = n // k
     sim = sim or default_simulator()

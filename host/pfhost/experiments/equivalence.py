@@ -19,7 +19,7 @@ from ..loop.backends import ModelBackend
 from ..loop.closed_loop import run_closed_loop
 from ..loop.lockstep import Diverged, Lockstep
 from ..model.blocks import ParamError, check_shape
-from ..rtl.backend import SimDevice
+from ..sim.backend import SimDevice
 from ..world.scenario import get_scenario
 from .plots import pyplot, save
 from .runner import Row, SweepError, Unit

@@ -1,6 +1,6 @@
 """`pfhost fuzz`: the link's fuzz campaign (tb/cocotb/test_fuzz.py) on top in a simulator, with progress.
 
-The campaign runs in a child process (pfhost.rtl.runner.SimProcess) so that
+The campaign runs in a child process (pfhost.sim.runner.SimProcess) so that
 Ctrl-C stops it and everything it started; its report is a JSON file: frames
 and bursts sent, mismatches and hangs (both 0, or the first divergence), the
 worst wait for a burst's answers in cycles, the frame kinds sent and the
@@ -14,8 +14,8 @@ import time
 from pathlib import Path
 from typing import Any
 
-from ..rtl.runner import TOP_WRAPPER, SimProcess, run_dir
-from ..rtl.simserver import top_params
+from ..sim.runner import TOP_WRAPPER, SimProcess, run_dir
+from ..sim.simserver import top_params
 from .progress import Progress
 
 FULL_FRAMES = 100_000

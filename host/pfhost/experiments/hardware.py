@@ -9,8 +9,8 @@ from typing import Any
 
 from ..model.blocks import ParamError, check_shape
 from ..model.cycles import MERGES, paper_cycles, period_cycles
-from ..rtl.runner import default_simulator
-from ..rtl.synth import PAPER, synth
+from ..sim.runner import default_simulator
+from ..flows.synth import PAPER, synth
 from .bench import bench_cycles
 from .plots import pyplot, save
 from .runner import Row, SweepError, Unit
@@ -164,14 +164,14 @@ def fmax_work(u: Unit) -> dict[str, Any]:
     """One unit: the ULX3S top at one K and MERGE through the open ECP5 flow, nextpnr's Fmax read."""
     from dataclasses import asdict
 
-    from ..rtl.ecp5 import bitstream
+    from ..flows.ecp5 import bitstream
     r = bitstream(u["n"], u["k"], u["mhz"], Path(u["dir"]), pack=False, seed=u["seed"], merge=u.get("merge", 1))
     return {**asdict(r), "wall_s": round(r.synth_s + r.pnr_s, 1)}
 
 
 def path_ends(r: dict[str, Any]) -> str:
     """Where nextpnr's critical path starts and ends, as the registers' blocks, and its length."""
-    from ..rtl.ecp5 import path_summary
+    from ..flows.ecp5 import path_summary
     return path_summary(r["critical_path"])
 
 

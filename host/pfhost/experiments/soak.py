@@ -21,7 +21,7 @@ from ..link.device_model import DeviceModel, DeviceParams
 from ..link.host import Link
 from ..loop.backends import ModelBackend
 from ..loop.closed_loop import run_closed_loop
-from ..rtl.simserver import SIM_CLKS_PER_BIT, SimServer
+from ..sim.simserver import SIM_CLKS_PER_BIT, SimServer
 from ..world.scenario import get_scenario
 from .progress import Progress
 

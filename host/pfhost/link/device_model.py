@@ -19,7 +19,25 @@ from ..model.blocks import check_shape
 from ..model.cycles import check_merge, latency_cycles, period_cycles
 from . import protocol as pr
 
-MAX_BODY = 3 + pr.MAX_REQUEST_PAYLOAD + 2
+MAX_BODY = pr.FRAME_OVERHEAD + pr.MAX_REQUEST_PAYLOAD
+
+
+def step_relation(number: int, cached: dict[int, bytes], next_number: int, request: bytes) -> str:
+    """What the device does with STEP number `number` (docs/protocol.md, exactly-once steps).
+
+    cached: the request payloads of the last (up to W) steps run since START, by
+    step number; next_number: the number the next new step must carry.
+    'run', 'replay' (the same request: its response again), 'mismatch' (that
+    number ran with another request), 'stale' (it ran, its response is gone) or
+    'ahead' (an earlier step is missing).
+    """
+    if number == next_number:
+        return "run"
+    if number in cached:
+        return "replay" if cached[number] == request else "mismatch"
+    if ((number - next_number) % pr.STEP_NUMBER_MOD) < pr.STEP_NUMBER_MOD // 2:
+        return "ahead"
+    return "stale"
 
 
 @dataclass
@@ -166,7 +184,7 @@ class DeviceModel:
             if not self.started:
                 return self._nack(seq, pr.E.NOT_STARTED, typ)
             number, req = struct.unpack(">I", p[:4])[0], p[4:]
-            rel = pr.step_relation(number, {n: r for n, (r, _) in self.cache.items()}, self.next_number, req)
+            rel = step_relation(number, {n: r for n, (r, _) in self.cache.items()}, self.next_number, req)
             if rel == "replay":
                 self.steps_replayed = (self.steps_replayed + 1) & 0xFFFFFFFF
                 return self._ok(typ, seq, self.cache[number][1])

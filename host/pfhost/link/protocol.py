@@ -22,10 +22,15 @@ STEP_COMPATIBLE_VERSIONS = frozenset({3, 4})
 FLAG = 0x7E
 ESC = 0x7D
 ESC_XOR = 0x20
+CRC_INIT = 0xFFFF             # CRC-16/CCITT-FALSE: this start, polynomial CRC_POLY, MSB first, no final XOR
+CRC_POLY = 0x1021
+HEAD_BYTES = 3                # TYPE, SEQ, LEN before the payload
+FRAME_OVERHEAD = HEAD_BYTES + 2   # and the CRC's two bytes after it
 
 MAX_REQUEST_PAYLOAD = 16      # the device refuses longer requests (BAD_LENGTH)
-MAX_STUFFED_REQUEST = 2 * (3 + MAX_REQUEST_PAYLOAD + 2) + 2   # every body byte stuffed, and two FLAGs
+MAX_STUFFED_REQUEST = 2 * (FRAME_OVERHEAD + MAX_REQUEST_PAYLOAD) + 2   # every body byte stuffed, two FLAGs
 READ_MAX = 8                  # particles per READ request
+READ_RESPONSE_HEAD = 3        # a READ's answer before its particles: k, addr, count
 STEP_RESPONSE_LEN = 30
 STEP_RESPONSE_LEN_3D = 48
 STEP_NUMBER_MOD = 1 << 32   # step numbers are u32; a run of 2^32 steps would wrap
@@ -99,7 +104,7 @@ def rx_fifo_bytes(window: int) -> int:
     return 1 << (need - 1).bit_length()
 
 
-def crc16(data: bytes, crc: int = 0xFFFF) -> int:
+def crc16(data: bytes, crc: int = CRC_INIT) -> int:
     """CRC-16/CCITT-FALSE: polynomial 0x1021, initial 0xFFFF, no reflection, no final XOR
     (the standard library's CRC-CCITT, binascii.crc_hqx, started at 0xFFFF)."""
     return binascii.crc_hqx(data, crc)
@@ -393,21 +398,3 @@ def response(req: Frame, payload: bytes) -> Frame:
 
 def nack(seq: int, code: int, req_type: int) -> Frame:
     return Frame(T.NACK, seq, Nack(code, req_type).pack())
-
-
-def step_relation(number: int, cached: dict[int, bytes], next_number: int, request: bytes) -> str:
-    """What the device does with STEP number `number` (docs/protocol.md, exactly-once steps).
-
-    cached: the request payloads of the last (up to W) steps run since START, by
-    step number; next_number: the number the next new step must carry.
-    'run', 'replay' (the same request: its response again), 'mismatch' (that
-    number ran with another request), 'stale' (it ran, its response is gone) or
-    'ahead' (an earlier step is missing).
-    """
-    if number == next_number:
-        return "run"
-    if number in cached:
-        return "replay" if cached[number] == request else "mismatch"
-    if ((number - next_number) % STEP_NUMBER_MOD) < STEP_NUMBER_MOD // 2:
-        return "ahead"
-    return "stale"

@@ -4,7 +4,7 @@ A backend takes the run's start pose, then one `Measurement` per step, and
 answers each with a `Report`; `figures()` gives what it measured besides
 (cycles, link counters, simulation speed) under the same keys for every
 backend.  The RTL in a simulator is a device behind a socket
-(pfhost.rtl.backend), so it is a backend like the others.
+(pfhost.sim.backend), so it is a backend like the others.
 """
 from __future__ import annotations
 

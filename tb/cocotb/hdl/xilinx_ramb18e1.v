@@ -1,7 +1,7 @@
 // Behavioural model of the Xilinx 7-series RAMB18E1 for the gate-level simulation
 // (make gatesim), after UG473 (7 Series FPGAs Memory Resources).  yosys 0.23's
 // cells_sim.v declares RAMB18E1 with its ports and timing only, no behaviour, so
-// pfhost.rtl.gatesim leaves that declaration out and reads this file instead.
+// pfhost.sim.gatesim leaves that declaration out and reads this file instead.
 //
 // What is modelled: the modes yosys maps memories to.
 //   RAM_MODE "SDP": 36 bits wide, read on port A (ADDRARDADDR[13:5], DOADO/DOPADOP

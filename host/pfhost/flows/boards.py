@@ -1,7 +1,7 @@
 """The boards: which top, which FPGA family and part, which constraints, and how each is programmed.
 
 One table for every flow that needs to know a board: the whole-chip
-synthesis check (pfhost.rtl.chip), the bitstream flows (Vivado for the
+synthesis check (pfhost.flows.chip), the bitstream flows (Vivado for the
 Artix-7 boards, yosys + nextpnr-ecp5 for the ULX3S), `make program`.
 """
 from __future__ import annotations

@@ -3,7 +3,7 @@
 `bitstream` writes into build/ulx3s-N<N>-K<K>/: the synthesized netlist
 (JSON), nextpnr's log and timing report, the textual configuration and the
 .bit file, and a summary (fmax.json) with nextpnr's figure for the design's
-clock against the clock asked for.  The design's own checks (pfhost.rtl.chip)
+clock against the clock asked for.  The design's own checks (pfhost.flows.chip)
 run on the same synthesis; a problem stops the flow.
 
 A build that misses its clock leaves no .bit (nextpnr's figures are still
@@ -34,10 +34,10 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from ..errors import ToolError
-from ..files import content_key, write_atomic
+from ..files import content_key, locked, write_atomic
 from .boards import Board, get_board
 from .chip import ChipReport, synth_chip
-from .runner import locked, repo_root
+from ..repo import repo_root
 
 OSC_MHZ = 25.0
 

@@ -1,6 +1,6 @@
 """What every yosys run of the flows shares: the cache file of a result (keyed by yosys, script and sources),
-its atomic write, and the cell counts of a log.  pfhost.rtl.chip (the whole-chip checks) and
-pfhost.rtl.synth (the bank's figures) both use it."""
+its atomic write, and the cell counts of a log.  pfhost.flows.chip (the whole-chip checks) and
+pfhost.flows.synth (the bank's figures) both use it."""
 from __future__ import annotations
 
 import json
@@ -9,7 +9,7 @@ import subprocess
 from pathlib import Path
 
 from ..files import content_key, write_atomic
-from .runner import repo_root
+from ..repo import repo_root
 
 
 def cache_file(kind: str, recipe: str, sources: list[Path], yosys: str = "yosys") -> Path:

@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Callable
 
 from ..errors import ToolError
-from .runner import repo_root
+from ..repo import repo_root
 
 
 @dataclass(frozen=True)
@@ -100,7 +100,8 @@ def run_job(job: FormalJob, rtl: Path | None = None, out: Path | None = None,
     depth = depth or job.depth
     files = " ".join(str(rtl / f"{m}.v") for m in job.rtl)
     smt2 = out / f"{job.name}.smt2"
-    script = (f"read_verilog -formal {root / 'tb' / 'formal' / (job.harness + '.v')} {files}; "
+    incs = f"-I{rtl} -I{root / 'rtl'}"              # a broken copy's folder first, then rtl/'s pf_protocol.vh
+    script = (f"read_verilog -formal {incs} {root / 'tb' / 'formal' / (job.harness + '.v')} {files}; "
               f"prep -top {job.harness}; memory_map; opt -fast; async2sync; dffunmap; write_smt2 -wires {smt2}")
     t0 = time.perf_counter()
     y = subprocess.run(["yosys", "-q", "-p", script], capture_output=True, text=True)

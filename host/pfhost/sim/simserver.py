@@ -2,7 +2,7 @@
 
 The simulation (tb/cocotb/test_server.py) bridges one client's bytes to the
 design's UART pins.  `SimServer` starts it in a process of its own session
-(pfhost.rtl.runner.SimProcess), waits until it listens and stops it, with
+(pfhost.sim.runner.SimProcess), waits until it listens and stops it, with
 everything it started, on stop(), on Ctrl-C or on SIGTERM, at any phase of
 its life.  `pfhost sim-server` serves one client with it; the rtl backend
 runs its own behind a socket.

@@ -11,7 +11,6 @@ repository next to host/.
 from __future__ import annotations
 
 import contextlib
-import fcntl
 import json
 import os
 import signal
@@ -21,7 +20,8 @@ from pathlib import Path
 from typing import Any, Iterator, Mapping, Sequence
 
 from ..errors import ToolError
-from ..files import content_key
+from ..files import content_key, locked
+from ..repo import repo_root, rtl_headers
 from .simulators import SIMULATORS
 from .simulators import get as get_simulator
 
@@ -31,23 +31,6 @@ CLOCK_NS = 10                         # the clock period of every testbench (tb/
 # rtl/top.v with the host's UART in HDL on its pins (tb/cocotb/hdl/tb_top.v and the models it uses)
 TOP_WRAPPER = ("tb_top", "tb_uart_tx", "tb_uart_rx")
 __all__ = ["SIMULATORS", "ToolError", "run_cocotb", "SimProcess", "default_simulator"]
-
-
-def repo_root() -> Path:
-    """The repository that holds rtl/ and tb/: $PFHOST_ROOT; else the one this package sits in (an editable
-    install, `make venv`); else the current folder or one above it (pfhost installed with pip, run in a
-    clone)."""
-    env = os.environ.get("PFHOST_ROOT")
-    if env:
-        root = Path(env)
-        if not (root / "rtl" / "pf_bank.v").is_file():
-            raise ToolError(f"PFHOST_ROOT is {root}, which holds no rtl/pf_bank.v: set it to the repository's folder")
-        return root
-    here = Path.cwd().resolve()
-    for root in (Path(__file__).resolve().parents[3], here, *here.parents):
-        if (root / "rtl" / "pf_bank.v").is_file():
-            return root
-    raise ToolError("the RTL is not here: run pfhost in a clone of the repository, or set PFHOST_ROOT to one")
 
 
 def run_dir(tag: str, sim: str | None = None) -> Path:
@@ -87,19 +70,6 @@ def _build_key(sim: str, toplevel: str, sources: list[Path], params: Mapping[str
                                     waves, s.build_args(waves) + extra])], sources)
 
 
-@contextlib.contextmanager
-def locked(path: Path) -> Iterator[None]:
-    """Hold an exclusive lock on `path` (made if missing), across processes: one build of a shape, or one
-    synthesis of a recipe, at a time; the others wait and then find its result."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "w") as fh:
-        fcntl.flock(fh, fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(fh, fcntl.LOCK_UN)
-
-
 def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object] | None = None,
                tag: str = "", extra_env: Mapping[str, str] | None = None, testcase: str | None = None,
                waves: bool = False, wrapper: str | Sequence[str] | None = None, quiet: bool = False,
@@ -127,7 +97,7 @@ def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object]
     wrappers = [wrapper] if isinstance(wrapper, str) else list(wrapper or [])
     sources = (list(design) if design is not None else sorted((root / "rtl").glob("*.v"))) \
         + [tb / "hdl" / f"{w}.v" for w in wrappers]
-    key = _build_key(sim, toplevel, sources, params, waves, list(build_args))
+    key = _build_key(sim, toplevel, sources + rtl_headers(), params, waves, list(build_args))
     bdir = root / "build" / "sim" / "_builds" / f"{toplevel}-{sim}-{key}"
     simulator = get_simulator(sim)
     log = tdir / "sim.log" if quiet else None
@@ -140,7 +110,8 @@ def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object]
                 extra, args = simulator.waves_build(bdir, toplevel) if waves else ([], [])
                 extra += simulator.public_sources(bdir, toplevel)
                 try:
-                    runner.build(sources=sources + extra, hdl_toplevel=toplevel, parameters=params, build_dir=bdir,
+                    runner.build(sources=sources + extra, includes=[root / "rtl"], hdl_toplevel=toplevel,
+                                 parameters=params, build_dir=bdir,
                                  timescale=("1ns", "1ps"), waves=waves and simulator.cocotb_waves, always=True,
                                  build_args=simulator.build_args(waves) + args + list(build_args),
                                  log_file=bdir / "build.log" if quiet else None)
@@ -187,7 +158,7 @@ class SimProcess:
         tdir.mkdir(parents=True, exist_ok=True)
         self.out = tdir / "runner.out"        # the child's own output: its result line, or its traceback
         with open(self.out, "w") as fh:
-            self.proc = subprocess.Popen([sys.executable, "-m", "pfhost.rtl.runner", json.dumps(job)],
+            self.proc = subprocess.Popen([sys.executable, "-m", "pfhost.sim.runner", json.dumps(job)],
                                          stdout=fh, stderr=subprocess.STDOUT, start_new_session=True)
 
     def alive(self) -> bool:

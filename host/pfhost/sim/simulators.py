@@ -108,7 +108,7 @@ class Simulator:
         testbenches touch public (a control file) instead of every signal (--public-flat-rw), which
         costs Verilator several times its speed, and that takes Verilator's compiled run-time library
         from runtime_cache when an earlier build with the same flags left it there
-        (pfhost.rtl.verilated_cache)."""
+        (pfhost.sim.verilated_cache)."""
         from cocotb_tools.runner import Verilator, get_runner
         if self.name != "verilator":
             return get_runner(self.name)
@@ -119,7 +119,7 @@ class Simulator:
                 verilate = [a for a in verilate if a != "--public-flat-rw"]
                 if runtime_cache is None:
                     return [verilate, make]
-                cache = [sys.executable, "-m", "pfhost.rtl.verilated_cache"]
+                cache = [sys.executable, "-m", "pfhost.sim.verilated_cache"]
                 where = [str(self.build_dir), str(runtime_cache)]
                 return [verilate, cache + ["restore"] + where, make, cache + ["store"] + where]
 

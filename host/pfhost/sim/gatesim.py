@@ -1,6 +1,6 @@
 """`make gatesim`: the Arty board top as yosys maps it, simulated from yosys's own cell models.
 
-The netlist is synthesized (pfhost.rtl.chip, cached) at a small shape with a
+The netlist is synthesized (pfhost.flows.chip, cached) at a small shape with a
 fast UART and a short reset hold, written as Verilog of Xilinx primitives, and
 simulated in Icarus with /usr/share/yosys/xilinx/cells_sim.v under the host's
 HDL UART (tb/cocotb/hdl/tb_arty_gates.v), every response compared with the
@@ -17,10 +17,11 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from .boards import get_board
-from .chip import sources, synth_chip
 from ..errors import ToolError
-from .runner import repo_root, run_cocotb
+from ..flows.boards import get_board
+from ..flows.chip import sources, synth_chip
+from ..repo import repo_root
+from .runner import run_cocotb
 
 CELLS_SIM = Path("/usr/share/yosys/xilinx/cells_sim.v")
 NO_BEHAVIOUR = ("RAMB18E1", "RAMB36E1")     # declared in cells_sim.v with timing only
@@ -35,7 +36,7 @@ def cell_models(out: Path) -> list[Path]:
         m = re.search(rf"^module {name}\b.*?^endmodule\b", text, flags=re.M | re.S)
         if not m:
             raise ToolError(f"{CELLS_SIM} has no module {name}: is this yosys's Xilinx cells_sim.v?")
-        text = text[:m.start()] + f"// {name}: left out by pfhost.rtl.gatesim (no behaviour here)\n" + text[m.end():]
+        text = text[:m.start()] + f"// {name}: left out by pfhost.sim.gatesim (no behaviour here)\n" + text[m.end():]
     f = out / "cells_sim_without_bram.v"
     if not f.exists() or f.read_text() != text:
         f.write_text(text)

@@ -29,7 +29,8 @@ from pathlib import Path
 
 from ..errors import ToolError
 from .boards import Board
-from .runner import locked, repo_root
+from ..files import locked
+from ..repo import repo_root, rtl_headers
 from .yosys import cache_file, cells_of, store
 
 
@@ -65,7 +66,8 @@ LEVELS = ("check", "memory", "full")
 ECP5_DSP_DEFINE = "PF_ECP5_DSP"
 
 
-def _script(board: Board, params: dict[str, int], netlist: Path | None, files: list[Path], level: str) -> str:
+def _script(board: Board, params: dict[str, int], netlist: Path | None, files: list[Path], level: str,
+            incdir: Path = Path("rtl")) -> str:
     sets = " ".join(f"-set {k} {v}" for k, v in params.items())
     stop = {"check": None, "memory": " -run begin:fine" if board.family == "xc7" else " -run begin:map_gates",
             "full": ""}[level]
@@ -73,7 +75,7 @@ def _script(board: Board, params: dict[str, int], netlist: Path | None, files: l
                                      if board.family == "xc7" else f"synth_ecp5 -top {board.top}{stop}\n")
     lib = "read_verilog -lib +/ecp5/cells_bb.v\n" if board.family == "ecp5" else ""   # the PLL's, DSP's boxes
     defines = "-D" + ECP5_DSP_DEFINE + " " if board.family == "ecp5" else ""       # pf_mul as a MULT18X18D
-    return (lib + f"read_verilog -defer {defines}{' '.join(str(f) for f in files)}\n"
+    return (lib + f"read_verilog -defer -I{incdir} {defines}{' '.join(str(f) for f in files)}\n"
             f"chparam {sets} {board.top}\n"
             f"hierarchy -check -top {board.top}\n"
             "proc\ntee -o {check1} check\n"
@@ -136,9 +138,11 @@ def synth_chip(board: Board, n: int, k: int, outdir: Path, params: dict[str, int
     # working folder and that folder's parents (its /tmp is a folder of its own).
     def rel(f: Path) -> Path:
         return Path(os.path.relpath(f.resolve(), outdir.resolve()))
-    script = _script(board, p, None if netlist is None else rel(netlist), [rel(f) for f in files], level) \
+    script = _script(board, p, None if netlist is None else rel(netlist), [rel(f) for f in files], level,
+                     rel(repo_root() / "rtl")) \
         .replace("{check1}", str(rel(checks[0]))).replace("{check2}", str(rel(checks[1])))
-    cache = cache_file(f"chip-{tag}", _script(board, p, None, [Path(f.name) for f in files], level), files, yosys)
+    cache = cache_file(f"chip-{tag}", _script(board, p, None, [Path(f.name) for f in files], level),
+                       files + rtl_headers(), yosys)
     # The netlist asked for is this synthesis's only if its stamp names this cache entry: a folder's netlist
     # from other sources (an earlier build there) is made again, never taken for this one's.
     stamp = None if netlist is None else netlist.with_name(netlist.name + ".synth")

@@ -7,7 +7,7 @@ where the first build with that key stored them.  The key is every line of the g
 sets a flag, the compiler flags make is given and Verilator's root, so a build with other flags compiles its
 own.  The objects are touched after the copy: verilated.mk makes them depend on the just-written Vtop.mk.
 
-Run by the build itself (pfhost.rtl.simulators puts `python -m pfhost.rtl.verilated_cache restore|store
+Run by the build itself (pfhost.sim.simulators puts `python -m pfhost.sim.verilated_cache restore|store
 BUILD_DIR CACHE_DIR` into Verilator's build commands).
 """
 from __future__ import annotations
@@ -79,7 +79,7 @@ def main(argv: list[str]) -> int:
     elif what == "store":
         store(bdir, cache)
     else:
-        print(f"pfhost.rtl.verilated_cache: unknown action {what!r}", file=sys.stderr)
+        print(f"pfhost.sim.verilated_cache: unknown action {what!r}", file=sys.stderr)
         return 2
     return 0
 
