@@ -76,13 +76,22 @@ def test_run_is_deterministic() -> None:
     (["bench", "soak", "--loss", "1.5"], "--loss: must lie between 0 and 1"),
     (["chaos-proxy", "--to", "socket://127.0.0.1:9", "--delay", "-1"], "--delay: must not be negative"),
 ])
-def test_bad_arguments_end_in_one_sentence(args: list[str], words: str) -> None:
+def test_bad_arguments_end_in_one_sentence(args: list[str], words: str, capsys: pytest.CaptureFixture[str]) -> None:
+    """In this process (pfhost.cli.main, as the console script runs it): the parser's mistakes and the commands'
+    checks end in one line and status 2; test_unwritable_trace_is_a_clear_error runs the real executable."""
+    import signal
+    from pfhost.cli import main
     cmd = [] if args[0] in ("sweep", "bench", "chaos-proxy") else ["run"]
-    p = run(*cmd, *args, check=False)
-    assert p.returncode == 2
-    err = p.stderr.strip().splitlines()
-    assert len(err) == 1 and err[0].startswith("pfhost: error:") and words in err[0], p.stderr
-    assert "Traceback" not in p.stderr
+    term = signal.getsignal(signal.SIGTERM)       # main sets its own; this worker keeps pytest's
+    try:
+        code = main([*cmd, *args])
+    except SystemExit as e:                       # argparse's exit, from pfhost.parser.Parser.error
+        code = e.code
+    finally:
+        signal.signal(signal.SIGTERM, term)
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2
+    assert len(err) == 1 and err[0].startswith("pfhost: error:") and words in err[0], err
 
 
 def test_unwritable_trace_is_a_clear_error(tmp_path: Path) -> None:
