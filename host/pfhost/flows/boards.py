@@ -42,7 +42,7 @@ BOARDS: dict[str, Board] = {b.name: b for b in (
     Board("nexys-video", "nexys_video_top", "xc7", "xc7a200tsbg484-1", "nexys_video.xdc", 100.0, 100.0,
           "RAMB18E1", ("RAM32M", "RAM64M", "RAM32X1D", "RAM64X1D", "RAM128X1D", "RAM256X1D"), "nexysVideo"),
     Board("ulx3s", "ulx3s_top", "ecp5", "LFE5U-85F-6BG381C", "ulx3s.lpf", 25.0, 100.0,
-          "DP16KD", ("TRELLIS_DPR16X4", "DPR16X4C"), "ulx3s", dims3_mhz=96.875),
+          "DP16KD", ("TRELLIS_DPR16X4", "DPR16X4C"), "ulx3s", dims3_mhz=90.0),
 )}
 
 
