@@ -61,7 +61,7 @@ localparam [7:0]  ID_POS_W            = 8'd16;
 localparam [7:0]  ID_POS_FRAC         = 8'd7;
 localparam [7:0]  ID_ANGLE_W          = 8'd12;
 localparam [7:0]  ID_WEIGHT_W         = 8'd16;
-// the frame kinds pf_frame_rx hands pf_cmd (f_kind)
+// the frame kinds pf_frame_rx hands pf_cmd (rq_kind)
 localparam [1:0]  K_GOOD              = 2'd0;
 localparam [1:0]  K_CRC               = 2'd1;
 localparam [1:0]  K_FRAMING           = 2'd2;
