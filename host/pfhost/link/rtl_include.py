@@ -16,9 +16,9 @@ import sys
 from pathlib import Path
 
 from ..model import fixed as fx
+from ..repo import repo_root
 from . import protocol as pr
 
-FILE = Path(__file__).resolve().parents[3] / "rtl" / "pf_protocol.vh"
 FRAME_KINDS = {"GOOD": 0, "CRC": 1, "FRAMING": 2, "OVERFLOW": 3}   # pf_frame_rx's rq_kind
 
 
@@ -99,8 +99,15 @@ def render() -> str:
     return "\n".join(lines) + "\n"
 
 
-def stale(path: Path = FILE) -> str | None:
-    """None when `path` holds what render() makes; else a sentence naming the first line that differs."""
+def include_file() -> Path:
+    """rtl/pf_protocol.vh in the repository (pfhost.repo)."""
+    return repo_root() / "rtl" / "pf_protocol.vh"
+
+
+def stale(path: Path | None = None) -> str | None:
+    """None when `path` (default rtl/pf_protocol.vh) holds what render() makes; else a sentence naming the
+    first line that differs."""
+    path = path or include_file()
     want = render()
     try:
         have = path.read_text()
@@ -118,8 +125,9 @@ def stale(path: Path = FILE) -> str | None:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--check", action="store_true", help="compare instead of writing; exit 1 when stale")
-    ap.add_argument("--file", type=Path, default=FILE)
+    ap.add_argument("--file", type=Path, help="default: rtl/pf_protocol.vh")
     a = ap.parse_args(argv)
+    a.file = a.file or include_file()
     if a.check:
         why = stale(a.file)
         if why:
