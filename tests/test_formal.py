@@ -1,6 +1,6 @@
 """The formal jobs can fail: each proves its properties on the real block and finds a deliberately broken copy.
 
-The proofs themselves run in `make formal` (about 3 minutes, most of it pf_cmd);
+The proofs themselves run in `make formal` (a few minutes, most of it pf_cmd);
 here each harness meets a copy of rtl/ with one block broken, and yosys-smtbmc
 (Yices) must report an assertion failure, in seconds.
 """
@@ -23,7 +23,11 @@ BREAKAGES = {
     # the transmitter sends the bits one place off
     "uart": ("uart_tx", "txd  <= sh[0];", "txd  <= sh[1];", 50),
     # a STEP runs whatever its number: a retried one would run twice
-    "pf_cmd": ("pf_cmd", "run_q     <= (ahead == {SNW{1'b0}});", "run_q     <= 1'b1;", 24),
+    "pf_cmd": ("pf_req_check", "run_q     <= (ahead == 32'd0);", "run_q     <= 1'b1;", 24),
+    # the last byte flagged one early: a response's last payload byte is lost
+    "pf_resp_tx": ("pf_resp_tx", "last_q <= (left == 8'd1);", "last_q <= (left == 8'd2);", 16),
+    # a hit is taken for the same request whatever the request: a changed STEP would get the old answer
+    "pf_step_cache": ("pf_step_cache", "f_same   = m_req[c];", "f_same   = 1'b1;", 16),
     # s_ready's register ignores a result taken in this cycle: the next step would wait a cycle more
     "pf_bank": ("pf_bank", "!(m_valid && !m_ready)", "!m_valid", 12),
 }

@@ -46,7 +46,7 @@ def test_the_include_follows_a_change_of_protocol_py(monkeypatch: pytest.MonkeyP
 # The protocol's numbers are bytes and 16-bit words (types, codes, lengths, FLAG, ESC, the response bit, the
 # CRC's start and polynomial): an 8- or 16-bit literal in a link block other than 0, 1 or all ones (counters,
 # clears, saturation) is one written by hand.  State encodings of other widths are the blocks' own.
-LINK_BLOCKS = ["pf_cmd", "pf_frame_rx", "pf_frame_tx", "pf_link", "pf_crc16"]
+LINK_BLOCKS = ["pf_cmd", "pf_req_check", "pf_resp_tx", "pf_frame_rx", "pf_frame_tx", "pf_link", "pf_crc16"]
 
 
 @pytest.mark.parametrize("block", LINK_BLOCKS)

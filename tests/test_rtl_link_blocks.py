@@ -38,3 +38,18 @@ def test_pf_frame_tx() -> None:
 def test_pf_cmd(window: int, merge: int) -> None:
     run_cocotb("pf_cmd", "test_pf_cmd", {"N": 64, "K": 2, "MERGE": merge, "WINDOW": window, "CLKS_PER_BIT": 868},
                testcase="pf_cmd_answers_as_the_device_model")
+
+
+def test_pf_resp_tx() -> None:
+    run_cocotb("pf_resp_tx", "test_cmd_blocks", {"PLW": 8 * 51},
+               testcase="pf_resp_tx_sends_each_response_as_the_codec_frames_it")
+
+
+@pytest.mark.parametrize("window", [4, 5])
+def test_pf_step_cache(window: int) -> None:
+    run_cocotb("pf_step_cache", "test_cmd_blocks", {"WINDOW": window, "NW": 32, "QW": 48, "PW": 208},
+               testcase="pf_step_cache_holds_the_last_window_steps")
+
+
+def test_pf_link_stats() -> None:
+    run_cocotb("pf_link_stats", "test_cmd_blocks", {}, testcase="pf_link_stats_counts_as_the_codecs_stats")

@@ -13,8 +13,10 @@ step follows (yosys-smtbmc -i, k = induction): every run of k + 1 cycles whose
 first k satisfy the assertions satisfies them in the last, so with the bounded
 check as its base the properties hold however long the run.  That needs
 invariants on the block's inner state beside the properties; pf_fifo,
-pf_cmd and pf_bank keep both in an `ifdef FORMAL section of their own (uart
-and pf_frame_rx are bounded only).  `rtl` can point at another copy
+pf_cmd (with pf_req_check and pf_link_stats, proved inside it) and pf_bank keep
+both in an `ifdef FORMAL section of their own, pf_resp_tx and pf_step_cache in
+an `ifdef FORMAL_<MODULE> section that their own job defines and a proof of
+pf_cmd, which holds them, leaves out (uart and pf_frame_rx are bounded only).  `rtl` can point at another copy
 of rtl/ (the tests give it deliberately broken blocks and expect a failure).
 """
 from __future__ import annotations
@@ -50,7 +52,16 @@ JOBS = (
               "a byte sent is the byte received at the configured rate, nothing extra, ready again one frame later"),
     FormalJob("pf_frame_rx", "formal_pf_frame_rx", ("pf_frame_rx", "pf_crc16"), 22,
               "after any input the next complete frame is received intact (plain and stuffed)"),
-    FormalJob("pf_cmd", "formal_pf_cmd", ("pf_cmd",), 24,
+    FormalJob("pf_resp_tx", "formal_pf_resp_tx", ("pf_resp_tx",), 16,
+              "every byte sent is the response's byte at its place (head, then the payload from its top), the "
+              "last one flagged at the response's end: each response whole and once; for any run length",
+              induction=3),
+    FormalJob("pf_step_cache", "formal_pf_step_cache", ("pf_step_cache",), 16,
+              "a hit returns the payload stored for that step number, `same` says whether the request is the "
+              "one stored with it, a number stored and not overwritten is found (WINDOW = 3); for any run "
+              "length", induction=3),
+    FormalJob("pf_cmd", "formal_pf_cmd", ("pf_cmd", "pf_req_check", "pf_step_cache", "pf_resp_tx", "pf_link_stats",
+                                            "pf_read_seq"), 24,
               "the bank starts only for the run's next step number (a cached or stale STEP never); one answer "
               "per frame taken (but a STEP a RESET aborts), none unasked; a START waits for the bank's start_ready; "
               "for any run length", induction=4),
@@ -101,7 +112,8 @@ def run_job(job: FormalJob, rtl: Path | None = None, out: Path | None = None,
     files = " ".join(str(rtl / f"{m}.v") for m in job.rtl)
     smt2 = out / f"{job.name}.smt2"
     incs = f"-I{rtl} -I{root / 'rtl'}"              # a broken copy's folder first, then rtl/'s pf_protocol.vh
-    script = (f"read_verilog -formal {incs} {root / 'tb' / 'formal' / (job.harness + '.v')} {files}; "
+    own = f"-DFORMAL_{job.name.upper()}"           # the harness's block's own properties (a part's stay out)
+    script = (f"read_verilog -formal {own} {incs} {root / 'tb' / 'formal' / (job.harness + '.v')} {files}; "
               f"prep -top {job.harness}; memory_map; opt -fast; async2sync; dffunmap; write_smt2 -wires {smt2}")
     t0 = time.perf_counter()
     y = subprocess.run(["yosys", "-q", "-p", script], capture_output=True, text=True)
