@@ -38,50 +38,17 @@ module pf_cmd #(
     input  wire              t_ready,
     output wire [7:0]        t_data,
     output wire              t_last,
-    // the filter bank
-    output wire              bank_rst,
-    output reg  [15:0]       cfg_w0,
-    output reg  [15:0]       cfg_w1,
-    output reg  [15:0]       cfg_noise,
-    output reg  [15:0]       cfg_init,
-    output reg  [31:0]       cfg_seed,
-    output wire              b_start,        // valid/ready with b_start_ready: START's settings for the bank
-    input  wire              b_start_ready,
-    output wire [15:0]       b_start_x,
-    output wire [15:0]       b_start_y,
-    output wire [15:0]       b_start_h,      // DIMS = 3 (0 otherwise)
-    output wire              b_s_valid,
-    input  wire              b_s_ready,
-    output wire [8*(DIMS-1)-1:0] b_s_z,      // the sensor word: 8 bits, 16 in 3D
-    output wire [15:0]       b_s_x,
-    output wire [15:0]       b_s_y,
-    output wire [15:0]       b_s_h,          // DIMS = 3 (0 otherwise)
-    output wire [11:0]       b_s_heading,
-    input  wire              b_m_valid,
-    output wire              b_m_ready,
-    input  wire [15:0]       b_m_est_x,
-    input  wire [15:0]       b_m_est_y,
-    /* verilator lint_off UNUSEDSIGNAL */
-    input  wire [15:0]       b_m_est_h,      // DIMS = 3 only
-    /* verilator lint_on UNUSEDSIGNAL */
-    input  wire [((DIMS == 3) ? 4 : 3)-1:0] b_m_max_sector,
-    input  wire [8*(DIMS-1)*16-1:0]         b_m_counts,
-    input  wire [15:0]       b_m_latency,
-    input  wire [15:0]       b_m_period,
-    output wire              dbg_valid,      // valid/ready: read sub-filter dbg_k at dbg_addr
-    input  wire              dbg_ready,
-    output wire [((K > 1) ? $clog2(K) : 1)-1:0] dbg_k,
-    output wire [$clog2(N / K)-1:0]             dbg_addr,
-    input  wire              dbg_rvalid,     // the answer: dbg_x, dbg_y (dbg_h), dbg_w
-    input  wire [15:0]       dbg_x,
-    input  wire [15:0]       dbg_y,
-    /* verilator lint_off UNUSEDSIGNAL */
-    input  wire [15:0]       dbg_h,          // DIMS = 3 only
-    /* verilator lint_on UNUSEDSIGNAL */
-    input  wire [15:0]       dbg_w,
-    // status for LEDs
-    output reg               started,
-    output reg  [2:0]        last_max_sector  // in 3D its azimuth part (the max sector mod 8)
+    // the filter bank, through pf_bank_port
+    output wire              bank_rst,       // the reset or a RESET frame's: the bank and its port
+    output wire              op_valid,       // valid/ready: CONFIGURE, START, STEP or READ for the bank
+    input  wire              op_ready,
+    output wire [7:0]        op_type,
+    output wire [8*MAXP-1:0] op_payload,
+    input  wire              res_valid,      // valid/ready: its result
+    output wire              res_ready,
+    input  wire [8*(2*DIMS+16*(DIMS-1)+6)-1:0] res_step,        // STEP's answer after its number
+    input  wire [64*(2*DIMS+2)-1:0]            res_particles,   // READ's particles
+    output reg               started         // for LEDs: a START since the last reset
 );
 
     generate
@@ -94,12 +61,8 @@ module pf_cmd #(
     endgenerate
 
     // ----------------------------------------------------------- constants
-    localparam M  = N / K;
-    localparam AW = $clog2(M);
-    localparam KW = (K > 1) ? $clog2(K) : 1;
 `include "pf_protocol.vh"
     localparam D3  = (DIMS == 3);
-    localparam NS  = 8 * (DIMS - 1);        // sensors, sectors
     localparam [7:0] L_START = D3 ? L_START_3D : L_START_2D;      // request payloads
     localparam [7:0] L_STEP  = D3 ? L_STEP_3D : L_STEP_2D;
     localparam [7:0] L_STEP_RSP = D3 ? L_STEP_RSP_3D : L_STEP_RSP_2D;  // STEP's response payload
@@ -111,31 +74,18 @@ module pf_cmd #(
     localparam [31:0] RDM32 = {24'd0, READ_MAX};
     localparam PLW = 8 * (RDH32 + PB * RDM32);  // longest response payload: a full READ
     localparam SO  = L_START - 4;           // START: the byte of the first step number (its last four)
-    localparam HO  = L_STEP - 2;            // STEP: the byte of the heading (its last two)
-    localparam [31:0] N32   = N;
-    localparam [31:0] K32   = K;
-    localparam [31:0] W32   = WINDOW;
-    localparam [31:0] CLK32 = CLOCK_HZ;
-    localparam [31:0] CPB32 = CLKS_PER_BIT;
-    localparam [31:0] BID32 = BUILD_ID;
-    localparam [31:0] MG32  = MERGE;
-    localparam [31:0] DIM32 = DIMS;
-    localparam [7:0]  DIMS8 = DIM32[7:0];
-    // IDENTIFY payload, 22 bytes (protocol.Identity)
-    wire [15:0]  id_n   = N32[15:0];
-    wire [7:0]   id_k   = K32[7:0];
-    wire [7:0]   id_w   = W32[7:0];
-    wire [31:0]  id_clk = CLK32;
-    wire [15:0]  id_cpb = CPB32[15:0];
-    wire [31:0]  id_bid = BID32;
-    wire [7:0]   id_mg  = MG32[7:0];
-    wire [8*L_IDENTIFY_RSP-1:0] IDENT = {PROTOCOL_VERSION, SPEC_VERSION, id_n, id_k, ID_POS_W, ID_POS_FRAC,
-                                         ID_ANGLE_W, ID_WEIGHT_W, id_w, id_mg, id_clk, id_cpb, id_bid, DIMS8};
+    // IDENTIFY's payload, 22 bytes (protocol.Identity): the build's shape and clocks, the fixed-point widths
+    localparam [31:0] N32 = N, K32 = K, W32 = WINDOW, CLK32 = CLOCK_HZ, CPB32 = CLKS_PER_BIT, BID32 = BUILD_ID,
+                      MG32 = MERGE, DIM32 = DIMS;
+    wire [8*L_IDENTIFY_RSP-1:0] IDENT = {PROTOCOL_VERSION, SPEC_VERSION, N32[15:0], K32[7:0], ID_POS_W, ID_POS_FRAC,
+                                         ID_ANGLE_W, ID_WEIGHT_W, W32[7:0], MG32[7:0], CLK32, CPB32[15:0], BID32,
+                                         DIM32[7:0]};
 
-    localparam [3:0] S_IDLE = 4'd0, S_DECIDE = 4'd1, S_STEP_RUN = 4'd2, S_STEP_WAIT = 4'd3,
-                     S_READ = 4'd4, S_READ_DONE = 4'd5, S_SEND = 4'd6, S_CHECK = 4'd7, S_START = 4'd8,
-                     S_OUT = 4'd9;
-    // S_SEND offers the response to the transmitter, S_OUT waits while it goes out.
+    localparam [3:0] S_IDLE = 4'd0, S_DECIDE = 4'd1, S_STEP_RUN = 4'd2, S_STEP_WAIT = 4'd3, S_BANK = 4'd4,
+                     S_BANK_WAIT = 4'd5, S_SEND = 4'd6, S_CHECK = 4'd7, S_OUT = 4'd8;
+    // S_STEP_RUN and S_BANK offer the request to pf_bank_port (a STEP, the others), S_STEP_WAIT and
+    // S_BANK_WAIT take its result; S_SEND offers the response to the transmitter, S_OUT waits while it
+    // goes out.
 
     reg  [3:0]        st;
     // The request: taken from pf_frame_rx as it is taken (a RESET aborting a step replaces the STEP).
@@ -151,7 +101,7 @@ module pf_cmd #(
         end
     endfunction
 
-    reg                first_step, stepped;
+    reg                stepped;             // a step since the START: READ may read
     reg  [SNW-1:0]     next_num;            // the number the next new step must carry
     reg                soft_rst;            // a RESET's abort: the state is cleared in the next cycle
 
@@ -205,14 +155,14 @@ module pf_cmd #(
     // ----------------------------------------------------------- the blocks
     // The exactly-once cache: looked up by the frame's number and request as it is taken (the cache does
     // not change between S_IDLE and S_CHECK), its result held in S_CHECK.
-    wire           step_done = (st == S_STEP_WAIT) && b_m_valid && !rq_reset && !soft_rst;
-    wire [RSW-1:0] sel_pay, step_pay;
+    wire           step_done = (st == S_STEP_WAIT) && res_valid && !rq_reset && !soft_rst;
+    wire [RSW-1:0] sel_pay;
     pf_step_cache #(.WINDOW(WINDOW), .NW(SNW), .QW(RQW), .PW(RSW)) u_cache (
-        .clk(clk), .rst(bank_rst), .clear((st == S_START) && b_start_ready),
+        .clk(clk), .rst(bank_rst), .clear((st == S_BANK_WAIT) && res_valid && (typ == T_START)),
         .look(st == S_IDLE), .look_num({pbyte(rq_payload, 0), pbyte(rq_payload, 1), pbyte(rq_payload, 2),
                                         pbyte(rq_payload, 3)}), .look_req(rq_payload[8*4 +: RQW]),
         .hold(st == S_CHECK), .hit(hit_q), .same(same_q),
-        .wr(step_done), .wr_num(s_num), .wr_req(s_req), .wr_pay(step_pay), .pay(sel_pay));
+        .wr(step_done), .wr_num(s_num), .wr_req(s_req), .wr_pay(res_step), .pay(sel_pay));
 
     // A response: where its payload comes from (r_src); its type, SEQ and length follow from that and the
     // request.  It is offered to the transmitter in S_SEND, from flip-flops that hold still until then: the
@@ -232,7 +182,7 @@ module pf_cmd #(
             SRC_NACK:               begin r_len = L_NACK_RSP;     r_pl = {r_code, typ, {(PLW-16){1'b0}}}; end
             SRC_CACHE, SRC_REPLAY:  begin r_len = L_STEP_RSP;     r_pl = {s_num, sel_pay, {(PLW-SNW-RSW){1'b0}}}; end
             SRC_STATS:              begin r_len = L_STATS_RSP;    r_pl = {stats, {(PLW-8*L_STATS_RSP){1'b0}}}; end
-            SRC_READ:               begin r_len = rd_len;         r_pl = {rd_k, rd_addr, rd_count, rd_acc}; end
+            SRC_READ:               begin r_len = rd_len;         r_pl = {rd_k, rd_addr, rd_count, res_particles}; end
             default:                begin r_len = 8'd0;           r_pl = {PLW{1'b0}}; end
         endcase
     end
@@ -246,58 +196,12 @@ module pf_cmd #(
         .framing(decide && (kind == K_FRAMING)), .overrun(overrun), .nack(sent && (r_src == SRC_NACK)),
         .step(step_done), .replay(sent && (r_src == SRC_REPLAY)), .counts(stats));
 
-    // ----------------------------------------------------------- the bank's fields
-    // The counts in the response's order, sector 0 first (the bank has sector j at 16j).
-    reg [NS*16-1:0] counts_be;
-    integer cj;
-    always @* begin
-        for (cj = 0; cj < NS; cj = cj + 1) begin
-            counts_be[16*(NS-1-cj) +: 16] = b_m_counts[16*cj +: 16];
-        end
-    end
-
-    // The step response payload from the bank's result (26 bytes after the step number; 44 in 3D), and
-    // one particle of a READ.
-    wire [8*PB-1:0] rd_word;
-    generate
-        if (D3) begin : g_pay3
-            assign b_start_h = {pbyte(pl, 4), pbyte(pl, 5)};
-            assign b_s_z     = {pbyte(pl, 4), pbyte(pl, 5)};
-            assign b_s_x     = {pbyte(pl, 6), pbyte(pl, 7)};
-            assign b_s_y     = {pbyte(pl, 8), pbyte(pl, 9)};
-            assign b_s_h     = {pbyte(pl, 10), pbyte(pl, 11)};
-            assign step_pay  = {b_m_est_x, b_m_est_y, b_m_est_h, 4'd0, b_m_max_sector, counts_be,
-                                b_m_latency, b_m_period, 7'd0, first_step};
-            assign rd_word   = {dbg_x, dbg_y, dbg_h, dbg_w};
-        end else begin : g_pay2
-            assign b_start_h = 16'd0;
-            assign b_s_z     = pbyte(pl, 4);
-            assign b_s_x     = {pbyte(pl, 5), pbyte(pl, 6)};
-            assign b_s_y     = {pbyte(pl, 7), pbyte(pl, 8)};
-            assign b_s_h     = 16'd0;
-            assign step_pay  = {b_m_est_x, b_m_est_y, 5'd0, b_m_max_sector, counts_be,
-                                b_m_latency, b_m_period, 7'd0, first_step};
-            assign rd_word   = {dbg_x, dbg_y, dbg_w};
-        end
-    endgenerate
-
-    // START waits in S_START until the bank takes it (it takes a start only while idle)
-    assign b_start     = (st == S_START);
-    assign b_start_x   = {pbyte(pl, 0), pbyte(pl, 1)};
-    assign b_start_y   = {pbyte(pl, 2), pbyte(pl, 3)};
-    // Not while a RESET's abort is under way: no handshake with a bank in reset (the formal harness)
-    assign b_s_valid   = (st == S_STEP_RUN) && !soft_rst;
-    assign b_s_heading = {pl[8*HO +: 4], pl[8*(HO+1) +: 8]};  // the low 12 bits of the big-endian u16
-    assign b_m_ready   = (st == S_STEP_WAIT) && !soft_rst;
-
-    // ----------------------------------------------------------- READ
-    wire             rd_ready, rd_valid;
-    wire [64*PB-1:0] rd_acc;                // the particles, the first at the top
-    pf_read_seq #(.K(K), .M(M), .PB(PB)) u_read (
-        .clk(clk), .rst(bank_rst), .s_valid(st == S_READ), .s_ready(rd_ready), .s_k(rd_k[KW-1:0]),
-        .s_addr(rd_addr[AW-1:0]), .s_count(rd_count), .dbg_valid(dbg_valid), .dbg_ready(dbg_ready),
-        .dbg_k(dbg_k), .dbg_addr(dbg_addr), .dbg_rvalid(dbg_rvalid), .dbg_word(rd_word),
-        .m_valid(rd_valid), .m_ready(st == S_READ_DONE), .m_particles(rd_acc));
+    // ----------------------------------------------------------- the bank
+    // Not while a RESET's abort is under way: the bank's port is reset then.
+    assign op_valid   = ((st == S_STEP_RUN) || (st == S_BANK)) && !soft_rst;
+    assign op_type    = typ;
+    assign op_payload = pl;
+    assign res_ready  = ((st == S_STEP_WAIT) || (st == S_BANK_WAIT)) && !soft_rst;
 
     // ----------------------------------------------------------- the decision
     // r_code's enable is the state alone, not the decision (timing); it is read only for a NACK.
@@ -313,17 +217,10 @@ module pf_cmd #(
     always @(posedge clk) begin
         soft_rst <= reset_now && !rst;
         if (rst || soft_rst) begin
-            st         <= S_IDLE;
-            cfg_w0     <= 16'd0;
-            cfg_w1     <= 16'd0;
-            cfg_noise  <= 16'd0;
-            cfg_init   <= 16'd0;
-            cfg_seed   <= 32'd0;
-            started    <= 1'b0;
-            stepped    <= 1'b0;
-            first_step <= 1'b0;
-            next_num   <= {SNW{1'b0}};
-            last_max_sector <= 3'd0;
+            st       <= S_IDLE;
+            started  <= 1'b0;
+            stepped  <= 1'b0;
+            next_num <= {SNW{1'b0}};
             if (soft_rst && !rst) begin
                 // the RESET's answer, sent after the state is cleared (a hard reset answers
                 // nothing, whatever soft_rst powered up as: found by the formal harness)
@@ -345,21 +242,12 @@ module pf_cmd #(
                         r_src <= SRC_NACK;
                     end else if (a_ident) begin
                         r_src <= SRC_IDENT;
-                    end else if (a_cfg) begin
-                        cfg_w0    <= {pbyte(pl, 0), pbyte(pl, 1)};
-                        cfg_w1    <= {pbyte(pl, 2), pbyte(pl, 3)};
-                        cfg_noise <= {pbyte(pl, 4), pbyte(pl, 5)};
-                        cfg_init  <= {pbyte(pl, 6), pbyte(pl, 7)};
-                        cfg_seed  <= {pbyte(pl, 8), pbyte(pl, 9), pbyte(pl, 10), pbyte(pl, 11)};
-                        r_src     <= SRC_ZERO;
-                    end else if (a_start) begin
-                        st <= S_START;               // handed to the bank there
+                    end else if (a_cfg || a_start || a_read) begin
+                        st <= S_BANK;                // handed to the bank's port there
                     end else if (a_run) begin
                         st <= S_STEP_RUN;
                     end else if (a_replay) begin
                         r_src <= SRC_REPLAY;
-                    end else if (a_read) begin
-                        st <= S_READ;                // handed to the READ sequencer there
                     end else if (a_stats) begin
                         r_src <= SRC_STATS;          // the counters count it (n_good)
                     end else if (a_reset) begin
@@ -370,37 +258,30 @@ module pf_cmd #(
                     if (rq_reset) begin
                         // RESET while the bank is busy: reset_now (above)
                     end else if (st == S_STEP_RUN) begin
-                        if (b_s_ready) begin
+                        if (op_ready) begin
                             st <= S_STEP_WAIT;
                         end
-                    end else if (b_m_valid) begin
-                        next_num        <= s_num + 1'b1;
-                        stepped         <= 1'b1;
-                        first_step      <= 1'b0;
-                        last_max_sector <= b_m_max_sector[2:0];
-                        r_src           <= SRC_CACHE;   // the entry just written (step_done)
-                        st              <= S_SEND;
+                    end else if (res_valid) begin
+                        next_num <= s_num + 1'b1;
+                        stepped  <= 1'b1;
+                        r_src    <= SRC_CACHE;       // the entry just written (step_done)
+                        st       <= S_SEND;
                     end
                 end
-                S_READ: begin
-                    if (rd_ready) begin
-                        st <= S_READ_DONE;
+                S_BANK: begin
+                    if (op_ready) begin
+                        st <= S_BANK_WAIT;
                     end
                 end
-                S_START: begin
-                    if (b_start_ready) begin                 // the bank takes the start in this cycle
-                        started    <= 1'b1;
-                        stepped    <= 1'b0;
-                        first_step <= 1'b1;
-                        next_num   <= {pbyte(pl, SO), pbyte(pl, SO+1), pbyte(pl, SO+2), pbyte(pl, SO+3)};
-                        r_src      <= SRC_ZERO;
-                        st         <= S_SEND;
-                    end
-                end
-                S_READ_DONE: begin
-                    if (rd_valid) begin
-                        r_src <= SRC_READ;           // the sequencer's particles hold still till the next READ
+                S_BANK_WAIT: begin
+                    if (res_valid) begin             // CONFIGURE's, START's or READ's result
+                        r_src <= (typ == T_READ) ? SRC_READ : SRC_ZERO;
                         st    <= S_SEND;
+                        if (typ == T_START) begin
+                            started  <= 1'b1;
+                            stepped  <= 1'b0;
+                            next_num <= {pbyte(pl, SO), pbyte(pl, SO+1), pbyte(pl, SO+2), pbyte(pl, SO+3)};
+                        end
                     end
                 end
                 S_SEND: begin
@@ -423,11 +304,11 @@ module pf_cmd #(
 `ifdef FORMAL
     // ------------------------------------------------------------------ formal properties
     // Checked by tb/formal/formal_pf_cmd.v (make formal), which drives the ports with any frames, bank
-    // answers and sink stalls.  A shadow of the protocol kept from this block's ports alone says what must
-    // hold: the bank is only ever started for the run's next step number (so a STEP whose request is cached
-    // or stale, or one ahead, never runs); every frame taken gets exactly one answer, but a framing error
-    // (none), and a STEP aborted by a RESET before its answer began (the RESET's answer only); no answer
-    // nobody asked for.  The invariants after them tie the shadow to the state above, so that the proof
+    // results and sink stalls.  A shadow of the protocol kept from this block's ports alone says what must
+    // hold: the bank is only ever handed a step for the run's next step number (so a STEP whose request is
+    // cached or stale, or one ahead, never runs); every frame taken gets exactly one answer, but a framing
+    // error (none), and a STEP aborted by a RESET before its answer began (the RESET's answer only); no
+    // answer nobody asked for; a request offered to the bank stays offered until taken.  The invariants after them tie the shadow to the state above, so that the proof
     // closes by induction for any run length, not only within the bounded depth.
     wire        fv_take  = rq_valid && rq_ready;
     localparam [7:0] MAXBODY = FRAME_OVERHEAD + MAXP;
@@ -445,14 +326,16 @@ module pf_cmd #(
     reg         fv_step;                 // the frame taken last is a STEP
     reg         fv_began;                // an answer's first byte has gone out, not yet its last
     reg  [1:0]  fv_owed;                 // answers due for frames taken
-    reg         fv_start_held;           // a START offered to the bank last cycle was not taken
+    reg         fv_op_step;              // the bank's request taken last is a STEP
+    reg         fv_op_held;              // a request offered to the bank last cycle was not taken
+    reg  [7:0]  fv_op_type;              // its type
     always @(posedge clk) begin
         if (rst) begin
             fv_run   <= 1'b0;
             fv_owed  <= 2'd0;
             fv_began <= 1'b0;
             fv_step  <= 1'b0;
-            fv_start_held <= 1'b0;
+            fv_op_held <= 1'b0;
         end else begin
             if (fv_take) begin
                 fv_cur  <= fv_num;
@@ -463,21 +346,24 @@ module pf_cmd #(
                 fv_next <= fv_first;
             end
             if (fv_reset) fv_run <= 1'b0;
-            if (b_m_valid && b_m_ready) fv_next <= fv_next + 1'b1;
+            if (op_valid && op_ready) fv_op_step <= (op_type == T_STEP);
+            if (res_valid && res_ready && fv_op_step) fv_next <= fv_next + 1'b1;
             if (t_valid && t_ready) fv_began <= !t_last;
-            fv_start_held <= b_start && !b_start_ready;
+            fv_op_held <= op_valid && !op_ready;
+            fv_op_type <= op_type;
             fv_owed <= fv_owed + ((fv_take && rq_kind != K_FRAMING && !(fv_reset && fv_owed != 2'd0)) ? 2'd1 : 2'd0)
                                - (fv_done ? 2'd1 : 2'd0);
         end
     end
     wire fv_chk     = (st == S_CHECK) || (st == S_DECIDE);
-    wire fv_p_start = (fv_chk || st == S_START) && (kind == K_GOOD) && (typ == T_START) && (len == L_START) && (nbytes == L_START + FRAME_OVERHEAD);
+    wire fv_bank    = (st == S_BANK) || (st == S_BANK_WAIT);
+    wire fv_p_start = (fv_chk || (fv_bank && typ == T_START)) && (kind == K_GOOD) && (typ == T_START) && (len == L_START) && (nbytes == L_START + FRAME_OVERHEAD);
     wire fv_p_reset = fv_chk && (kind == K_GOOD) && (typ == T_RESET) && (len == L_RESET) && (nbytes == FRAME_OVERHEAD);
     wire fv_p_step  = (kind == K_GOOD) && (typ == T_STEP) && (len == L_STEP) && (nbytes == L_STEP + FRAME_OVERHEAD);
     always @* begin
         if (!rst) begin
             // the properties
-            if (b_s_valid && b_s_ready) begin
+            if (op_valid && op_ready && op_type == T_STEP) begin
                 assert(fv_run && fv_cur == fv_next);       // the bank runs the run's next step only
             end
             assert(fv_owed <= 2'd1);                       // one answer at a time, exactly one per frame
@@ -487,8 +373,8 @@ module pf_cmd #(
             if (fv_done) begin
                 assert(fv_owed == 2'd1);                   // no answer that nobody asked for
             end
-            if (fv_start_held) begin
-                assert(b_start);                           // a START offered stays offered until taken
+            if (fv_op_held && !bank_rst) begin
+                assert(op_valid && op_type == fv_op_type); // offered until taken (but in the bank's reset)
             end
             // the induction invariants
             assert(st <= S_OUT && t_valid == (st == S_OUT));   // the transmitter busy in S_OUT only
@@ -512,8 +398,12 @@ module pf_cmd #(
                 end else begin
                     assert(fv_run == started && (!started || fv_next == next_num));
                 end
-                if (st == S_START) begin
-                    assert(fv_p_start);                    // only a good START waits for the bank
+                if (fv_bank) begin
+                    assert(typ == T_CONFIGURE || typ == T_READ || fv_p_start);   // only a good START
+                    assert(st == S_BANK || !fv_op_step);
+                end
+                if (st == S_STEP_WAIT) begin
+                    assert(fv_op_step);
                 end
                 if (fv_chk || busy) begin
                     assert(fv_cur == s_num && fv_step == fv_p_step);

@@ -73,10 +73,10 @@ module pf_link #(
         .rq_valid(rq_valid), .rq_ready(rq_ready), .rq_kind(rq_kind), .rq_type(rq_type), .rq_seq(rq_seq), .rq_len(rq_len),
         .rq_nbytes(rq_nbytes), .rq_payload(rq_payload));
 
-    // -------------------------------------------------------- handler and bank
+    // -------------------------------------------------------- handler, the bank's port, the bank
     wire        t_valid, t_ready, t_last;
     wire [7:0]  t_data;
-    wire        bank_rst;                  // the reset or pf_cmd's RESET
+    wire        bank_rst;                  // the reset or pf_cmd's RESET: the bank's port and the bank
     // The bank's reset, registered: its own flip-flop drives the K sub-filters, apart from the link's
     // logic (timing).  A cycle later than pf_cmd's own: pf_cmd neither starts nor reads the bank in the
     // cycle after its reset.
@@ -98,13 +98,26 @@ module pf_link #(
     wire [15:0] dbg_x, dbg_y, dbg_h, dbg_w;
     wire        dbg_valid, dbg_ready, dbg_rvalid;
 
+    wire                 op_valid, op_ready, res_valid, res_ready;
+    wire [7:0]           op_type;
+    wire [8*MAXP-1:0]    op_payload;
+    wire [8*(2*DIMS+16*(DIMS-1)+6)-1:0] res_step;
+    wire [64*(2*DIMS+2)-1:0]            res_particles;
     pf_cmd #(.N(N), .K(K), .MERGE(MERGE), .WINDOW(WINDOW), .CLOCK_HZ(CLOCK_HZ), .CLKS_PER_BIT(CLKS_PER_BIT),
              .BUILD_ID(BUILD_ID), .MAXP(MAXP), .DIMS(DIMS)) u_cmd (
         .clk(clk), .rst(rst),
         .rq_valid(rq_valid), .rq_ready(rq_ready), .rq_kind(rq_kind), .rq_type(rq_type), .rq_seq(rq_seq), .rq_len(rq_len),
         .rq_nbytes(rq_nbytes), .rq_payload(rq_payload), .overrun(overrun),
-        .t_valid(t_valid), .t_ready(t_ready), .t_data(t_data), .t_last(t_last),
-        .bank_rst(bank_rst), .cfg_w0(cfg_w0), .cfg_w1(cfg_w1), .cfg_noise(cfg_noise), .cfg_init(cfg_init),
+        .t_valid(t_valid), .t_ready(t_ready), .t_data(t_data), .t_last(t_last), .bank_rst(bank_rst),
+        .op_valid(op_valid), .op_ready(op_ready), .op_type(op_type), .op_payload(op_payload),
+        .res_valid(res_valid), .res_ready(res_ready), .res_step(res_step), .res_particles(res_particles),
+        .started(started));
+
+    pf_bank_port #(.N(N), .K(K), .DIMS(DIMS), .MAXP(MAXP)) u_port (
+        .clk(clk), .rst(bank_rst),
+        .s_valid(op_valid), .s_ready(op_ready), .s_type(op_type), .s_payload(op_payload),
+        .m_valid(res_valid), .m_ready(res_ready), .m_step(res_step), .m_particles(res_particles),
+        .cfg_w0(cfg_w0), .cfg_w1(cfg_w1), .cfg_noise(cfg_noise), .cfg_init(cfg_init),
         .cfg_seed(cfg_seed), .b_start(b_start), .b_start_ready(b_start_ready),
         .b_start_x(b_start_x), .b_start_y(b_start_y), .b_start_h(b_start_h),
         .b_s_valid(b_s_valid), .b_s_ready(b_s_ready), .b_s_z(b_s_z), .b_s_x(b_s_x), .b_s_y(b_s_y), .b_s_h(b_s_h),
@@ -113,7 +126,7 @@ module pf_link #(
         .b_m_latency(b_m_latency), .b_m_period(b_m_period),
         .dbg_valid(dbg_valid), .dbg_ready(dbg_ready), .dbg_k(dbg_k), .dbg_addr(dbg_addr),
         .dbg_rvalid(dbg_rvalid), .dbg_x(dbg_x), .dbg_y(dbg_y), .dbg_h(dbg_h), .dbg_w(dbg_w),
-        .started(started), .last_max_sector(max_sector));
+        .last_max_sector(max_sector));
 
     pf_bank #(.N(N), .K(K), .MERGE(MERGE), .DIMS(DIMS)) u_bank (
         .clk(clk), .rst(bank_rst_q),

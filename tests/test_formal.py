@@ -28,6 +28,9 @@ BREAKAGES = {
     "pf_resp_tx": ("pf_resp_tx", "last_q <= (left == 8'd1);", "last_q <= (left == 8'd2);", 16),
     # a hit is taken for the same request whatever the request: a changed STEP would get the old answer
     "pf_step_cache": ("pf_step_cache", "f_same   = m_req[c];", "f_same   = 1'b1;", 16),
+    # the step stays offered after the bank took it: the bank would run it twice
+    "pf_bank_port": ("pf_bank_port", "assign b_s_valid = (st == S_RUN) && !rst;",
+                     "assign b_s_valid = (st == S_RUN || st == S_WAIT) && !rst;", 16),
     # s_ready's register ignores a result taken in this cycle: the next step would wait a cycle more
     "pf_bank": ("pf_bank", "!(m_valid && !m_ready)", "!m_valid", 12),
 }

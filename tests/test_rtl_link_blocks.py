@@ -1,6 +1,6 @@
 """Each link block in its own cocotb test module (tb/cocotb/test_uart.py, test_link_blocks.py), against the
 codec: the UART at the clocks per bit of make sim's neighbourhood and the board's, with the far end ±3 % off;
-the FIFO at several depths; the CRC; the frame decoder and encoder; the command handler (tb/cocotb/test_pf_cmd.py)
+the FIFO at several depths; the CRC; the frame decoder and encoder; the command handler with the bank's port (tb/cocotb/test_pf_cmd.py)
 with the bank replaced by the golden model's behind random-latency handshakes, at W = 4, 8 and 16."""
 from __future__ import annotations
 
@@ -36,8 +36,8 @@ def test_pf_frame_tx() -> None:
 
 @pytest.mark.parametrize("window,merge", [(4, 1), (8, 1), (16, 2)])
 def test_pf_cmd(window: int, merge: int) -> None:
-    run_cocotb("pf_cmd", "test_pf_cmd", {"N": 64, "K": 2, "MERGE": merge, "WINDOW": window, "CLKS_PER_BIT": 868},
-               testcase="pf_cmd_answers_as_the_device_model")
+    run_cocotb("tb_pf_cmd", "test_pf_cmd", {"N": 64, "K": 2, "MERGE": merge, "WINDOW": window, "CLKS_PER_BIT": 868},
+               testcase="pf_cmd_answers_as_the_device_model", wrapper="tb_pf_cmd")
 
 
 def test_pf_resp_tx() -> None:

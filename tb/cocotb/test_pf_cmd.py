@@ -1,5 +1,5 @@
-"""pf_cmd on its own: decoded frames in (as pf_frame_rx hands them over), response bodies out, and the bank
-replaced by a stub that runs the golden model's bank (pfhost.model.bank.FilterBank) behind the same
+"""pf_cmd with the bank's port (tb/cocotb/hdl/tb_pf_cmd.v): decoded frames in (as pf_frame_rx hands them
+over), response bodies out, and the bank replaced by a stub that runs the golden model's bank (pfhost.model.bank.FilterBank) behind the same
 valid/ready handshakes with a random latency, and stays busy a random while after each result (the
 resampling in the background), so a READ or the next STEP has to wait for it.  Every response body must be the device model's
 (pfhost.link.device_model), byte for byte: every request type and error code, the step window of the build's

@@ -60,10 +60,15 @@ JOBS = (
               "a hit returns the payload stored for that step number, `same` says whether the request is the "
               "one stored with it, a number stored and not overwritten is found (WINDOW = 3); for any run "
               "length", induction=3),
-    FormalJob("pf_cmd", "formal_pf_cmd", ("pf_cmd", "pf_req_check", "pf_step_cache", "pf_resp_tx", "pf_link_stats",
-                                            "pf_read_seq"), 24,
-              "the bank starts only for the run's next step number (a cached or stale STEP never); one answer "
-              "per frame taken (but a STEP a RESET aborts), none unasked; a START waits for the bank's start_ready; "
+    FormalJob("pf_bank_port", "formal_pf_bank_port", ("pf_bank_port", "pf_read_seq"), 16,
+              "each request taken gets one result and one bank handshake of its kind (a START one start, a STEP "
+              "one step and one result), none without a request; a start or a step offered stays offered until "
+              "taken; for any run length", induction=3),
+    FormalJob("pf_cmd", "formal_pf_cmd", ("pf_cmd", "pf_req_check", "pf_step_cache", "pf_resp_tx",
+                                            "pf_link_stats"), 24,
+              "the bank is handed a step only for the run's next step number (a cached or stale STEP never); one "
+              "answer per frame taken (but a STEP a RESET aborts), none unasked; a request for the bank stays "
+              "offered until taken; "
               "for any run length", induction=4),
     FormalJob("pf_bank", "formal_pf_bank", ("pf_bank", "subfilter", "pf_lfsr", "pf_mean", "pf_sector_check",
                                             "pf_sampling", "pf_importance", "pf_resample", "pf_cordic", "pf_mul",
