@@ -303,58 +303,18 @@ module pf_cmd #(
 
 `ifdef FORMAL
     // ------------------------------------------------------------------ formal properties
-    // Checked by tb/formal/formal_pf_cmd.v (make formal), which drives the ports with any frames, bank
-    // results and sink stalls.  A shadow of the protocol kept from this block's ports alone says what must
-    // hold: the bank is only ever handed a step for the run's next step number (so a STEP whose request is
-    // cached or stale, or one ahead, never runs); every frame taken gets exactly one answer, but a framing
-    // error (none), and a STEP aborted by a RESET before its answer began (the RESET's answer only); no
-    // answer nobody asked for; a request offered to the bank stays offered until taken.  The invariants after them tie the shadow to the state above, so that the proof
-    // closes by induction for any run length, not only within the bounded depth.
-    wire        fv_take  = rq_valid && rq_ready;
-    localparam [7:0] MAXBODY = FRAME_OVERHEAD + MAXP;
-    wire        fv_good  = (rq_kind == K_GOOD) && (rq_nbytes == rq_len + FRAME_OVERHEAD) && (rq_nbytes <= MAXBODY);
-    wire        fv_start = fv_take && fv_good && (rq_type == T_START) && (rq_len == L_START);
-    wire        fv_reset = fv_take && fv_good && (rq_type == T_RESET) && (rq_len == L_RESET);
-    wire        fv_isstep = fv_good && (rq_type == T_STEP) && (rq_len == L_STEP);
-    wire [31:0] fv_num   = {rq_payload[7:0], rq_payload[15:8], rq_payload[23:16], rq_payload[31:24]};
-    wire [31:0] fv_first = {rq_payload[8*SO +: 8], rq_payload[8*(SO+1) +: 8], rq_payload[8*(SO+2) +: 8],
-                            rq_payload[8*(SO+3) +: 8]};
-    wire        fv_done  = t_valid && t_ready && t_last;
-    reg         fv_run;                  // a START was taken since the last RESET
-    reg  [31:0] fv_next;                 // the run's next step number, counted from the bank's answers
-    reg  [31:0] fv_cur;                  // the step number of the frame taken last
-    reg         fv_step;                 // the frame taken last is a STEP
-    reg         fv_began;                // an answer's first byte has gone out, not yet its last
-    reg  [1:0]  fv_owed;                 // answers due for frames taken
-    reg         fv_op_step;              // the bank's request taken last is a STEP
-    reg         fv_op_held;              // a request offered to the bank last cycle was not taken
-    reg  [7:0]  fv_op_type;              // its type
-    always @(posedge clk) begin
-        if (rst) begin
-            fv_run   <= 1'b0;
-            fv_owed  <= 2'd0;
-            fv_began <= 1'b0;
-            fv_step  <= 1'b0;
-            fv_op_held <= 1'b0;
-        end else begin
-            if (fv_take) begin
-                fv_cur  <= fv_num;
-                fv_step <= fv_isstep;
-            end
-            if (fv_start) begin
-                fv_run  <= 1'b1;
-                fv_next <= fv_first;
-            end
-            if (fv_reset) fv_run <= 1'b0;
-            if (op_valid && op_ready) fv_op_step <= (op_type == T_STEP);
-            if (res_valid && res_ready && fv_op_step) fv_next <= fv_next + 1'b1;
-            if (t_valid && t_ready) fv_began <= !t_last;
-            fv_op_held <= op_valid && !op_ready;
-            fv_op_type <= op_type;
-            fv_owed <= fv_owed + ((fv_take && rq_kind != K_FRAMING && !(fv_reset && fv_owed != 2'd0)) ? 2'd1 : 2'd0)
-                               - (fv_done ? 2'd1 : 2'd0);
-        end
-    end
+    // Checked by tb/formal/formal_pf_cmd.v (make formal).  The protocol's properties, from the ports alone,
+    // are tb/formal/pf_cmd_props.v's; the invariants below tie its shadow of the protocol to the state
+    // above, so that the proof closes by induction for any run length, not only within the bounded depth.
+    wire fv_run, fv_step, fv_began, fv_op_step;
+    wire [31:0] fv_next, fv_cur;
+    wire [1:0] fv_owed;
+    pf_cmd_props #(.MAXP(MAXP), .DIMS(DIMS)) u_props (
+        .clk(clk), .rst(rst), .rq_valid(rq_valid), .rq_ready(rq_ready), .rq_kind(rq_kind), .rq_type(rq_type),
+        .rq_len(rq_len), .rq_nbytes(rq_nbytes), .rq_payload(rq_payload), .t_valid(t_valid), .t_ready(t_ready),
+        .t_last(t_last), .bank_rst(bank_rst), .op_valid(op_valid), .op_ready(op_ready), .op_type(op_type),
+        .res_valid(res_valid), .res_ready(res_ready), .fv_run(fv_run), .fv_next(fv_next),
+        .fv_cur(fv_cur), .fv_step(fv_step), .fv_began(fv_began), .fv_owed(fv_owed), .fv_op_step(fv_op_step));
     wire fv_chk     = (st == S_CHECK) || (st == S_DECIDE);
     wire fv_bank    = (st == S_BANK) || (st == S_BANK_WAIT);
     wire fv_p_start = (fv_chk || (fv_bank && typ == T_START)) && (kind == K_GOOD) && (typ == T_START) && (len == L_START) && (nbytes == L_START + FRAME_OVERHEAD);
@@ -362,35 +322,12 @@ module pf_cmd #(
     wire fv_p_step  = (kind == K_GOOD) && (typ == T_STEP) && (len == L_STEP) && (nbytes == L_STEP + FRAME_OVERHEAD);
     always @* begin
         if (!rst) begin
-            // the properties
-            if (op_valid && op_ready && op_type == T_STEP) begin
-                assert(fv_run && fv_cur == fv_next);       // the bank runs the run's next step only
-            end
-            assert(fv_owed <= 2'd1);                       // one answer at a time, exactly one per frame
-            if (fv_take && fv_owed != 2'd0) begin
-                assert(fv_reset && fv_step && !fv_began);  // nothing is taken while an answer is due, but a
-            end                                            // RESET aborting a STEP not yet answered
-            if (fv_done) begin
-                assert(fv_owed == 2'd1);                   // no answer that nobody asked for
-            end
-            if (fv_op_held && !bank_rst) begin
-                assert(op_valid && op_type == fv_op_type); // offered until taken (but in the bank's reset)
-            end
-            // the induction invariants
             assert(st <= S_OUT && t_valid == (st == S_OUT));   // the transmitter busy in S_OUT only
-            if (st != S_OUT) begin
-                assert(!fv_began);
-            end
+            assert(st == S_OUT || !fv_began);
             if (soft_rst) begin
                 assert(fv_owed == 2'd1 && !fv_run);
             end else begin
-                if (st == S_IDLE) begin
-                    assert(fv_owed == 2'd0);
-                end else if (fv_chk) begin
-                    assert(fv_owed == ((kind != K_FRAMING) ? 2'd1 : 2'd0));
-                end else begin
-                    assert(fv_owed == 2'd1);
-                end
+                assert(fv_owed == ((st == S_IDLE || (fv_chk && kind == K_FRAMING)) ? 2'd0 : 2'd1));
                 if (fv_p_start) begin
                     assert(fv_run && fv_next == {pbyte(pl, SO), pbyte(pl, SO+1), pbyte(pl, SO+2), pbyte(pl, SO+3)});
                 end else if (fv_p_reset) begin
@@ -398,19 +335,11 @@ module pf_cmd #(
                 end else begin
                     assert(fv_run == started && (!started || fv_next == next_num));
                 end
-                if (fv_bank) begin
-                    assert(typ == T_CONFIGURE || typ == T_READ || fv_p_start);   // only a good START
-                    assert(st == S_BANK || !fv_op_step);
-                end
-                if (st == S_STEP_WAIT) begin
-                    assert(fv_op_step);
-                end
-                if (fv_chk || busy) begin
-                    assert(fv_cur == s_num && fv_step == fv_p_step);
-                end
-                if (busy) begin
-                    assert(fv_p_step && started && s_num == next_num);
-                end
+                assert(!fv_bank || typ == T_CONFIGURE || typ == T_READ || fv_p_start);   // only a good START
+                assert(!fv_bank || st == S_BANK || !fv_op_step);
+                assert(st != S_STEP_WAIT || fv_op_step);
+                assert(!(fv_chk || busy) || (fv_cur == s_num && fv_step == fv_p_step));
+                assert(!busy || (fv_p_step && started && s_num == next_num));
             end
         end
     end

@@ -20,11 +20,12 @@ def cmd_sim_server(a: argparse.Namespace) -> int:
 
 
 def cmd_formal(a: argparse.Namespace) -> int:
-    from ..flows.formal import FormalResult, run_all
+    from ..flows.formal import JOBS, FormalResult, run_all
+    width = max(len(j.name) for j in JOBS)
 
     def show(r: FormalResult) -> None:
         how = f"to depth {r.depth}" + (f" and by induction (k = {r.induction})" if r.induction else "")
-        print(f"{r.job:<12} {'PROVED' if r.passed else 'FAILED'} {how} in {r.seconds} s: {r.detail}", flush=True)
+        print(f"{r.job:<{width}} {'PROVED' if r.passed else 'FAILED'} {how} in {r.seconds} s: {r.detail}", flush=True)
     results = run_all(a.jobs or None, Path(a.rtl) if a.rtl else None, show, a.solver)
     if a.json:
         print(json.dumps([r.__dict__ for r in results]))

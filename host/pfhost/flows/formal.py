@@ -42,6 +42,7 @@ class FormalJob:
     depth: int                     # cycles of the bounded proof
     what: str
     induction: int = 0             # k of the induction step after it (0: bounded only)
+    props: tuple[str, ...] = ()    # property modules of tb/formal/ the block instantiates in its proof
 
 
 JOBS = (
@@ -69,7 +70,7 @@ JOBS = (
               "the bank is handed a step only for the run's next step number (a cached or stale STEP never); one "
               "answer per frame taken (but a STEP a RESET aborts), none unasked; a request for the bank stays "
               "offered until taken; "
-              "for any run length", induction=4),
+              "for any run length", induction=4, props=("pf_cmd_props",)),
     FormalJob("pf_bank", "formal_pf_bank", ("pf_bank", "subfilter", "pf_lfsr", "pf_mean", "pf_sector_check",
                                             "pf_sampling", "pf_importance", "pf_resample", "pf_cordic", "pf_mul",
                                             "pf_ram_banked", "pf_ram_dp", "pf_ram_tdp", "pf_wram", "pf_sum_tree"),
@@ -114,7 +115,8 @@ def run_job(job: FormalJob, rtl: Path | None = None, out: Path | None = None,
     out = out or root / "build" / "formal"
     out.mkdir(parents=True, exist_ok=True)
     depth = depth or job.depth
-    files = " ".join(str(rtl / f"{m}.v") for m in job.rtl)
+    files = " ".join([str(rtl / f"{m}.v") for m in job.rtl]
+                     + [str(root / "tb" / "formal" / f"{m}.v") for m in job.props])
     smt2 = out / f"{job.name}.smt2"
     incs = f"-I{rtl} -I{root / 'rtl'}"              # a broken copy's folder first, then rtl/'s pf_protocol.vh
     own = f"-DFORMAL_{job.name.upper()}"           # the harness's block's own properties (a part's stay out)
