@@ -277,7 +277,7 @@ async def pf_cmd_answers_as_the_device_model(dut) -> None:
     stub.hold = False
     await cmd.exchange(pr.stats(19), "STATS after the abort")
     # Two RESETs back to back while the bank is busy: each one is answered, the second after the first's
-    # answer (it used to be taken in the cycle the abort cleared the state, and never answered).
+    # answer (a second RESET taken in the cycle the abort clears the state would never be answered).
     await cmd.exchange(pr.configure(20, 15123, 65535, 128, 12288, 7), "CONFIGURE after the abort")
     await cmd.exchange(pr.start(21, 0, 0, 0), "START after the abort")
     stub.hold = True

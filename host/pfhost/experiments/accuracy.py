@@ -241,7 +241,7 @@ VARIANT_COLORS = {"none": "tab:green", "order+zeromean": "tab:blue", "all": "tab
 
 
 class StageSwap:
-    """Issue 16's ablation: the bank of spec version 3 with one fixed-point stage at a time swapped for
+    """The stage ablation: the bank of spec version 3 with one fixed-point stage at a time swapped for
     the float reference's (pfhost.model.hybrid), and the float filter with one stage at a time made that
     bank's.  'none' is the version 3 bank, 'order+zeromean' the version 4 bank (the golden model), 'all'
     the float modified SIR."""

@@ -1,4 +1,5 @@
-"""The bank with any of its fixed-point stages swapped for the float reference's (issue 16's ablation).
+"""The bank with any of its fixed-point stages swapped for the float reference's (the stage ablation of
+pfhost.experiments.accuracy.StageSwap).
 
 `HybridBatch(floats=...)` runs R 2D filters of N particles in K sub-filters.
 Its baseline (no stage float) is the bank of spec version 3, which kept the
