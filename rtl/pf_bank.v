@@ -64,16 +64,15 @@ module pf_bank #(
     output wire            dbg_ready,
     input  wire [((K > 1) ? $clog2(K) : 1)-1:0] dbg_k,
     input  wire [$clog2(N / K)-1:0]             dbg_addr,
-    output reg             dbg_rvalid,    // a pulse: dbg_x, dbg_y, dbg_w hold the word asked for
-    output reg  [15:0]     dbg_x,
-    output reg  [15:0]     dbg_y,
+    output wire            dbg_rvalid,    // a pulse: dbg_x, dbg_y, dbg_w hold the word asked for
+    output wire [15:0]     dbg_x,
+    output wire [15:0]     dbg_y,
     output wire [15:0]     dbg_h,         // DIMS = 3 (0 otherwise)
-    output reg  [15:0]     dbg_w
+    output wire [15:0]     dbg_w
 );
 
     localparam M  = N / K;                  // particles per sub-filter
     localparam AW = $clog2(M);              // particle address
-    localparam KW = (K > 1) ? $clog2(K) : 1;    // sub-filter number
     localparam CW = AW + 1;                 // one sub-filter's sector count, 0..M
     localparam TW = 16;                     // cycle counters
     localparam NS = 8 * (DIMS - 1);         // sectors (= sensors)
@@ -87,11 +86,8 @@ module pf_bank #(
         if (K < 1 || K > 64 || (K & (K - 1)) != 0) begin : g_bad_k
             pf_bank_parameter_error_K_must_be_a_power_of_two_1_to_64 u_err ();
         end
-        if (M * K != N) begin : g_bad_nk
-            pf_bank_parameter_error_N_must_be_a_multiple_of_K u_err ();
-        end
-        if (M < 8 || M > 256) begin : g_bad_m
-            pf_bank_parameter_error_M_must_be_8_to_256 u_err ();
+        if (M < 8 || M > 256) begin : g_bad_m          // with N and K powers of two, also K <= N
+            pf_bank_parameter_error_M_equal_to_N_over_K_must_be_8_to_256 u_err ();
         end
         if (DIMS != 2 && DIMS != 3) begin : g_bad_dims
             pf_bank_parameter_error_DIMS_must_be_2_or_3 u_err ();
@@ -115,15 +111,16 @@ module pf_bank #(
     reg  [11:0] heading_q;
     reg  [TW-1:0] cycles;                   // edges since the step was taken
     reg         rs_start;
-    reg         first;                      // the cycle after slot 0 is issued: the K sub-filters' sums
-                                            // clear (four cycles before the first sampled particle adds in),
-                                            // from the bank's own state, not from the step's handshake (timing)
+    reg         first;                      // the cycle after slot 0 is issued: the sums clear (four cycles before the
+                                            // first particle adds in), from the state, not the handshake (timing)
     reg         res_due;                    // the step's result is not yet raised
     reg         have_mean, have_sect;       // the trees' results, caught whenever they pulse
-    reg  [3:0]  dbg_pipe;                   // debug reads in flight: RAM reads, the K words, the answer
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [3:0]  dbg_pipe;                   // debug reads in flight (pf_dbg_read); bit 3 read by the proof only
+    /* verilator lint_on UNUSEDSIGNAL */
+    wire [AW-1:0] dbg_addr_q;               // the debug read's address, registered
 
     wire        idle    = (state == S_IDLE);
-    wire        dbg_sel = idle;             // the debug address drives the memories only while idle
     // The K sub-filters' done flags each ANDed once (`keep`: not folded by ABC into the state's enable
     // together with the step's handshake, a path from pf_cmd to the farthest sub-filter; timing).
     (* keep *) wire rs_all = &rs_done;
@@ -139,17 +136,15 @@ module pf_bank #(
 
     wire        issue   = (state == S_ISSUE) && (slot < M_SLOTS);
     wire        go      = s_valid && s_ready;   // a step taken (s_ready holds only in S_IDLE without start)
-    // ready_q's next value.  A step taken now leaves idle and raises res_due, so the next is 0; otherwise
-    // the state is idle next if it is now or the resampling ends, started stays or is set by start,
-    // m_valid and res_due are both low next exactly when no result is pending now (res_due low) and none
-    // is held (m_valid low or taken), and the debug pipeline is empty next if its first three stages are
-    // and no read is taken now (dbg_ready is idle).
+    // ready_q's next value.  A step taken now leaves idle and raises res_due, so the next is 0; otherwise the
+    // state is idle next if it is now or the resampling ends, started stays or is set by start, m_valid and
+    // res_due are both low next exactly when no result is pending now (res_due low) and none is held (m_valid
+    // low or taken), and the debug pipeline is empty next if its first three stages are and no read is taken.
     wire        ready_next = !go && (idle || rs_fin) && (started || (idle && start)) && !res_due &&
                           !(m_valid && !m_ready) && (dbg_pipe[2:0] == 3'b000) && !(dbg_valid && idle);
-    // The slot issued in the next cycle (0 while not issuing: slot 0 is next): the sub-filters read its IndR
-    // entry a cycle ahead, so that the particle memory's read has a cycle more (pf_sampling).  It is
-    // (state == S_ISSUE) ? slot_p1 : 0, kept in a register of its own from the state's next value, so
-    // that it reaches the K IndR memories from a flip-flop rather than through a select (timing).
+    // The slot issued in the next cycle (0 while not issuing): the sub-filters read its IndR entry a cycle
+    // ahead, so that the particle memory's read has a cycle more (pf_sampling).  It is (state == S_ISSUE) ?
+    // slot_p1 : 0, in a register of its own from the state's next value: a flip-flop to the K IndR memories.
     reg  [AW-1:0] a_next;
     wire        draw    = (state == S_ISSUE);           // M noise draws, then the U0 draw
 
@@ -168,10 +163,7 @@ module pf_bank #(
     wire [K*(AW+16)-1:0] sum_x, sum_y, sum_h;
     wire [K*NS*CW-1:0]  counts;
     wire [K-1:0]        imp_done, rs_done;
-    wire [K*16-1:0]     dx, dy, dw;
-    /* verilator lint_off UNUSEDSIGNAL */
-    wire [K*16-1:0]     dh;                     // DIMS = 3 only
-    /* verilator lint_on UNUSEDSIGNAL */
+    wire [K*16-1:0]     dx, dy, dh, dw;         // the debug read's words (dh: DIMS = 3)
 
     genvar k;
     generate
@@ -195,7 +187,7 @@ module pf_bank #(
                 .sum_h(sum_h[(AW+16)*k +: AW+16]),
                 .counts(counts[NS*CW*k +: NS*CW]),
                 .imp_done(imp_done[k]), .rs_done(rs_done[k]),
-                .dbg_sel(dbg_sel), .dbg_addr(dbg_addr_q),
+                .dbg_sel(idle), .dbg_addr(dbg_addr_q),     // the debug address, only while idle
                 .dbg_x(dx[16*k +: 16]), .dbg_y(dy[16*k +: 16]), .dbg_h(dh[16*k +: 16]), .dbg_w(dw[16*k +: 16])
             );
         end
@@ -328,37 +320,12 @@ module pf_bank #(
     end
 
     // ------------------------------------------------------------ debug read
-    // Taken while idle (no step can start until it has been answered): the address is registered, the
-    // memories read it (the weight is out a cycle later, the particle two: pf_sampling keeps its memory's
-    // word in flip-flops), every sub-filter's word is registered as it is out (a block RAM's read leaves
-    // no time for the K-way select in its cycle), then the chosen one is registered for the answer.  The
-    // answer is a dbg_rvalid pulse, so its latency is nobody's assumption.
-    reg [KW-1:0] dbg_k_q, dbg_k_qq, dbg_k_q3, dbg_k_q4;
-    reg [AW-1:0] dbg_addr_q;
-    reg [K*16-1:0] dx_q, dy_q, dw_q;
+    pf_dbg_read #(.K(K), .M(M), .DIMS(DIMS)) u_dbg (
+        .clk(clk), .rst(rst), .take(dbg_valid && dbg_ready), .k(dbg_k), .addr(dbg_addr), .addr_q(dbg_addr_q),
+        .dx(dx), .dy(dy), .dh(dh), .dw(dw), .pend(dbg_pipe), .rvalid(dbg_rvalid), .x(dbg_x), .y(dbg_y),
+        .h(dbg_h), .w(dbg_w));
     always @(posedge clk) begin
-        dbg_pipe   <= rst ? 4'b0000 : {dbg_pipe[2:0], dbg_valid && dbg_ready};
-        ready_q    <= !rst && ready_next;
-        dbg_rvalid <= rst ? 1'b0 : dbg_pipe[3];
-        if (dbg_valid && dbg_ready) begin
-            dbg_k_q    <= dbg_k;
-            dbg_addr_q <= dbg_addr;
-        end
-        dbg_k_qq <= dbg_k_q;
-        dbg_k_q3 <= dbg_k_qq;
-        dbg_k_q4 <= dbg_k_q3;
-        if (dbg_pipe[1]) begin
-            dw_q <= dw;
-        end
-        if (dbg_pipe[2]) begin
-            dx_q <= dx;
-            dy_q <= dy;
-        end
-        if (dbg_pipe[3]) begin
-            dbg_x <= dx_q[16*dbg_k_q4 +: 16];
-            dbg_y <= dy_q[16*dbg_k_q4 +: 16];
-            dbg_w <= dw_q[16*dbg_k_q4 +: 16];
-        end
+        ready_q <= !rst && ready_next;
     end
 
 `ifdef FORMAL
@@ -377,23 +344,6 @@ module pf_bank #(
     end
 `endif
 
-    generate
-        if (DIMS == 3) begin : g_dbg_h
-            reg [K*16-1:0] dh_q;
-            reg [15:0]     dbg_h_q;
-            always @(posedge clk) begin
-                if (dbg_pipe[2]) begin
-                    dh_q <= dh;
-                end
-                if (dbg_pipe[3]) begin
-                    dbg_h_q <= dh_q[16*dbg_k_q4 +: 16];
-                end
-            end
-            assign dbg_h = dbg_h_q;
-        end else begin : g_dbg_flat
-            assign dbg_h = 16'd0;
-        end
-    endgenerate
 
 endmodule
 

@@ -1,18 +1,15 @@
 // Sampling and routing unit of one sub-filter (docs/spec.md sections 5, 9, 10, 11).
 //
-// The particle RAM (X and Y, depth 2M) holds two iterations: slot i of an
-// iteration reads slot IndR[i] of the last one from the half `cur`, takes the
-// first Q = M/2 particles from the previous sub-filter in the ring (Sel Route)
-// or the start pose on the first iteration (Sel Int), adds the process noise,
-// saturates and writes the result at slot i of the other half; the halves swap
-// with the last write.  The particles stay in the order they were resampled, as
-// in the float modified SIR (spec 9: the paper's single memory written in place
-// cost accuracy).  It also accumulates the positions for the mean.
+// The particle RAM (X and Y, depth 2M) holds two iterations: slot i of an iteration reads slot IndR[i]
+// of the last one from the half `cur`, takes the first Q = M/2 particles from the previous sub-filter in
+// the ring (Sel Route) or the start pose on the first iteration (Sel Int), adds the process noise,
+// saturates and writes the result at slot i of the other half; the halves swap with the last write.  The
+// particles stay in the order they were resampled, as in the float modified SIR (spec 9: the paper's
+// single memory written in place cost accuracy).  It also accumulates the positions for the mean.
 //
-// DIMS = 3 (spec 17) adds the third coordinate h (the spec's z, the height):
-// the RAM word is 48 bits, h takes its noise from the low byte of the slot's
-// second LFSR word (word_hi) and goes the way of X and Y through every stage.
-// With DIMS = 2 the h ports are unused (outputs 0) and the unit is the 2D one.
+// DIMS = 3 (spec 17) adds the third coordinate h (the spec's z, the height): the RAM word is 48 bits, h
+// takes its noise from the low byte of the slot's second LFSR word (word_hi) and goes the way of X and Y
+// through every stage.  With DIMS = 2 the h ports are unused (outputs 0) and the unit is the 2D one.
 //
 // Pipeline, one slot per clock (A0 = the cycle a_valid is high):
 //   A-1 IndR RAM read at the slot (a_next: the bank's next slot)
@@ -196,9 +193,8 @@ module pf_sampling #(
 
     // ------------------------------------------------------------- A1 -> A2 -> A3: the noise products
     // n = (2 PRN + 1) * scale / 512, rounded to nearest, ties toward zero (spec 5): symmetric about 0.
-    // The multiplier takes 2 PRN + 1 and the scale with the slot's word (A1 -> A2) and gives
-    // its product a stage ahead (A2 -> A3; pf_mul: the DSP's registers on the ECP5), so that A4's adder
-    // starts from flip-flops next to it, not from the DSP's output across the routing (timing).
+    // The multiplier takes 2 PRN + 1 and the scale with the slot's word (A1 -> A2) and gives its product a
+    // stage ahead (A2 -> A3; pf_mul: the DSP's registers on the ECP5): A4's adder starts from flip-flops.
     // |(2 PRN + 1) * scale| <= 255 * 65535 < 2^24: 26 bits hold the product.
     // (The bank holds the scale for a whole iteration; it changes with init only between iterations.)
     wire [16:0] scl = {1'b0, scale};
@@ -233,32 +229,10 @@ module pf_sampling #(
     end
 
     // ------------------------------------------------------------- A4 -> A5
-    // A4 adds the product to the input shifted up by 9 bits, the rounding's 255 in the free low bits and
-    // the tie's 1 (PRN < 0) as the carry in: one adder for in + n.
-    // (in * 512 + 255 + prod + neg) >> 9 = in + n; |in + n| < 2^17, so 19 bits of the 28 hold it.
-    // (the low 9 bits of the sums are the fraction the shift drops)
-    /* verilator lint_off UNUSEDSIGNAL */
-    wire signed [27:0] acc_x = {{3{in4_x[15]}}, in4_x, 9'h0FF} + {{2{p4_x[25]}}, p4_x} + {27'd0, neg4_x};
-    wire signed [27:0] acc_y = {{3{in4_y[15]}}, in4_y, 9'h0FF} + {{2{p4_y[25]}}, p4_y} + {27'd0, neg4_y};
-    /* verilator lint_on UNUSEDSIGNAL */
-    wire signed [18:0] sum4_x = acc_x[27:9];
-    wire signed [18:0] sum4_y = acc_y[27:9];
-
-    // Saturation to 16 bits: v fits when its top four bits are all equal; else its sign says which
-    // bound.  The same as comparing with 32767 and -32768, read off the sum's bits, not a second
-    // carry chain behind the adder (timing).
-    function [15:0] sat16;
-        input signed [18:0] v;
-        begin
-            if (v[18:15] == 4'b0000 || v[18:15] == 4'b1111) begin
-                sat16 = v[15:0];
-            end else if (v[18]) begin
-                sat16 = 16'h8000;
-            end else begin
-                sat16 = 16'h7FFF;
-            end
-        end
-    endfunction
+    // A4: in + n, saturated (pf_noise_add: one adder for the rounding and the tie).
+    wire [15:0] new4_x, new4_y;
+    pf_noise_add u_add_x (.in(in4_x), .prod(p4_x), .neg(neg4_x), .out(new4_x));
+    pf_noise_add u_add_y (.in(in4_y), .prod(p4_y), .neg(neg4_y), .out(new4_y));
 
     always @(posedge clk) begin
         if (rst) begin
@@ -269,8 +243,8 @@ module pf_sampling #(
         if (v4) begin
             out_last  <= last4;
             out_waddr <= wa4;
-            out_x     <= sat16(sum4_x);
-            out_y     <= sat16(sum4_y);
+            out_x     <= new4_x;
+            out_y     <= new4_y;
         end
     end
 
@@ -278,8 +252,8 @@ module pf_sampling #(
     // memory's write port and the sums take) so that each sits beside its users (timing).
     (* keep *) always @(posedge clk) begin
         if (v4) begin
-            imp_x <= sat16(sum4_x);
-            imp_y <= sat16(sum4_y);
+            imp_x <= new4_x;
+            imp_y <= new4_y;
         end
     end
 
@@ -345,14 +319,13 @@ module pf_sampling #(
                     neg4_h <= neg3_h;
                 end
             end
-            /* verilator lint_off UNUSEDSIGNAL */
-            wire signed [27:0] acc_h = {{3{in4_h[15]}}, in4_h, 9'h0FF} + {{2{p4_h[25]}}, p4_h} + {27'd0, neg4_h};
-            /* verilator lint_on UNUSEDSIGNAL */
+            wire [15:0] new4_h;
+            pf_noise_add u_add_h (.in(in4_h), .prod(p4_h), .neg(neg4_h), .out(new4_h));
             reg [15:0] out_h_q;
             reg [AW+15:0] sum_h_q;
             always @(posedge clk) begin
                 if (v4) begin
-                    out_h_q <= sat16(acc_h[27:9]);
+                    out_h_q <= new4_h;
                 end
                 if (a_first) begin
                     sum_h_q <= {(AW+16){1'b0}};

@@ -49,3 +49,30 @@ def test_a_content_key_changes_with_each_input_and_with_nothing_else(tmp_path: P
     c = tmp_path / "c.v"
     c.write_text(a.read_text())
     assert k != content_key(["yosys 0.23", "synth"], [c, b])           # the same bytes under another name
+
+
+def test_rtl_modules_follows_the_instances(tmp_path: Path) -> None:
+    """rtl_modules: a block and every module it is made of, the instantiated ones first; a missing one is named
+    with the chain that needs it; comments are no instances."""
+    from pfhost.errors import ToolError
+    from pfhost.repo import rtl_modules
+    (tmp_path / "a.v").write_text("module a;\n    b u_b ();\n    c #(.W(1)) u_c (.x(1));\n// d u_d ();\nendmodule\n")
+    (tmp_path / "b.v").write_text("module b;\n    c u_c2 ();\nendmodule\n")
+    (tmp_path / "c.v").write_text("module c;\n/* e u_e ();\n */\nendmodule\n")
+    assert rtl_modules("a", rtl=tmp_path) == ["c", "b", "a"]
+    (tmp_path / "c.v").write_text("module c;\n    e u_e ();\nendmodule\n")
+    (tmp_path / "e.v").write_text("module e;\n    f u_f ();\nendmodule\n")
+    assert rtl_modules("b", rtl=tmp_path) == ["e", "c", "b"]     # f is no module of this folder: not followed
+    (tmp_path / "e.v").unlink()
+    assert rtl_modules("a", rtl=tmp_path) == ["c", "b", "a"]     # e's file is gone: an unknown name, not followed
+    with pytest.raises(ToolError, match="rtl/zz.v is missing"):
+        rtl_modules("zz", rtl=tmp_path)
+
+
+def test_the_bank_is_made_of_these_modules() -> None:
+    """The synthesis estimates and the bank's proof read the bank's modules from its instances (they were lists
+    by hand that missed a new module)."""
+    from pfhost.repo import rtl_modules
+    mods = rtl_modules("pf_bank")
+    assert mods[-1] == "pf_bank" and {"subfilter", "pf_sampling", "pf_noise_add", "pf_dbg_read", "pf_lfsr"} <= set(mods)
+    assert "pf_cmd" not in mods and len(mods) == len(set(mods))

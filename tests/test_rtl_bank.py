@@ -60,8 +60,9 @@ def test_bank_debug_port() -> None:
 @pytest.mark.parametrize("n,k,dims,words", [
     (100, 4, 2, "N_must_be_a_power_of_two"),
     (256, 3, 2, "K_must_be_a_power_of_two"),
-    (256, 64, 2, "M_must_be_8_to_256"),
-    (8192, 16, 2, "M_must_be_8_to_256"),
+    (256, 64, 2, "M_equal_to_N_over_K_must_be_8_to_256"),
+    (64, 128, 2, "M_equal_to_N_over_K_must_be_8_to_256"),   # K > N
+    (8192, 16, 2, "M_equal_to_N_over_K_must_be_8_to_256"),
     (16384, 128, 2, "K_must_be_a_power_of_two_1_to_64"),
     (256, 8, 4, "DIMS_must_be_2_or_3"),
 ])

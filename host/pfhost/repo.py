@@ -1,7 +1,9 @@
-"""Where the repository is: the folder that holds rtl/ and tb/, and rtl/'s include files."""
+"""Where the repository is: the folder that holds rtl/ and tb/, rtl/'s include files, and the modules a
+block of rtl/ is made of."""
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 
 from .errors import ToolError
@@ -28,3 +30,30 @@ def rtl_headers() -> list[Path]:
     """rtl/'s include files (pf_protocol.vh): rtl/ is on every tool's include path, and each of them is in
     every cache key of a build that reads rtl/."""
     return sorted((repo_root() / "rtl").glob("*.vh"))
+
+
+_INSTANCE = re.compile(r"^\s*(\w+)\s*(?:#\s*\(|\w+\s*\()", re.M)
+
+
+def rtl_modules(*tops: str, rtl: Path | None = None) -> list[str]:
+    """The modules of rtl/ (a file per module, named after it) that `tops` are made of: themselves and every
+    module they instantiate, directly or not, in the order a tool can read them (the instantiated ones
+    first).  Instances under `ifdef FORMAL count too (a module of tb/formal/ is not one of rtl/'s)."""
+    folder = rtl or repo_root() / "rtl"
+    files = {p.stem: p for p in folder.glob("*.v")}
+    order: list[str] = []
+
+    def visit(name: str, path: tuple[str, ...]) -> None:
+        if name in order:
+            return
+        if name not in files:
+            raise ToolError(f"rtl/{name}.v is missing (instantiated by {' -> '.join(path) or 'the caller'})")
+        code = re.sub(r"//[^\n]*|/\*.*?\*/", "", files[name].read_text(), flags=re.S)
+        for sub in _INSTANCE.findall(code):
+            if sub in files and sub != name:
+                visit(sub, path + (name,))
+        order.append(name)
+
+    for top in tops:
+        visit(top, ())
+    return order

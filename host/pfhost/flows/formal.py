@@ -31,14 +31,14 @@ from pathlib import Path
 from typing import Callable
 
 from ..errors import ToolError
-from ..repo import repo_root
+from ..repo import repo_root, rtl_modules
 
 
 @dataclass(frozen=True)
 class FormalJob:
     name: str
     harness: str                   # tb/formal/<harness>.v, its top module is the file's name
-    rtl: tuple[str, ...]           # modules of rtl/ it instantiates
+    rtl: tuple[str, ...]           # the modules of rtl/ it instantiates (with the ones they are made of)
     depth: int                     # cycles of the bounded proof
     what: str
     induction: int = 0             # k of the induction step after it (0: bounded only)
@@ -51,7 +51,7 @@ JOBS = (
               "cycle after it is held (D = 4); for any length of traffic", induction=2),
     FormalJob("uart", "formal_uart", ("uart_tx", "uart_rx"), 50,
               "a byte sent is the byte received at the configured rate, nothing extra, ready again one frame later"),
-    FormalJob("pf_frame_rx", "formal_pf_frame_rx", ("pf_frame_rx", "pf_crc16"), 22,
+    FormalJob("pf_frame_rx", "formal_pf_frame_rx", ("pf_frame_rx",), 22,
               "after any input the next complete frame is received intact (plain and stuffed)"),
     FormalJob("pf_resp_tx", "formal_pf_resp_tx", ("pf_resp_tx",), 16,
               "every byte sent is the response's byte at its place (head, then the payload from its top), the "
@@ -61,20 +61,17 @@ JOBS = (
               "a hit returns the payload stored for that step number, `same` says whether the request is the "
               "one stored with it, a number stored and not overwritten is found (WINDOW = 3); for any run "
               "length", induction=3),
-    FormalJob("pf_bank_port", "formal_pf_bank_port", ("pf_bank_port", "pf_read_seq"), 16,
+    FormalJob("pf_bank_port", "formal_pf_bank_port", ("pf_bank_port",), 16,
               "each request taken gets one result and one bank handshake of its kind (a START one start, a STEP "
               "one step and one result), none without a request; a start or a step offered stays offered until "
               "taken; for any run length", induction=3),
-    FormalJob("pf_cmd", "formal_pf_cmd", ("pf_cmd", "pf_req_check", "pf_step_cache", "pf_resp_tx",
-                                            "pf_link_stats"), 24,
+    FormalJob("pf_cmd", "formal_pf_cmd", ("pf_cmd",), 24,
               "the bank is handed a step only for the run's next step number (a cached or stale STEP never); one "
               "answer per frame taken (but a STEP a RESET aborts), none unasked; a request for the bank stays "
               "offered until taken; "
               "for any run length", induction=4, props=("pf_cmd_props",)),
-    FormalJob("pf_bank", "formal_pf_bank", ("pf_bank", "subfilter", "pf_lfsr", "pf_mean", "pf_sector_check",
-                                            "pf_sampling", "pf_importance", "pf_resample", "pf_cordic", "pf_mul",
-                                            "pf_ram_banked", "pf_ram_dp", "pf_ram_tdp", "pf_wram", "pf_sum_tree"),
-              12, "the bank's registered s_ready is its expression (idle, started, no result pending or held, no "
+    FormalJob("pf_bank", "formal_pf_bank", ("pf_bank",), 12,
+              "the bank's registered s_ready is its expression (idle, started, no result pending or held, no "
               "debug read in flight) in every cycle: the step's handshake as without the register (N = 8, K = 1)",
               induction=2),
 )
@@ -115,7 +112,7 @@ def run_job(job: FormalJob, rtl: Path | None = None, out: Path | None = None,
     out = out or root / "build" / "formal"
     out.mkdir(parents=True, exist_ok=True)
     depth = depth or job.depth
-    files = " ".join([str(rtl / f"{m}.v") for m in job.rtl]
+    files = " ".join([str(rtl / f"{m}.v") for m in rtl_modules(*job.rtl, rtl=rtl)]
                      + [str(root / "tb" / "formal" / f"{m}.v") for m in job.props])
     smt2 = out / f"{job.name}.smt2"
     incs = f"-I{rtl} -I{root / 'rtl'}"              # a broken copy's folder first, then rtl/'s pf_protocol.vh

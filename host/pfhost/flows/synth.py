@@ -18,8 +18,6 @@ from pathlib import Path
 from ..errors import ToolError
 from .yosys import cache_file, cells_of, store
 
-BANK_FILES = ["pf_ram_dp", "pf_ram_tdp", "pf_ram_banked", "pf_lfsr", "pf_cordic", "pf_mul", "pf_sampling", "pf_importance",
-              "pf_wram", "pf_resample", "subfilter", "pf_sum_tree", "pf_mean", "pf_sector_check", "pf_bank"]
 # The paper's Table "Resource utilization on Artix-7 FPGA" (M = 32): K -> (slice LUTs, LUTRAM, registers, BRAM18)
 PAPER = {1: (1437, 51, 1735, 2), 2: (2847, 102, 3259, 4), 4: (5494, 204, 6297, 8), 8: (10973, 408, 12356, 16),
          16: (21885, 816, 24460, 32), 32: (43804, 1632, 48645, 64), 64: (86101, 3264, 95570, 128)}
@@ -34,8 +32,8 @@ def synth(k: int, m: int, outdir: Path, merge: int = 1, dims: int = 2) -> dict[s
     ys = outdir / f"{name}.ys"
     log = outdir / f"{name}.log"
     from ..files import locked
-    from ..repo import repo_root
-    files = [repo_root() / "rtl" / f"{f}.v" for f in BANK_FILES]
+    from ..repo import repo_root, rtl_modules
+    files = [repo_root() / "rtl" / f"{f}.v" for f in rtl_modules("pf_bank")]
     dset = f" -set DIMS {dims}" if dims != 2 else ""
     recipe = (f"chparam -set N {n} -set K {k} -set MERGE {merge}{dset} pf_bank\n"
               "synth_xilinx -family xc7 -top pf_bank -flatten -noiopad\n")
