@@ -43,6 +43,7 @@ file delete -force $outdir/$top.bit
 # The design's files and this board's wrapper only (rtl/boards/ also holds the ULX3S's, for the open flow).
 foreach f [glob rtl/*.v] { read_verilog $f }
 read_verilog rtl/boards/$top.v
+read_verilog rtl/boards/pf_board.v
 read_verilog rtl/boards/pf_reset_sync.v
 read_verilog rtl/boards/xc7_clock.v
 read_xdc $xdc

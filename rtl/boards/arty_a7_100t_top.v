@@ -1,6 +1,7 @@
 // Board wrapper for the Digilent Arty A7-100T (xc7a100tcsg324-1): the 100 MHz
 // clock, the USB-UART, the reset button (ck_rst, active low) and 4 LEDs:
-// LD4..LD6 the last max sector, LD7 a heartbeat.  constraints/arty_a7_100t.xdc.
+// LD4..LD6 the last max sector, LD7 a heartbeat (blinking twice a period while no run is started).
+// constraints/arty_a7_100t.xdc.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -21,25 +22,20 @@ module arty_a7_100t_top #(
     output wire [3:0] led
 );
 
-    wire       clk, locked, rst;
-    wire       started;
+    wire       clk, locked, heartbeat;
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire       started;                // no LED of its own: the heartbeat shows it (IDLE_BLINK)
+    /* verilator lint_on UNUSEDSIGNAL */
     wire [2:0] max_sector;
-    reg  [26:0] beat;
 
     xc7_clock #(.MHZ(MHZ)) u_clk (.clk_100mhz(CLK100MHZ), .clk(clk), .locked(locked));
 
-    pf_reset_sync #(.HOLD_W(RESET_HOLD_W)) u_rst (.clk(clk), .btn_n(locked & ck_rst), .rst(rst));
+    pf_board #(.N(N), .K(K), .MERGE(MERGE), .DIMS(DIMS), .BAUD(BAUD), .RESET_HOLD_W(RESET_HOLD_W),
+               .CLOCK_HZ(MHZ * 1000000), .IDLE_BLINK(1)) u_board (
+        .clk(clk), .locked(locked), .btn_n(ck_rst), .uart_rxd(uart_txd_in), .uart_txd(uart_rxd_out),
+        .started(started), .max_sector(max_sector), .heartbeat(heartbeat));
 
-    top #(.N(N), .K(K), .MERGE(MERGE), .DIMS(DIMS), .CLOCK_HZ(MHZ * 1000000), .BAUD(BAUD)) u_top (
-        .clk(clk), .rst(rst), .uart_rxd(uart_txd_in), .uart_txd(uart_rxd_out),
-        .started(started), .max_sector(max_sector));
-
-    always @(posedge clk) begin
-        if (rst) beat <= 27'd0;
-        else     beat <= beat + 1'b1;
-    end
-
-    assign led = {beat[26] & (started | beat[24]), max_sector};
+    assign led = {heartbeat, max_sector};
 
 endmodule
 

@@ -22,25 +22,17 @@ module nexys_video_top #(
     output wire [7:0] led
 );
 
-    wire       clk, locked, rst;
-    wire       started;
+    wire       clk, locked, started, heartbeat;
     wire [2:0] max_sector;
-    reg  [26:0] beat;
 
     xc7_clock #(.MHZ(MHZ)) u_clk (.clk_100mhz(sysclk), .clk(clk), .locked(locked));
 
-    pf_reset_sync #(.HOLD_W(RESET_HOLD_W)) u_rst (.clk(clk), .btn_n(locked & cpu_resetn), .rst(rst));
+    pf_board #(.N(N), .K(K), .MERGE(MERGE), .DIMS(DIMS), .BAUD(BAUD), .RESET_HOLD_W(RESET_HOLD_W),
+               .CLOCK_HZ(MHZ * 1000000)) u_board (
+        .clk(clk), .locked(locked), .btn_n(cpu_resetn), .uart_rxd(uart_tx_in), .uart_txd(uart_rx_out),
+        .started(started), .max_sector(max_sector), .heartbeat(heartbeat));
 
-    top #(.N(N), .K(K), .MERGE(MERGE), .DIMS(DIMS), .CLOCK_HZ(MHZ * 1000000), .BAUD(BAUD)) u_top (
-        .clk(clk), .rst(rst), .uart_rxd(uart_tx_in), .uart_txd(uart_rx_out),
-        .started(started), .max_sector(max_sector));
-
-    always @(posedge clk) begin
-        if (rst) beat <= 27'd0;
-        else     beat <= beat + 1'b1;
-    end
-
-    assign led = {beat[26], 3'b000, started, max_sector};
+    assign led = {heartbeat, 3'b000, started, max_sector};
 
 endmodule
 

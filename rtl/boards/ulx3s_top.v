@@ -41,26 +41,18 @@ module ulx3s_top #(
         end
     endgenerate
 
-    wire       clk, locked, rst;
-    wire       started;
+    wire       clk, locked, started, heartbeat;
     wire [2:0] max_sector;
-    reg  [26:0] beat;
 
     ulx3s_pll #(.CLKI_DIV(CLKI_DIV), .CLKFB_DIV(CLKFB_DIV), .CLKOP_DIV(CLKOP_DIV), .CLKOP_CPHASE(CLKOP_CPHASE))
         u_pll (.clk_in(clk_25mhz), .clk_out(clk), .locked(locked));
 
-    pf_reset_sync #(.HOLD_W(RESET_HOLD_W)) u_rst (.clk(clk), .btn_n(locked & ~btn_fire1), .rst(rst));
+    pf_board #(.N(N), .K(K), .MERGE(MERGE), .DIMS(DIMS), .BAUD(BAUD), .RESET_HOLD_W(RESET_HOLD_W),
+               .CLOCK_HZ(CLOCK_HZ)) u_board (
+        .clk(clk), .locked(locked), .btn_n(~btn_fire1), .uart_rxd(ftdi_txd), .uart_txd(ftdi_rxd),
+        .started(started), .max_sector(max_sector), .heartbeat(heartbeat));
 
-    top #(.N(N), .K(K), .MERGE(MERGE), .DIMS(DIMS), .CLOCK_HZ(CLOCK_HZ), .BAUD(BAUD)) u_top (
-        .clk(clk), .rst(rst), .uart_rxd(ftdi_txd), .uart_txd(ftdi_rxd),
-        .started(started), .max_sector(max_sector));
-
-    always @(posedge clk) begin
-        if (rst) beat <= 27'd0;
-        else     beat <= beat + 1'b1;
-    end
-
-    assign led = {beat[26], 3'b000, started, max_sector};
+    assign led = {heartbeat, 3'b000, started, max_sector};
 
 endmodule
 
