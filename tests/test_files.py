@@ -76,3 +76,15 @@ def test_the_bank_is_made_of_these_modules() -> None:
     mods = rtl_modules("pf_bank")
     assert mods[-1] == "pf_bank" and {"subfilter", "pf_sampling", "pf_noise_add", "pf_dbg_read", "pf_lfsr"} <= set(mods)
     assert "pf_cmd" not in mods and len(mods) == len(set(mods))
+
+
+def test_the_board_tops_table_and_summary() -> None:
+    """make synth's table of board tops and its progress line, for the 2D and the 3D tops alike."""
+    from pfhost.flows.reports import tops_table, top_summary
+    t = {"board": "arty-a7-100t", "top": "arty_a7_100t_top", "luts": 9000, "ffs": 12000, "block_rams": 16,
+         "lut_rams": 8, "dsps": 16, "problems": [], "wall_s": 41.0}
+    rows = tops_table([t, {**t, "problems": ["a latch", "a loop"]}], " DIMS = 3")
+    assert rows[0].startswith("| board | top |") and rows[-1] == ""
+    assert rows[2] == "| arty-a7-100t | `arty_a7_100t_top` DIMS = 3 | 9000 | 12000 | 16 | 8 | 16 | none | 41.0 s |"
+    assert "| a latch; a loop |" in rows[3]
+    assert top_summary(t, "DIMS=3 ").startswith("arty-a7-100t  DIMS=3 LUTs   9000  FFs  12000")

@@ -101,6 +101,24 @@ def splice_ecp5(text: str, ecp5: list[dict[str, str]], ulx3s3: list[dict[str, ob
     return text[:text.index(tail)] + "\n".join(ulx3s3_lines(ulx3s3))
 
 
+def _problems(t: dict[str, object]) -> str:
+    return "; ".join(t["problems"]) or "none"  # type: ignore[arg-type]
+
+
+def tops_table(tops: list[dict[str, object]], tag: str = "") -> list[str]:
+    """docs/resources.md's table of whole board tops (board_tops' rows), each top's name followed by `tag`."""
+    return ["| board | top | LUTs (LUT1-6) | flip-flops | BRAM18 | LUTRAM cells | DSP48 | problems | yosys time |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"] + [
+        f"| {t['board']} | `{t['top']}`{tag} | {t['luts']} | {t['ffs']} | {t['block_rams']} | {t['lut_rams']} | "
+        f"{t['dsps']} | {_problems(t)} | {t['wall_s']} s |" for t in tops] + [""]
+
+
+def top_summary(t: dict[str, object], tag: str = "") -> str:
+    """One board top's line of make synth's progress."""
+    return (f"{t['board']:<13} {tag}LUTs {t['luts']:>6}  FFs {t['ffs']:>6}  BRAM18 {t['block_rams']:>3}  "
+            f"DSP {t['dsps']:>3}  problems: {_problems(t)}  ({t['wall_s']} s)")
+
+
 def write_md(rows: list[dict[str, object]], out: Path, cmd: str, tops: list[dict[str, object]] | None = None,
              ecp5: list[dict[str, str]] | None = None, merge2: list[dict[str, object]] | None = None,
              dims3: list[tuple[dict[str, object], dict[str, object]]] | None = None,
@@ -190,13 +208,7 @@ def write_md(rows: list[dict[str, object]], out: Path, cmd: str, tops: list[dict
             "included (`synth_xilinx -family xc7 -flatten` through pfhost.flows.chip, the same run that",
             "checks for multiple drivers, latches, loops and unmapped memories; a problem is listed).",
             "",
-            "| board | top | LUTs (LUT1-6) | flip-flops | BRAM18 | LUTRAM cells | DSP48 | problems | yosys time |",
-            "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
-        ]
-        for t in tops:
-            lines.append(f"| {t['board']} | `{t['top']}` | {t['luts']} | {t['ffs']} | {t['block_rams']} | "
-                         f"{t['lut_rams']} | {t['dsps']} | {'; '.join(t['problems']) or 'none'} | {t['wall_s']} s |")  # type: ignore[arg-type]
-        lines.append("")
+        ] + tops_table(tops)
     if ecp5:
         lines += ecp5_lines(ecp5)
     if dims3:
@@ -237,13 +249,7 @@ def write_md(rows: list[dict[str, object]], out: Path, cmd: str, tops: list[dict
             f"The whole Artix-7 board tops built 3D (DIMS = 3) at N = {SHAPE_3D[0]}, K = {SHAPE_3D[1]}, checked",
             "as the 2D ones above (multiple drivers, latches, loops, unmapped memories):",
             "",
-            "| board | top | LUTs (LUT1-6) | flip-flops | BRAM18 | LUTRAM cells | DSP48 | problems | yosys time |",
-            "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
-        ]
-        for t in tops3:
-            lines.append(f"| {t['board']} | `{t['top']}` DIMS = 3 | {t['luts']} | {t['ffs']} | {t['block_rams']} | "
-                         f"{t['lut_rams']} | {t['dsps']} | {'; '.join(t['problems']) or 'none'} | {t['wall_s']} s |")  # type: ignore[arg-type]
-        lines.append("")
+        ] + tops_table(tops3, " DIMS = 3")
     if ulx3s3:
         lines += ulx3s3_lines(ulx3s3)
     out.write_text("\n".join(lines))
@@ -285,8 +291,7 @@ def main() -> int:
     print(f"the whole board tops at N={BOARD_SHAPE[0]} K={BOARD_SHAPE[1]} (a few minutes) ...", flush=True)
     tops = board_tops(outdir)
     for t in tops:
-        print(f"{t['board']:<13} LUTs {t['luts']:>6}  FFs {t['ffs']:>6}  BRAM18 {t['block_rams']:>3}  "
-              f"DSP {t['dsps']:>3}  problems: {'; '.join(t['problems']) or 'none'}  ({t['wall_s']} s)", flush=True)  # type: ignore[arg-type]
+        print(top_summary(t), flush=True)
     n3, k3 = SHAPE_3D
     print(f"the bank 2D and 3D at N={n3} K={k3}, both merges, and the board tops 3D (minutes) ...", flush=True)
     with ThreadPoolExecutor(max_workers=a.jobs) as ex:
@@ -298,8 +303,7 @@ def main() -> int:
               f"DSP {two['dsp']} -> {three['dsp']}", flush=True)
     tops3 = board_tops(outdir, SHAPE_3D, dims=3)
     for t in tops3:
-        print(f"{t['board']:<13} DIMS=3 LUTs {t['luts']:>6}  FFs {t['ffs']:>6}  BRAM18 {t['block_rams']:>3}  "
-              f"DSP {t['dsps']:>3}  problems: {'; '.join(t['problems']) or 'none'}  ({t['wall_s']} s)", flush=True)  # type: ignore[arg-type]
+        print(top_summary(t, "DIMS=3 "), flush=True)
     write_md(rows, a.out, "make synth SYNTH_K=\"" + " ".join(map(str, a.k)) + "\"", tops,
              ecp5_rows(results / "fmax-vs-k.csv"), merge2, dims3, tops3, ulx3s_3d_rows(results))
     print(f"wrote {a.out} ({time.perf_counter() - t0:.0f} s)")
