@@ -7,6 +7,7 @@ the set `make venv` pins, so that the test installs what the repository is teste
 from __future__ import annotations
 
 import json
+import shutil
 import socket
 import subprocess
 import sys
@@ -89,10 +90,20 @@ def device_commands_work(venv: Path, url: str, cwd: Path) -> None:
     assert s["backend"] == "device" and s["steps"] == 20, s
 
 
+def host_copy(tmp: Path) -> Path:
+    """host/ as a user's download of it: pip builds a source folder in place (build/, pfhost.egg-info), which
+    must not land in the repository's tree."""
+    src = tmp / "host"
+    shutil.copytree(ROOT / "host", src, ignore=shutil.ignore_patterns("build", "*.egg-info", "__pycache__"))
+    return src
+
+
 def test_pip_install_of_the_base_and_then_the_extras(tmp_path: Path, device: ModelServer) -> None:
     venv = tmp_path / "venv"
+    before = {p.name for p in (ROOT / "host").iterdir()}
     subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True)
-    pip(venv, str(ROOT / "host"))
+    src = host_copy(tmp_path)
+    pip(venv, str(src))
     device_commands_work(venv, device.url, tmp_path)
     # without the sim extra, in a clone (the RTL is there): one sentence naming the extra, no traceback
     r = pfhost(venv, "run", "--backend", "rtl", "--n", str(N), "--k", str(K), "--steps", "2", cwd=ROOT)
@@ -102,7 +113,7 @@ def test_pip_install_of_the_base_and_then_the_extras(tmp_path: Path, device: Mod
                str(tmp_path / "run.png"), cwd=tmp_path)
     assert p.returncode == 2 and "pip install 'pfhost[plot]'" in p.stderr and "Traceback" not in p.stderr, p.stderr
 
-    pip(venv, f"{ROOT / 'host'}[sim,plot]")
+    pip(venv, f"{src}[sim,plot]")
     device_commands_work(venv, device.url, tmp_path)
     # with it, outside a clone: the simulation is found, the RTL is not, and the sentence says so
     r = pfhost(venv, "run", "--backend", "rtl", "--n", str(N), "--k", str(K), "--steps", "2", cwd=tmp_path)
@@ -110,6 +121,8 @@ def test_pip_install_of_the_base_and_then_the_extras(tmp_path: Path, device: Mod
     p = pfhost(venv, "run", "--backend", "model", "--n", str(N), "--k", str(K), "--steps", "2", "--plot",
                str(tmp_path / "run.png"), cwd=tmp_path)
     assert p.returncode == 0 and (tmp_path / "run.png").read_bytes()[:4] == b"\x89PNG", p.stderr
+    made = {p.name for p in (ROOT / "host").iterdir()} - before
+    assert not made, f"the install left {sorted(made)} in the repository's host/"
 
 
 def test_every_dependency_of_the_package_is_pinned_in_the_lock() -> None:
