@@ -327,8 +327,9 @@ def build_parser() -> argparse.ArgumentParser:
     u = get_board("ulx3s")
     bs.add_argument("--mhz", type=positive_number, default=None,
                     help=f"the design's clock, which the PLL makes from 25 MHz (default: the board's, "
-                         f"{u.mhz_for(1):g} MHz on the ULX3S, {u.mhz_for(2):g} with --merge 2, {u.mhz_for(1, 3):g} "
-                         f"for the 3D bank: what the README's builds meet, make timing)")
+                         f"{u.mhz_for(1):g} MHz on the ULX3S, {u.mhz_for(2):g} with --merge 2 ({u.mhz_for(2, 2, 1024):g} "
+                         f"from --n 1024), {u.mhz_for(1, 3):g} for the 3D bank: what the README's builds meet, "
+                         f"make timing)")
     bs.add_argument("--seed", type=int, default=1, help="nextpnr's placement seed")
     add_merge_arg(bs)
     add_dims_arg(bs)

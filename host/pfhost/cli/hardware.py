@@ -51,7 +51,7 @@ def cmd_bitstream(a: argparse.Namespace) -> int:
         print(programmable(Path(a.check)))
         return 0
     require_shape(a.n, a.k)
-    a.mhz = a.mhz or get_board(a.board).mhz_for(a.merge, a.dims)
+    a.mhz = a.mhz or get_board(a.board).mhz_for(a.merge, a.dims, a.n)
     shape = f"N={a.n} K={a.k} MERGE={a.merge}" + (" DIMS=3" if a.dims == 3 else "")
     print(f"pfhost bitstream: {a.board} {shape} at {a.mhz:g} MHz: yosys, nextpnr-ecp5, ecppack "
           f"(minutes at the paper's shape)", file=sys.stderr, flush=True)

@@ -285,7 +285,8 @@ def timing(builds: tuple[tuple[int, int, int, int], ...] = TIMING_BUILDS, board:
 
     def one(shape: tuple[int, int, int, int]) -> Fmax:
         n, k, merge, dims = shape
-        r = bitstream(n, k, b.mhz_for(merge, dims), build_dir(board, n, k, merge, dims), board, merge=merge, dims=dims)
+        r = bitstream(n, k, b.mhz_for(merge, dims, n), build_dir(board, n, k, merge, dims), board, merge=merge,
+                      dims=dims)
         if progress:
             progress(r)
         return r
