@@ -3,9 +3,8 @@
 // owns the run-time settings and the run's step order; its blocks do one job each: pf_req_check the
 // request's checks and the decision, pf_step_cache the exactly-once cache of the last WINDOW steps,
 // pf_read_seq READ's particle reads, pf_link_stats the counters STATS reports, pf_resp_tx the response's
-// bytes.  A good RESET frame is taken even while the bank is busy: it aborts the iteration.  With DIMS = 3
-// (the 3D bank, docs/spec.md section 17) START, STEP and READ carry the third coordinate and STEP the
-// 16-bit sensor word and 16 counts.
+// bytes.  A good RESET frame is taken even while the bank is busy: it aborts the iteration.  DIMS = 3 (the
+// 3D bank, docs/spec.md section 17): START, STEP, READ carry a third coordinate, STEP 16 sensors and counts.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -33,6 +32,7 @@ module pf_cmd #(
     input  wire [7:0]        rq_nbytes,
     input  wire [8*MAXP-1:0] rq_payload,
     input  wire              overrun,        // a received byte was lost (FIFO full)
+    input  wire              stop_err,       // the UART dropped a byte with a low stop bit
     // response body to pf_frame_tx
     output wire              t_valid,
     input  wire              t_ready,
@@ -173,7 +173,7 @@ module pf_cmd #(
     reg  [7:0]     r_code;                  // a NACK's error code
     reg  [7:0]     r_len;
     reg  [PLW-1:0] r_pl;
-    wire [32*7-1:0] stats;
+    wire [8*L_STATS_RSP-1:0] stats;        // pf_link_stats's eight counters
     wire            tx_ready;
     wire            sent = (st == S_SEND) && tx_ready;
     always @* begin
@@ -194,7 +194,7 @@ module pf_cmd #(
     pf_link_stats u_stats (
         .clk(clk), .rst(bank_rst), .good(decide && (kind == K_GOOD)), .crc(decide && (kind == K_CRC)),
         .framing(decide && (kind == K_FRAMING)), .overrun(overrun), .nack(sent && (r_src == SRC_NACK)),
-        .step(step_done), .replay(sent && (r_src == SRC_REPLAY)), .counts(stats));
+        .step(step_done), .replay(sent && (r_src == SRC_REPLAY)), .stop_err(stop_err), .counts(stats));
 
     // ----------------------------------------------------------- the bank
     // Not while a RESET's abort is under way: the bank's port is reset then.

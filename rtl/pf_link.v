@@ -23,6 +23,7 @@ module pf_link #(
     input  wire       s_rx_valid,
     output wire       s_rx_ready,
     input  wire [7:0] s_rx_data,
+    input  wire       s_rx_stop_err,        // the UART dropped a byte with a low stop bit (0 without a UART)
     output wire       m_tx_valid,
     input  wire       m_tx_ready,
     output wire [7:0] m_tx_data,
@@ -107,7 +108,7 @@ module pf_link #(
              .BUILD_ID(BUILD_ID), .MAXP(MAXP), .DIMS(DIMS)) u_cmd (
         .clk(clk), .rst(rst),
         .rq_valid(rq_valid), .rq_ready(rq_ready), .rq_kind(rq_kind), .rq_type(rq_type), .rq_seq(rq_seq), .rq_len(rq_len),
-        .rq_nbytes(rq_nbytes), .rq_payload(rq_payload), .overrun(overrun),
+        .rq_nbytes(rq_nbytes), .rq_payload(rq_payload), .overrun(overrun), .stop_err(s_rx_stop_err),
         .t_valid(t_valid), .t_ready(t_ready), .t_data(t_data), .t_last(t_last), .bank_rst(bank_rst),
         .op_valid(op_valid), .op_ready(op_ready), .op_type(op_type), .op_payload(op_payload),
         .res_valid(res_valid), .res_ready(res_ready), .res_step(res_step), .res_particles(res_particles),

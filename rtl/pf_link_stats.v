@@ -1,4 +1,4 @@
-// Link statistics (docs/protocol.md, STATS): seven 32-bit counters, each raised by one in a cycle its
+// Link statistics (docs/protocol.md, STATS): eight 32-bit counters, each raised by one in a cycle its
 // strobe is high, all cleared by rst (a reset or a RESET frame), read as STATS's payload in its order.
 // They wrap at 2^32 as the protocol's u32 fields do.
 `resetall
@@ -15,12 +15,13 @@ module pf_link_stats (
     input  wire         nack,           // a NACK was sent
     input  wire         step,           // the bank ran a step
     input  wire         replay,         // a STEP was answered from the cache
-    output wire [223:0] counts          // n_good, n_crc, n_framing, n_overrun, n_nack, n_steps, n_replay
+    input  wire         stop_err,       // the UART dropped a byte with a low stop bit
+    output wire [255:0] counts          // n_good, n_crc, n_framing, n_overrun, n_nack, n_steps, n_replay, n_stop
 );
 
-    localparam NC = 7;
-    wire [NC-1:0] inc = {good, crc, framing, overrun, nack, step, replay};
-    reg  [32*NC-1:0] n;                 // counter i at 32i, n_replay at 0
+    localparam NC = 8;
+    wire [NC-1:0] inc = {good, crc, framing, overrun, nack, step, replay, stop_err};
+    reg  [32*NC-1:0] n;                 // counter i at 32i, n_stop at 0
     integer i;
     always @(posedge clk) begin
         for (i = 0; i < NC; i = i + 1) begin
@@ -37,7 +38,7 @@ module pf_link_stats (
     // ------------------------------------------------------------------ formal properties
     // Checked inside pf_cmd's proof (make formal): after a reset each counter is the number of cycles its
     // strobe was high since, modulo 2^32; the solver picks the counter fv_pick and follows it.
-    (* anyconst *) reg [2:0] fv_pick;
+    (* anyconst *) reg [3:0] fv_pick;
     reg        fv_init;                  // a reset has been seen
     reg [31:0] fv_count;
     always @(posedge clk) begin

@@ -1,10 +1,10 @@
-// pf_protocol.vh: docs/protocol.md version 4's constants for the RTL, included in a
+// pf_protocol.vh: docs/protocol.md version 5's constants for the RTL, included in a
 // module's body. Generated from host/pfhost/link/protocol.py by `make protocol-include`
 // (python -m pfhost.link.rtl_include): do not edit; tests/test_protocol_include.py fails on a stale copy.
 // The receive FIFO's rule (pf_link): WINDOW * MAX_STUFFED_REQUEST bytes, to a power of two.
 /* verilator lint_off UNUSEDPARAM */
 // versions: IDENTIFY's first two bytes
-localparam [7:0]  PROTOCOL_VERSION    = 8'd4;
+localparam [7:0]  PROTOCOL_VERSION    = 8'd5;
 localparam [7:0]  SPEC_VERSION        = 8'd4;
 // framing: byte stuffing between FLAGs, CRC-16/CCITT-FALSE over TYPE, SEQ, LEN, PAYLOAD
 localparam [7:0]  FLAG                = 8'h7E;
@@ -49,7 +49,7 @@ localparam [7:0]  L_STATS             = 8'd0;
 localparam [7:0]  L_RESET             = 8'd0;
 // response payload lengths
 localparam [7:0]  L_IDENTIFY_RSP      = 8'd22;
-localparam [7:0]  L_STATS_RSP         = 8'd28;
+localparam [7:0]  L_STATS_RSP         = 8'd32;
 localparam [7:0]  L_STEP_RSP_2D       = 8'd30;
 localparam [7:0]  L_STEP_RSP_3D       = 8'd48;
 localparam [7:0]  L_NACK_RSP          = 8'd2;

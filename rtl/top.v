@@ -24,16 +24,17 @@ module top #(
     output wire [2:0] max_sector           // of the last step, for LEDs
 );
 
-    wire       rx_valid, rx_ready, tx_valid, tx_ready;
+    wire       rx_valid, rx_ready, rx_stop_err, tx_valid, tx_ready;
     wire [7:0] rx_data, tx_data;
 
     uart_rx #(.CLKS_PER_BIT(CLKS_PER_BIT)) u_uart_rx (
-        .clk(clk), .rst(rst), .rxd(uart_rxd), .m_valid(rx_valid), .m_data(rx_data));
+        .clk(clk), .rst(rst), .rxd(uart_rxd), .m_valid(rx_valid), .m_data(rx_data),
+        .m_stop_err(rx_stop_err));
 
     pf_link #(.N(N), .K(K), .MERGE(MERGE), .WINDOW(WINDOW), .CLOCK_HZ(CLOCK_HZ), .CLKS_PER_BIT(CLKS_PER_BIT),
               .BUILD_ID(BUILD_ID), .DIMS(DIMS)) u_link (
         .clk(clk), .rst(rst),
-        .s_rx_valid(rx_valid), .s_rx_ready(rx_ready), .s_rx_data(rx_data),
+        .s_rx_valid(rx_valid), .s_rx_ready(rx_ready), .s_rx_data(rx_data), .s_rx_stop_err(rx_stop_err),
         .m_tx_valid(tx_valid), .m_tx_ready(tx_ready), .m_tx_data(tx_data),
         .started(started), .max_sector(max_sector));
 

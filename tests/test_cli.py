@@ -110,6 +110,14 @@ def test_trace_reader_refuses_foreign_and_old_files(tmp_path: Path) -> None:
     f.write_text('{"format": "pfhost-trace", "version": 1, "spec_version": %d, "protocol_version": 0}\n' % SPEC_VERSION)
     with pytest.raises(TraceError, match="protocol version 0"):
         read_trace(f)
+    # a 3D trace of version 3 (which had no 3D frames) is refused, a 2D one read: the STEP frames by dimensions
+    head = '{"format": "pfhost-trace", "version": 1, "spec_version": %d, "protocol_version": 3, "n": 64, "k": 2, ' \
+           '"seed": 1, "settings": {}, "start": [0, 0]%s}\n'
+    f.write_text(head % (SPEC_VERSION, ', "dims": 3'))
+    with pytest.raises(TraceError, match="protocol version 3"):
+        read_trace(f)
+    f.write_text(head % (SPEC_VERSION, ""))
+    assert read_trace(f).header["protocol_version"] == 3
     f.write_text("not json\n")
     with pytest.raises(TraceError, match="not JSON"):
         read_trace(f)

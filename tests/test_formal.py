@@ -23,6 +23,10 @@ BREAKAGES = {
                     "                ovf_q   <= 1'b0;", 22),
     # the transmitter sends the bits one place off
     "uart": ("uart", "uart_tx", "txd  <= sh[0];", "txd  <= sh[1];", 50),
+    # a byte with a low stop bit is dropped silently: STATS could not count it
+    "uart_rate": ("uart_rate", "uart_rx", "m_stop_err <= 1'b1;", "m_stop_err <= 1'b0;", 12),
+    # after a low stop bit the receiver looks for a start bit at once: a line held low would be read as bytes
+    "uart_rate_break": ("uart_rate", "uart_rx", "state      <= S_BREAK;", "state      <= S_IDLE;", 12),
     # a STEP runs whatever its number: a retried one would run twice (pf_req_check's decision)
     "pf_cmd": ("pf_cmd", "pf_req_check", "run_q     <= (ahead == 32'd0);", "run_q     <= 1'b1;", 24),
     # the run's next number skips one: a step out of order would run (pf_cmd's own state, its protocol's check)

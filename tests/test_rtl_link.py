@@ -24,7 +24,8 @@ def test_link_step_window_edge_and_wrap(window: int) -> None:
 
 
 @pytest.mark.both_simulators
-@pytest.mark.parametrize("testcase", ["requests_over_the_pins", "overrun_over_the_pins"])
+@pytest.mark.parametrize("testcase", ["requests_over_the_pins", "overrun_over_the_pins",
+                                      "a_low_stop_bit_is_counted_in_stats"])
 def test_top_uart_pins(testcase: str, sim: str) -> None:
     """top as the sim-server builds it (the same build: 4 clocks a bit)."""
     run_cocotb("tb_top", "test_top", top_params(64, 2), tag=f"top_{testcase}", testcase=testcase,

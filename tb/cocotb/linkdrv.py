@@ -20,7 +20,7 @@ def step_report(f: pr.Frame) -> Report:
 class ByteStream:
     """Host side of pf_link's byte-stream ports: bytes in with valid/ready, bytes out collected every cycle."""
 
-    IDLE = {"s_rx_valid": 0, "s_rx_data": 0, "m_tx_ready": 1}
+    IDLE = {"s_rx_valid": 0, "s_rx_data": 0, "s_rx_stop_err": 0, "m_tx_ready": 1}
 
     def __init__(self, dut) -> None:
         self.dut = dut
@@ -110,7 +110,7 @@ class UartPins:
     CLKS_PER_BIT cycles per bit drives uart_rxd and listens on uart_txd, so the testbench trades bytes
     with it (a trigger or two per byte), not bits."""
 
-    IDLE = {"h_tx_valid": 0, "h_tx_data": 0}
+    IDLE = {"h_tx_valid": 0, "h_tx_data": 0, "h_tx_bad_stop": 0}
 
     def __init__(self, dut, clks_per_bit: int, gap_limit: int = 5_000_000) -> None:
         self.dut = dut
@@ -133,19 +133,22 @@ class UartPins:
             self.rx.append(int(d.h_rx_data.value))
             self.arrived.set()
 
-    async def write(self, data: bytes) -> None:
-        """Put bytes into the host UART's FIFO, one per clock; they leave on uart_rxd at the bit rate."""
+    async def write(self, data: bytes, bad_stop: frozenset[int] = frozenset()) -> None:
+        """Put bytes into the host UART's FIFO, one per clock; they leave on uart_rxd at the bit rate, the
+        ones at the places in `bad_stop` with a low stop bit (and a bit time of idle line after it)."""
         d = self.dut
         await RisingEdge(d.clk)                # drive just after an edge: a Timer may end on one
-        for b in data:
+        for i, b in enumerate(data):
             d.h_tx_data.value = b
+            d.h_tx_bad_stop.value = int(i in bad_stop)
             d.h_tx_valid.value = 1
             await until_taken(d.clk, d.h_tx_ready)
         d.h_tx_valid.value = 0
+        d.h_tx_bad_stop.value = 0
 
-    async def send(self, data: bytes, honour_ready: bool = True) -> None:
+    async def send(self, data: bytes, honour_ready: bool = True, bad_stop: frozenset[int] = frozenset()) -> None:
         """Send bytes on uart_rxd; returns when the last stop bit has gone out."""
-        await self.write(data)
+        await self.write(data, bad_stop)
         await ReadOnly()
         if not int(self.dut.h_tx_idle.value):
             await RisingEdge(self.dut.h_tx_idle)
@@ -180,10 +183,17 @@ class Checker:
         self.dec = pr.Decoder()
         self.n_checked = 0
 
-    async def exchange(self, data: bytes, what: str, honour_ready: bool = True) -> list[pr.Frame]:
+    async def exchange(self, data: bytes, what: str, honour_ready: bool = True,
+                       bad_stop: frozenset[int] = frozenset()) -> list[pr.Frame]:
+        """`bad_stop`: the places of bytes sent with a low stop bit (UartPins only): the model is told the UART
+        dropped them and gets the others."""
         start = len(self.port.rx)
-        exp = self.model.feed(data)
-        await self.port.send(data, honour_ready)
+        exp = self.model.feed(bytes(b for i, b in enumerate(data) if i not in bad_stop))
+        if bad_stop:
+            self.model.stop_bit_error(len(bad_stop))
+            await self.port.send(data, honour_ready, bad_stop)
+        else:
+            await self.port.send(data, honour_ready)
         await self.port.wait_for(start + len(exp))
         await self.port.wait_idle()
         got = bytes(self.port.rx[start:])

@@ -4,6 +4,7 @@ against the codec's STATS payload (the fields' order included)."""
 from __future__ import annotations
 
 import os
+import struct
 
 import cocotb
 import numpy as np
@@ -118,22 +119,22 @@ async def pf_step_cache_holds_the_last_window_steps(dut) -> None:
 @cocotb.test()
 async def pf_link_stats_counts_as_the_codecs_stats(dut) -> None:
     """Random strobes for 3000 cycles, a reset in the middle: the counters read as the codec packs
-    STATS of the counts kept here (good, crc, framing, overrun, nack, steps, replays)."""
-    names = ["good", "crc", "framing", "overrun", "nack", "step", "replay"]
+    STATS of the counts kept here (good, crc, framing, overrun, nack, steps, replays, stop-bit errors)."""
+    names = ["good", "crc", "framing", "overrun", "nack", "step", "replay", "stop_err"]
     await start_clock_and_reset(dut, {n: 0 for n in names})
     r = rng()
-    counts = [0] * 7
+    counts = [0] * len(names)
     for cyc in range(3000):
         if cyc == 1500:
             dut.rst.value = 1
             await RisingEdge(dut.clk)
             dut.rst.value = 0
-            counts = [0] * 7
-        bits = [int(b) for b in r.random(7) < 0.3]
+            counts = [0] * len(names)
+        bits = [int(b) for b in r.random(len(names)) < 0.3]
         for n, b in zip(names, bits):
             getattr(dut, n).value = b
         await ReadOnly()
-        got = int(dut.counts.value).to_bytes(28, "big")
+        got = int(dut.counts.value).to_bytes(struct.calcsize(pr.Stats.FMT), "big")
         want = pr.Stats(*counts).pack()
         assert got == want, f"cycle {cyc}: counts {got.hex()}, STATS of {counts} is {want.hex()}"
         await RisingEdge(dut.clk)

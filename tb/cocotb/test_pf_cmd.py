@@ -189,7 +189,7 @@ async def pf_cmd_answers_as_the_device_model(dut) -> None:
     n, k, w = param("N"), param("K"), param("WINDOW")
     rng = np.random.default_rng(int(os.environ.get("PF_SEED", "1")))
     await start_clock_and_reset(dut, {"rq_valid": 0, "rq_kind": 0, "rq_type": 0, "rq_seq": 0, "rq_len": 0, "rq_nbytes": 0,
-                                      "rq_payload": 0, "overrun": 0, "t_ready": 1, "b_s_ready": 0, "b_m_valid": 0,
+                                      "rq_payload": 0, "overrun": 0, "stop_err": 0, "t_ready": 1, "b_s_ready": 0, "b_m_valid": 0,
                                       "b_start_ready": 1,
                                       "b_m_est_x": 0, "b_m_est_y": 0, "b_m_max_sector": 0, "b_m_counts": 0,
                                       "b_m_latency": 0, "b_m_period": 0, "dbg_ready": 0, "dbg_rvalid": 0,
@@ -263,6 +263,10 @@ async def pf_cmd_answers_as_the_device_model(dut) -> None:
     await RisingEdge(dut.clk)
     dut.overrun.value = 0
     await cmd.exchange(pr.stats(15), "RX_OVERFLOW", kind=K_OVERFLOW, lose_after=3)
+    dut.stop_err.value = 1                                    # the UART's pulse for a byte with a low stop bit
+    model.stop_bit_error()
+    await RisingEdge(dut.clk)
+    dut.stop_err.value = 0
     await cmd.exchange(pr.stats(16), "STATS")
     # RESET while the stub holds the bank busy: the step is aborted, only the RESET is answered
     stub.hold = True

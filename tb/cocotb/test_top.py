@@ -76,3 +76,20 @@ async def overrun_over_the_pins(dut) -> None:
     assert any(f.payload[0] == pr.E.RX_OVERFLOW for f in nacks), [(hex(f.type), f.payload.hex()[:8]) for f in frames]
     st = pr.Stats.unpack(frames[-1].payload)
     assert frames[-1].type == pr.T.STATS | pr.RESPONSE and st.overruns > 0, st
+
+
+@cocotb.test()
+async def a_low_stop_bit_is_counted_in_stats(dut) -> None:
+    """Bytes with a low stop bit on uart_rxd: the UART drops each and STATS counts it; one inside a frame
+    leaves the frame without it, answered as the golden model answers the frame without that byte."""
+    ck = await setup(dut)
+    st = pr.Stats.unpack(answer(await ck.exchange(pr.stats(1).encode(), "STATS before"), pr.T.STATS).payload)
+    assert st.stop_bit_errors == 0, st
+    await ck.exchange(b"\x55", "a byte between frames", bad_stop=frozenset({0}))
+    f = await ck.exchange(pr.identify(2).encode(), "IDENTIFY without its SEQ", bad_stop=frozenset({2}))
+    assert f == [], [(hex(g.type), g.payload.hex()) for g in f]        # four bytes: no frame, not answered
+    f = await ck.exchange(pr.read(3, 0, 0, 8).encode(), "READ without its count", bad_stop=frozenset({6}))
+    assert [(g.type, g.payload[0]) for g in f] == [(pr.T.NACK, pr.E.BAD_CRC)], [(hex(g.type), g.payload.hex()) for g in f]
+    await ck.exchange(pr.identify(4).encode(), "IDENTIFY after them")
+    st = pr.Stats.unpack(answer(await ck.exchange(pr.stats(5).encode(), "STATS after"), pr.T.STATS).payload)
+    assert (st.stop_bit_errors, st.framing_errors, st.crc_errors) == (3, 1, 1), st

@@ -22,6 +22,7 @@ module formal_pf_cmd (
     input wire [7:0]   rq_nbytes,
     input wire [127:0] rq_payload,
     input wire         overrun,
+    input wire         stop_err,
     input wire         t_ready,
     input wire         op_ready,
     input wire         res_valid,
@@ -34,6 +35,7 @@ module formal_pf_cmd (
     pf_cmd #(.N(16), .K(2), .WINDOW(4), .CLOCK_HZ(100000000), .CLKS_PER_BIT(4), .MAXP(16)) dut (
         .clk(clk), .rst(rst), .rq_valid(rq_valid), .rq_ready(rq_ready), .rq_kind(rq_kind), .rq_type(rq_type),
         .rq_seq(rq_seq), .rq_len(rq_len), .rq_nbytes(rq_nbytes), .rq_payload(rq_payload), .overrun(overrun),
+        .stop_err(stop_err),
         .t_valid(t_valid), .t_ready(t_ready), .t_data(t_data), .t_last(t_last), .bank_rst(bank_rst),
         .op_valid(op_valid), .op_ready(op_ready), .op_type(op_type), .op_payload(op_payload),
         .res_valid(res_valid), .res_ready(res_ready), .res_step(res_step), .res_particles(res_particles),

@@ -98,8 +98,8 @@ def cmd_compare(a: argparse.Namespace) -> int:
               + ": 0 divergences")
     if st is not None:
         print(f"  device statistics: {st.frames_good} frames good, {st.crc_errors} CRC errors, "
-              f"{st.framing_errors} framing errors, {st.overruns} overruns, {st.nacks} NACKs, "
-              f"{st.steps_run} steps run, {st.steps_replayed} answered from the step cache")
+              f"{st.framing_errors} framing errors, {st.overruns} overruns, {st.stop_bit_errors} stop-bit errors, "
+              f"{st.nacks} NACKs, {st.steps_run} steps run, {st.steps_replayed} answered from the step cache")
     c = link.counters
     print(f"  this host: {c.requests} requests, {c.retries} retries, {c.timeouts} timeouts, "
           f"{c.damaged} damaged answers")

@@ -16,7 +16,8 @@ invariants on the block's inner state beside the properties; pf_fifo,
 pf_cmd (with pf_req_check and pf_link_stats, proved inside it) and pf_bank keep
 both in an `ifdef FORMAL section of their own, pf_resp_tx and pf_step_cache in
 an `ifdef FORMAL_<MODULE> section that their own job defines and a proof of
-pf_cmd, which holds them, leaves out (uart and pf_frame_rx are bounded only).  `rtl` can point at another copy
+pf_cmd, which holds them, leaves out; uart_rx keeps its model of a far end off its rate and the
+properties against it in its FORMAL_UART_RATE section (job uart_rate); uart and pf_frame_rx are bounded only.  `rtl` can point at another copy
 of rtl/ (the tests give it deliberately broken blocks and expect a failure).
 """
 from __future__ import annotations
@@ -51,6 +52,10 @@ JOBS = (
               "cycle after it is held (D = 4); for any length of traffic", induction=2),
     FormalJob("uart", "formal_uart", ("uart_tx", "uart_rx"), 50,
               "a byte sent is the byte received at the configured rate, nothing extra, ready again one frame later"),
+    FormalJob("uart_rate", "formal_uart_rate", ("uart_rx",), 12,
+              "with the far end's bit time 0.97 to 1.03 of the receiver's (CLKS_PER_BIT = 16), any phase, jitter "
+              "within it, bytes back to back or apart: each byte delivered with its value one cycle after its "
+              "stop bit's sample, a low stop bit as m_stop_err, nothing else; for any run length", induction=4),
     FormalJob("pf_frame_rx", "formal_pf_frame_rx", ("pf_frame_rx",), 22,
               "after any input the next complete frame is received intact (plain and stuffed)"),
     FormalJob("pf_resp_tx", "formal_pf_resp_tx", ("pf_resp_tx",), 16,

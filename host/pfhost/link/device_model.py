@@ -75,7 +75,7 @@ class DeviceModel:
         self.cache: dict[int, tuple[bytes, bytes]] = {}    # step number -> (request payload, response payload)
         self.next_number = 0
         self.frames_good = self.crc_errors = self.framing_errors = self.overruns = self.nacks = 0
-        self.steps_replayed = 0
+        self.steps_replayed = self.stop_bit_errors = 0
         self.buf = bytearray()
         self.esc = False
         self.long = False
@@ -91,6 +91,11 @@ class DeviceModel:
         counted as overruns, and the frame they belonged to is answered RX_OVERFLOW."""
         self.overruns = (self.overruns + n) & 0xFFFFFFFF
         self.lost = True
+
+    def stop_bit_error(self, n: int = 1) -> None:
+        """n bytes arrived with a low stop bit (the channel's doing): the UART drops them and counts them; the
+        frame they belonged to lacks them and fails its CRC or its framing as it then does."""
+        self.stop_bit_errors = (self.stop_bit_errors + n) & 0xFFFFFFFF
 
     def feed(self, data: bytes) -> bytes:
         """Bytes in, the device's answer bytes out (every complete frame answered in order)."""
@@ -217,7 +222,7 @@ class DeviceModel:
         if typ == pr.T.STATS:
             return self._ok(typ, seq, pr.Stats(self.frames_good, self.crc_errors, self.framing_errors,
                                                self.overruns, self.nacks, self.steps_run,
-                                               self.steps_replayed).pack())
+                                               self.steps_replayed, self.stop_bit_errors).pack())
         # RESET: back to the power-on state, then the acknowledgement.
         self._power_on()
         return self._ok(typ, seq)

@@ -1,4 +1,4 @@
-"""The framed serial protocol of docs/protocol.md (version 4): one codec for the host and the testbenches.
+"""The framed serial protocol of docs/protocol.md (version 5): one codec for the host and the testbenches.
 
 Frames are byte-stuffed between FLAG bytes (HDLC style), and carry
 TYPE, SEQ, LEN, PAYLOAD and a CRC-16/CCITT-FALSE.  This module knows nothing
@@ -14,10 +14,11 @@ import struct
 from dataclasses import dataclass, field
 from enum import IntEnum
 
-PROTOCOL_VERSION = 4
-# Versions whose 2D STEP request and response are this one's (version 4 added IDENTIFY's dims byte and the
-# 3D frames): a trace recorded with one of them replays unchanged.
-STEP_COMPATIBLE_VERSIONS = frozenset({3, 4})
+PROTOCOL_VERSION = 5
+# The versions whose STEP request and response are this one's, by the device's dimensions (version 4 added
+# IDENTIFY's dims byte and the 3D frames, version 5 STATS's stop-bit errors): a trace recorded with one of
+# them replays unchanged.
+STEP_COMPATIBLE_VERSIONS = {2: frozenset({3, 4, 5}), 3: frozenset({4, 5})}
 
 FLAG = 0x7E
 ESC = 0x7D
@@ -38,7 +39,6 @@ STEP_NUMBER_MOD = 1 << 32   # step numbers are u32; a run of 2^32 steps would wr
 
 class T(IntEnum):
     """Frame types: requests below 0x80, their responses = request | 0x80, NACK 0x7F."""
-
     IDENTIFY = 0x01
     CONFIGURE = 0x02
     START = 0x03
@@ -54,7 +54,6 @@ RESPONSE = 0x80
 
 class E(IntEnum):
     """NACK error codes."""
-
     BAD_CRC = 0x01
     UNKNOWN_TYPE = 0x02
     BAD_LENGTH = 0x03
@@ -342,12 +341,13 @@ class Stats:
     nacks: int
     steps_run: int
     steps_replayed: int
+    stop_bit_errors: int          # bytes the UART dropped for a low stop bit (version 5)
 
-    FMT = ">7I"
+    FMT = ">8I"
 
     def pack(self) -> bytes:
         return struct.pack(self.FMT, self.frames_good, self.crc_errors, self.framing_errors, self.overruns,
-                           self.nacks, self.steps_run, self.steps_replayed)
+                           self.nacks, self.steps_run, self.steps_replayed, self.stop_bit_errors)
 
     @classmethod
     def unpack(cls, p: bytes) -> "Stats":

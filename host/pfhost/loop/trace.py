@@ -130,7 +130,7 @@ def read_trace(path: str | Path) -> Trace:
         raise TraceError(f"{p}: recorded against spec version {head.get('spec_version')}, "
                          f"the model implements version {SPEC_VERSION}; record it again")
     pv = head.get("protocol_version")
-    if not (pv == PROTOCOL_VERSION or (int(head.get("dims", 2)) == 2 and pv in STEP_COMPATIBLE_VERSIONS)):
+    if pv not in STEP_COMPATIBLE_VERSIONS.get(int(head.get("dims", 2)), {PROTOCOL_VERSION}):
         raise TraceError(f"{p}: recorded for protocol version {head.get('protocol_version')}, "
                          f"this pfhost speaks version {PROTOCOL_VERSION}; record it again")
     for key in ("n", "k", "seed", "settings", "start"):

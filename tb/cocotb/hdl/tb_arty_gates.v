@@ -19,6 +19,7 @@ module tb_arty_gates #(
     input  wire       rst,                 // the reset button, pressed while high
     input  wire [7:0] h_tx_data,
     input  wire       h_tx_valid,
+    input  wire       h_tx_bad_stop,       // the byte written now goes out with a low stop bit
     output wire       h_tx_ready,
     output wire       h_tx_idle,
     output wire [7:0] h_rx_data,
@@ -30,7 +31,8 @@ module tb_arty_gates #(
 );
 
     tb_uart_tx #(.CLKS_PER_BIT(CLKS_PER_BIT)) u_host_tx (
-        .clk(clk), .rst(rst), .s_data(h_tx_data), .s_valid(h_tx_valid), .s_ready(h_tx_ready),
+        .clk(clk), .rst(rst), .s_data(h_tx_data), .s_bad_stop(h_tx_bad_stop), .s_valid(h_tx_valid),
+        .s_ready(h_tx_ready),
         .txd(uart_rxd), .idle(h_tx_idle));
 
 `ifdef GATES

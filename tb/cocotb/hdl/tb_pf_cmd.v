@@ -25,6 +25,7 @@ module tb_pf_cmd #(
     input  wire [7:0]        rq_nbytes,
     input  wire [8*MAXP-1:0] rq_payload,
     input  wire              overrun,
+    input  wire              stop_err,
     output wire              t_valid,
     input  wire              t_ready,
     output wire [7:0]        t_data,
@@ -77,6 +78,7 @@ module tb_pf_cmd #(
              .MAXP(MAXP), .DIMS(DIMS)) u_cmd (
         .clk(clk), .rst(rst), .rq_valid(rq_valid), .rq_ready(rq_ready), .rq_kind(rq_kind), .rq_type(rq_type),
         .rq_seq(rq_seq), .rq_len(rq_len), .rq_nbytes(rq_nbytes), .rq_payload(rq_payload), .overrun(overrun),
+        .stop_err(stop_err),
         .t_valid(t_valid), .t_ready(t_ready), .t_data(t_data), .t_last(t_last), .bank_rst(bank_rst),
         .op_valid(op_valid), .op_ready(op_ready), .op_type(op_type), .op_payload(op_payload),
         .res_valid(res_valid), .res_ready(res_ready), .res_step(res_step), .res_particles(res_particles),

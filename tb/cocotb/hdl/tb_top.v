@@ -19,6 +19,7 @@ module tb_top #(
     input  wire       rst,
     input  wire [7:0] h_tx_data,           // host -> device bytes
     input  wire       h_tx_valid,
+    input  wire       h_tx_bad_stop,       // the byte written now goes out with a low stop bit
     output wire       h_tx_ready,
     output wire       h_tx_idle,           // every byte written has left on uart_rxd
     output wire [7:0] h_rx_data,           // device -> host bytes, one clock each
@@ -31,7 +32,7 @@ module tb_top #(
 );
 
     tb_uart_tx #(.CLKS_PER_BIT(HOST_CLKS_PER_BIT)) u_host_tx (
-        .clk(clk), .rst(rst), .s_data(h_tx_data), .s_valid(h_tx_valid), .s_ready(h_tx_ready),
+        .clk(clk), .rst(rst), .s_data(h_tx_data), .s_bad_stop(h_tx_bad_stop), .s_valid(h_tx_valid), .s_ready(h_tx_ready),
         .txd(uart_rxd), .idle(h_tx_idle));
 
     top #(.N(N), .K(K), .MERGE(MERGE), .DIMS(DIMS), .CLOCK_HZ(100000000), .CLKS_PER_BIT(CLKS_PER_BIT), .WINDOW(WINDOW)) u_dut (

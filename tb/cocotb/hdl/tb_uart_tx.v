@@ -2,6 +2,8 @@
 // clock while s_ready) leave on txd as 8N1 frames of CLKS_PER_BIT cycles per
 // bit, back to back.  The testbench writes a whole request in as many clocks as
 // it has bytes and never waits on a bit; `idle` says everything has gone out.
+// A byte written with s_bad_stop goes out with its stop bit low, then one bit
+// time of idle line before the next start bit.
 // Written independently of rtl/uart_tx.v, so that the two cannot share a mistake.
 `resetall
 `timescale 1ns / 1ps
@@ -14,6 +16,7 @@ module tb_uart_tx #(
     input  wire       clk,
     input  wire       rst,
     input  wire [7:0] s_data,
+    input  wire       s_bad_stop,          // this byte's stop bit low
     input  wire       s_valid,
     output wire       s_ready,
     output reg        txd,
@@ -24,13 +27,15 @@ module tb_uart_tx #(
     localparam [15:0]      FULL   = FULL_I[15:0];
     localparam [DEPTH_W:0] SIZE   = 1 << DEPTH_W;
 
-    reg [7:0]         fifo [0:(1 << DEPTH_W) - 1];
+    reg [8:0]         fifo [0:(1 << DEPTH_W) - 1];      // {bad stop, byte}
     reg [DEPTH_W:0]   wr, rd;
     reg               busy;
-    reg [9:0]         frame;               // stop, 8 data bits LSB first, start
+    reg [10:0]        frame;               // idle, stop, 8 data bits LSB first, start
     reg [3:0]         bitn;
+    reg [3:0]         last;                // the frame's last bit: 9, or 10 for the idle bit after a bad stop
     reg [15:0]        cnt;
 
+    wire [8:0] head = fifo[rd[DEPTH_W-1:0]];
     wire empty = (wr == rd);
     assign s_ready = (wr - rd) != SIZE;
     assign idle    = empty && !busy;
@@ -45,12 +50,13 @@ module tb_uart_tx #(
             cnt  <= 16'd0;
         end else begin
             if (s_valid && s_ready) begin
-                fifo[wr[DEPTH_W-1:0]] <= s_data;
+                fifo[wr[DEPTH_W-1:0]] <= {s_bad_stop, s_data};
                 wr <= wr + 1'b1;
             end
             if (!busy) begin
                 if (!empty) begin
-                    frame <= {1'b1, fifo[rd[DEPTH_W-1:0]], 1'b0};
+                    frame <= {1'b1, !head[8], head[7:0], 1'b0};
+                    last  <= head[8] ? 4'd10 : 4'd9;
                     rd    <= rd + 1'b1;
                     busy  <= 1'b1;
                     bitn  <= 4'd0;
@@ -59,7 +65,7 @@ module tb_uart_tx #(
                 end
             end else if (cnt == FULL) begin
                 cnt <= 16'd0;
-                if (bitn == 4'd9) begin
+                if (bitn == last) begin
                     busy <= 1'b0;            // the stop bit has lasted its full bit time
                     txd  <= 1'b1;
                 end else begin
