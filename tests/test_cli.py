@@ -70,6 +70,17 @@ def test_run_is_deterministic() -> None:
     (["--port", "socket://127.0.0.1:9", "--window", "0"], "--window: must be at least 1"),
     (["--port", "socket://127.0.0.1:9", "--deadline", "0"], "--deadline: must be more than 0"),
     (["--nope"], "unrecognized arguments"),
+    (["--seed", "-1"], "--seed: must lie between 0 and 4294967295"),
+    (["--seed", "99999999999999999999"], "--seed: must lie between 0 and 4294967295"),
+    (["--seed", "4294967296"], "--seed: must lie between 0 and 4294967295"),
+    (["--plot", "run.txt"], "ending in .png"),
+    (["--plot", "myplot"], "ending in .png"),
+    (["--plot", "/"], "is a folder"),
+    (["--plot", "/nonexistent/dir/run.png"], "the folder /nonexistent/dir does not exist"),
+    (["--port", "socket://127.0.0.1:9", "--backend", "rtl"], "give one of them"),
+    (["--port", "socket://127.0.0.1:9", "--merge", "2"], "has its own MERGE"),
+    (["--port", "socket://127.0.0.1:9", "--waves"], "--waves"),
+    (["--scenario", "paper-3d", "--port", "fake://?n=256&k=8"], "is a 2D bank; the run is 3D"),
     (["sweep", "error-vs-n", "--scheduler", "localhost:8786"], "Dask scheduler's address"),
     (["sweep", "steps-vs-noise", "--betas", "0.5", "1"], "--betas: must lie strictly between 0 and 1"),
     (["sweep", "error-vs-n", "--runs-per-unit", "0"], "--runs-per-unit: must be at least 1"),
@@ -118,6 +129,15 @@ def test_trace_reader_refuses_foreign_and_old_files(tmp_path: Path) -> None:
         read_trace(f)
     f.write_text(head % (SPEC_VERSION, ""))
     assert read_trace(f).header["protocol_version"] == 3
+    f.write_text(head.replace('"n": 64', '"n": 100') % (SPEC_VERSION, ""))
+    with pytest.raises(TraceError, match="no shape of the bank: N must be a power of two"):
+        read_trace(f)
+    f.write_text(head % (SPEC_VERSION, ', "dims": "3"'))
+    with pytest.raises(TraceError, match="dims is '3', not 2 or 3"):
+        read_trace(f)
+    f.write_bytes(bytes(range(256)) * 4)
+    with pytest.raises(TraceError, match="is not text"):
+        read_trace(f)
     f.write_text("not json\n")
     with pytest.raises(TraceError, match="not JSON"):
         read_trace(f)

@@ -71,6 +71,33 @@ def non_negative(text: str) -> float:
     return v
 
 
+SEED_MAX = (1 << 32) - 1       # the filter's seed is a u32 (docs/spec.md section 3); the world takes the same one
+
+
+def seed(text: str) -> int:
+    """argparse's type for a run's seed: 0 to 2^32 - 1, the range the device's seed holds without wrapping."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if not 0 <= v <= SEED_MAX:
+        raise argparse.ArgumentTypeError(f"must lie between 0 and {SEED_MAX} (a u32), not {v}")
+    return v
+
+
+def png_file(text: str) -> str:
+    """argparse's type for a figure to write: a .png file in a folder that exists, checked before any work."""
+    from pathlib import Path
+    f = Path(text)
+    if f.is_dir():
+        raise argparse.ArgumentTypeError(f"{text} is a folder; give a file in it, such as {f / 'run.png'}")
+    if f.suffix.lower() != ".png":
+        raise argparse.ArgumentTypeError(f"takes a file name ending in .png, not {text!r} (such as {f.with_suffix('.png')})")
+    if not f.parent.is_dir():
+        raise argparse.ArgumentTypeError(f"the folder {f.parent} does not exist")
+    return text
+
+
 def dask_address(text: str) -> str:
     """argparse's type for a Dask scheduler's address."""
     if not text.startswith(("tcp://", "tls://", "inproc://", "ws://", "wss://")):
@@ -109,7 +136,7 @@ def add_dims_arg(p: argparse.ArgumentParser) -> None:
 
 def add_scenario_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--scenario", default="paper-2d", help=f"one of: {', '.join(sorted(SCENARIOS))}")
-    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--seed", type=seed, default=1, help="the run's seed, 0 to 2^32 - 1 (default 1)")
     p.add_argument("--steps", type=positive_int, help="time-steps (default: the scenario's)")
     p.add_argument("--n", type=int, help="particles N, a power of two")
     p.add_argument("--k", type=int, help="sub-filters K, a power of two dividing N")
@@ -145,7 +172,7 @@ def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     sw.add_argument("--scenario", choices=sorted(SCENARIOS), help="world of the Monte Carlo sweeps (paper-2d)")
     sw.add_argument("--alpha", type=open_fraction, help="error-vs-n: alpha (default the scenario's)")
     sw.add_argument("--beta", type=open_fraction, help="error-vs-n: beta (default the scenario's)")
-    sw.add_argument("--seed0", type=int, default=1, help="seed of the first run; run i has seed0 + i")
+    sw.add_argument("--seed0", type=seed, default=1, help="seed of the first run; run i has seed0 + i")
     sw.add_argument("--runs-per-unit", type=positive_int, help="runs per unit of work, the grain of resuming "
                     "(default: about 2^17 particles' worth, 16..250)")
     sw.add_argument("--sim", choices=SIMULATORS, help="time-vs-k, rtl-vs-model: the simulator of the RTL "
@@ -184,7 +211,7 @@ def _bench_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     bs.add_argument("--window", type=int, default=4, choices=range(1, 17), metavar="W")
     bs.add_argument("--loss", type=probability, default=0.01, help="per byte, both ways (default 0.01)")
     bs.add_argument("--flip", type=probability, default=0.01, help="per byte, both ways (default 0.01)")
-    bs.add_argument("--seed", type=int, default=1)
+    bs.add_argument("--seed", type=seed, default=1)
     add_sim_arg(bs, default="verilator")
     bs.add_argument("--json", action="store_true")
     bs.add_argument("--quiet", action="store_true")
@@ -200,7 +227,7 @@ def _bench_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     bc.add_argument("--n", type=int, default=256)
     bc.add_argument("--k", type=int, default=8)
     bc.add_argument("--iterations", type=positive_int, default=20)
-    bc.add_argument("--seed", type=int, default=1)
+    bc.add_argument("--seed", type=seed, default=1)
     add_merge_arg(bc)
     add_dims_arg(bc)
     add_sim_arg(bc)
@@ -218,7 +245,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="model: the bit-exact fixed-point golden model; reference: the float SIR; "
                         "rtl: rtl/top.v in a simulator over its UART pins, checked against the model")
     add_scenario_args(r)
-    r.add_argument("--plot", metavar="FILE.png", help="draw the run (the vehicle's path, the source, the estimates)")
+    r.add_argument("--plot", metavar="FILE.png", type=png_file,
+                   help="draw the run (the vehicle's path, the source, the estimates)")
     r.add_argument("--trace", metavar="FILE", help="write every step's inputs and outputs (docs/trace-format.md)")
     r.add_argument("--json", action="store_true", help="end standard output with one JSON summary line")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -270,7 +298,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "compared with the golden model, no hang allowed")
     fz.add_argument("--frames", type=positive_int, help="frames to send (default 100000; --quick: 2500)")
     fz.add_argument("--quick", action="store_true", help="the size make test runs")
-    fz.add_argument("--seed", type=int, default=1)
+    fz.add_argument("--seed", type=seed, default=1)
     fz.add_argument("--n", type=int, default=64)
     fz.add_argument("--k", type=int, default=2)
     fz.add_argument("--window", type=int, default=4, choices=range(4, 17), metavar="W", help="the design's W")
@@ -297,7 +325,7 @@ def build_parser() -> argparse.ArgumentParser:
     cp.add_argument("--jitter", type=non_negative, default=0.0, metavar="MS", help="plus up to this much at random")
     cp.add_argument("--direction", choices=("both", "to-device", "from-device"), default="both",
                     help="where the faults apply (default both)")
-    cp.add_argument("--seed", type=int, default=1)
+    cp.add_argument("--seed", type=seed, default=1)
     cp.add_argument("--clients", type=int, default=0, help="serve this many clients, then exit (default: until Ctrl-C)")
     cp.add_argument("--announce", metavar="FILE", help="write the listening port to FILE once listening")
     cp.add_argument("--report-every", type=positive_number, default=10.0, metavar="S", help="a line of counts every S seconds")

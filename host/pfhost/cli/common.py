@@ -29,6 +29,21 @@ def scenario_from_args(a: argparse.Namespace) -> Scenario:
     return sc
 
 
+def check_port_options(a: argparse.Namespace) -> None:
+    """With --port the run goes to the device there: the options of a simulated build would be ignored, so they
+    are refused in one sentence before any work."""
+    if not a.port:
+        return
+    if a.backend != "model":
+        raise UserError(f"--backend {a.backend} and --port {a.port}: with --port the run goes to the device there; "
+                        "give one of them")
+    if a.merge != 1:
+        raise UserError(f"--merge {a.merge} sets the rtl backend's build; the device at --port {a.port} has its own "
+                        "MERGE (IDENTIFY reports it)")
+    if a.waves:
+        raise UserError("--waves writes the rtl backend's waveforms; a device at --port has none")
+
+
 def open_link(a: argparse.Namespace):  # type: ignore[no-untyped-def]
     from ..link.host import Link
     timeout = a.timeout if a.timeout is not None else (5.0 if a.port.startswith("socket://") else 1.0)

@@ -10,12 +10,13 @@ from typing import Any
 from ..errors import PfhostError
 from ..experiments.progress import Progress
 from ..loop.closed_loop import RunResult, StepRecord, run_closed_loop
-from .common import UserError, scenario_from_args, open_link, print_summary, backend_for
+from .common import UserError, backend_for, check_port_options, open_link, print_summary, scenario_from_args
 
 
 def cmd_run(a: argparse.Namespace) -> int:
     from ..loop.lockstep import Diverged
     from ..loop.trace import TraceWriter, header, report_fields
+    check_port_options(a)
     sc = scenario_from_args(a)
     writer = None
     if a.trace:
@@ -50,18 +51,18 @@ def cmd_run(a: argparse.Namespace) -> int:
         if writer is not None:
             writer.close()
     s = res.summary(backend.figures())
-    if a.plot:
+    if s["waves"]:
+        print(f"waveforms written to {s['waves']}", file=sys.stderr)
+    print_summary(s)
+    if a.json:
+        print(json.dumps(s))
+    if a.plot:                                   # after the summary: a plot that cannot be written loses nothing
         from ..experiments.plots import plot_run
         try:
             plot_run(res, a.plot)
         except OSError as e:
             raise UserError(f"cannot write the plot {a.plot}: {e.strerror}") from None
         print(f"plot written to {a.plot}", file=sys.stderr)
-    if s["waves"]:
-        print(f"waveforms written to {s['waves']}", file=sys.stderr)
-    print_summary(s)
-    if a.json:
-        print(json.dumps(s))
     return 0
 
 

@@ -73,12 +73,12 @@ class Link(Requests):
             raise LinkError(f"the design at {self.url} computes docs/spec.md version {ident.spec_version}, this "
                             f"pfhost's golden model version {fx.SPEC_VERSION}: their results would part; rebuild "
                             f"the bitstream (or check out the pfhost of that version)")
+        if ident.dims != dims:                        # first: --n and --k cannot mend a 3D run on a 2D bank
+            raise LinkError(f"the design at {self.url} is a {ident.dims}D bank; the run is {dims}D (pick a "
+                            f"{ident.dims}D scenario, or build the bitstream with DIMS={dims})")
         if (ident.n, ident.k) != (n, k):
             raise LinkError(f"the design at {self.url} is built for N={ident.n}, K={ident.k}; the run needs "
                             f"N={n}, K={k} (pass --n {ident.n} --k {ident.k}, or build the bitstream for N={n} K={k})")
-        if ident.dims != dims:
-            raise LinkError(f"the design at {self.url} is a {ident.dims}D bank; the run is {dims}D (pick a "
-                            f"{ident.dims}D scenario, or build the bitstream with DIMS={dims})")
         if self.window > ident.window:
             raise LinkError(f"--window {self.window} is more than the device at {self.url} keeps (W = {ident.window}): "
                             f"a request sent again could miss its cache; pass --window {ident.window} or less")

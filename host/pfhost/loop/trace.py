@@ -14,6 +14,7 @@ from typing import Any, Iterator
 from ..errors import UsageError
 from ..link.protocol import PROTOCOL_VERSION, STEP_COMPATIBLE_VERSIONS
 from ..model.bank import Measurement, Settings
+from ..model.blocks import ParamError, check_shape
 from ..model.fixed import SPEC_VERSION
 from .closed_loop import Report
 
@@ -100,7 +101,15 @@ class TraceWriter:
 
 def _lines(path: Path) -> Iterator[tuple[int, dict[str, Any]]]:
     with open(path, encoding="utf-8") as f:
-        for no, line in enumerate(f, 1):
+        no = 0
+        while True:
+            try:
+                line = f.readline()
+            except UnicodeDecodeError:
+                raise TraceError(f"{path}: line {no + 1} is not text (a trace is JSON lines in UTF-8)") from None
+            if not line:
+                return
+            no += 1
             if not line.strip():
                 continue
             try:
@@ -129,13 +138,20 @@ def read_trace(path: str | Path) -> Trace:
     if head.get("spec_version") != SPEC_VERSION:
         raise TraceError(f"{p}: recorded against spec version {head.get('spec_version')}, "
                          f"the model implements version {SPEC_VERSION}; record it again")
+    dims = head.get("dims", 2)
+    if dims not in (2, 3):
+        raise TraceError(f"{p}: header's dims is {dims!r}, not 2 or 3")
     pv = head.get("protocol_version")
-    if pv not in STEP_COMPATIBLE_VERSIONS.get(int(head.get("dims", 2)), {PROTOCOL_VERSION}):
+    if pv not in STEP_COMPATIBLE_VERSIONS.get(dims, {PROTOCOL_VERSION}):
         raise TraceError(f"{p}: recorded for protocol version {head.get('protocol_version')}, "
                          f"this pfhost speaks version {PROTOCOL_VERSION}; record it again")
     for key in ("n", "k", "seed", "settings", "start"):
         if key not in head:
             raise TraceError(f"{p}: header lacks '{key}'")
+    try:
+        check_shape(head["n"], head["k"])
+    except (ParamError, TypeError) as e:
+        raise TraceError(f"{p}: header's n = {head['n']!r}, k = {head['k']!r} is no shape of the bank: {e}") from None
     steps: list[TraceStep] = []
     for no, obj in it:
         try:
