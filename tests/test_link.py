@@ -389,3 +389,28 @@ def test_a_bad_fake_or_chaos_url_is_one_sentence(url: str, words: str) -> None:
     with pytest.raises(LinkError, match="cannot open") as e:
         Link(url)
     assert words in str(e.value)
+
+
+def test_a_tty_is_asked_for_low_latency_and_a_refusal_is_one_line(capsys: pytest.CaptureFixture[str]) -> None:
+    """A pseudo-terminal is a tty whose driver has no serial_struct: pfhost asks, is refused and says so once;
+    a port that takes the mode is asked for it; a socket is not asked."""
+    import os
+    from pfhost.link.transport import LinkCounters, Transport, ask_low_latency
+    master, slave = os.openpty()
+    try:
+        t = Transport(os.ttyname(slave), 115200, LinkCounters())
+        t.close()
+    finally:
+        os.close(master)
+        os.close(slave)
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "does not take low-latency mode" in err[0] and "latency_timer" in err[0], err
+
+    class Port:
+        asked: list[bool] = []
+
+        def set_low_latency_mode(self, on: bool) -> None:
+            self.asked.append(on)
+    p = Port()
+    assert ask_low_latency(p, "/dev/ttyUSB1") is None and p.asked == [True]
+    assert ask_low_latency(p, "socket://127.0.0.1:9") is None and p.asked == [True]

@@ -8,6 +8,7 @@ TCP_NODELAY: pfhost.link.urls), `loop://` for tests.
 from __future__ import annotations
 
 import errno
+import sys
 import time
 from collections import deque
 from dataclasses import dataclass, field
@@ -66,6 +67,23 @@ def open_port(url: str, baud: int, timeout: float) -> Any:
         raise LinkError(f"cannot open {url}: {e}") from None
 
 
+def ask_low_latency(port: Any, url: str) -> str | None:
+    """On a tty, ask the driver to hand received bytes over at once (pyserial's set_low_latency_mode): an FTDI
+    bridge otherwise holds them up to its latency timer, 16 ms by default on Linux, which alone would cap a
+    closed loop near 60 steps a second.  Returns the one line to show when the driver refuses, else None
+    (also for sockets and pfhost's own URLs, which have no such timer)."""
+    if "://" in url or not hasattr(port, "set_low_latency_mode"):
+        return None
+    try:
+        port.set_low_latency_mode(True)
+    except (ValueError, NotImplementedError, OSError) as e:
+        tty = url.rsplit("/", 1)[-1]
+        return (f"pfhost: {url} does not take low-latency mode ({e}); its driver may hold received bytes up to its "
+                f"latency timer, 16 ms by default for an FTDI bridge, a round trip each step (on Linux: "
+                f"echo 1 | sudo tee /sys/bus/usb-serial/devices/{tty}/latency_timer)")
+    return None
+
+
 class Transport:
     """One open port: bytes out, decoded frames in (`pending`, oldest first, until a layer above claims them)."""
 
@@ -75,6 +93,9 @@ class Transport:
         self.counters = counters
         # The port's own read timeout is only the grain of the waits; the layer above decides how long they last.
         self.ser = port if port is not None else open_port(url, baud, READ_GRAIN_S)
+        self.latency_note = ask_low_latency(self.ser, url)
+        if self.latency_note:
+            print(self.latency_note, file=sys.stderr)
         self.dec = pr.Decoder()
         self.pending: deque[pr.Frame] = deque()   # decoded, not yet claimed
         self._recent = bytearray()                   # the last bytes read, for the sentence when the line dies
