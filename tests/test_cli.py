@@ -190,3 +190,31 @@ def test_the_chaos_proxy_announces_the_port_it_listens_on(tmp_path: Path) -> Non
             proc.kill()
         proc.communicate()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["port"]
+
+
+def test_a_run_against_the_fake_device_is_the_models_run(tmp_path: Path) -> None:
+    """`pfhost fake-device` (the golden model behind TCP, a board stand-in): `pfhost run --port` there ends as
+    the model backend's run of the same seed, and `compare --deep` finds no divergence; the device keeps its
+    state between the two clients as a board does, and exits after them (--clients 2)."""
+    import time
+    announce = tmp_path / "port"
+    proc = subprocess.Popen(pfhost_cmd() + ["fake-device", "--n", "64", "--k", "2", "--announce", str(announce),
+                                            "--clients", "2"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            text=True)
+    try:
+        while not announce.exists():                  # the observable state: the file, written once listening
+            assert proc.poll() is None, f"the fake device ended before listening: {proc.communicate()[0]}"
+            time.sleep(0.05)
+        url = f"socket://127.0.0.1:{int(announce.read_text())}"
+        args = ["--n", "64", "--k", "2", "--seed", "3", "--steps", "30", "--json", "--quiet"]
+        dev = json.loads(run("run", "--port", url, *args).stdout.strip().splitlines()[-1])
+        model = json.loads(run("run", *args).stdout.strip().splitlines()[-1])
+        assert (dev["final_error"], dev["localized_step"]) == (model["final_error"], model["localized_step"])
+        p = run("compare", "--port", url, "--n", "64", "--k", "2", "--steps", "20", "--deep", "--quiet")
+        assert "0 divergences" in p.stdout, p.stdout
+        out = proc.communicate(timeout=120)[0]
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
+    assert proc.returncode == 0 and out.count("gone:") == 2, out

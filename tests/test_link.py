@@ -414,3 +414,31 @@ def test_a_tty_is_asked_for_low_latency_and_a_refusal_is_one_line(capsys: pytest
     p = Port()
     assert ask_low_latency(p, "/dev/ttyUSB1") is None and p.asked == [True]
     assert ask_low_latency(p, "socket://127.0.0.1:9") is None and p.asked == [True]
+
+
+def test_the_chaos_proxy_paces_the_bytes_at_its_baud_rate() -> None:
+    """chaos-proxy's --baud on a socket: the bytes leave at that line rate (10 bits a byte), so an exchange
+    through it takes at least its bytes' time on the line; the fake device behind it answers as the model."""
+    import threading
+    import time
+    from pfhost.link.chaos import ChaosProxy, FaultSpec
+    from pfhost.link.fake_server import FakeDeviceServer
+    dev = FakeDeviceServer(DeviceParams(n=64, k=2))
+    px = ChaosProxy(0, f"socket://127.0.0.1:{dev.port}", FaultSpec(baud=9600), FaultSpec(baud=9600))
+    threads = [threading.Thread(target=dev.serve_one, daemon=True), threading.Thread(target=px.serve_one, daemon=True)]
+    for t in threads:
+        t.start()
+    link = Link(f"socket://127.0.0.1:{px.port}", timeout=5.0)
+    try:
+        t0 = time.monotonic()
+        ident = link.identify()
+        took = time.monotonic() - t0
+    finally:
+        link.close()
+        for t in threads:
+            t.join(10)
+        px.close()
+        dev.close()
+    line_s = 10 * (len(pr.identify(0).encode()) + len(pr.Frame(0x81, 0, ident.pack()).encode())) / 9600
+    assert (ident.n, ident.k) == (64, 2)
+    assert took >= line_s, f"the exchange took {took * 1000:.1f} ms, less than its {line_s * 1000:.1f} ms on the line"

@@ -287,6 +287,25 @@ def build_parser() -> argparse.ArgumentParser:
     add_sim_arg(ss)
     ss.set_defaults(command="sim-server")
 
+    fd = sub.add_parser("fake-device", help="the device's golden model behind a TCP port: a board stand-in",
+                        description="Answer the protocol as a device of this shape would, from its golden model "
+                                    "(pfhost.link.device_model), one client at a time, keeping its state between "
+                                    "clients as a board does. Reach it with --port socket://127.0.0.1:PORT; put "
+                                    "pfhost chaos-proxy --baud --latency-ms in front for a board's timing.")
+    fd.add_argument("--listen", type=int, default=0, metavar="PORT", help="TCP port (default: any free one, announced)")
+    fd.add_argument("--host", default="127.0.0.1", help="where to listen: 127.0.0.1 (default) or ::1")
+    fd.add_argument("--n", type=int, default=256)
+    fd.add_argument("--k", type=int, default=8)
+    fd.add_argument("--window", type=int, default=4, choices=range(4, 17), metavar="W",
+                    help="the device's step window W, 4 to 16 (default 4)")
+    fd.add_argument("--baud", type=positive_int, default=115200,
+                    help="the rate IDENTIFY reports, as clocks per bit at 100 MHz (default 115200)")
+    add_merge_arg(fd)
+    add_dims_arg(fd)
+    fd.add_argument("--clients", type=int, default=0, help="serve this many clients, then exit (default: until Ctrl-C)")
+    fd.add_argument("--announce", metavar="FILE", help="write the listening port to FILE once listening")
+    fd.set_defaults(command="fake-device")
+
     fm = sub.add_parser("formal", help="bounded proofs of the link blocks (yosys-smtbmc, z3)")
     fm.add_argument("jobs", nargs="*", help=f"which (default: all): {', '.join(j.name for j in FORMAL_JOBS)}")
     fm.add_argument("--solver", choices=("yices", "z3"), default="yices")
@@ -315,13 +334,16 @@ def build_parser() -> argparse.ArgumentParser:
     cp.add_argument("--listen", type=int, default=0, metavar="PORT", help="TCP port (default: any free one, announced)")
     cp.add_argument("--host", default="127.0.0.1", help="where to listen: 127.0.0.1 (default) or ::1")
     cp.add_argument("--to", required=True, metavar="URL", help="the device: socket://HOST:PORT or a serial port")
-    cp.add_argument("--baud", type=positive_int, default=115200, help="for a serial --to")
+    cp.add_argument("--baud", type=positive_int,
+                    help="a serial --to: its rate (default 115200); a socket --to: pace the bytes both ways at "
+                         "this line rate, 10 bits a byte, as a board's UART would (default: unpaced)")
     for name, what in [("loss", "a byte is lost"), ("flip", "a bit of a byte is flipped"),
                        ("dup", "a byte arrives twice"), ("reorder", "a byte swaps with the next"),
                        ("burst", "a burst of --burst-len bytes is lost")]:
         cp.add_argument(f"--{name}", type=probability, default=0.0, metavar="P", help=f"probability per byte that {what}")
     cp.add_argument("--burst-len", type=positive_int, default=16)
-    cp.add_argument("--delay", type=non_negative, default=0.0, metavar="MS", help="every chunk held this long")
+    cp.add_argument("--delay", "--latency-ms", dest="delay", type=non_negative, default=0.0, metavar="MS",
+                    help="every chunk held this long (a USB bridge's latency, e.g. 1)")
     cp.add_argument("--jitter", type=non_negative, default=0.0, metavar="MS", help="plus up to this much at random")
     cp.add_argument("--direction", choices=("both", "to-device", "from-device"), default="both",
                     help="where the faults apply (default both)")

@@ -12,18 +12,22 @@ from .common import UserError, require_shape, scenario_from_args, open_link, che
 def cmd_chaos_proxy(a: argparse.Namespace) -> int:
     from ..link.chaos import ChaosProxy, FaultSpec
     check_loopback(a.host, False)
-    spec = FaultSpec(a.loss, a.flip, a.dup, a.reorder, a.burst, a.burst_len, a.delay, a.jitter)
-    clean = FaultSpec(delay_ms=a.delay, jitter_ms=a.jitter)
+    serial_to = "://" not in a.to                 # a serial line paces itself
+    pace = 0 if serial_to or a.baud is None else a.baud
+    spec = FaultSpec(a.loss, a.flip, a.dup, a.reorder, a.burst, a.burst_len, a.delay, a.jitter, pace)
+    clean = FaultSpec(delay_ms=a.delay, jitter_ms=a.jitter, baud=pace)
     up = spec if a.direction in ("both", "to-device") else clean
     down = spec if a.direction in ("both", "from-device") else clean
     try:
-        px = ChaosProxy(a.listen, a.to, up, down, seed=a.seed, host=a.host, baud=a.baud, report_every=a.report_every)
+        px = ChaosProxy(a.listen, a.to, up, down, seed=a.seed, host=a.host, baud=a.baud or 115200,
+                        report_every=a.report_every)
     except OSError as e:
         raise UserError(f"cannot listen on {a.host}:{a.listen}: {e.strerror}") from None
     where = f"[{a.host}]" if ":" in a.host else a.host
     print(f"pfhost chaos-proxy: listening on socket://{where}:{px.port}, relaying to {a.to} "
           f"(faults {a.direction}: loss {a.loss}, flip {a.flip}, dup {a.dup}, reorder {a.reorder}, "
-          f"burst {a.burst} x {a.burst_len}, delay {a.delay} ms + {a.jitter} ms; seed {a.seed})", flush=True)
+          f"burst {a.burst} x {a.burst_len}, delay {a.delay} ms + {a.jitter} ms; seed {a.seed})"
+          + (f", paced at {pace} baud" if pace else ""), flush=True)
     if a.announce:
         write_atomic(a.announce, str(px.port))
     totals: dict[str, Any] = {}
@@ -46,6 +50,34 @@ def cmd_chaos_proxy(a: argparse.Namespace) -> int:
         px.close()
     if a.json:
         print(json.dumps({"clients": served, **totals}))
+    return 0
+
+
+def cmd_fake_device(a: argparse.Namespace) -> int:
+    from ..link.device_model import DeviceParams
+    from ..link.fake_server import FakeDeviceServer
+    check_loopback(a.host, False)
+    require_shape(a.n, a.k)
+    params = DeviceParams(n=a.n, k=a.k, merge=a.merge, window=a.window, clks_per_bit=round(100_000_000 / a.baud),
+                          dims=a.dims)
+    try:
+        srv = FakeDeviceServer(params, a.listen, a.host)
+    except OSError as e:
+        raise UserError(f"cannot listen on {a.host}:{a.listen}: {e.strerror}") from None
+    where = f"[{a.host}]" if ":" in a.host else a.host
+    print(f"pfhost fake-device: listening on socket://{where}:{srv.port} (the golden model of a {a.dims}D device, "
+          f"N={a.n} K={a.k} MERGE={a.merge} W={a.window})", flush=True)
+    if a.announce:
+        write_atomic(a.announce, str(srv.port))
+    try:
+        while not a.clients or srv.clients < a.clients:
+            got, sent = srv.serve_one()
+            print(f"pfhost fake-device: client {srv.clients} gone: {got} bytes in, {sent} out", flush=True)
+    except KeyboardInterrupt:
+        print("pfhost fake-device: interrupted", flush=True)
+        return 130
+    finally:
+        srv.close()
     return 0
 
 

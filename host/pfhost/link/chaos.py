@@ -30,16 +30,17 @@ class FaultSpec:
     reorder: float = 0.0       # it swaps places with the byte after it
     burst: float = 0.0         # a burst of `burst_len` bytes, this one first, is dropped
     burst_len: int = 16
-    delay_ms: float = 0.0      # the proxy holds every chunk this long (plus up to jitter_ms)
+    delay_ms: float = 0.0      # the proxy holds every chunk this long (plus up to jitter_ms): a USB-like latency
     jitter_ms: float = 0.0
+    baud: int = 0              # the bytes leave at this line rate, 10 bits a byte (8N1); 0: as fast as they come
 
     def __post_init__(self) -> None:
         for f in ("loss", "flip", "dup", "reorder", "burst"):
             v = getattr(self, f)
             if not 0.0 <= v <= 1.0:
                 raise UsageError(f"the {f} probability must lie in [0, 1], got {v}")
-        if self.burst_len < 1 or self.delay_ms < 0 or self.jitter_ms < 0:
-            raise UsageError("burst length must be at least 1 and delays not negative")
+        if self.burst_len < 1 or self.delay_ms < 0 or self.jitter_ms < 0 or self.baud < 0:
+            raise UsageError("burst length must be at least 1, delays and the rate not negative")
 
 
 @dataclass
@@ -123,7 +124,8 @@ class Faults:
 
 
 class _Pump(threading.Thread):
-    """Moves bytes one way: read, spoil, hold for the delay, write; until either end closes."""
+    """Moves bytes one way: read, spoil, pace at the line's rate, hold for the delay, write; until either end
+    closes."""
 
     def __init__(self, name: str, read: Callable[[], bytes], write: Callable[[bytes], None], faults: Faults,
                  done: threading.Event) -> None:
@@ -131,6 +133,7 @@ class _Pump(threading.Thread):
         self.read, self.write, self.faults, self.done = read, write, faults, done
         self.rng = np.random.default_rng(faults.seed + 1)
         self.queue: list[tuple[float, int, bytes]] = []
+        self.line_free = 0.0                   # when the paced line has sent every byte queued so far
         self.cv = threading.Condition()
         self.n = 0
         self.writer = threading.Thread(target=self._writer, name=name + "-out", daemon=True)
@@ -146,7 +149,10 @@ class _Pump(threading.Thread):
                 out = self.faults.apply(data) if data else self.faults.flush()
                 if not out:
                     continue
-                due = time.monotonic() + (s.delay_ms + s.jitter_ms * float(self.rng.random())) / 1000.0
+                sent = time.monotonic()
+                if s.baud:                         # a chunk is through the line when its last stop bit is
+                    sent = self.line_free = max(sent, self.line_free) + 10.0 * len(out) / s.baud
+                due = sent + (s.delay_ms + s.jitter_ms * float(self.rng.random())) / 1000.0
                 with self.cv:
                     # chunks leave in order: a later chunk never overtakes an earlier one
                     due = max(due, self.queue[-1][0]) if self.queue else due

@@ -1,0 +1,51 @@
+"""`pfhost fake-device`: the device's golden model (pfhost.link.device_model.DeviceModel) behind a TCP port, a
+board stand-in for `pfhost run --port socket://...`, `compare`, `replay` and the chaos proxy.
+
+Like a board it keeps its state from one client to the next (a RESET frame, or a new fake device, brings it
+back to power-on); it serves one client at a time and answers every byte at once: put `pfhost chaos-proxy
+--baud ... --latency-ms ...` in front of it for a link timed like a board's.
+"""
+from __future__ import annotations
+
+import socket
+
+from .device_model import DeviceModel, DeviceParams
+
+
+class FakeDeviceServer:
+    def __init__(self, params: DeviceParams, listen: int = 0, host: str = "127.0.0.1") -> None:
+        self.model = DeviceModel(params)          # refuses a shape the RTL cannot build (ParamError)
+        fam = socket.AF_INET6 if ":" in host else socket.AF_INET
+        self.srv = socket.socket(fam, socket.SOCK_STREAM)
+        self.srv.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        self.srv.bind((host, listen))
+        self.srv.listen(1)
+        self.port: int = self.srv.getsockname()[1]
+        self.clients = 0
+
+    def serve_one(self) -> tuple[int, int]:
+        """Answer one client until it hangs up; the bytes it sent and the bytes answered."""
+        conn, _ = self.srv.accept()
+        self.clients += 1
+        conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        got = sent = 0
+        with conn:
+            while True:
+                try:
+                    data = conn.recv(4096)
+                except ConnectionError:
+                    break
+                if not data:
+                    break
+                got += len(data)
+                out = self.model.feed(data)
+                if out:
+                    try:
+                        conn.sendall(out)
+                    except ConnectionError:
+                        break
+                    sent += len(out)
+        return got, sent
+
+    def close(self) -> None:
+        self.srv.close()
