@@ -218,3 +218,52 @@ def test_a_run_against_the_fake_device_is_the_models_run(tmp_path: Path) -> None
             proc.kill()
             proc.communicate()
     assert proc.returncode == 0 and out.count("gone:") == 2, out
+
+
+def _fake_device_for(trace: Path):  # type: ignore[no-untyped-def]
+    """The golden model of the trace's device behind a port in this process, serving one client."""
+    import threading
+    from pfhost.link.device_model import DeviceParams
+    from pfhost.link.fake_server import FakeDeviceServer
+    h = read_trace(trace).header
+    srv = FakeDeviceServer(DeviceParams(n=h["n"], k=h["k"], dims=int(h.get("dims", 2))))
+    th = threading.Thread(target=srv.serve_one, daemon=True)
+    th.start()
+    return srv, th
+
+
+@pytest.mark.parametrize("trace", sorted((Path(__file__).parent / "golden").glob("*.jsonl")), ids=lambda p: p.stem)
+def test_replay_of_each_golden_trace_on_the_fake_device(trace: Path) -> None:
+    srv, th = _fake_device_for(trace)
+    try:
+        p = run("replay", str(trace), "--port", f"socket://127.0.0.1:{srv.port}", "--quiet", "--json")
+    finally:
+        th.join(30)
+        srv.close()
+    r = json.loads(p.stdout.strip().splitlines()[-1])
+    assert r["steps"] == len(read_trace(trace).steps) and r["divergence"] is None and r["window"] == 4, r
+
+
+def test_replay_of_a_tampered_trace_names_the_step(tmp_path: Path) -> None:
+    src = Path(__file__).parent / "golden" / "paper-2d_seed1.jsonl"
+    lines = src.read_text().splitlines()
+    step = json.loads(lines[18])                  # step 17
+    step["out"]["counts"][3] += 1
+    lines[18] = json.dumps(step)
+    bad = tmp_path / "tampered.jsonl"
+    bad.write_text("\n".join(lines) + "\n")
+    srv, th = _fake_device_for(bad)
+    try:
+        p = run("replay", str(bad), "--port", f"socket://127.0.0.1:{srv.port}", "--quiet", check=False)
+    finally:
+        th.join(30)
+        srv.close()
+    assert p.returncode == 1 and "diverged at step 17: counts expected" in p.stderr, p.stderr
+    assert "Traceback" not in p.stderr
+
+
+def test_replay_of_a_file_that_is_no_trace_is_a_sentence(tmp_path: Path) -> None:
+    f = tmp_path / "x.bin"
+    f.write_bytes(bytes(range(256)))
+    p = run("replay", str(f), "--port", "socket://127.0.0.1:9", check=False)
+    assert p.returncode == 2 and p.stderr.startswith("pfhost: error:") and "is not text" in p.stderr, p.stderr

@@ -175,6 +175,16 @@ def test_compare_100_steps_zero_divergences(server: SimServer) -> None:
     assert s["steps"] == 100 and s["divergences"] == 0 and s["deep_checks"] == 2, s
 
 
+def test_replay_of_a_recorded_trace_on_the_rtl(server: SimServer, tmp_path: Path) -> None:
+    """`pfhost replay`: a trace recorded from the golden model, its steps pipelined into the RTL within the
+    device's window, every answer equal to the trace's."""
+    tr = tmp_path / "t.jsonl"
+    subprocess.run(pfhost_cmd() + ["trace", "record", "--n", str(N), "--k", str(K), "--seed", "5", "--steps", "30",
+                                   "--out", str(tr), "--quiet"], check=True, capture_output=True, timeout=300)
+    s = cli("replay", str(tr), "--port", server.url, "--quiet", "--json")
+    assert s["steps"] == 30 and s["divergence"] is None and s["window"] == 4, s
+
+
 def test_a_dropped_response_is_retried_and_the_run_still_matches(server: SimServer) -> None:
     px = Proxy(server.port, drop_step_response=7)
     s = cli("compare", "--port", f"socket://127.0.0.1:{px.port}", "--n", str(N), "--k", str(K), "--steps", "25",

@@ -4,6 +4,8 @@ from __future__ import annotations
 import argparse
 from typing import NoReturn
 
+from .argtypes import (dask_address, non_negative, open_fraction, png_file, positive_int, positive_number, probability,
+                       seed)
 from .loop.batch import FILTERS
 from .flows.boards import get_board
 from .flows.formal import JOBS as FORMAL_JOBS
@@ -19,90 +21,6 @@ class Parser(argparse.ArgumentParser):
 
     def error(self, message: str) -> "NoReturn":
         self.exit(2, f"pfhost: error: {message} (see {self.prog} --help)\n")
-
-
-def positive_int(text: str) -> int:
-    """argparse's type for a count of at least 1."""
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, not {v}")
-    return v
-
-
-def _number(text: str) -> float:
-    try:
-        return float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-
-
-def open_fraction(text: str) -> float:
-    """argparse's type for a noise level: strictly between 0 and 1."""
-    v = _number(text)
-    if not 0.0 < v < 1.0:
-        raise argparse.ArgumentTypeError(f"must lie strictly between 0 and 1, not {v:g}")
-    return v
-
-
-def probability(text: str) -> float:
-    """argparse's type for a probability per byte: 0 to 1."""
-    v = _number(text)
-    if not 0.0 <= v <= 1.0:
-        raise argparse.ArgumentTypeError(f"must lie between 0 and 1, not {v:g}")
-    return v
-
-
-def positive_number(text: str) -> float:
-    """argparse's type for a time or a frequency: more than 0."""
-    v = _number(text)
-    if not v > 0.0:
-        raise argparse.ArgumentTypeError(f"must be more than 0, not {v:g}")
-    return v
-
-
-def non_negative(text: str) -> float:
-    """argparse's type for a delay that may be 0."""
-    v = _number(text)
-    if v < 0.0:
-        raise argparse.ArgumentTypeError(f"must not be negative, not {v:g}")
-    return v
-
-
-SEED_MAX = (1 << 32) - 1       # the filter's seed is a u32 (docs/spec.md section 3); the world takes the same one
-
-
-def seed(text: str) -> int:
-    """argparse's type for a run's seed: 0 to 2^32 - 1, the range the device's seed holds without wrapping."""
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if not 0 <= v <= SEED_MAX:
-        raise argparse.ArgumentTypeError(f"must lie between 0 and {SEED_MAX} (a u32), not {v}")
-    return v
-
-
-def png_file(text: str) -> str:
-    """argparse's type for a figure to write: a .png file in a folder that exists, checked before any work."""
-    from pathlib import Path
-    f = Path(text)
-    if f.is_dir():
-        raise argparse.ArgumentTypeError(f"{text} is a folder; give a file in it, such as {f / 'run.png'}")
-    if f.suffix.lower() != ".png":
-        raise argparse.ArgumentTypeError(f"takes a file name ending in .png, not {text!r} (such as {f.with_suffix('.png')})")
-    if not f.parent.is_dir():
-        raise argparse.ArgumentTypeError(f"the folder {f.parent} does not exist")
-    return text
-
-
-def dask_address(text: str) -> str:
-    """argparse's type for a Dask scheduler's address."""
-    if not text.startswith(("tcp://", "tls://", "inproc://", "ws://", "wss://")):
-        raise argparse.ArgumentTypeError(f"takes a Dask scheduler's address such as tcp://HOST:8786, not {text!r}")
-    return text
 
 
 def add_link_args(p: argparse.ArgumentParser, required: bool) -> None:
@@ -264,6 +182,18 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--json", action="store_true")
     c.add_argument("--quiet", action="store_true")
     c.set_defaults(command="compare")
+
+    rp = sub.add_parser("replay", help="a golden trace's requests to a device, every answer compared with the trace",
+                        description="Configure and start the device as the trace's run, send its steps pipelined "
+                                    "within the device's window, and compare every STEP answer with the trace's "
+                                    "outputs; the first divergence is named (exit status 1). N, K and dimensions "
+                                    "come from the trace; the device must match them.")
+    rp.add_argument("trace", metavar="TRACE", help="a trace file (docs/trace-format.md), e.g. tests/golden/*.jsonl")
+    add_link_args(rp, required=True)
+    rp.set_defaults(window=0)                  # the device's W, from IDENTIFY, unless --window says otherwise
+    rp.add_argument("--json", action="store_true", help="end standard output with one JSON line")
+    rp.add_argument("--quiet", action="store_true", help="no progress bar")
+    rp.set_defaults(command="replay")
 
     i = sub.add_parser("info", help="the device's identify response and link statistics")
     add_link_args(i, required=True)

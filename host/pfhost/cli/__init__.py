@@ -1,5 +1,5 @@
 """The `pfhost` command line: arguments in (pfhost.parser), sentences and results out; the work is done by the
-sub-packages.  The commands live by family: loop (run, compare, info, trace record), link (chaos-proxy,
+sub-packages.  The commands live by family: loop (run, compare, replay, info, trace record), link (chaos-proxy,
 fake-device, bench link, bench soak, fuzz), bench (bench model, montecarlo, cycles, sweep), hardware (sim-server, formal, gatesim,
 bitstream, timing); common holds what they share.  `main` is the one place an error becomes a sentence."""
 from __future__ import annotations
@@ -13,10 +13,10 @@ from ..errors import PfhostError
 from .bench import cmd_bench_cycles, cmd_bench_model, cmd_bench_montecarlo, cmd_sweep
 from .hardware import cmd_bitstream, cmd_formal, cmd_gatesim, cmd_sim_server, cmd_timing
 from .link import cmd_bench_link, cmd_bench_soak, cmd_chaos_proxy, cmd_fake_device, cmd_fuzz
-from .loop import cmd_compare, cmd_info, cmd_run, cmd_trace_record
+from .loop import cmd_compare, cmd_info, cmd_replay, cmd_run, cmd_trace_record
 
 COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
-    "run": cmd_run, "compare": cmd_compare, "info": cmd_info, "trace record": cmd_trace_record,
+    "run": cmd_run, "compare": cmd_compare, "replay": cmd_replay, "info": cmd_info, "trace record": cmd_trace_record,
     "chaos-proxy": cmd_chaos_proxy, "bench link": cmd_bench_link, "bench soak": cmd_bench_soak, "fuzz": cmd_fuzz,
     "fake-device": cmd_fake_device,
     "bench model": cmd_bench_model, "bench montecarlo": cmd_bench_montecarlo, "bench cycles": cmd_bench_cycles,

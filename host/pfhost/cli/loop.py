@@ -1,4 +1,4 @@
-"""`pfhost run`, `compare`, `info` and `trace record`: a closed loop on a backend, the device against the golden
+"""`pfhost run`, `compare`, `replay`, `info` and `trace record`: a closed loop on a backend, the device against the golden
 model, a device's identity."""
 from __future__ import annotations
 
@@ -108,6 +108,33 @@ def cmd_compare(a: argparse.Namespace) -> int:
     if a.json:
         print(json.dumps(out))
     return 1 if div is not None else 0
+
+
+def cmd_replay(a: argparse.Namespace) -> int:
+    from ..loop.replay import replay
+    from ..loop.trace import read_trace
+    t = read_trace(a.trace)                      # a file that is no trace is a sentence (TraceError)
+    link = open_link(a)
+    bar = Progress(len(t.steps), f"replay {a.trace} at {a.port}", enabled=not a.quiet)
+    try:
+        ident = link.expect(t.header["n"], t.header["k"], t.dims)
+        link.window = a.window or ident.window
+        res = replay(t, link, bar.update)
+    finally:
+        bar.close()
+        link.close()
+    rate = f"{res.steps / res.wall_s:.1f} steps/s, {(res.bytes_out + res.bytes_in) / res.wall_s:.0f} bytes/s"
+    if res.divergence is not None:
+        print(f"pfhost replay: {a.trace} at {a.port} diverged at {res.divergence.sentence()}", file=sys.stderr)
+    else:
+        print(f"pfhost replay: {res.steps} steps of {a.trace} at {a.port}, every answer equal to the trace "
+              f"(window {link.window}; {res.wall_s:.2f} s, {rate})")
+    if a.json:
+        d = res.divergence
+        print(json.dumps({"trace": a.trace, "steps": res.steps, "window": link.window, "wall_s": round(res.wall_s, 3),
+                          "bytes_out": res.bytes_out, "bytes_in": res.bytes_in,
+                          "divergence": None if d is None else d.__dict__}))
+    return 0 if res.divergence is None else 1
 
 
 def cmd_info(a: argparse.Namespace) -> int:
