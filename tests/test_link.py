@@ -442,3 +442,23 @@ def test_the_chaos_proxy_paces_the_bytes_at_its_baud_rate() -> None:
     line_s = 10 * (len(pr.identify(0).encode()) + len(pr.Frame(0x81, 0, ident.pack()).encode())) / 9600
     assert (ident.n, ident.k) == (64, 2)
     assert took >= line_s, f"the exchange took {took * 1000:.1f} ms, less than its {line_s * 1000:.1f} ms on the line"
+
+
+def test_a_closed_loop_through_a_pseudo_terminal_as_through_a_board() -> None:
+    """A real serial device in the suite: the fake device at a pseudo-terminal's master end, the host opening
+    the slave's path with pyserial as it opens /dev/ttyUSB1 (baud rate, raw termios, the low-latency ask):
+    a closed-loop compare of 20 steps with a deep check, every answer equal to the golden model's."""
+    from pfhost.link.fake_server import FakeDevicePty
+    from pfhost.loop.lockstep import compare
+    from pfhost.world.scenario import get_scenario
+    dev = FakeDevicePty(DeviceParams(n=64, k=2))
+    try:
+        with Link(dev.path, baud=3_000_000, timeout=2.0) as link:
+            assert isinstance(link.port.ser, serial.Serial) and link.port.ser.baudrate == 3_000_000
+            link.expect(64, 2)
+            sc = get_scenario("paper-2d").replace(n=64, k=2, steps=20)
+            be, _, div = compare(sc, 1, link, 10)
+        assert div is None and be.t == 20 and be.deep_checks == 2, div
+        assert dev.bytes_in > 20 * len(pr.step(0, 0, 0, 0, 0, 0).encode())
+    finally:
+        dev.close()

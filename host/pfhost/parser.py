@@ -232,6 +232,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help="the rate IDENTIFY reports, as clocks per bit at 100 MHz (default 115200)")
     add_merge_arg(fd)
     add_dims_arg(fd)
+    fd.add_argument("--pty", action="store_true",
+                    help="behind a pseudo-terminal instead of TCP: a serial device path to give --port (Linux)")
     fd.add_argument("--clients", type=int, default=0, help="serve this many clients, then exit (default: until Ctrl-C)")
     fd.add_argument("--announce", metavar="FILE", help="write the listening port to FILE once listening")
     fd.set_defaults(command="fake-device")

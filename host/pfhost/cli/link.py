@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import threading
 from typing import Any
 
 from ..files import write_atomic
@@ -55,18 +56,30 @@ def cmd_chaos_proxy(a: argparse.Namespace) -> int:
 
 def cmd_fake_device(a: argparse.Namespace) -> int:
     from ..link.device_model import DeviceParams
-    from ..link.fake_server import FakeDeviceServer
+    from ..link.fake_server import FakeDevicePty, FakeDeviceServer
     check_loopback(a.host, False)
     require_shape(a.n, a.k)
     params = DeviceParams(n=a.n, k=a.k, merge=a.merge, window=a.window, clks_per_bit=round(100_000_000 / a.baud),
                           dims=a.dims)
+    what = f"the golden model of a {a.dims}D device, N={a.n} K={a.k} MERGE={a.merge} W={a.window}"
+    if a.pty:
+        dev = FakeDevicePty(params)
+        print(f"pfhost fake-device: on the serial device {dev.path} ({what}); Ctrl-C ends it", flush=True)
+        if a.announce:
+            write_atomic(a.announce, dev.path)
+        try:
+            threading.Event().wait()
+        except KeyboardInterrupt:
+            print("pfhost fake-device: interrupted", flush=True)
+            return 130
+        finally:
+            dev.close()
     try:
         srv = FakeDeviceServer(params, a.listen, a.host)
     except OSError as e:
         raise UserError(f"cannot listen on {a.host}:{a.listen}: {e.strerror}") from None
     where = f"[{a.host}]" if ":" in a.host else a.host
-    print(f"pfhost fake-device: listening on socket://{where}:{srv.port} (the golden model of a {a.dims}D device, "
-          f"N={a.n} K={a.k} MERGE={a.merge} W={a.window})", flush=True)
+    print(f"pfhost fake-device: listening on socket://{where}:{srv.port} ({what})", flush=True)
     if a.announce:
         write_atomic(a.announce, str(srv.port))
     try:

@@ -1,5 +1,7 @@
 """`pfhost fake-device`: the device's golden model (pfhost.link.device_model.DeviceModel) behind a TCP port, a
-board stand-in for `pfhost run --port socket://...`, `compare`, `replay` and the chaos proxy.
+board stand-in for `pfhost run --port socket://...`, `compare`, `replay` and the chaos proxy; or behind a
+pseudo-terminal (`--pty`), a serial device the host opens by its path as it opens a board's, baud rate,
+termios and all.
 
 Like a board it keeps its state from one client to the next (a RESET frame, or a new fake device, brings it
 back to power-on); it serves one client at a time and answers every byte at once: put `pfhost chaos-proxy
@@ -7,7 +9,11 @@ back to power-on); it serves one client at a time and answers every byte at once
 """
 from __future__ import annotations
 
+import os
+import select
 import socket
+import threading
+import tty
 
 from .device_model import DeviceModel, DeviceParams
 
@@ -49,3 +55,40 @@ class FakeDeviceServer:
 
     def close(self) -> None:
         self.srv.close()
+
+
+class FakeDevicePty:
+    """The golden model at the master end of a pseudo-terminal pair; `path` is the slave, a tty to open with
+    pyserial as a board's /dev/ttyUSB1.  A thread answers until `close`."""
+
+    def __init__(self, params: DeviceParams) -> None:
+        self.model = DeviceModel(params)
+        self.master, self.slave = os.openpty()
+        tty.setraw(self.slave)                     # no echo, no line discipline before the host sets its own
+        self.path = os.ttyname(self.slave)
+        self.bytes_in = self.bytes_out = 0
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._serve, name="fake-device-pty", daemon=True)
+        self._thread.start()
+
+    def _serve(self) -> None:
+        while not self._stop.is_set():
+            ready, _, _ = select.select([self.master], [], [], 0.1)
+            if not ready:
+                continue
+            try:
+                data = os.read(self.master, 4096)
+            except OSError:                        # EIO while no process holds the slave open: wait for one
+                self._stop.wait(0.05)
+                continue
+            self.bytes_in += len(data)
+            out = self.model.feed(data)
+            if out:
+                os.write(self.master, out)
+                self.bytes_out += len(out)
+
+    def close(self) -> None:
+        self._stop.set()
+        self._thread.join(5)
+        os.close(self.master)
+        os.close(self.slave)
