@@ -85,7 +85,7 @@ def test_run_is_deterministic() -> None:
     (["sweep", "steps-vs-noise", "--betas", "0.5", "1"], "--betas: must lie strictly between 0 and 1"),
     (["sweep", "error-vs-n", "--runs-per-unit", "0"], "--runs-per-unit: must be at least 1"),
     (["bench", "soak", "--loss", "1.5"], "--loss: must lie between 0 and 1"),
-    (["chaos-proxy", "--to", "socket://127.0.0.1:9", "--delay", "-1"], "--delay: must not be negative"),
+    (["chaos-proxy", "--to", "socket://127.0.0.1:9", "--delay", "-1"], "--delay/--latency-ms: must not be negative"),
 ])
 def test_bad_arguments_end_in_one_sentence(args: list[str], words: str, capsys: pytest.CaptureFixture[str]) -> None:
     """In this process (pfhost.cli.main, as the console script runs it): the parser's mistakes and the commands'
@@ -267,3 +267,16 @@ def test_replay_of_a_file_that_is_no_trace_is_a_sentence(tmp_path: Path) -> None
     f.write_bytes(bytes(range(256)))
     p = run("replay", str(f), "--port", "socket://127.0.0.1:9", check=False)
     assert p.returncode == 2 and p.stderr.startswith("pfhost: error:") and "is not text" in p.stderr, p.stderr
+
+
+def test_a_run_at_a_port_takes_its_shape_from_identify() -> None:
+    """`run --port` without --n, --k or --scenario: N, K and the scenario of the device's dimensions come from
+    IDENTIFY (a 3D device of N = 512 runs paper-3d there); an --n that differs is one sentence."""
+    import signal
+    from pfhost.cli import main
+    term = signal.getsignal(signal.SIGTERM)
+    try:
+        assert main(["run", "--port", "fake://?n=512&k=8&dims=3", "--steps", "3", "--quiet"]) == 0
+        assert main(["run", "--port", "fake://?n=64&k=2", "--n", "128", "--steps", "3", "--quiet"]) == 2
+    finally:
+        signal.signal(signal.SIGTERM, term)

@@ -53,11 +53,14 @@ def add_dims_arg(p: argparse.ArgumentParser) -> None:
 
 
 def add_scenario_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--scenario", default="paper-2d", help=f"one of: {', '.join(sorted(SCENARIOS))}")
+    p.add_argument("--scenario", help=f"one of: {', '.join(sorted(SCENARIOS))} (default paper-2d; with --port "
+                   "the device's dimensions decide: paper-3d on a 3D bank)")
     p.add_argument("--seed", type=seed, default=1, help="the run's seed, 0 to 2^32 - 1 (default 1)")
     p.add_argument("--steps", type=positive_int, help="time-steps (default: the scenario's)")
-    p.add_argument("--n", type=int, help="particles N, a power of two")
-    p.add_argument("--k", type=int, help="sub-filters K, a power of two dividing N")
+    p.add_argument("--n", type=int, help="particles N, a power of two (default: the scenario's; with --port the "
+                   "device's, from IDENTIFY)")
+    p.add_argument("--k", type=int, help="sub-filters K, a power of two dividing N (default: the scenario's; with "
+                   "--port the device's)")
     p.add_argument("--alpha", type=open_fraction)
     p.add_argument("--beta", type=open_fraction)
 

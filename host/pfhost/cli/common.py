@@ -23,10 +23,29 @@ def require_shape(n: int, k: int) -> None:
     check_shape(n, k)
 
 
-def scenario_from_args(a: argparse.Namespace) -> Scenario:
-    sc = get_scenario(a.scenario).replace(n=a.n, k=a.k, steps=a.steps, alpha=a.alpha, beta=a.beta)
+def scenario_from_args(a: argparse.Namespace, ident: Any = None) -> Scenario:
+    """The run's scenario; given a device's identity, what the command line leaves out is the device's: N, K
+    and (without --scenario) the scenario of its dimensions."""
+    n, k, name = a.n, a.k, a.scenario
+    if ident is not None:
+        n, k = n or ident.n, k or ident.k
+        name = name or ("paper-3d" if ident.dims == 3 else "paper-2d")
+    sc = get_scenario(name or "paper-2d").replace(n=n, k=k, steps=a.steps, alpha=a.alpha, beta=a.beta)
     require_shape(sc.n, sc.k)                    # --alpha, --beta, --steps: the parser's types check them
     return sc
+
+
+def open_device(a: argparse.Namespace) -> tuple[Any, Scenario]:
+    """The link to --port and the run's scenario, N, K and dimensions from IDENTIFY unless told; a device that
+    is not what the command line asks for is one sentence (Link.expect), and its link closed."""
+    link = open_link(a)
+    try:
+        sc = scenario_from_args(a, link.identify())
+        link.expect(sc.n, sc.k, sc.dims)
+    except PfhostError:
+        link.close()
+        raise
+    return link, sc
 
 
 def check_port_options(a: argparse.Namespace) -> None:
@@ -80,14 +99,9 @@ def print_summary(s: dict[str, Any]) -> None:
               f"({s['sim_cycles_per_wall_s']} cycles per wall second, {s['simulator']})")
 
 
-def backend_for(a: argparse.Namespace, sc: Scenario) -> Backend:
-    if a.port:
-        link = open_link(a)
-        try:
-            link.expect(sc.n, sc.k, sc.dims)
-        except PfhostError:
-            link.close()
-            raise
+def backend_for(a: argparse.Namespace, sc: Scenario, link: Any = None) -> Backend:
+    """The run's backend: the device behind `link` (open_device's), else the one --backend names."""
+    if link is not None:
         return DeviceBackend(sc, a.seed, link)
     if a.backend == "model":
         return ModelBackend(sc, a.seed)

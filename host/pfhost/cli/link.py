@@ -7,7 +7,7 @@ import threading
 from typing import Any
 
 from ..files import write_atomic
-from .common import UserError, require_shape, scenario_from_args, open_link, check_loopback, emit_json
+from .common import UserError, check_loopback, emit_json, open_device, require_shape
 
 
 def cmd_chaos_proxy(a: argparse.Namespace) -> int:
@@ -96,8 +96,7 @@ def cmd_fake_device(a: argparse.Namespace) -> int:
 
 def cmd_bench_link(a: argparse.Namespace) -> int:
     from ..experiments.bench import bench_link
-    sc = scenario_from_args(a)
-    link = open_link(a)
+    link, sc = open_device(a)
     try:
         r = bench_link(link, sc, a.seed, a.steps or 40, a.window, a.sim_status)
     finally:

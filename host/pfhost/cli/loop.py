@@ -10,22 +10,25 @@ from typing import Any
 from ..errors import PfhostError
 from ..experiments.progress import Progress
 from ..loop.closed_loop import RunResult, StepRecord, run_closed_loop
-from .common import UserError, backend_for, check_port_options, open_link, print_summary, scenario_from_args
+from .common import (UserError, backend_for, check_port_options, open_device, open_link, print_summary,
+                     scenario_from_args)
 
 
 def cmd_run(a: argparse.Namespace) -> int:
     from ..loop.lockstep import Diverged
     from ..loop.trace import TraceWriter, header, report_fields
     check_port_options(a)
-    sc = scenario_from_args(a)
+    link, sc = open_device(a) if a.port else (None, scenario_from_args(a))
     writer = None
     if a.trace:
         try:
             writer = TraceWriter(a.trace, header(sc.name, a.backend, sc.n, sc.k, a.seed, sc.settings(a.seed),
                                                  sc.start_q))
         except OSError as e:
+            if link is not None:
+                link.close()
             raise UserError(f"cannot write the trace file {a.trace}: {e.strerror}") from None
-    backend = backend_for(a, sc)
+    backend = backend_for(a, sc, link)
     where = a.port or backend.name
     bar = Progress(sc.steps, f"{sc.name} on {where}", enabled=not a.quiet)
 
@@ -69,11 +72,9 @@ def cmd_run(a: argparse.Namespace) -> int:
 def cmd_compare(a: argparse.Namespace) -> int:
     from ..link.host import LinkError
     from ..loop.lockstep import compare
-    sc = scenario_from_args(a)
-    link = open_link(a)
+    link, sc = open_device(a)
     bar = Progress(sc.steps, f"compare {sc.name} at {a.port}", enabled=not a.quiet)
     try:
-        link.expect(sc.n, sc.k, sc.dims)
         be, _, div = compare(sc, a.seed, link, a.deep_every if a.deep else 0, lambda r: bar.update(r.t + 1))
     except PfhostError:
         link.close()
