@@ -462,3 +462,14 @@ def test_a_closed_loop_through_a_pseudo_terminal_as_through_a_board() -> None:
         assert dev.bytes_in > 20 * len(pr.step(0, 0, 0, 0, 0, 0).encode())
     finally:
         dev.close()
+
+
+def test_a_port_that_echoes_is_a_sentence_at_once() -> None:
+    """loop:// (or RX joined to TX) sends the request back: one sentence at the first echo, not after the
+    deadline's 60 s of retries."""
+    link = Link("loop://", timeout=1.0, deadline=60.0)
+    try:
+        with pytest.raises(LinkError, match="sends back what pfhost sends"):
+            link.identify()
+    finally:
+        link.close()

@@ -144,6 +144,9 @@ class Requests:
                 f = self.port.pending.popleft()
                 if self._answers(want, f):
                     return f, why
+                if f == want:                        # the request itself came back: nothing answers there
+                    raise LinkError(f"{self.url} sends back what pfhost sends (a loopback such as loop://, or a "
+                                    f"line whose RX and TX are joined): no device answers there")
                 later = next((r for r in flight if self._answers(r, f)), None)
                 if later is None or early is None:
                     self.counters.discarded += 1

@@ -58,7 +58,8 @@ def open_port(url: str, baud: int, timeout: float) -> Any:
                             f"(sudo usermod -aG dialout $USER, then log in again) or run as root") from None
         if err == errno.ENOENT or "No such file or directory" in text:
             raise LinkError(f"no serial port at {url}: check the cable and the device name "
-                            f"(ls /dev/ttyUSB* /dev/ttyACM*; the Arty's UART is usually the second, /dev/ttyUSB1)") from None
+                            f"(ls /dev/ttyUSB* /dev/ttyACM*; an Arty's or a Nexys Video's UART is usually the second of its two, "
+                            f"/dev/ttyUSB1, a ULX3S's its only one, /dev/ttyUSB0)") from None
         if "Connection refused" in text or err == errno.ECONNREFUSED:
             raise LinkError(f"nothing listens at {url}: start the simulation first (pfhost sim-server) "
                             f"or check the port number") from None
