@@ -149,6 +149,24 @@ def test_bench_model_prints_both_figures() -> None:
     p = run("bench", "model", "--n", "256", "--repeat", "1", "--json")
     row = json.loads(p.stdout.strip().splitlines()[-1])["rows"][0]
     assert row["n"] == 256 and row["k"] == 8 and row["model_us"] > 0 and row["plain_numpy_us"] > 0
+    assert row["model_numpy_us"] > 0
+
+
+def test_bench_host_times_the_host_against_a_recorded_device() -> None:
+    p = run("bench", "host", "--n", "64", "--k", "2", "--steps", "30", "--repeat", "1", "--json")
+    r = json.loads(p.stdout.strip().splitlines()[-1])
+    row = r["rows"][0]
+    assert (row["n"], row["k"], row["steps"]) == (64, 2, 30) and row["host_us"] > 0 and row["host_checked_us"] > 0
+    assert r["model"] == "compiled" and r["link_us_per_step"]["3000000"] < r["link_us_per_step"]["115200"]
+    assert "lockstep check" in p.stdout and "3,000,000 baud" in p.stdout
+
+
+def test_bench_host_refuses_a_host_that_sends_other_requests_than_it_recorded() -> None:
+    from pfhost.errors import PfhostError
+    from pfhost.experiments.bench_host import _Answers
+    port = _Answers(None, [(b"\x7e\x01\x7e", b"")])
+    with pytest.raises(PfhostError, match="request 0 differs"):
+        port.write(b"\x7e\x02\x7e")
 
 
 def test_model_backend_counts_sum_to_n() -> None:

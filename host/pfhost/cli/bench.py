@@ -1,4 +1,4 @@
-"""`pfhost bench model`, `bench montecarlo`, `bench cycles` and `sweep`: speed and the figures."""
+"""`pfhost bench model`, `bench host`, `bench montecarlo`, `bench cycles` and `sweep`: speed and the figures."""
 from __future__ import annotations
 
 import argparse
@@ -16,10 +16,27 @@ def cmd_bench_model(a: argparse.Namespace) -> int:
     for n in ns:
         require_shape(n, a.k)
     rows = bench_model(get_scenario("paper-2d"), ns, a.k, repeat=a.repeat)
-    print("time per SIR iteration, paper-2d measurements, one run (ratio = model / plain numpy SIR)")
-    table(rows, [("n", "N"), ("k", "K"), ("model_us", "model (us)"), ("plain_numpy_us", "plain numpy (us)"),
-                  ("ratio", "ratio")])
+    print("time per SIR iteration, paper-2d measurements, one run (ratio = model / plain numpy SIR; the model "
+          "compiled, pfhost.model.kernel, and as its numpy blocks)")
+    table(rows, [("n", "N"), ("k", "K"), ("model_us", "model (us)"), ("model_numpy_us", "model, numpy (us)"),
+                  ("plain_numpy_us", "plain numpy (us)"), ("ratio", "ratio")])
     emit_json(a, {"bench": "model", "rows": rows})
+    return 0
+
+
+def cmd_bench_host(a: argparse.Namespace) -> int:
+    from ..experiments.bench_host import bench_host
+    ns = a.n or [256, 1024]
+    for n in ns:
+        require_shape(n, a.k)
+    r = bench_host(get_scenario("paper-2d"), ns, a.k, repeat=a.repeat, steps=a.steps)
+    print(f"this host's cost per closed-loop step against a device that answers at once (paper-2d, the golden "
+          f"model {r['model']})")
+    table(r["rows"], [("n", "N"), ("k", "K"), ("steps", "steps"), ("host_us", "host (us)"),
+                      ("host_checked_us", "host, lockstep check (us)")])
+    print("the link's time per step (request and answer, 10 bits a byte): " +
+          ", ".join(f"{int(b):,} baud {us:g} us" for b, us in r["link_us_per_step"].items()))
+    emit_json(a, r)
     return 0
 
 

@@ -28,10 +28,11 @@ def _stream(sc: Scenario, seed: int) -> list[Measurement]:
     return [r.meas for r in res.records]
 
 
-def _time_bank(sc: Scenario, seed: int, stream: list[Measurement], repeat: int) -> float:
+def _time_bank(sc: Scenario, seed: int, stream: list[Measurement], repeat: int, compiled: bool = True) -> float:
     best = float("inf")
     for _ in range(repeat):
         bank = FilterBank(sc.n, sc.k, sc.settings(seed))
+        bank.batch.compiled = compiled and bank.batch.compiled
         bank.start(stream[0].ugv_x, stream[0].ugv_y)
         t0 = time.perf_counter()
         for m in stream:
@@ -54,14 +55,17 @@ def _time_plain(sc: Scenario, seed: int, stream: list[Measurement], repeat: int)
 
 
 def bench_model(sc: Scenario, ns: list[int], k: int, seed: int = 1, repeat: int = 3) -> list[dict[str, Any]]:
-    """Time per SIR iteration of the fixed-point bank and of a plain numpy SIR (float, K = 1, same N)."""
+    """Time per SIR iteration of the fixed-point bank (compiled, and as its numpy blocks) and of a plain numpy SIR
+    (float, K = 1, same N)."""
     rows = []
     for n in ns:
         s = sc.replace(n=n, k=k)
         stream = _stream(s, seed)
         t_bank = _time_bank(s, seed, stream, repeat)
+        t_numpy = _time_bank(s, seed, stream, repeat, compiled=False)
         t_plain = _time_plain(s, seed, stream, repeat)
         rows.append({"n": n, "k": k, "steps": len(stream), "model_us": round(t_bank * 1e6, 1),
+                     "model_numpy_us": round(t_numpy * 1e6, 1),
                      "plain_numpy_us": round(t_plain * 1e6, 1), "ratio": round(t_bank / t_plain, 2)})
     return rows
 

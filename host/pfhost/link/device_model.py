@@ -22,10 +22,10 @@ from . import protocol as pr
 MAX_BODY = pr.FRAME_OVERHEAD + pr.MAX_REQUEST_PAYLOAD
 
 
-def step_relation(number: int, cached: dict[int, bytes], next_number: int, request: bytes) -> str:
+def step_relation(number: int, cached: dict[int, tuple[bytes, bytes]], next_number: int, request: bytes) -> str:
     """What the device does with STEP number `number` (docs/protocol.md, exactly-once steps).
 
-    cached: the request payloads of the last (up to W) steps run since START, by
+    cached: the (request payload, response payload) of the last (up to W) steps run since START, by
     step number; next_number: the number the next new step must carry.
     'run', 'replay' (the same request: its response again), 'mismatch' (that
     number ran with another request), 'stale' (it ran, its response is gone) or
@@ -34,7 +34,7 @@ def step_relation(number: int, cached: dict[int, bytes], next_number: int, reque
     if number == next_number:
         return "run"
     if number in cached:
-        return "replay" if cached[number] == request else "mismatch"
+        return "replay" if cached[number][0] == request else "mismatch"
     if ((number - next_number) % pr.STEP_NUMBER_MOD) < pr.STEP_NUMBER_MOD // 2:
         return "ahead"
     return "stale"
@@ -65,6 +65,8 @@ class DeviceModel:
         if self.p.dims not in (2, 3):
             raise ValueError(f"dims must be 2 or 3, got {self.p.dims}")
         self.lengths = pr.request_lengths(self.p.dims)
+        self.latency = latency_cycles(self.m, self.p.k)          # what every STEP answer reports
+        self.period_after = period_cycles(self.m, self.p.merge)
         self._power_on()
 
     def _power_on(self) -> None:
@@ -189,7 +191,7 @@ class DeviceModel:
             if not self.started:
                 return self._nack(seq, pr.E.NOT_STARTED, typ)
             number, req = struct.unpack(">I", p[:4])[0], p[4:]
-            rel = step_relation(number, {n: r for n, (r, _) in self.cache.items()}, self.next_number, req)
+            rel = step_relation(number, self.cache, self.next_number, req)
             if rel == "replay":
                 self.steps_replayed = (self.steps_replayed + 1) & 0xFFFFFFFF
                 return self._ok(typ, seq, self.cache[number][1])
@@ -201,10 +203,10 @@ class DeviceModel:
             o = self.bank.step(Measurement(z, pose[0], pose[1], hd & fx.ANGLE_MASK, *pose[2:]))
             self.steps_run = (self.steps_run + 1) & 0xFFFFFFFF
             payload = pr.StepResponse(number, o.est_x, o.est_y, o.max_sector, [int(c) for c in o.counts],
-                                      latency_cycles(self.m, self.p.k), self.period,
+                                      self.latency, self.period,
                                       pr.STATUS_INIT if init else 0,
                                       o.est_z if self.p.dims == 3 else None).pack()
-            self.period = period_cycles(self.m, self.p.merge)
+            self.period = self.period_after
             self.cache[number] = (req, payload)
             self.cache.pop((number - self.p.window) % pr.STEP_NUMBER_MOD, None)
             self.next_number = (number + 1) % pr.STEP_NUMBER_MOD

@@ -9,10 +9,17 @@ sensor word; the functions below make those when given `ugv_z`.
 """
 from __future__ import annotations
 
-import binascii
 import struct
 from dataclasses import dataclass, field
 from enum import IntEnum
+
+from . import framing
+from .framing import FRAME_OVERHEAD, Frame
+
+# The framing layer's names as the codec's users know them (pr.FLAG, pr.Decoder, ...; rtl_include's constants).
+FLAG, ESC, ESC_XOR, CRC_INIT, CRC_POLY, HEAD_BYTES = (framing.FLAG, framing.ESC, framing.ESC_XOR, framing.CRC_INIT,
+                                                      framing.CRC_POLY, framing.HEAD_BYTES)
+Decoder, crc16, stuff = framing.Decoder, framing.crc16, framing.stuff
 
 PROTOCOL_VERSION = 5
 # The versions whose STEP request and response are this one's, by the device's dimensions (version 4 added
@@ -20,13 +27,6 @@ PROTOCOL_VERSION = 5
 # them replays unchanged.
 STEP_COMPATIBLE_VERSIONS = {2: frozenset({3, 4, 5}), 3: frozenset({4, 5})}
 
-FLAG = 0x7E
-ESC = 0x7D
-ESC_XOR = 0x20
-CRC_INIT = 0xFFFF             # CRC-16/CCITT-FALSE: this start, polynomial CRC_POLY, MSB first, no final XOR
-CRC_POLY = 0x1021
-HEAD_BYTES = 3                # TYPE, SEQ, LEN before the payload
-FRAME_OVERHEAD = HEAD_BYTES + 2   # and the CRC's two bytes after it
 
 MAX_REQUEST_PAYLOAD = 16      # the device refuses longer requests (BAD_LENGTH)
 MAX_STUFFED_REQUEST = 2 * (FRAME_OVERHEAD + MAX_REQUEST_PAYLOAD) + 2   # every body byte stuffed, two FLAGs
@@ -101,96 +101,6 @@ def rx_fifo_bytes(window: int) -> int:
     (rtl/pf_link.v computes the same), so a host with at most W requests in flight never loses a byte."""
     need = window * MAX_STUFFED_REQUEST
     return 1 << (need - 1).bit_length()
-
-
-def crc16(data: bytes, crc: int = CRC_INIT) -> int:
-    """CRC-16/CCITT-FALSE: polynomial 0x1021, initial 0xFFFF, no reflection, no final XOR
-    (the standard library's CRC-CCITT, binascii.crc_hqx, started at 0xFFFF)."""
-    return binascii.crc_hqx(data, crc)
-
-
-def stuff(body: bytes) -> bytes:
-    out = bytearray()
-    for b in body:
-        if b in (FLAG, ESC):
-            out += bytes((ESC, b ^ ESC_XOR))
-        else:
-            out.append(b)
-    return bytes(out)
-
-
-@dataclass
-class Frame:
-    type: int
-    seq: int
-    payload: bytes = b""
-
-    def body(self) -> bytes:
-        head = bytes((self.type & 0xFF, self.seq & 0xFF, len(self.payload) & 0xFF)) + self.payload
-        return head + struct.pack(">H", crc16(head))
-
-    def encode(self) -> bytes:
-        """FLAG, the stuffed body with its CRC, FLAG."""
-        return bytes((FLAG,)) + stuff(self.body()) + bytes((FLAG,))
-
-
-class Decoder:
-    """Byte-at-a-time frame decoder with the device's own rules; resynchronises at the next FLAG.
-
-    feed() returns the good frames completed by the bytes given; bad ones are
-    counted in `crc_errors` and `framing_errors` and kept in `bad` for tests.
-    """
-
-    def __init__(self, max_body: int = 3 + 255 + 2) -> None:
-        self.buf = bytearray()
-        self.esc = False
-        self.broken = False
-        self.max_body = max_body
-        self.crc_errors = 0
-        self.framing_errors = 0
-        self.bad: list[tuple[str, bytes]] = []
-
-    def feed(self, data: bytes) -> list[Frame]:
-        out: list[Frame] = []
-        for b in data:
-            if b == FLAG:
-                if self.buf or self.broken:
-                    f = self._finish()
-                    if f is not None:
-                        out.append(f)
-                self.buf.clear()
-                self.esc = self.broken = False
-                continue
-            if self.broken:
-                continue
-            if self.esc:
-                b ^= ESC_XOR
-                self.esc = False
-            elif b == ESC:
-                self.esc = True
-                continue
-            if len(self.buf) >= self.max_body:
-                self.broken = True
-                continue
-            self.buf.append(b)
-        return out
-
-    def _finish(self) -> Frame | None:
-        body = bytes(self.buf)
-        if self.broken or self.esc or len(body) < 5:
-            self.framing_errors += 1
-            self.bad.append(("framing", body))
-            return None
-        if crc16(body) != 0:          # the CRC over body-with-CRC leaves 0
-            self.crc_errors += 1
-            self.bad.append(("crc", body))
-            return None
-        n = body[2]
-        if n != len(body) - 5:
-            self.framing_errors += 1
-            self.bad.append(("length", body))
-            return None
-        return Frame(body[0], body[1], body[3:-2])
 
 
 # ----------------------------------------------------------- requests ------

@@ -115,7 +115,7 @@ class ClosedLoop:
     def measure(self) -> Measurements:
         """The sensor words at the present poses (the step's input)."""
         w = self.world
-        self._open = Measurements(w.measure(), w.q.copy(), w.heading.copy())
+        self._open = Measurements(w.measure(), w.q, w.heading)   # steer() makes the next pose a new array
         return self._open
 
     def steer(self, est: np.ndarray, max_sector: np.ndarray) -> np.ndarray:
@@ -124,12 +124,10 @@ class ClosedLoop:
         if self._open is None:
             raise RuntimeError("steer() without a measurement: call measure() first")
         self._open = None
-        est = np.asarray(est, dtype=np.float64).reshape(self.world.r, -1)
-        self.error = self.world.error(est)
+        self.error = self.world.steer(max_sector, est)
         self.total += self.error
         self.t += 1
         self.first = np.where((self.first == 0) & (self.error < self.sc.localized_below), self.t, self.first)
-        self.world.navigate(np.asarray(max_sector).reshape(-1), est)
         return self.error
 
     @property

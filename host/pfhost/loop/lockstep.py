@@ -74,6 +74,8 @@ class Lockstep(DeviceBackend):
     def _compare(self, req: pr.Frame, got: pr.Frame) -> None:
         want = self.twin.answer(req)
         self.checked += 1
+        if got == want:                              # equal frames: nothing to name (every answer of a good run)
+            return
         d: Divergence | None = None
         if (got.type, got.seq) != (want.type, want.seq):
             d = Divergence(self.t, f"response to {pr.T(req.type).name} (type, seq)",

@@ -14,9 +14,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import fixed as fx
+from . import kernel
 from .blocks import (ParamError, check_shape, mean_many, population, prn_pair, prn_z, process_noise, route_many,
                      sector_index, sector_index_3d, sector_totals, systematic_resample, weight)
-from .lfsr import LFSRBatch
+from .lfsr import LFSRBatch, _word_tables
 
 @dataclass
 class Settings:
@@ -106,6 +107,7 @@ class BankBatch:
         self.init_pose = np.zeros((self.r, dims), dtype=np.int64)
         self.started = False
         self.iteration = 0
+        self.compiled = kernel.available()         # False: the numpy reference path (tests compare the two)
 
     def start(self, pose: np.ndarray) -> None:
         """Arm the runs: reload each LFSR from its seed; the next step initialises around pose [R, D]."""
@@ -119,6 +121,31 @@ class BankBatch:
         """One iteration of every run: photodiode words z [R], vehicle pose [R, D] (Q8.7), heading [R] (BAU)."""
         if not self.started:
             raise RuntimeError("step before start")
+        if self.compiled:
+            return self._step_compiled(z, pose, heading)
+        return self._step_numpy(z, pose, heading)
+
+    def _step_compiled(self, z: np.ndarray, pose: np.ndarray, heading: np.ndarray) -> BatchStep:
+        """The step as pfhost.model.kernel's one compiled loop: the arrays `_step_numpy` makes, bit for bit."""
+        r, k, m, d, s = self.r, self.k, self.m, self.dims, self.n_sectors
+        st = self.settings
+        out = BatchStep(np.empty((r, d), np.int64), np.empty(r, np.int64), np.empty((r, s), np.int64),
+                        np.empty((r, k, s), np.int64), np.empty((r, k, m, d), np.int64),
+                        np.empty((r, k, m), np.int64), np.empty((r, k, m), np.int64), np.empty((r, k, m), np.int64))
+        as64 = lambda v: np.ascontiguousarray(v, dtype=np.int64)   # noqa: E731
+        kernel.step_kernel(_word_tables((m + 1) * k if d == 2 else (2 * m + 1) * k), self.lfsr.states,
+                           self.mem, self.ind_r, self.init_pending, self.init_pose, int(st.init_spread),
+                           int(st.noise), int(st.w0), int(st.w1), as64(z).reshape(r),
+                           as64(pose).reshape(r, d), as64(heading).reshape(r), s, kernel.ATAN,
+                           out.est, out.max_sector, out.counts, out.sub_counts, out.particles, out.weights,
+                           out.sectors, out.ind_r)
+        self.ind_r, self.mem, self.last_weights = out.ind_r, out.particles, out.weights
+        self.init_pending = False
+        self.iteration += 1
+        return out
+
+    def _step_numpy(self, z: np.ndarray, pose: np.ndarray, heading: np.ndarray) -> BatchStep:
+        """The step as the blocks of pfhost.model.blocks compose it, array by array: the reference."""
         r, k, m, d = self.r, self.k, self.m, self.dims
         st = self.settings
         if d == 2:                                   # draws 0..M-1: sampling slots; draw M: U0

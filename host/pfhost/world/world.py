@@ -11,8 +11,11 @@ import math
 import numpy as np
 
 from ..model import fixed as fx
-from ..model.geometry import float_sectors
+from ..model.geometry import float_sector, float_sectors
+from ..model.kernel import jit
 from .scenario import Scenario
+
+BAU_RAD = 2.0 * math.pi / fx.ANGLE_TURN      # fx.bau_to_rad's factor
 
 
 def true_sectors(source: tuple[float, ...], pose: np.ndarray, heading_rad: np.ndarray) -> np.ndarray:
@@ -22,25 +25,68 @@ def true_sectors(source: tuple[float, ...], pose: np.ndarray, heading_rad: np.nd
                          src[2] - pose[:, 2] if len(src) == 3 else None)
 
 
-def photodiode_words(sectors: np.ndarray, u: np.ndarray, alpha: float, beta: float) -> np.ndarray:
-    """Sensor words from uniforms u [R, S]: bit j reads 1 with alpha in the source's sector, alpha*beta elsewhere."""
-    s = u.shape[1]
-    p = np.where(np.arange(s)[None, :] == sectors[:, None], alpha, alpha * beta)
-    bits = (u < p).astype(np.int64)
-    return (bits << np.arange(s, dtype=np.int64)).sum(axis=1)
+@jit
+def _pos_to_q(units: float) -> int:
+    """fx.pos_to_q: round half away from zero, saturate."""
+    q = math.floor(abs(units) * fx.POS_ONE + 0.5)
+    return min(max(q if units >= 0 else -q, fx.POS_MIN), fx.POS_MAX)
 
 
-def pos_to_q_many(units: np.ndarray) -> np.ndarray:
-    """fx.pos_to_q over an array: round half away from zero, saturate."""
-    q = np.floor(np.abs(units) * fx.POS_ONE + 0.5)
-    return np.clip(np.where(units >= 0, q, -q), fx.POS_MIN, fx.POS_MAX).astype(np.int64)
+@jit
+def _heading_rad(bau: int) -> float:
+    return (bau & fx.ANGLE_MASK) * BAU_RAD
+
+
+@jit
+def _measure(source: np.ndarray, q: np.ndarray, heading: np.ndarray, u: np.ndarray, alpha: float,
+             beta: float, out: np.ndarray) -> None:
+    """Each run's sensor word: bit j reads 1 with alpha in the source's sector, alpha * beta elsewhere."""
+    d = q.shape[1]
+    for r in range(q.shape[0]):
+        dz = source[2] - q[r, 2] / fx.POS_ONE if d == 3 else 0.0
+        sec = float_sector(source[0] - q[r, 0] / fx.POS_ONE, source[1] - q[r, 1] / fx.POS_ONE,
+                           _heading_rad(heading[r]), dz, d == 3)
+        word = 0
+        for j in range(u.shape[1]):
+            if u[r, j] < (alpha if j == sec else alpha * beta):
+                word |= 1 << j
+        out[r] = word
+
+
+@jit
+def _steer(q: np.ndarray, heading: np.ndarray, moving: np.ndarray, max_sector: np.ndarray, est: np.ndarray,
+           source: np.ndarray, step: float, stop_radius: float, error: np.ndarray) -> None:
+    """WorldBatch.steer on every run, in place."""
+    d = q.shape[1]
+    half = 1 << (fx.SECTOR_SHIFT - 1)
+    for r in range(q.shape[0]):
+        ss = 0.0
+        near2 = 0.0
+        for c in range(d):
+            e = est[r, c] - source[c]
+            ss += e * e
+            v = est[r, c] - q[r, c] / fx.POS_ONE
+            near2 += v * v
+        error[r] = math.sqrt(ss)
+        near = math.sqrt(near2) <= stop_radius
+        moving[r] = not near
+        if near:
+            continue
+        heading[r] = (heading[r] + ((max_sector[r] & (fx.N_SECTORS - 1)) << fx.SECTOR_SHIFT) + half) & fx.ANGLE_MASK
+        h = _heading_rad(heading[r])
+        x, y = q[r, 0] / fx.POS_ONE, q[r, 1] / fx.POS_ONE
+        q[r, 0] = _pos_to_q(x + step * math.cos(h))
+        q[r, 1] = _pos_to_q(y + step * math.sin(h))
+        if d == 3:
+            z = q[r, 2] / fx.POS_ONE
+            q[r, 2] = _pos_to_q(z + min(max(est[r, 2] - z, -step), step))
 
 
 class WorldBatch:
     """R closed-loop worlds advanced together: source, vehicle pose and sensor noise of each run.
 
     Run r's sensor noise comes from numpy's default_rng(seeds[r]) alone, so a
-    run gives the same measurements in a batch as on its own (`World`).  The
+    run gives the same measurements in a batch as on its own (a batch of one).  The
     pose lives on the spec's grids (Q8.7 per axis, 12-bit BAU heading).
     """
 
@@ -53,7 +99,8 @@ class WorldBatch:
         self.rngs = [np.random.default_rng(v) for v in self.seeds]
         self.q = np.tile(np.array(sc.start_q, dtype=np.int64), (self.r, 1))
         self.heading = np.full(self.r, fx.rad_to_bau(math.radians(sc.start_heading_deg)), dtype=np.int64)
-        self.moving = np.ones(self.r, dtype=bool)
+        self.moving = np.ones(self.r, dtype=np.bool_)
+        self.source = np.asarray(sc.source, dtype=np.float64)
         self.u = np.zeros((self.r, 0, sc.n_sensors))
         self.t = 0
 
@@ -72,73 +119,22 @@ class WorldBatch:
 
     def measure(self) -> np.ndarray:
         """Each run's sensor word [R] at its present pose."""
-        sec = true_sectors(self.sc.source, self.pose, fx.bau_to_rad(self.heading))
-        return photodiode_words(sec, self._uniforms(), self.sc.alpha, self.sc.beta)
+        out = np.empty(self.r, dtype=np.int64)
+        _measure(self.source, self.q, self.heading, np.ascontiguousarray(self._uniforms()), self.sc.alpha,
+                 self.sc.beta, out)
+        return out
 
-    def error(self, est: np.ndarray) -> np.ndarray:
-        """Distance [R] of the estimates [R, D] (units) from the source."""
-        return np.sqrt(((np.asarray(est, dtype=np.float64) - np.asarray(self.sc.source)) ** 2).sum(axis=1))
-
-    def navigate(self, max_sector: np.ndarray, est: np.ndarray) -> None:
-        """Turn to the centre of the most populated azimuth sector and advance; stay once at the estimate.
+    def steer(self, max_sector: np.ndarray, est: np.ndarray) -> np.ndarray:
+        """Score the estimates [R, D] (units): their distances [R] from the source, returned.  Then move:
+        turn to the centre of the most populated azimuth sector and advance; stay once at the estimate.
 
         In 3D the vehicle also climbs or descends toward the estimate's height,
-        at most step_size per step (spec 17).
+        at most step_size per step (spec 17).  Each step's pose is a new array (a measurement keeps its own).
         """
-        sc = self.sc
-        pose = self.pose
-        est = np.asarray(est, dtype=np.float64)
-        near = np.sqrt(((est - pose) ** 2).sum(axis=1)) <= sc.stop_radius
-        self.moving = ~near
-        half = 1 << (fx.SECTOR_SHIFT - 1)
-        az = np.asarray(max_sector, dtype=np.int64) & (fx.N_SECTORS - 1)
-        new_h = (self.heading + (az << fx.SECTOR_SHIFT) + half) & fx.ANGLE_MASK
-        self.heading = np.where(near, self.heading, new_h)
-        h = fx.bau_to_rad(self.heading)
-        moved = pose.copy()
-        moved[:, 0] = pose[:, 0] + sc.step_size * np.cos(h)
-        moved[:, 1] = pose[:, 1] + sc.step_size * np.sin(h)
-        if sc.dims == 3:
-            moved[:, 2] = pose[:, 2] + np.clip(est[:, 2] - pose[:, 2], -sc.step_size, sc.step_size)
-        self.q = np.where(near[:, None], self.q, pos_to_q_many(moved))
-
-
-class World:
-    """One run's world: a `WorldBatch` of one."""
-
-    def __init__(self, sc: Scenario, seed: int) -> None:
-        self.sc = sc
-        self.b = WorldBatch(sc, [seed])
-
-    @property
-    def xq(self) -> int:
-        return int(self.b.q[0, 0])
-
-    @property
-    def yq(self) -> int:
-        return int(self.b.q[0, 1])
-
-    @property
-    def zq(self) -> int:
-        return int(self.b.q[0, 2]) if self.sc.dims == 3 else 0
-
-    @property
-    def heading(self) -> int:
-        return int(self.b.heading[0])
-
-    @property
-    def moving(self) -> bool:
-        return bool(self.b.moving[0])
-
-    @property
-    def pose(self) -> tuple[float, ...]:
-        return tuple(float(v) for v in self.b.pose[0])
-
-    def measure(self) -> int:
-        return int(self.b.measure()[0])
-
-    def error(self, est: tuple[float, ...]) -> float:
-        return float(self.b.error(np.array([est]))[0])
-
-    def navigate(self, max_sector: int, est: tuple[float, ...]) -> None:
-        self.b.navigate(np.array([max_sector]), np.array([est], dtype=np.float64))
+        self.q, self.heading = self.q.copy(), self.heading.copy()
+        self.moving = np.empty(self.r, dtype=np.bool_)
+        error = np.empty(self.r)
+        _steer(self.q, self.heading, self.moving, np.ascontiguousarray(max_sector, dtype=np.int64).reshape(-1),
+               np.ascontiguousarray(est, dtype=np.float64).reshape(self.r, -1), self.source,
+               float(self.sc.step_size), float(self.sc.stop_radius), error)
+        return error
