@@ -168,7 +168,7 @@ class DeviceModel:
     def _command(self, typ: int, seq: int, p: bytes) -> pr.Frame:
         if typ not in self.lengths:
             return self._nack(seq, pr.E.UNKNOWN_TYPE, typ)
-        if len(p) != self.lengths[pr.T(typ)]:
+        if len(p) != self.lengths[typ]:
             return self._nack(seq, pr.E.BAD_LENGTH, typ)
         if typ == pr.T.IDENTIFY:
             return self._ok(typ, seq, self.p.identity().pack())
@@ -202,7 +202,7 @@ class DeviceModel:
             init = self.bank.init_pending
             o = self.bank.step(Measurement(z, pose[0], pose[1], hd & fx.ANGLE_MASK, *pose[2:]))
             self.steps_run = (self.steps_run + 1) & 0xFFFFFFFF
-            payload = pr.StepResponse(number, o.est_x, o.est_y, o.max_sector, [int(c) for c in o.counts],
+            payload = pr.StepResponse(number, o.est_x, o.est_y, o.max_sector, o.counts.tolist(),
                                       self.latency, self.period,
                                       pr.STATUS_INIT if init else 0,
                                       o.est_z if self.p.dims == 3 else None).pack()

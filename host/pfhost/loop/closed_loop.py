@@ -26,6 +26,7 @@ import numpy as np
 from ..model import fixed as fx
 from ..model.bank import Measurement
 from ..model.cycles import paper_cycles
+from ..model.kernel import jit
 from ..world.scenario import Scenario
 from ..world.world import WorldBatch
 
@@ -49,7 +50,7 @@ class Measurements:
 
     def one(self, i: int = 0) -> Measurement:
         """Run i's measurement, as a filter of one run (the bank, a device) takes it."""
-        q = [int(v) for v in self.pose_q[i]]
+        q = self.pose_q[i].tolist()
         return Measurement(int(self.z[i]), q[0], q[1], int(self.heading[i]), q[2] if len(q) == 3 else 0)
 
 
@@ -68,7 +69,7 @@ class Report:
     def from_q(cls, est_q: Sequence[int], max_sector: int, counts: Sequence[int],
                latency: int | None = None, period: int | None = None) -> "Report":
         q = tuple(int(v) for v in est_q)
-        return cls(tuple(float(fx.q_to_pos(v)) for v in q), int(max_sector), [int(c) for c in counts], q,
+        return cls(tuple(v / fx.POS_ONE for v in q), int(max_sector), [int(c) for c in counts], q,   # fx.q_to_pos
                    latency, period)
 
 
@@ -86,6 +87,14 @@ class Backend(Protocol):
         ...
 
     def close(self) -> None: ...
+
+
+@jit
+def _score(error: np.ndarray, first: np.ndarray, t: int, below: float) -> None:
+    """The first (1-based) step at which each run's error fell below the scenario's threshold, in place."""
+    for r in range(error.size):
+        if first[r] == 0 and error[r] < below:
+            first[r] = t
 
 
 class ClosedLoop:
@@ -127,7 +136,7 @@ class ClosedLoop:
         self.error = self.world.steer(max_sector, est)
         self.total += self.error
         self.t += 1
-        self.first = np.where((self.first == 0) & (self.error < self.sc.localized_below), self.t, self.first)
+        _score(self.error, self.first, self.t, self.sc.localized_below)
         return self.error
 
     @property
@@ -152,7 +161,7 @@ class Run:
     def pose(self) -> tuple[float, ...]:
         """The vehicle's pose at the open step's measurement (units)."""
         assert self.meas is not None
-        return tuple(float(v) for v in self.meas.pose[0])
+        return tuple(self.meas.pose[0].tolist())
 
     def __iter__(self) -> Iterator[Measurement]:
         for m in self.loop:

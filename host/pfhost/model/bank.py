@@ -132,11 +132,11 @@ class BankBatch:
         out = BatchStep(np.empty((r, d), np.int64), np.empty(r, np.int64), np.empty((r, s), np.int64),
                         np.empty((r, k, s), np.int64), np.empty((r, k, m, d), np.int64),
                         np.empty((r, k, m), np.int64), np.empty((r, k, m), np.int64), np.empty((r, k, m), np.int64))
-        as64 = lambda v: np.ascontiguousarray(v, dtype=np.int64)   # noqa: E731
         kernel.step_kernel(_word_tables((m + 1) * k if d == 2 else (2 * m + 1) * k), self.lfsr.states,
                            self.mem, self.ind_r, self.init_pending, self.init_pose, int(st.init_spread),
-                           int(st.noise), int(st.w0), int(st.w1), as64(z).reshape(r),
-                           as64(pose).reshape(r, d), as64(heading).reshape(r), s, kernel.ATAN,
+                           int(st.noise), int(st.w0), int(st.w1), np.ascontiguousarray(z, dtype=np.int64).reshape(r),
+                           np.ascontiguousarray(pose, dtype=np.int64).reshape(r, d),
+                           np.ascontiguousarray(heading, dtype=np.int64).reshape(r), s, kernel.ATAN,
                            out.est, out.max_sector, out.counts, out.sub_counts, out.particles, out.weights,
                            out.sectors, out.ind_r)
         self.ind_r, self.mem, self.last_weights = out.ind_r, out.particles, out.weights
@@ -206,6 +206,8 @@ class FilterBank:
         self.m, self.n, self.k, self.dims = self.batch.m, n, k, dims
         self.settings = settings
         self.started = False
+        self._z, self._heading = np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64)
+        self._pose = np.zeros((1, dims), dtype=np.int64)
 
     @property
     def iteration(self) -> int:
@@ -230,23 +232,25 @@ class FilterBank:
     def configure(self, settings: Settings) -> None:
         self.settings = settings
 
-    def _pose(self, x: int, y: int, z: int) -> np.ndarray:
-        return np.array([[x, y, z] if self.dims == 3 else [x, y]])
-
     def start(self, ugv_x: int, ugv_y: int, ugv_z: int = 0) -> None:
         """Arm a run: reload the LFSR from the seed; the next step initialises around the pose
         (ugv_z in 3D only)."""
         self.batch.settings = self.settings          # CONFIGURE between runs: a new seed or weights
         self.batch.seeds = np.array([self.settings.seed], dtype=np.int64)
-        self.batch.start(self._pose(ugv_x, ugv_y, ugv_z))
+        self.batch.start(np.array([[ugv_x, ugv_y, ugv_z][:self.dims]], dtype=np.int64))
         self.started = True
 
     def step(self, meas: Measurement) -> StepOutput:
         if not self.started:
             raise RuntimeError("step before start")
         self.batch.settings = self.settings
-        o = self.batch.step(np.array([meas.z]), self._pose(meas.ugv_x, meas.ugv_y, meas.ugv_z),
-                            np.array([meas.heading]))
-        return StepOutput(int(o.est[0, 0]), int(o.est[0, 1]), int(o.max_sector[0]), o.counts[0], o.sub_counts[0],
+        z, pose, hd = self._z, self._pose, self._heading   # the batch's inputs, filled in place (not kept by it)
+        z[0], hd[0] = meas.z, meas.heading
+        pose[0, 0], pose[0, 1] = meas.ugv_x, meas.ugv_y
+        if self.dims == 3:
+            pose[0, 2] = meas.ugv_z
+        o = self.batch.step(z, pose, hd)
+        est = o.est[0].tolist()
+        return StepOutput(est[0], est[1], int(o.max_sector[0]), o.counts[0], o.sub_counts[0],
                           o.particles[0].copy(), o.weights[0], o.ind_r[0], o.sectors[0],
-                          int(o.est[0, 2]) if self.dims == 3 else 0)
+                          est[2] if self.dims == 3 else 0)

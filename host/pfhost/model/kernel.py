@@ -46,36 +46,39 @@ def jit(f: Callable[..., Any]) -> Callable[..., Any]:
 
 
 @jit
-def _atan2_bau(dy: int, dx: int, atan: np.ndarray) -> int:
-    """cordic.atan2_bau of one vector (spec 6): the same stages on scalars."""
-    if dx == 0 and dy == 0:
-        return 0
-    if dx < 0:
-        x, y, z = -dx, -dy, HALF_TURN16
-    else:
-        x, y, z = dx, dy, 0
-    m = x | (y if y >= 0 else -y)
-    bits = 0                                     # m's bit length, by halving: m < 2^16
-    if m >> 8:
-        bits, m = 8, m >> 8
-    if m >> 4:
-        bits, m = bits + 4, m >> 4
-    if m >> 2:
-        bits, m = bits + 2, m >> 2
-    if m >> 1:
-        bits, m = bits + 1, m >> 1
-    bits += m
-    sh = min(16 - bits, 15)                      # leading zeros of a 16-bit value, 15 for 0
-    x = ((x << sh) >> (16 - NORM_W)) << CORDIC_GUARD
-    y = ((y << sh) >> (16 - NORM_W)) << CORDIC_GUARD
-    for i in range(CORDIC_ITER):
-        s = -1 if y < 0 else 0
-        xs = x >> i
-        x = x + (((y >> i) ^ s) - s)
-        y = y - ((xs ^ s) - s)
-        z = z + ((atan[i] ^ s) - s)
-    z &= (1 << Z_W) - 1
-    return ((z + 8) >> 4) & fx.ANGLE_MASK
+def _atan2_many(dy: np.ndarray, dx: np.ndarray, n: int, atan: np.ndarray, x: np.ndarray, y: np.ndarray,
+                z: np.ndarray, theta: np.ndarray) -> None:
+    """cordic.atan2_bau of the first n vectors into theta, a stage at a time over all of them (so the
+    vectors' chains of dependent shifts and adds overlap, and vector instructions take 8 at a time); x, y, z:
+    int32 work arrays of n or more (every intermediate fits 32 bits, pfhost.model.cordic)."""
+    for j in range(n):                           # stage 0: the left half-plane turned by a half turn
+        if dx[j] < 0:
+            x[j], y[j], z[j] = -dx[j], -dy[j], HALF_TURN16
+        else:
+            x[j], y[j], z[j] = dx[j], dy[j], 0
+        m = x[j] | (y[j] if y[j] >= 0 else -y[j])
+        bits = 0                                 # m's bit length, by halving: m < 2^16
+        if m >> 8:
+            bits, m = 8, m >> 8
+        if m >> 4:
+            bits, m = bits + 4, m >> 4
+        if m >> 2:
+            bits, m = bits + 2, m >> 2
+        if m >> 1:
+            bits, m = bits + 1, m >> 1
+        sh = min(16 - (bits + m), 15)            # stages 1-2: leading zeros of a 16-bit value, 15 for 0
+        x[j] = ((x[j] << sh) >> (16 - NORM_W)) << CORDIC_GUARD
+        y[j] = ((y[j] << sh) >> (16 - NORM_W)) << CORDIC_GUARD
+    for i in range(CORDIC_ITER):                 # stages 3..14
+        a = atan[i]
+        for j in range(n):
+            s = y[j] >> 31                       # 0 where y >= 0, else -1: d * v = (v ^ s) - s
+            xs = x[j] >> i
+            x[j] += ((y[j] >> i) ^ s) - s
+            y[j] -= (xs ^ s) - s
+            z[j] += (a ^ s) - s
+    for j in range(n):
+        theta[j] = 0 if dx[j] == 0 and dy[j] == 0 else (((z[j] & ((1 << Z_W) - 1)) + 8) >> 4) & fx.ANGLE_MASK
 
 
 @jit
@@ -118,6 +121,8 @@ def step_kernel(tables: np.ndarray, states: np.ndarray, mem: np.ndarray, ind_r: 
     words = np.empty(nwords, dtype=np.int64)
     src = np.empty(d, dtype=np.int64)
     cum = np.empty(m, dtype=np.int64)
+    dxs, dys, theta = np.empty(m, dtype=np.int64), np.empty(m, dtype=np.int64), np.empty(m, dtype=np.int64)
+    cx, cy, cz = np.empty(m, dtype=np.int32), np.empty(m, dtype=np.int32), np.empty(m, dtype=np.int32)
     for r in range(r_n):
         st = np.int64(states[r])
         b0 = st & 0xFF
@@ -134,7 +139,7 @@ def step_kernel(tables: np.ndarray, states: np.ndarray, mem: np.ndarray, ind_r: 
         for k in range(k_n):
             for s in range(n_sectors):
                 sub_counts[r, k, s] = 0
-            for i in range(m):
+            for i in range(m):                   # sampling: the slot's particle plus its noise
                 if init:
                     for c in range(d):
                         src[c] = init_pose[r, c]
@@ -143,20 +148,20 @@ def step_kernel(tables: np.ndarray, states: np.ndarray, mem: np.ndarray, ind_r: 
                     a = ind_r[r, kk, i]
                     for c in range(d):
                         src[c] = mem[r, kk, a, c]
-                if d == 2:
-                    wd = words[i * k_n + k]
-                else:
-                    wd = words[2 * i * k_n + k]
+                wd = words[i * k_n + k] if d == 2 else words[2 * i * k_n + k]
                 x = _sat(src[0] + _noise(_signed8(wd), scale))
                 y = _sat(src[1] + _noise(_signed8(wd >> 8), scale))
                 new_mem[r, k, i, 0] = x
                 new_mem[r, k, i, 1] = y
-                sec = ((_atan2_bau(y - uy, x - ux, atan) - hd) & fx.ANGLE_MASK) >> fx.SECTOR_SHIFT
                 if d == 3:
-                    pz = _sat(src[2] + _noise(_signed8(words[(2 * i + 1) * k_n + k]), scale))
-                    new_mem[r, k, i, 2] = pz
-                    if pz - uz >= 0:
-                        sec += fx.N_SECTORS
+                    new_mem[r, k, i, 2] = _sat(src[2] + _noise(_signed8(words[(2 * i + 1) * k_n + k]), scale))
+                dxs[i] = x - ux
+                dys[i] = y - uy
+            _atan2_many(dys, dxs, m, atan, cx, cy, cz, theta)
+            for i in range(m):                   # the index generator, the weights, the population
+                sec = ((theta[i] - hd) & fx.ANGLE_MASK) >> fx.SECTOR_SHIFT
+                if d == 3 and new_mem[r, k, i, 2] - uz >= 0:
+                    sec += fx.N_SECTORS
                 w = w1 if (zr >> sec) & 1 else w0
                 w = max(w, 1)
                 wmem[r, k, i] = w
