@@ -7,6 +7,7 @@ import pytest
 
 from pfhost.link import framing as fr
 from pfhost.link import protocol as pr
+from pfhost.link.device_model import MAX_BODY, DeviceModel, DeviceParams
 
 
 def stuff_bytewise(body: bytes) -> bytes:
@@ -119,3 +120,71 @@ def test_stuffing_escapes_flag_and_esc_and_only_them() -> None:
         body = bytes(rng.choice([fr.FLAG, fr.ESC, 0x5D, 0x5E, 0, 200], int(rng.integers(0, 30))))
         assert fr.stuff(body) == stuff_bytewise(body)
     assert pr.stuff is fr.stuff and pr.Decoder is fr.Decoder       # one codec, however it is imported
+
+
+class BytewiseDevice(DeviceModel):
+    """The device's receiver a byte at a time (rtl/pf_frame_rx.v's order): FLAG ends a frame, ESC escapes the
+    next byte, every other byte is counted and goes into the CRC, the first MAX_BODY into the frame."""
+
+    def feed(self, data: bytes) -> bytes:
+        out = bytearray()
+        for b in data:
+            if b == pr.FLAG:
+                if self.lost and not (self.nbytes or self.esc):
+                    self.lost = False
+                if self.nbytes or self.esc:
+                    f = self._end_of_frame()
+                    if f is not None:
+                        out += f.encode()
+                self._clear_frame()
+                continue
+            if self.esc:
+                b ^= pr.ESC_XOR
+                self.esc = False
+            elif b == pr.ESC:
+                self.esc = True
+                continue
+            self.nbytes += 1
+            self.crc = pr.crc16(bytes((b,)), self.crc)
+            if len(self.buf) < MAX_BODY:
+                self.buf.append(b)
+            else:
+                self.long = True
+        return bytes(out)
+
+
+def _requests(rng: np.random.Generator, ref: BytewiseDevice) -> tuple[bytes, bytes]:
+    """A run's requests with the line's faults (damaged_stream's, on real requests), each numbered as the next
+    step the device (ref, fed as the stream grows) expects; the stream and ref's answers to it."""
+    pieces = [pr.configure(0, 1000, 65535, 600, 20000, 7).encode(), pr.start(1, 0, 0).encode()]
+    answers = [ref.feed(p) for p in pieces]
+    for i in range(150):
+        wire = bytearray(pr.step(i & 0xFF, ref.next_number, int(rng.integers(0, 256)), int(rng.integers(-9000, 9000)),
+                                 int(rng.integers(-9000, 9000)), int(rng.integers(0, 4096))).encode())
+        if rng.random() < 0.15:
+            wire[int(rng.integers(1, len(wire) - 1))] ^= 1 << int(rng.integers(0, 8))
+        if rng.random() < 0.05:
+            wire[1:1] = bytes(rng.integers(0, 256, 40, dtype=np.uint8))       # a frame too long
+        if rng.random() < 0.05:
+            wire[2:2] = bytes((fr.ESC,))
+        if rng.random() < 0.05:
+            wire[-1:-1] = bytes((fr.ESC,))                                      # ESC, then the closing FLAG
+        if rng.random() < 0.05:
+            wire[0:0] = bytes((fr.FLAG, 1, 2, fr.FLAG))                          # too short for a frame
+        if rng.random() < 0.1:
+            wire += pr.read((i + 1) & 0xFF, 0, 0, 8).encode() + pr.stats((i + 2) & 0xFF).encode()
+        pieces.append(bytes(wire))
+        answers.append(ref.feed(bytes(wire)))
+    return b"".join(pieces), b"".join(answers)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_the_device_model_takes_any_grouping_of_bytes_as_the_device_takes_them_one_by_one(seed: int) -> None:
+    rng = np.random.default_rng(100 + seed)
+    ref, fast = BytewiseDevice(DeviceParams(n=64, k=2)), DeviceModel(DeviceParams(n=64, k=2))
+    data, want = _requests(rng, ref)
+    got = b"".join(fast.feed(c) for c in chunks(rng, data))
+    assert got == want
+    assert ref.crc_errors > 5 and ref.framing_errors > 0 and ref.steps_run > 50   # every rule was reached
+    for name in ("frames_good", "crc_errors", "framing_errors", "nacks", "steps_run", "steps_replayed"):
+        assert getattr(fast, name) == getattr(ref, name), name

@@ -18,8 +18,10 @@ from ..model.bank import FilterBank, Measurement, Settings
 from ..model.blocks import check_shape
 from ..model.cycles import check_merge, latency_cycles, period_cycles
 from . import protocol as pr
+from .framing import unstuff
 
 MAX_BODY = pr.FRAME_OVERHEAD + pr.MAX_REQUEST_PAYLOAD
+FLAG_BYTE = bytes((pr.FLAG,))
 
 
 def step_relation(number: int, cached: dict[int, tuple[bytes, bytes]], next_number: int, request: bytes) -> str:
@@ -100,10 +102,12 @@ class DeviceModel:
         self.stop_bit_errors = (self.stop_bit_errors + n) & 0xFFFFFFFF
 
     def feed(self, data: bytes) -> bytes:
-        """Bytes in, the device's answer bytes out (every complete frame answered in order)."""
+        """Bytes in, the device's answer bytes out (every complete frame answered in order).  The bytes are
+        taken a run between FLAGs at a time (pfhost.link.framing.unstuff), as the device takes them one by one:
+        tests/test_framing.py feeds both the same damaged streams."""
         out = bytearray()
-        for b in data:
-            if b == pr.FLAG:
+        for i, run in enumerate(bytes(data).split(FLAG_BYTE)):
+            if i:                                          # a FLAG came before this run
                 if self.lost and not (self.nbytes or self.esc):
                     self.lost = False                      # bytes lost between frames spoil nothing
                 if self.nbytes or self.esc:
@@ -111,19 +115,16 @@ class DeviceModel:
                     if f is not None:
                         out += f.encode()
                 self._clear_frame()
-                continue
-            if self.esc:
-                b ^= pr.ESC_XOR
-                self.esc = False
-            elif b == pr.ESC:
-                self.esc = True
-                continue
-            self.nbytes += 1
-            self.crc = pr.crc16(bytes((b,)), self.crc)
-            if len(self.buf) < MAX_BODY:
-                self.buf.append(b)
-            else:
-                self.long = True
+            if run:
+                body, self.esc = unstuff(run, self.esc)
+                self.nbytes += len(body)
+                self.crc = pr.crc16(body, self.crc)
+                room = MAX_BODY - len(self.buf)
+                if len(body) > room:                       # kept up to the longest request, counted on
+                    self.buf += body[:room]
+                    self.long = True
+                else:
+                    self.buf += body
         return bytes(out)
 
     def _clear_frame(self) -> None:

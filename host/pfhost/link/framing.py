@@ -37,6 +37,32 @@ def stuff(body: bytes) -> bytes:
     return bytes(body).replace(_ESC_B, _ESC_ESC).replace(_FLAG_B, _ESC_FLAG)
 
 
+def unstuff(run: bytes, esc: bool) -> tuple[bytes, bool]:
+    """The data bytes of a run of received bytes without FLAGs, and whether the run ended in an ESC (so that
+    the next run's first byte is escaped).  esc: the run before this one ended in an ESC.  An escaped byte is
+    XORed with 0x20 whatever it is (ESC ESC gives 0x5D, as the device takes it)."""
+    if not esc and _ESC_B not in run:
+        return run, False
+    out = bytearray()
+    i, n = 0, len(run)
+    if esc and n:
+        out.append(run[0] ^ ESC_XOR)
+        i, esc = 1, False
+    while i < n:
+        j = run.find(_ESC_B, i)
+        if j < 0:
+            out += run[i:]
+            break
+        out += run[i:j]
+        if j + 1 < n:
+            out.append(run[j + 1] ^ ESC_XOR)
+            i = j + 2
+        else:
+            esc = True
+            break
+    return bytes(out), esc
+
+
 @dataclass
 class Frame:
     type: int
@@ -85,33 +111,8 @@ class Decoder:
 
     def _take(self, run: bytes) -> None:
         """The bytes of a run without FLAGs, unstuffed into the frame, up to max_body."""
-        if self.esc:                                 # an ESC ended the last run: this run's first byte is escaped
-            run = bytes((run[0] ^ ESC_XOR,)) + run[1:]   # (an ESC escaped: taken as data, not as a new ESC)
-            self.esc = False
-            self._put(run[:1])
-            run = run[1:]
-            if not run or self.broken:
-                return
-        if _ESC_B in run:
-            parts = run.split(_ESC_B)
-            data = bytearray(parts[0])
-            j = 1
-            while j < len(parts):
-                p = parts[j]
-                if p:                                # ESC x: x ^ 0x20, then the rest as it is
-                    data.append(p[0] ^ ESC_XOR)
-                    data += p[1:]
-                    j += 1
-                elif j + 1 < len(parts):             # ESC ESC: the second ESC is the escaped byte
-                    data.append(ESC ^ ESC_XOR)
-                    nxt = parts[j + 1]
-                    data += nxt
-                    j += 2
-                else:                                # the run ends in ESC: the next byte is escaped
-                    self.esc = True
-                    j += 1
-            run = bytes(data)
-        self._put(run)
+        data, self.esc = unstuff(run, self.esc)
+        self._put(data)
 
     def _put(self, data: bytes) -> None:
         room = self.max_body - len(self.buf)
