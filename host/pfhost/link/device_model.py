@@ -71,6 +71,15 @@ class DeviceModel:
         self.period_after = period_cycles(self.m, self.p.merge)
         self._power_on()
 
+    def warm_up(self) -> None:
+        """Run a step on a scratch model of this shape, so that the model's compiled kernels (pfhost.model.kernel:
+        numba compiles them, or loads them from its cache, at their first call, a few tenths of a second) are
+        ready before a host's first STEP: a board stand-in answers that one as fast as the rest."""
+        scratch = DeviceModel(self.p)
+        for req in (pr.configure(0, 1, 1, 0, 0, 1), pr.start(1, 0, 0, ugv_z=0 if self.p.dims == 3 else None),
+                    pr.step(2, 0, 0, 0, 0, 0, ugv_z=0 if self.p.dims == 3 else None)):
+            scratch.answer(req)
+
     def _power_on(self) -> None:
         self.settings = Settings(0, 0, 0, 0, 0)
         self.bank = FilterBank(self.p.n, self.p.k, self.settings, dims=self.p.dims)

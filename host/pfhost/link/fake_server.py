@@ -21,6 +21,7 @@ from .device_model import DeviceModel, DeviceParams
 class FakeDeviceServer:
     def __init__(self, params: DeviceParams, listen: int = 0, host: str = "127.0.0.1") -> None:
         self.model = DeviceModel(params)          # refuses a shape the RTL cannot build (ParamError)
+        self.model.warm_up()                      # before it listens: the first STEP as fast as the rest
         fam = socket.AF_INET6 if ":" in host else socket.AF_INET
         self.srv = socket.socket(fam, socket.SOCK_STREAM)
         self.srv.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
@@ -63,6 +64,7 @@ class FakeDevicePty:
 
     def __init__(self, params: DeviceParams) -> None:
         self.model = DeviceModel(params)
+        self.model.warm_up()
         self.master, self.slave = os.openpty()
         tty.setraw(self.slave)                     # no echo, no line discipline before the host sets its own
         self.path = os.ttyname(self.slave)
