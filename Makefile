@@ -34,8 +34,8 @@ help:
 	@echo "make bench-cycles the RTL bank's cycles per iteration (pfhost bench cycles, SIM=)"
 	@echo "make synth        yosys estimates: the bank per K and the whole board tops, docs/resources.md"
 	@echo "make synth-ecp5   only docs/resources.md's ECP5 sections, from docs/results/ (no synthesis)"
-	@echo "make bitstream BOARD=arty-a7-100t|nexys-video [N= K= MERGE= DIMS= MHZ=]   Vivado batch flow (MHZ: an MMCM's clock, 100 by default)"
-	@echo "make bitstream BOARD=ulx3s [N= K= MERGE= DIMS= MHZ=]   open flow: yosys, nextpnr-ecp5, ecppack (runs here; the board's default clock: pfhost bitstream --help; no .bit if the clock is missed)"
+	@echo "make bitstream BOARD=arty-a7-100t|nexys-video [N= K= MERGE= DIMS= MHZ= BAUD=]   Vivado batch flow (MHZ: an MMCM's clock, 100 by default; BAUD 4000000 by default)"
+	@echo "make bitstream BOARD=ulx3s [N= K= MERGE= DIMS= MHZ= BAUD=]   open flow: yosys, nextpnr-ecp5, ecppack (runs here; the board's default clock: pfhost bitstream --help; no .bit if the clock is missed)"
 	@echo "make program BOARD=...   program the board with openFPGALoader (the ULX3S: only a build that met its clock)"
 	@echo "make timing       the README's ULX3S builds against their clocks: Fmax, met, critical path (exit 1 if one misses)"
 	@echo "make gatesim      the Arty top's netlist (yosys) through its UART pins against the golden model"
@@ -244,14 +244,14 @@ bitstream: $(STAMP)
 ifeq ($(BOARD),ulx3s)
 	@$(MAKE) -s tools-yosys fpga-tools
 	$(VENV)/bin/pfhost bitstream --board ulx3s --n $(BN) --k $(BK) $(if $(MHZ),--mhz $(MHZ)) $(if $(MERGE),--merge $(MERGE)) \
-	  $(if $(DIMS),--dims $(DIMS)) --out $(BOARD_DIR)
+	  $(if $(DIMS),--dims $(DIMS)) $(if $(BAUD),--baud $(BAUD)) --out $(BOARD_DIR)
 else
 	@command -v vivado >/dev/null 2>&1 || { \
 	  echo "error: Vivado is not on PATH: install Vivado (with Artix-7 support) and source its settings64.sh, then run make bitstream again"; \
 	  exit 1; }
 	@mkdir -p $(BOARD_DIR)
 	vivado -mode batch -nojournal -log $(BOARD_DIR)/vivado.log -source scripts/vivado_build.tcl \
-	  -tclargs $(BOARD) $(BN) $(BK) $(BOARD_DIR) $(or $(MERGE),1) $(or $(DIMS),2) $(or $(MHZ),100)
+	  -tclargs $(BOARD) $(BN) $(BK) $(BOARD_DIR) $(or $(MERGE),1) $(or $(DIMS),2) $(or $(MHZ),100) $(or $(BAUD),4000000)
 	@echo "bitstream and reports in $(BOARD_DIR)/"
 endif
 

@@ -140,3 +140,42 @@ def test_the_artix_clock_is_the_one_asked_for(mhz: int, tmp_path: Path) -> None:
         return                                      # the oscillator, no MMCM
     assert 100 * m == mhz * d * o, (d, m, o)
     assert 600 <= 100 * m / d <= 1200 and 2 <= m <= 64 and 1 <= o <= 128, (d, m, o)
+
+
+def _elaborates(top: str, params: dict[str, int], tmp_path: Path) -> subprocess.CompletedProcess[str]:
+    args = [f"-P{top}.{k}={v}" for k, v in params.items()]
+    return subprocess.run(["iverilog", "-g2005", "-o", str(tmp_path / "e.vvp"), "-s", top, *args,
+                           *[str(p) for p in sorted((ROOT / "rtl").glob("*.v"))], str(ROOT / "rtl/boards/pf_board.v"),
+                           str(ROOT / "rtl/boards/pf_reset_sync.v"), "-I", str(ROOT / "rtl")],
+                          capture_output=True, text=True)
+
+
+@pytest.mark.parametrize("clock_hz,baud", [(100_000_000, 3_000_000), (100_000_000, 4_000_000), (75_000_000, 3_000_000),
+                                           (100_000_000, 6_000_000), (100_000_000, 6_250_000), (100_000_000, 6_060_606),
+                                           (100_000_000, 12_000_000), (96_875_000, 3_000_000), (100_000_000, 5_700_000)])
+def test_a_rate_the_clock_cannot_make_stops_elaboration_with_a_sentence(clock_hz: int, baud: int, tmp_path: Path) -> None:
+    """pf_board refuses a BAUD with fewer than 16 clocks a bit or more than 2 % off, as pfhost's clks_per_bit does
+    (both sides of each bound: 6.25 Mbaud is 16 clocks, 12 is 8; 6 rounds to 17 clocks, 2.0 % off, 6.06 to 17, 2.9 %,
+    5.7 to 18, 2.6 %)."""
+    from pfhost.errors import UsageError
+    from pfhost.flows.boards import clks_per_bit
+    try:
+        cpb: int | None = clks_per_bit(clock_hz, baud)
+        why = ""
+    except UsageError as e:
+        cpb, why = None, str(e)
+    r = _elaborates("pf_board", {"CLOCK_HZ": clock_hz, "BAUD": baud}, tmp_path)
+    if cpb is None:
+        assert r.returncode != 0 and "pf_board_parameter_error_" in r.stdout + r.stderr, r.stdout + r.stderr
+        assert why.count(".") <= 4 and "\n" not in why and ("clocks a bit" in why)
+    else:
+        assert r.returncode == 0, r.stdout + r.stderr
+        assert abs(clock_hz / cpb - baud) / baud <= 0.02
+
+
+def test_each_top_defaults_to_its_boards_rate() -> None:
+    """The board tops' BAUD parameter is the rate pfhost.flows.boards gives the board (the host's, the flows')."""
+    from pfhost.flows.boards import BOARDS
+    for b in BOARDS.values():
+        text = (ROOT / "rtl" / "boards" / f"{b.top}.v").read_text()
+        assert re.search(rf"parameter BAUD\s*=\s*{b.baud},", text), b.top

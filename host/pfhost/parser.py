@@ -323,6 +323,9 @@ def build_parser() -> argparse.ArgumentParser:
                          f"{u.mhz_for(1):g} MHz on the ULX3S, {u.mhz_for(2):g} with --merge 2 ({u.mhz_for(2, 2, 1024):g} "
                          f"from --n 1024), {u.mhz_for(1, 3):g} for the 3D bank: what the README's builds meet, "
                          f"make timing)")
+    bs.add_argument("--baud", type=positive_int, default=None,
+                    help=f"the UART's rate (default: the board's, {u.baud} on the ULX3S: its FT231X's top rate); one "
+                         f"the clock cannot make within 2 % with 16 clocks a bit or more is refused")
     bs.add_argument("--seed", type=int, default=1, help="nextpnr's placement seed")
     add_merge_arg(bs)
     add_dims_arg(bs)

@@ -11,7 +11,7 @@ module arty_a7_100t_top #(
     parameter K            = 8,
     parameter MERGE        = 1,            // the resampler's merge steps a cycle: 1 or 2 (pf_bank)
     parameter DIMS         = 2,            // 2, or 3: the 3D bank of docs/spec.md section 17
-    parameter BAUD         = 115200,
+    parameter BAUD         = 4000000,         // the USB-UART's rate (pf_board: at least 16 clocks a bit)
     parameter RESET_HOLD_W = 16,           // the reset lasts 2^RESET_HOLD_W cycles after the button
     parameter MHZ          = 100           // the design's clock: the oscillator, or an MMCM's (xc7_clock)
 ) (

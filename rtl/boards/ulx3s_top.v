@@ -12,7 +12,7 @@ module ulx3s_top #(
     parameter K            = 8,
     parameter MERGE        = 1,            // the resampler's merge steps a cycle: 1 or 2 (pf_bank)
     parameter DIMS         = 2,            // 2, or 3: the 3D bank of docs/spec.md section 17
-    parameter BAUD         = 115200,
+    parameter BAUD         = 3000000,         // the USB-UART's rate (pf_board: at least 16 clocks a bit)
     parameter RESET_HOLD_W = 16,           // the reset lasts 2^RESET_HOLD_W cycles after the button
     // The design's clock: what the PLL makes of 25 MHz with the divisors below (yowasp-ecppll's).
     // 100 MHz here; `make bitstream BOARD=ulx3s` asks for the board's default clock for the shape

@@ -55,10 +55,11 @@ def cmd_bitstream(a: argparse.Namespace) -> int:
     shape = f"N={a.n} K={a.k} MERGE={a.merge}" + (" DIMS=3" if a.dims == 3 else "")
     print(f"pfhost bitstream: {a.board} {shape} at {a.mhz:g} MHz: yosys, nextpnr-ecp5, ecppack "
           f"(minutes at the paper's shape)", file=sys.stderr, flush=True)
-    r = bitstream(a.n, a.k, a.mhz, Path(a.out) if a.out else None, a.board, a.seed, merge=a.merge, dims=a.dims)
+    r = bitstream(a.n, a.k, a.mhz, Path(a.out) if a.out else None, a.board, a.seed, merge=a.merge, dims=a.dims,
+                  baud=a.baud)
     verdict = "meets" if r.met else "does NOT meet"
     print(f"{a.board} {shape}: Fmax {r.fmax_mhz} MHz, {verdict} {r.target_mhz:g} MHz "
-          f"(nextpnr, ECP5-85F speed grade 6, seed {r.seed})")
+          f"(nextpnr, ECP5-85F speed grade 6, seed {r.seed}); UART {r.baud} baud, {r.clks_per_bit} clocks a bit")
     print(f"  LUT4 {r.luts}, flip-flops {r.ffs}, DP16KD {r.block_rams}, MULT18X18D {r.dsps}; "
           f"yosys {r.synth_s} s, nextpnr {r.pnr_s} s")
     for kind, f in r.files.items():

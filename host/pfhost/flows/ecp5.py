@@ -35,7 +35,7 @@ from pathlib import Path
 
 from ..errors import ToolError
 from ..files import content_key, locked, write_atomic
-from .boards import Board, get_board
+from .boards import Board, clks_per_bit, get_board
 from .chip import ChipReport, synth_chip
 from ..repo import repo_root
 
@@ -129,6 +129,8 @@ class Fmax:
     files: dict[str, str]
     merge: int = 1
     dims: int = 2
+    baud: int = 0         # the UART's rate (0: a record of before it was a build setting)
+    clks_per_bit: int = 0
 
 
 def _run(cmd: list[str], log: Path, what: str) -> float:
@@ -163,17 +165,20 @@ def critical_path(log: str) -> list[str]:
 
 
 def bitstream(n: int, k: int, mhz: float = 100.0, out: Path | None = None, board: str = "ulx3s",
-              seed: int = 1, pack: bool = True, merge: int = 1, dims: int = 2) -> Fmax:
-    """Synthesize, place, route and (pack) the ULX3S top at N, K (the bank's MERGE and DIMS) for `mhz`;
-    returns nextpnr's figures."""
+              seed: int = 1, pack: bool = True, merge: int = 1, dims: int = 2, baud: int | None = None) -> Fmax:
+    """Synthesize, place, route and (pack) the ULX3S top at N, K (the bank's MERGE and DIMS) for `mhz`, its UART
+    at `baud` (the board's rate by default); returns nextpnr's figures."""
     b: Board = get_board(board)
     if b.family != "ecp5":
         raise ToolError(f"the open flow is for ECP5 boards; {board} is {b.family} (make bitstream uses Vivado there)")
+    p = pll(mhz)
+    baud = baud or b.baud
+    cpb = clks_per_bit(p.params["CLOCK_HZ"], baud)   # a rate the clock cannot make: a sentence before any work
     out = out or build_dir(board, n, k, merge, dims)
     out.mkdir(parents=True, exist_ok=True)
-    p = pll(mhz)
     netlist = out / f"{b.top}.json"
-    rep: ChipReport = synth_chip(b, n, k, out, {**p.params, "MERGE": merge, **({"DIMS": dims} if dims == 3 else {})},
+    rep: ChipReport = synth_chip(b, n, k, out, {**p.params, "MERGE": merge, "BAUD": baud,
+                                                **({"DIMS": dims} if dims == 3 else {})},
                                  netlist=netlist, yosys=tool("yosys"))
     if rep.problems:
         raise ToolError(f"the design has problems, so no bitstream: {'; '.join(rep.problems)} (see {rep.log})")
@@ -198,7 +203,7 @@ def bitstream(n: int, k: int, mhz: float = 100.0, out: Path | None = None, board
         _run([tool("ecppack"), "--compress", cfg.name, bit.name], out / "ecppack.log", "ecppack")
         files["bitstream"] = str(bit)
     res = Fmax(board, n, k, p.mhz, round(fmax, 2), met, seed, rep.luts, rep.ffs, rep.block_rams, rep.dsps,
-               rep.wall_s, round(pnr, 1), critical_path(log.read_text()), files, merge, dims)
+               rep.wall_s, round(pnr, 1), critical_path(log.read_text()), files, merge, dims, baud, cpb)
     write_atomic(out / "fmax.json", json.dumps({**asdict(res), "pnr_key": key}, indent=1))   # make program reads it
     return res
 
