@@ -25,7 +25,7 @@ from .runner import run_cocotb
 
 CELLS_SIM = Path("/usr/share/yosys/xilinx/cells_sim.v")
 NO_BEHAVIOUR = ("RAMB18E1", "RAMB36E1")     # declared in cells_sim.v with timing only
-GATE_CPB = 4              # the UART at 100 MHz / 4 = 25 Mbaud in the netlist
+GATE_CPB = 16             # the UART at 100 MHz / 16 = 6.25 Mbaud in the netlist: the fewest clocks a bit pf_board takes
 GATE_HOLD_W = 4           # the reset hold: 16 cycles, not 65,536
 
 
