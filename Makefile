@@ -23,7 +23,7 @@ LINT_OK     := build/lint.ok
 help:
 	@echo "make venv         create .venv/ from pinned versions (done by every target on first use)"
 	@echo "make sim          the paper's experiment on rtl/top.v over UART (SIM=icarus|verilator SCENARIO=paper-2d|paper-3d SEED N K MERGE STEPS WAVES=1)"
-	@echo "make sim-server   rtl/top.v behind socket://127.0.0.1:PORT for pfhost run/compare/info --port (SIM= N= K= MERGE= DIMS=3)"
+	@echo "make sim-server   rtl/top.v behind socket://127.0.0.1:PORT for pfhost run/compare/info --port (SIM= N= K= MERGE= DIMS=3 BAUD=: a board rate's clocks a bit)"
 	@echo "make test         run the whole test suite (what CI runs)"
 	@echo "make test-verilator  every RTL test under Verilator"
 	@echo "make regress      replay every golden trace of tests/golden/ through the RTL (SIM=)"
@@ -156,7 +156,7 @@ sim: $(STAMP) tools
 PORT ?= 0
 sim-server: $(STAMP) tools
 	$(VENV)/bin/pfhost sim-server --sim $(SIM) --n $(or $(N),256) --k $(or $(K),8) --port $(PORT) \
-	  $(if $(MERGE),--merge $(MERGE)) $(if $(DIMS),--dims $(DIMS))
+	  $(if $(MERGE),--merge $(MERGE)) $(if $(DIMS),--dims $(DIMS)) $(if $(BAUD),--baud $(BAUD))
 
 sim-model: $(STAMP)
 	$(VENV)/bin/pfhost run --backend model --scenario $(SCENARIO) --seed $(SEED) $(SHAPE) \

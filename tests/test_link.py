@@ -473,3 +473,55 @@ def test_a_port_that_echoes_is_a_sentence_at_once() -> None:
             link.identify()
     finally:
         link.close()
+
+
+class _OnlyAtRate:
+    """A device model behind a pseudo-terminal that hears its host only at one line rate, as a board's UART: at any
+    other the host's bytes are noise to it (here: dropped)."""
+
+    def __init__(self, model: DeviceModel, master: int, speed: int) -> None:
+        self.model, self.master, self.speed = model, master, speed
+
+    def feed(self, data: bytes) -> bytes:
+        import termios
+        return self.model.feed(data) if termios.tcgetattr(self.master)[4] == self.speed else b""
+
+
+def test_without_baud_the_host_finds_the_rate_the_board_answers_at(capsys: pytest.CaptureFixture[str]) -> None:
+    """pfhost --port /dev/ttyUSB... without --baud: IDENTIFY at the boards' rates in turn (4 M, the Arty's, first),
+    and the one that answered said in one line; a device that answers at none is a sentence naming the rates."""
+    import argparse
+    import termios
+
+    from pfhost.cli.common import open_link
+    from pfhost.flows.boards import PROBE_RATES
+    from pfhost.link.fake_server import FakeDevicePty
+    dev = FakeDevicePty(DeviceParams(n=64, k=2))
+    dev.model = _OnlyAtRate(dev.model, dev.master, termios.B3000000)   # type: ignore[assignment]
+    a = argparse.Namespace(port=dev.path, baud=None, timeout=None, deadline=5.0, window=1)
+    try:
+        link = open_link(a)
+        with link:
+            assert link.baud == 3_000_000 and link.identify().n == 64
+        err = capsys.readouterr().err
+        assert f"{dev.path} answers at 3000000 baud" in err and err.count("answers at") == 1, err
+        assert PROBE_RATES[0] == 4_000_000 and 115_200 in PROBE_RATES
+        dev.model.speed = -1                      # a board at no rate pfhost knows
+        with pytest.raises(LinkError, match="at 4000000, 3000000, 115200 baud: wrong port"):
+            open_link(a)
+    finally:
+        dev.close()
+
+
+def test_a_request_unanswered_for_a_while_is_said_once(monkeypatch: pytest.MonkeyPatch,
+                                                       capsys: pytest.CaptureFixture[str]) -> None:
+    """While IDENTIFY goes unanswered (a board not programmed yet), one line says so and that the link keeps
+    trying until its deadline; the deadline's sentence follows."""
+    from pfhost.link import retry
+    monkeypatch.setattr(retry, "NOTICE_AFTER_S", 0.2)
+    link, port = fake(timeout=0.05, deadline=1.0)
+    port.silent = True
+    with pytest.raises(LinkError, match="no answer from loop:// to IDENTIFY in 1 s"):
+        link.identify()
+    err = capsys.readouterr().err
+    assert err.count("pfhost: no answer from loop:// to IDENTIFY yet") == 1 and "--deadline" in err, err

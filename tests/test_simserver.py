@@ -374,3 +374,22 @@ def test_ipv6_loopback(tmp_path: Path) -> None:
     r = cli("info", "--port", url, "--json")
     assert r["identity"]["n"] == N
     ended(proc)
+
+
+def test_a_sim_server_at_a_boards_rate_runs_at_its_clocks_per_bit(tmp_path: Path) -> None:
+    """make sim-server BAUD=3000000: the UART at 100 MHz / 3 Mbaud = 33 clocks a bit (the ULX3S's at 100 MHz),
+    which IDENTIFY reports; a closed loop at that rate matches the golden model answer for answer."""
+    from pfhost.link.host import Link
+    from pfhost.loop.lockstep import compare
+    from pfhost.world.scenario import get_scenario
+    proc, url = start_server(tmp_path, "--baud", "3000000")
+    try:
+        with Link(url, timeout=5.0) as link:
+            assert link.identify().clks_per_bit == 33
+            _, res, div = compare(get_scenario("paper-2d").replace(n=N, k=K, steps=3), 1, link)
+            assert div is None and res is not None and len(res.records) == 3
+    finally:
+        ended(proc)
+    bad = subprocess.run(pfhost_cmd() + ["sim-server", "--baud", "12000000"], capture_output=True, text=True,
+                         timeout=120)
+    assert bad.returncode == 2 and "Traceback" not in bad.stderr and "clocks a bit" in bad.stderr, bad.stderr

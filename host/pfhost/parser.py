@@ -7,7 +7,7 @@ from typing import NoReturn
 from .argtypes import (dask_address, non_negative, open_fraction, png_file, positive_int, positive_number, probability,
                        seed)
 from .loop.batch import FILTERS
-from .flows.boards import get_board
+from .flows.boards import PROBE_RATES, get_board
 from .flows.formal import JOBS as FORMAL_JOBS
 from .sim.runner import default_simulator
 from .sim.simulators import SIMULATORS
@@ -26,7 +26,9 @@ class Parser(argparse.ArgumentParser):
 def add_link_args(p: argparse.ArgumentParser, required: bool) -> None:
     p.add_argument("--port", required=required, metavar="URL",
                    help="the device: a serial port (/dev/ttyUSB1) or any pyserial URL (socket://127.0.0.1:PORT)")
-    p.add_argument("--baud", type=positive_int, default=115200)
+    p.add_argument("--baud", type=positive_int, default=None,
+                   help="a serial port's rate (default: found by trying IDENTIFY at the boards' rates in turn: "
+                        + ", ".join(str(b) for b in PROBE_RATES) + ")")
     p.add_argument("--timeout", type=positive_number, help="seconds to wait for an answer before sending the request again, "
                    "until round trips are measured (default 1, 5 for socket://); every silence doubles it")
     p.add_argument("--deadline", type=positive_number, default=60.0,
@@ -223,6 +225,9 @@ def build_parser() -> argparse.ArgumentParser:
                     help="end when the client has sent nothing this long (seconds)")
     ss.add_argument("--window", type=int, default=4, choices=range(4, 17), metavar="W",
                     help="the design's step window W, 4 to 16 (default 4)")
+    ss.add_argument("--baud", type=positive_int, default=None,
+                    help="the UART at a board's rate: CLOCK_HZ (100 MHz) / BAUD clocks a bit, as a board build "
+                         "rounds it (default: 4 clocks a bit, 25 Mbaud, the fastest simulation)")
     add_merge_arg(ss)
     add_dims_arg(ss)
     add_sim_arg(ss)

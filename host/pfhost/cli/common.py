@@ -64,9 +64,15 @@ def check_port_options(a: argparse.Namespace) -> None:
 
 
 def open_link(a: argparse.Namespace):  # type: ignore[no-untyped-def]
-    from ..link.host import Link
+    """The link to --port; a serial device without --baud at the rate it answers IDENTIFY at (the boards' rates in
+    turn, pfhost.flows.boards.PROBE_RATES)."""
+    from ..flows.boards import PROBE_RATES
+    from ..link.host import Link, find_rate
     timeout = a.timeout if a.timeout is not None else (5.0 if a.port.startswith("socket://") else 1.0)
-    return Link(a.port, baud=a.baud, timeout=timeout, deadline=a.deadline, window=a.window)
+    baud = a.baud
+    if baud is None:
+        baud = find_rate(a.port, PROBE_RATES) if "://" not in a.port else PROBE_RATES[-1]   # a URL: no line rate
+    return Link(a.port, baud=baud, timeout=timeout, deadline=a.deadline, window=a.window)
 
 
 def check_loopback(host: str, allow_remote: bool) -> None:

@@ -11,12 +11,14 @@ from .common import require_shape, check_loopback, emit_json
 
 
 def cmd_sim_server(a: argparse.Namespace) -> int:
-    from ..sim.simserver import serve
+    from ..flows.boards import clks_per_bit
+    from ..sim.simserver import SIM_CLKS_PER_BIT, SIM_CLOCK_HZ, serve
     require_shape(a.n, a.k)
     check_loopback(a.host, a.allow_remote)
+    cpb = clks_per_bit(SIM_CLOCK_HZ, a.baud) if a.baud else SIM_CLKS_PER_BIT   # a board's rate, as a board makes it
     return serve(a.n, a.k, a.port, a.host, status=a.status, accept_timeout=a.accept_timeout, sim=a.sim,
                  announce=lambda s: print(s, flush=True), idle_timeout=a.idle_timeout, window=a.window,
-                 merge=a.merge, dims=a.dims)
+                 merge=a.merge, dims=a.dims, cpb=cpb)
 
 
 def cmd_formal(a: argparse.Namespace) -> int:

@@ -87,6 +87,11 @@ BOARDS: dict[str, Board] = {b.name: b for b in (
 )}
 
 
+# The rates pfhost tries, in turn, on a serial port given without --baud: each board's, then 115200 (a build from
+# before the rate was a build setting).
+PROBE_RATES: tuple[int, ...] = tuple(dict.fromkeys([b.baud for b in BOARDS.values()] + [115_200]))
+
+
 def get_board(name: str) -> Board:
     try:
         return BOARDS[name]

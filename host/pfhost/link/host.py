@@ -5,14 +5,15 @@ means and nothing of particles beyond the protocol's records.
 """
 from __future__ import annotations
 
-from typing import Any
+import sys
+from typing import Any, Sequence
 
 from ..model import fixed as fx
 from . import protocol as pr
 from .retry import RetryPolicy, Requests
-from .transport import LinkCounters, LinkError, Transport, open_port
+from .transport import LinkCounters, LinkError, NoAnswer, Transport, open_port
 
-__all__ = ["Link", "LinkCounters", "LinkError", "RetryPolicy", "open_port"]
+__all__ = ["Link", "LinkCounters", "LinkError", "NoAnswer", "RetryPolicy", "find_rate", "open_port"]
 
 
 class Link(Requests):
@@ -113,3 +114,32 @@ class Link(Requests):
 
     def reset(self) -> None:
         self.call(pr.reset(self.next_seq()), "RESET")
+
+
+def find_rate(url: str, rates: Sequence[int], wait: float = 0.25) -> int:
+    """The first of `rates` at which the serial device at `url` answers IDENTIFY (each tried for about 3 x `wait`
+    seconds), said on stderr; a LinkError naming the rates tried if none answers.  A device that answers with
+    something else (another protocol version, an echo) is that sentence, not a rate to skip; a rate the port's
+    driver refuses (an FT231X above 3 Mbaud) is skipped, and a port that opens at none is its own sentence."""
+    refused: LinkError | None = None
+    opened = 0
+    for baud in rates:
+        try:
+            link = Link(url, baud=baud, timeout=wait, deadline=3 * wait)
+        except LinkError as e:
+            refused = refused or e
+            continue
+        opened += 1
+        try:
+            ident = link.identify()
+        except NoAnswer:
+            continue
+        finally:
+            link.close()
+        print(f"pfhost: {url} answers at {baud} baud (its IDENTIFY: {ident.clks_per_bit} clocks a bit at "
+              f"{ident.clock_hz / 1e6:g} MHz); --baud {baud} skips this search", file=sys.stderr, flush=True)
+        return baud
+    if not opened and refused is not None:
+        raise refused
+    raise LinkError(f"no answer from {url} to IDENTIFY at {', '.join(str(b) for b in rates)} baud: wrong port, board "
+                    f"not programmed, or a build at another rate (give it with --baud)")

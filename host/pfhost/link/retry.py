@@ -13,13 +13,17 @@ pfhost.link.transport.Transport and knows nothing of what a request means.
 """
 from __future__ import annotations
 
+import sys
 import time
 from collections import deque
 from dataclasses import dataclass
 from typing import Callable, Iterable, Sequence
 
 from . import protocol as pr
-from .transport import LinkCounters, LinkError, Transport
+from .transport import LinkCounters, LinkError, NoAnswer, Transport
+
+
+NOTICE_AFTER_S = 3.0          # a request unanswered this long is said once on stderr (it goes on to its deadline)
 
 
 @dataclass
@@ -118,16 +122,16 @@ class Requests:
             return True
         return code in (pr.E.BAD_LENGTH, pr.E.UNKNOWN_TYPE) and pr.well_formed(req, self.dims)
 
-    def _give_up(self, req: pr.Frame, tries: int, seen: dict[str, int]) -> LinkError:
+    def _give_up(self, req: pr.Frame, tries: int, seen: dict[str, int]) -> NoAnswer:
         """The sentence for a request that got no usable answer: what arrived says what is wrong."""
         what = pr.type_name(req.type)
         p = self.policy
         answered = {k: n for k, n in seen.items() if n and k != "silences"}
         if not answered:
-            return LinkError(f"no answer from {self.url} to {what} in {p.deadline:g} s ({tries} tries): wrong port, "
+            return NoAnswer(f"no answer from {self.url} to {what} in {p.deadline:g} s ({tries} tries): wrong port, "
                              f"board not programmed, or wrong baud (this side uses {self.baud})")
         parts = ", ".join(f"{n} {k}" for k, n in answered.items())
-        return LinkError(f"no usable answer from {self.url} to {what} in {p.deadline:g} s ({tries} tries), "
+        return NoAnswer(f"no usable answer from {self.url} to {what} in {p.deadline:g} s ({tries} tries), "
                          f"although the device does answer ({parts}, {seen.get('silences', 0)} silences): the line "
                          f"loses or damages bytes, or the baud rates differ slightly; check the cable and the "
                          f"baud, or allow more time (--deadline)")
@@ -173,6 +177,7 @@ class Requests:
         wait = self.rtt.wait(req.type, p)
         seen = {"damaged frames": 0, "silences": 0}
         tries = 0
+        told = False
         while True:
             if tries or resend:
                 self.counters.retries += 1
@@ -194,8 +199,14 @@ class Requests:
                 self.counters.timeouts += 1
                 seen["silences"] += 1
                 wait = min(wait * p.backoff, p.max_timeout)
-            if time.monotonic() >= t_first + p.deadline:
+            now = time.monotonic()
+            if now >= t_first + p.deadline:
                 raise self._give_up(req, tries, seen)
+            if not told and now - t_first >= NOTICE_AFTER_S:      # a user waiting on a silent board hears why
+                told = True
+                print(f"pfhost: no answer from {self.url} to {pr.type_name(req.type)} yet ({tries} tries in "
+                      f"{now - t_first:.0f} s); trying until {p.deadline:g} s have passed (--deadline)",
+                      file=sys.stderr, flush=True)
 
     def pipeline(self, reqs: Iterable[pr.Frame], window: int) -> list[pr.Frame]:
         """Send requests keeping up to `window` in flight; their answers in request order.

@@ -25,6 +25,13 @@ class LinkError(PfhostError):
     """A failure a user can meet on the link; the message is one sentence saying what to do."""
 
 
+class NoAnswer(LinkError):
+    """A request got no usable answer before its deadline (the retry layer gave up)."""
+
+
+_TOLD_LATENCY: set[str] = set()   # ports whose low-latency refusal was said: once a process
+
+
 @dataclass
 class LinkCounters:
     requests: int = 0
@@ -95,7 +102,8 @@ class Transport:
         # The port's own read timeout is only the grain of the waits; the layer above decides how long they last.
         self.ser = port if port is not None else open_port(url, baud, READ_GRAIN_S)
         self.latency_note = ask_low_latency(self.ser, url)
-        if self.latency_note:
+        if self.latency_note and url not in _TOLD_LATENCY:
+            _TOLD_LATENCY.add(url)
             print(self.latency_note, file=sys.stderr)
         self.dec = pr.Decoder()
         self.pending: deque[pr.Frame] = deque()   # decoded, not yet claimed

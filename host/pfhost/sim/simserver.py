@@ -21,6 +21,7 @@ from ..errors import ToolError
 from .runner import TOP_WRAPPER, SimProcess
 
 SIM_CLKS_PER_BIT = 4          # the UART runs at CLOCK_HZ / 4 in simulation: 25 Mbaud at 100 MHz
+SIM_CLOCK_HZ = 100_000_000    # top's CLOCK_HZ in simulation (its default): `--baud` sets the UART's clocks a bit from it
 
 
 def top_params(n: int, k: int, merge: int = 1, window: int = 4, cpb: int = SIM_CLKS_PER_BIT,
@@ -116,10 +117,11 @@ class SimServer:
 
 def serve(n: int, k: int, port: int = 0, host: str = "127.0.0.1", status: str | None = None,
           accept_timeout: float = 600.0, sim: str | None = None, announce: Callable[[str], None] = print,
-          idle_timeout: float = 600.0, window: int = 4, merge: int = 1, dims: int = 2) -> int:
-    """`pfhost sim-server`: build top for N, K and serve one client; 0 when the client has gone,
-    130 on Ctrl-C or SIGTERM (the caller turns SIGTERM into KeyboardInterrupt)."""
-    srv = SimServer(n, k, port, host, status=status, accept_timeout=accept_timeout, sim=sim,
+          idle_timeout: float = 600.0, window: int = 4, merge: int = 1, dims: int = 2,
+          cpb: int = SIM_CLKS_PER_BIT) -> int:
+    """`pfhost sim-server`: build top for N, K (its UART at `cpb` clocks a bit) and serve one client; 0 when the
+    client has gone, 130 on Ctrl-C or SIGTERM (the caller turns SIGTERM into KeyboardInterrupt)."""
+    srv = SimServer(n, k, port, host, cpb=cpb, status=status, accept_timeout=accept_timeout, sim=sim,
                     idle_timeout=idle_timeout, window=window, merge=merge, dims=dims)
     shape = f"N={n} K={k} MERGE={merge}" + (" DIMS=3" if dims == 3 else "")
     try:
