@@ -525,3 +525,19 @@ def test_a_request_unanswered_for_a_while_is_said_once(monkeypatch: pytest.Monke
         link.identify()
     err = capsys.readouterr().err
     assert err.count("pfhost: no answer from loop:// to IDENTIFY yet") == 1 and "--deadline" in err, err
+
+
+def test_the_stream_takes_requests_as_the_window_opens() -> None:
+    """Link.stream keeps W requests in flight from a generator to its end, answering each as it comes in: a replay
+    never drains the window mid-trace (it once did every 64 steps, an extra round trip each time)."""
+    link, _ = fake(window=4)
+    started(link)
+    made: list[int] = []
+
+    def reqs():  # type: ignore[no-untyped-def]
+        for i in range(20):
+            made.append(i)
+            yield pr.step(link.next_seq(), i, 0x11, 100, 200, 5)
+    for j, got in enumerate(link.stream(reqs(), 4)):
+        assert got.type == pr.T.STEP | pr.RESPONSE and pr.step_number(got) == j
+        assert len(made) == min(20, j + 4), (j, len(made))

@@ -17,7 +17,7 @@ import sys
 import time
 from collections import deque
 from dataclasses import dataclass
-from typing import Callable, Iterable, Sequence
+from typing import Callable, Iterable, Iterator, Sequence
 
 from . import protocol as pr
 from .transport import LinkCounters, LinkError, NoAnswer, Transport
@@ -209,7 +209,12 @@ class Requests:
                       file=sys.stderr, flush=True)
 
     def pipeline(self, reqs: Iterable[pr.Frame], window: int) -> list[pr.Frame]:
-        """Send requests keeping up to `window` in flight; their answers in request order.
+        """Send requests keeping up to `window` in flight; their answers in request order (`stream`'s, as a list)."""
+        return list(self.stream(reqs, window))
+
+    def stream(self, reqs: Iterable[pr.Frame], window: int) -> Iterator[pr.Frame]:
+        """Send requests keeping up to `window` in flight, taking them from `reqs` as room opens (so a long run
+        never drains the window); their answers in request order, each as soon as it is in.
 
         The device answers in order.  The oldest request in flight waits for
         its answer as long as the policy's first wait; when the answer is
@@ -220,16 +225,21 @@ class Requests:
         again, one that did not (OUT_OF_ORDER) runs then, in its turn.
         `window` must not exceed the device's W.
         """
-        out: list[pr.Frame] = []
-        todo = deque(reqs)
+        todo = iter(reqs)
+        more = True
         flight: deque[pr.Frame] = deque()
         early: dict[tuple[int, int], pr.Frame] = {}
-        while todo or flight:
-            while todo and len(flight) < max(1, window):
-                r = todo.popleft()
+        while True:
+            while more and len(flight) < max(1, window):
+                r = next(todo, None)
+                if r is None:
+                    more = False
+                    break
                 self.counters.requests += 1
                 self.port.write(r.encode())
                 flight.append(r)
+            if not flight:
+                return
             head = flight.popleft()
             got = early.pop((head.seq, head.type), None)
             if got is None:
@@ -243,8 +253,7 @@ class Requests:
             else:
                 got = self._resolve(head, resend=True)
             self._tapped(head, got)
-            out.append(got)
-        return out
+            yield got
 
     def _tapped(self, req: pr.Frame, resp: pr.Frame) -> None:
         if self.tap is not None:

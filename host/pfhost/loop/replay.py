@@ -15,7 +15,7 @@ from ..errors import UsageError
 from ..link import protocol as pr
 from .trace import Trace, TraceStep
 
-CHUNK = 64                    # steps handed to the pipeline at a time: the progress moves, the window stays full
+PROGRESS_EVERY = 64           # steps between the progress bar's updates
 
 
 @dataclass
@@ -65,7 +65,8 @@ def first_difference(step: TraceStep, r: pr.StepResponse, dims: int) -> Divergen
 
 
 def replay(trace: Trace, link, on_steps: Callable[[int], None] | None = None) -> ReplayResult:  # type: ignore[no-untyped-def]
-    """Configure and start as the trace's run did, then its steps, CHUNK at a time through the pipeline."""
+    """Configure and start as the trace's run did, then its steps through the link's stream, up to its window in
+    flight, each answer compared as it comes in."""
     dims = trace.dims
     s = trace.settings
     start = trace.start
@@ -76,17 +77,15 @@ def replay(trace: Trace, link, on_steps: Callable[[int], None] | None = None) ->
     link.configure(s.w0, s.w1, s.noise, s.init_spread, s.seed)
     link.start(start[0], start[1], ugv_z=start[2] if dims == 3 else None)
     done = 0
-    for i in range(0, len(trace.steps), CHUNK):
-        chunk = trace.steps[i:i + CHUNK]
-        reqs = [pr.step(link.next_seq(), st.t, st.meas.z, st.meas.ugv_x, st.meas.ugv_y, st.meas.heading,
-                        st.meas.ugv_z if dims == 3 else None) for st in chunk]
-        for st, resp in zip(chunk, link.pipeline(reqs, link.window)):
-            d = first_difference(st, pr.StepResponse.unpack(link.check(resp, f"STEP {st.t}").payload), dims)
-            done += 1
-            if d is not None:
-                return ReplayResult(done, time.perf_counter() - t0, link.counters.bytes_out - c0[0],
-                                    link.counters.bytes_in - c0[1], d)
-        if on_steps is not None:
+    reqs = (pr.step(link.next_seq(), st.t, st.meas.z, st.meas.ugv_x, st.meas.ugv_y, st.meas.heading,
+                    st.meas.ugv_z if dims == 3 else None) for st in trace.steps)
+    for st, resp in zip(trace.steps, link.stream(reqs, link.window)):   # the window never drains mid-trace
+        d = first_difference(st, pr.StepResponse.unpack(link.check(resp, f"STEP {st.t}").payload), dims)
+        done += 1
+        if d is not None:
+            return ReplayResult(done, time.perf_counter() - t0, link.counters.bytes_out - c0[0],
+                                link.counters.bytes_in - c0[1], d)
+        if on_steps is not None and (done % PROGRESS_EVERY == 0 or done == len(trace.steps)):
             on_steps(done)
     return ReplayResult(done, time.perf_counter() - t0, link.counters.bytes_out - c0[0],
                         link.counters.bytes_in - c0[1])
