@@ -93,7 +93,7 @@ async def pf_step_cache_holds_the_last_window_steps(dut) -> None:
             await RisingEdge(dut.clk)
             dut.hold.value = 0
             await ReadOnly()
-            rel = step_relation(num, {n: q.to_bytes(qw // 8, "big") for n, (q, _) in cache.items()}, nxt,
+            rel = step_relation(num, {n: (q.to_bytes(qw // 8, "big"), b"") for n, (q, _) in cache.items()}, nxt,
                                 req.to_bytes(qw // 8, "big"))
             hit, same = int(dut.hit.value), int(dut.same.value)
             assert hit == (rel in ("replay", "mismatch")), f"lookup {op}: number {num} ({rel}), hit {hit}"
