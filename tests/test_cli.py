@@ -161,6 +161,20 @@ def test_bench_host_times_the_host_against_a_recorded_device() -> None:
     assert "lockstep check" in p.stdout and "3,000,000 baud" in p.stdout
 
 
+def test_bench_paced_runs_a_loop_and_a_replay_through_a_proxy_into_a_fake_device() -> None:
+    """Both children are started, waited for by their announce files, and gone afterwards."""
+    import psutil
+
+    def stands() -> list[int]:
+        return [q.pid for q in psutil.process_iter(["cmdline"]) if any("pfhost-paced-" in c for c in q.info["cmdline"] or [])]
+    p = run("bench", "paced", "--baud", "1000000", "--latency-ms", "0.2", "--steps", "20", "--window", "8", "--json")
+    r = json.loads(p.stdout.strip().splitlines()[-1])
+    assert r["loop"]["steps"] == 20 and 0 < r["loop"]["share"] and r["loop"]["limit_steps_per_s"] > 1000
+    assert r["replay"]["steps"] == 250 and r["replay"]["window"] == 8 and r["replay"]["bytes_per_s_from_device"] > 0
+    assert "closed loop" in p.stdout and "replay" in p.stdout
+    assert stands() == []
+
+
 def test_bench_host_refuses_a_host_that_sends_other_requests_than_it_recorded() -> None:
     from pfhost.errors import PfhostError
     from pfhost.experiments.bench_host import _Answers

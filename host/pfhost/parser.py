@@ -127,6 +127,16 @@ def _bench_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     bh.add_argument("--repeat", type=positive_int, default=3, help="runs per figure; the best is kept")
     bh.add_argument("--json", action="store_true")
     bh.set_defaults(command="bench host")
+    bp = bsub.add_parser("paced", help="a closed loop and a golden trace's replay through pfhost chaos-proxy --baud "
+                         "--latency-ms into pfhost fake-device, beside what the paced link allows")
+    bp.add_argument("--baud", type=positive_int, default=3_000_000, help="the line's rate (default 3000000)")
+    bp.add_argument("--latency-ms", type=non_negative, default=1.0, help="the proxy's hold each way (default 1)")
+    bp.add_argument("--trace", default=None, help="the golden trace to replay (default tests/golden/paper-2d_seed1.jsonl)")
+    bp.add_argument("--steps", type=positive_int, default=250, help="closed-loop steps (default 250)")
+    bp.add_argument("--window", type=int, default=16, choices=range(4, 17), metavar="W",
+                    help="the fake device's step window and the replay's requests in flight (default 16)")
+    bp.add_argument("--json", action="store_true")
+    bp.set_defaults(command="bench paced")
     bl = bsub.add_parser("link", help="steps per second over a link, with and without a request window")
     add_scenario_args(bl)
     add_link_args(bl, required=True)

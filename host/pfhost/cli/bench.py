@@ -1,4 +1,4 @@
-"""`pfhost bench model`, `bench host`, `bench montecarlo`, `bench cycles` and `sweep`: speed and the figures."""
+"""`pfhost bench model`, `bench host`, `bench paced`, `bench montecarlo`, `bench cycles` and `sweep`: speed and the figures."""
 from __future__ import annotations
 
 import argparse
@@ -36,6 +36,23 @@ def cmd_bench_host(a: argparse.Namespace) -> int:
                       ("host_checked_us", "host, lockstep check (us)")])
     print("the link's time per step (request and answer, 10 bits a byte): " +
           ", ".join(f"{int(b):,} baud {us:g} us" for b, us in r["link_us_per_step"].items()))
+    emit_json(a, r)
+    return 0
+
+
+def cmd_bench_paced(a: argparse.Namespace) -> int:
+    from ..experiments.bench_paced import bench_paced
+    from ..repo import repo_root
+    trace = Path(a.trace) if a.trace else repo_root() / "tests" / "golden" / "paper-2d_seed1.jsonl"
+    r = bench_paced(a.baud, a.latency_ms, trace, a.steps, a.window)
+    lp, rp = r["loop"], r["replay"]
+    print(f"through pfhost chaos-proxy --baud {a.baud} --latency-ms {a.latency_ms:g} into pfhost fake-device "
+          f"(N={r['n']} K={r['k']}):")
+    print(f"  closed loop  {lp['steps_per_s']} steps/s of the {lp['limit_steps_per_s']} a round trip allows "
+          f"({100 * lp['share']:.1f} %)")
+    print(f"  replay       {rp['bytes_per_s_from_device']} bytes/s from the device, {100 * rp['line_share']:.1f} % of "
+          f"the line's {rp['line_bytes_per_s']} (bound: the {rp['bound']}, {100 * rp['bound_share']:.1f} % of it; "
+          f"{rp['steps']} steps, window {rp['window']})")
     emit_json(a, r)
     return 0
 
