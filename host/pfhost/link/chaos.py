@@ -78,37 +78,40 @@ class Faults:
         c.bytes_in += len(data)
         if not data:
             return b""
+        if not (s.burst or s.loss or s.flip or s.reorder or s.dup) and self._held is None:
+            c.bytes_out += len(data)                # a clean direction (pacing, delay only): nothing to draw
+            return bytes(data)
         n = len(data)
-        u = self.rng.random((n, 5))
-        bits = self.rng.integers(0, 8, n)
+        u = self.rng.random((n, 5)).tolist()
+        bits = self.rng.integers(0, 8, n).tolist()
         out = bytearray()
         for i, b in enumerate(data):
             if self._burst_left:
                 self._burst_left -= 1
                 c.burst_bytes += 1
                 continue
-            if u[i, 0] < s.burst:
+            if u[i][0] < s.burst:
                 c.bursts += 1
                 c.burst_bytes += 1
                 self._burst_left = s.burst_len - 1
                 continue
-            if u[i, 1] < s.loss:
+            if u[i][1] < s.loss:
                 c.lost += 1
                 continue
-            if u[i, 2] < s.flip:
-                b ^= 1 << int(bits[i])
+            if u[i][2] < s.flip:
+                b ^= 1 << bits[i]
                 c.flipped += 1
             if self._held is not None:             # the held byte goes after this one
                 out.append(b)
                 out.append(self._held)
                 self._held = None
-            elif u[i, 3] < s.reorder:
+            elif u[i][3] < s.reorder:
                 self._held = b
                 c.reordered += 1
                 continue
             else:
                 out.append(b)
-            if u[i, 4] < s.dup:
+            if u[i][4] < s.dup:
                 out.append(out[-1])
                 c.duplicated += 1
         c.bytes_out += len(out)
