@@ -69,6 +69,10 @@ def test_run_is_deterministic() -> None:
     (["--alpha", "x"], "not a number"),
     (["--port", "socket://127.0.0.1:9", "--window", "0"], "--window: must be at least 1"),
     (["--port", "socket://127.0.0.1:9", "--deadline", "0"], "--deadline: must be more than 0"),
+    (["--port", "loop://", "--deadline", "-1"], "--deadline: must be more than 0"),
+    (["--port", "loop://", "--timeout", "0"], "--timeout: must be more than 0"),
+    (["compare", "--port", "loop://", "--deep", "--deep-every", "0"], "--deep-every: must be at least 1"),
+    (["compare", "--port", "loop://", "--deep", "--deep-every", "-5"], "--deep-every: must be at least 1"),
     (["--nope"], "unrecognized arguments"),
     (["--seed", "-1"], "--seed: must lie between 0 and 4294967295"),
     (["--seed", "99999999999999999999"], "--seed: must lie between 0 and 4294967295"),
@@ -92,7 +96,7 @@ def test_bad_arguments_end_in_one_sentence(args: list[str], words: str, capsys: 
     checks end in one line and status 2; test_unwritable_trace_is_a_clear_error runs the real executable."""
     import signal
     from pfhost.cli import main
-    cmd = [] if args[0] in ("sweep", "bench", "chaos-proxy") else ["run"]
+    cmd = [] if args[0] in ("sweep", "bench", "chaos-proxy", "compare") else ["run"]
     term = signal.getsignal(signal.SIGTERM)       # main sets its own; this worker keeps pytest's
     try:
         code = main([*cmd, *args])
@@ -312,3 +316,17 @@ def test_a_run_at_a_port_takes_its_shape_from_identify() -> None:
         assert main(["run", "--port", "fake://?n=64&k=2", "--n", "128", "--steps", "3", "--quiet"]) == 2
     finally:
         signal.signal(signal.SIGTERM, term)
+
+
+@pytest.mark.parametrize("window,want", [(None, 8), (2, 2)])
+def test_with_port_the_window_is_the_devices_unless_told(window: int | None, want: int) -> None:
+    """run, compare, replay and bench link take N, K, the dimensions and the window W from IDENTIFY (the deep
+    check's READs and a replay's steps go W at a time) unless the command line says."""
+    import argparse
+
+    from pfhost.cli.common import open_device
+    a = argparse.Namespace(port="fake://?n=64&k=2&window=8", baud=None, timeout=None, deadline=5.0, window=window,
+                           n=None, k=None, scenario=None, alpha=None, beta=None, steps=None)
+    link, sc = open_device(a)
+    with link:
+        assert (link.window, sc.n, sc.k, sc.dims) == (want, 64, 2, 2)

@@ -34,9 +34,9 @@ def add_link_args(p: argparse.ArgumentParser, required: bool) -> None:
     p.add_argument("--deadline", type=positive_number, default=60.0,
                    help="seconds a request may take in all, retries included, before the link gives up "
                         "(default %(default)s)")
-    p.add_argument("--window", type=positive_int, default=1, metavar="W",
-                   help="requests in flight where they do not depend on each other (the deep check's READs); "
-                        "at most the device's W (default 1)")
+    p.add_argument("--window", type=positive_int, default=None, metavar="W",
+                   help="requests in flight where they do not depend on each other (the deep check's READs, a "
+                        "replay's steps); at most the device's W (default: the device's W, from IDENTIFY)")
 
 
 def add_sim_arg(p: argparse.ArgumentParser, default: str | None = None) -> None:
@@ -140,7 +140,6 @@ def _bench_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     bl = bsub.add_parser("link", help="steps per second over a link, with and without a request window")
     add_scenario_args(bl)
     add_link_args(bl, required=True)
-    bl.set_defaults(window=4)                      # --window (add_link_args): here the pipelined figure's
     bl.add_argument("--sim-status", metavar="FILE", help="the sim-server's --status file: measure in simulated time")
     bl.add_argument("--json", action="store_true")
     bl.set_defaults(command="bench link")

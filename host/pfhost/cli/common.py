@@ -40,7 +40,9 @@ def open_device(a: argparse.Namespace) -> tuple[Any, Scenario]:
     is not what the command line asks for is one sentence (Link.expect), and its link closed."""
     link = open_link(a)
     try:
-        sc = scenario_from_args(a, link.identify())
+        ident = link.identify()
+        sc = scenario_from_args(a, ident)
+        link.window = a.window or ident.window       # the device's W unless told (expect refuses more)
         link.expect(sc.n, sc.k, sc.dims)
     except PfhostError:
         link.close()
@@ -72,7 +74,7 @@ def open_link(a: argparse.Namespace):  # type: ignore[no-untyped-def]
     baud = a.baud
     if baud is None:
         baud = find_rate(a.port, PROBE_RATES) if "://" not in a.port else PROBE_RATES[-1]   # a URL: no line rate
-    return Link(a.port, baud=baud, timeout=timeout, deadline=a.deadline, window=a.window)
+    return Link(a.port, baud=baud, timeout=timeout, deadline=a.deadline, window=a.window or 1)
 
 
 def check_loopback(host: str, allow_remote: bool) -> None:

@@ -98,7 +98,7 @@ def cmd_bench_link(a: argparse.Namespace) -> int:
     from ..experiments.bench import bench_link
     link, sc = open_device(a)
     try:
-        r = bench_link(link, sc, a.seed, a.steps or 40, a.window, a.sim_status)
+        r = bench_link(link, sc, a.seed, a.steps or 40, link.window, a.sim_status)
     finally:
         link.close()
     print(f"link {r['port']}: {r['baud']} baud, STEP request {r['request_bytes']} bytes, response "
