@@ -89,6 +89,8 @@ def test_run_is_deterministic() -> None:
     (["sweep", "steps-vs-noise", "--betas", "0.5", "1"], "--betas: must lie strictly between 0 and 1"),
     (["sweep", "error-vs-n", "--runs-per-unit", "0"], "--runs-per-unit: must be at least 1"),
     (["bench", "soak", "--loss", "1.5"], "--loss: must lie between 0 and 1"),
+    (["bitstream", "--baud", "12000000"], "12000000 baud leaves 8.3 clocks a bit at 100 MHz"),
+    (["bitstream", "--baud", "3000000", "--mhz", "40"], "13.3 clocks a bit at 40 MHz"),
     (["chaos-proxy", "--to", "socket://127.0.0.1:9", "--delay", "-1"], "--delay/--latency-ms: must not be negative"),
 ])
 def test_bad_arguments_end_in_one_sentence(args: list[str], words: str, capsys: pytest.CaptureFixture[str]) -> None:
@@ -96,7 +98,7 @@ def test_bad_arguments_end_in_one_sentence(args: list[str], words: str, capsys: 
     checks end in one line and status 2; test_unwritable_trace_is_a_clear_error runs the real executable."""
     import signal
     from pfhost.cli import main
-    cmd = [] if args[0] in ("sweep", "bench", "chaos-proxy", "compare") else ["run"]
+    cmd = [] if args[0] in ("sweep", "bench", "chaos-proxy", "compare", "bitstream") else ["run"]
     term = signal.getsignal(signal.SIGTERM)       # main sets its own; this worker keeps pytest's
     try:
         code = main([*cmd, *args])

@@ -47,13 +47,14 @@ def cmd_gatesim(a: argparse.Namespace) -> int:
 def cmd_bitstream(a: argparse.Namespace) -> int:
     from dataclasses import asdict
 
-    from ..flows.boards import get_board
+    from ..flows.boards import clks_per_bit, get_board
     from ..flows.ecp5 import bitstream, programmable
     if a.check:
         print(programmable(Path(a.check)))
         return 0
     require_shape(a.n, a.k)
     a.mhz = a.mhz or get_board(a.board).mhz_for(a.merge, a.dims, a.n)
+    clks_per_bit(round(a.mhz * 1e6), a.baud or get_board(a.board).baud)   # a rate the clock cannot make: a sentence now
     shape = f"N={a.n} K={a.k} MERGE={a.merge}" + (" DIMS=3" if a.dims == 3 else "")
     print(f"pfhost bitstream: {a.board} {shape} at {a.mhz:g} MHz: yosys, nextpnr-ecp5, ecppack "
           f"(minutes at the paper's shape)", file=sys.stderr, flush=True)
