@@ -117,3 +117,22 @@ def test_the_world_measures_and_moves_as_its_numpy_formulas(name: str) -> None:
         assert np.array_equal(w.q, want_q) and np.array_equal(w.heading, want_h)
         stopped += int((~w.moving).sum())
     assert stopped > 0 and (np.abs(w.q) >= 32767).any()   # both branches, and saturation, were taken
+
+
+@pytest.mark.parametrize("dims", [2, 3])
+def test_advance_into_the_banks_own_arrays_is_step(dims: int) -> None:
+    """BankBatch.advance (two sets of arrays kept, the device model's step) gives what step gives, also when the
+    two are mixed (a step's fresh arrays, then advance's again)."""
+    st = SETTINGS[0]
+    a, b = BankBatch(64, 2, st, seeds=[4, 5], dims=dims), BankBatch(64, 2, st, seeds=[4, 5], dims=dims)
+    rng = np.random.default_rng(3)
+    for bank in (a, b):
+        bank.start(np.zeros((2, dims), dtype=np.int64))
+    for t in range(12):
+        z = rng.integers(0, 1 << (8 if dims == 2 else 16), 2)
+        pose, hd = rng.integers(-3000, 3000, (2, dims)), rng.integers(0, 4096, 2)
+        want = a.step(z, pose, hd)
+        got = b.step(z, pose, hd) if t in (5, 6) else b.advance(z, pose, hd)
+        for f in FIELDS:
+            assert np.array_equal(getattr(want, f), getattr(got, f)), (t, f)
+        assert np.array_equal(a.mem, b.mem) and np.array_equal(a.last_weights, b.last_weights)

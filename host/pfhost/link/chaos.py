@@ -8,10 +8,12 @@ relays to a device (a board's serial port or a sim-server's socket) with a
 """
 from __future__ import annotations
 
+import select
 import socket
 import sys
 import threading
 import time
+from collections import deque
 from dataclasses import dataclass, field
 from typing import Callable, TextIO
 
@@ -126,65 +128,67 @@ class Faults:
         return b
 
 
+EARLY_S = 100e-6               # how long before a chunk is due its pump wakes (see _Pump.run)
+
+
+def _tight_timers() -> None:
+    """Ask Linux for timed waits without the default 50 us of slack (prctl PR_SET_TIMERSLACK), for holds and line
+    times that are the ones asked for; elsewhere, or if refused, nothing."""
+    try:
+        import ctypes
+        ctypes.CDLL(None, use_errno=True).prctl(29, 1000, 0, 0, 0)    # PR_SET_TIMERSLACK: 1 us
+    except (OSError, AttributeError):
+        pass
+
+
 class _Pump(threading.Thread):
     """Moves bytes one way: read, spoil, pace at the line's rate, hold for the delay, write; until either end
-    closes."""
+    closes.  One thread: it waits for the next bytes or for the next chunk's time to leave, whichever comes
+    first (select on the source's descriptor; a source without one, a pyserial URL, blocks in its own read for
+    at most its timeout), so a chunk leaves when it is due without a hand-over to another thread."""
 
-    def __init__(self, name: str, read: Callable[[], bytes], write: Callable[[bytes], None], faults: Faults,
-                 done: threading.Event) -> None:
+    def __init__(self, name: str, fd: int | None, read: Callable[[], bytes | None], write: Callable[[bytes], None],
+                 faults: Faults, done: threading.Event) -> None:
         super().__init__(name=name, daemon=True)
-        self.read, self.write, self.faults, self.done = read, write, faults, done
+        self.fd, self.read, self.write, self.faults, self.done = fd, read, write, faults, done
         self.rng = np.random.default_rng(faults.seed + 1)
-        self.queue: list[tuple[float, int, bytes]] = []
+        self.queue: deque[tuple[float, bytes]] = deque()   # (when it leaves, bytes), in order
         self.line_free = 0.0                   # when the paced line has sent every byte queued so far
-        self.cv = threading.Condition()
-        self.n = 0
-        self.writer = threading.Thread(target=self._writer, name=name + "-out", daemon=True)
+
+    def _take(self, data: bytes) -> None:
+        s = self.faults.spec
+        out = self.faults.apply(data) if data else self.faults.flush()
+        if not out:
+            return
+        sent = time.monotonic()
+        if s.baud:                             # a chunk is through the line when its last stop bit is
+            sent = self.line_free = max(sent, self.line_free) + 10.0 * len(out) / s.baud
+        due = sent + (s.delay_ms + s.jitter_ms * float(self.rng.random())) / 1000.0
+        # chunks leave in order: a later chunk never overtakes an earlier one
+        self.queue.append((max(due, self.queue[-1][0]) if self.queue else due, out))
 
     def run(self) -> None:
-        self.writer.start()
-        s = self.faults.spec
         try:
             while not self.done.is_set():
+                while self.queue and self.queue[0][0] <= time.monotonic():
+                    self.write(self.queue.popleft()[1])
+                # A timed wait wakes some tens of microseconds late: wake EARLY_S before a chunk is due and spin
+                # the rest (select with no wait), so that the proxy's holds are the line's, not the timer's.
+                wait = max(0.0, self.queue[0][0] - time.monotonic() - EARLY_S) if self.queue else 0.2
+                if self.fd is not None and not select.select([self.fd], [], [], wait)[0]:
+                    if not self.queue:
+                        self._take(b"")        # the stream paused: a byte held for reordering goes alone
+                    continue
                 data = self.read()
                 if data is None:
                     break
-                out = self.faults.apply(data) if data else self.faults.flush()
-                if not out:
-                    continue
-                sent = time.monotonic()
-                if s.baud:                         # a chunk is through the line when its last stop bit is
-                    sent = self.line_free = max(sent, self.line_free) + 10.0 * len(out) / s.baud
-                due = sent + (s.delay_ms + s.jitter_ms * float(self.rng.random())) / 1000.0
-                with self.cv:
-                    # chunks leave in order: a later chunk never overtakes an earlier one
-                    due = max(due, self.queue[-1][0]) if self.queue else due
-                    self.queue.append((due, self.n, out))
-                    self.n += 1
-                    self.cv.notify()
+                self._take(data)
+            while self.queue and not self.done.is_set():   # the source closed: what is on the line arrives
+                time.sleep(max(0.0, self.queue[0][0] - time.monotonic()))
+                self.write(self.queue.popleft()[1])
         except OSError:
             pass
         finally:
-            self.done.set()
-            with self.cv:
-                self.cv.notify()
-
-    def _writer(self) -> None:
-        try:
-            while True:
-                with self.cv:
-                    while not self.queue and not self.done.is_set():
-                        self.cv.wait(0.2)
-                    if not self.queue:
-                        return
-                    due, _, out = self.queue[0]
-                    wait = due - time.monotonic()
-                    if wait > 0:
-                        self.cv.wait(wait)
-                        continue
-                    self.queue.pop(0)
-                self.write(out)
-        except OSError:
             self.done.set()
 
 
@@ -197,6 +201,7 @@ class ChaosProxy:
         self.url, self.baud, self.seed, self.out = url, baud, seed, out
         self.to_device, self.from_device = to_device, from_device
         self.report_every = report_every
+        _tight_timers()
         fam = socket.AF_INET6 if ":" in host else socket.AF_INET
         self.srv = socket.socket(fam, socket.SOCK_STREAM)
         self.srv.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
@@ -206,7 +211,8 @@ class ChaosProxy:
         self.clients = 0
         self.totals: dict[str, FaultCounts] = {}
 
-    def _open_device(self) -> tuple[Callable[[], bytes | None], Callable[[bytes], None], Callable[[], None]]:
+    def _open_device(self) -> tuple[int | None, Callable[[], bytes | None], Callable[[bytes], None], Callable[[], None]]:
+        """The device end: its descriptor to wait on (None for a pyserial URL without one), read, write, close."""
         if self.url.startswith("socket://"):
             hostport = self.url[len("socket://"):]
             h, p = hostport.rsplit(":", 1)
@@ -220,7 +226,7 @@ class ChaosProxy:
                     return d if d else None
                 except socket.timeout:
                     return b""
-            return read, dev.sendall, dev.close
+            return dev.fileno(), read, dev.sendall, dev.close
         import serial
         ser = serial.serial_for_url(self.url, baudrate=self.baud, timeout=0.05)
 
@@ -229,7 +235,11 @@ class ChaosProxy:
 
         def swrite(b: bytes) -> None:
             ser.write(b)
-        return sread, swrite, ser.close
+        try:
+            fd: int | None = ser.fileno()
+        except (AttributeError, NotImplementedError, OSError, ValueError):
+            fd = None
+        return fd, sread, swrite, ser.close
 
     def serve_one(self) -> dict[str, FaultCounts]:
         """Relay one client until it or the device hangs up; the fault counts of both directions."""
@@ -237,7 +247,7 @@ class ChaosProxy:
         self.clients += 1
         conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         conn.settimeout(0.2)
-        dread, dwrite, dclose = self._open_device()
+        dfd, dread, dwrite, dclose = self._open_device()
 
         def cread() -> bytes | None:
             try:
@@ -250,7 +260,8 @@ class ChaosProxy:
         seed = self.seed * 1000 + self.clients
         up = Faults(self.to_device, seed * 2)
         down = Faults(self.from_device, seed * 2 + 1)
-        pumps = [_Pump("to-device", cread, dwrite, up, done), _Pump("from-device", dread, conn.sendall, down, done)]
+        pumps = [_Pump("to-device", conn.fileno(), cread, dwrite, up, done),
+                 _Pump("from-device", dfd, dread, conn.sendall, down, done)]
         print(f"chaos-proxy: client {self.clients} from {peer[0]}:{peer[1]} relayed to {self.url}", file=self.out,
               flush=True)
         for p in pumps:
@@ -262,7 +273,6 @@ class ChaosProxy:
                 self._report(up.counts, down.counts, "so far")
         for p in pumps:
             p.join(2.0)
-            p.writer.join(2.0)
         conn.close()
         dclose()
         self._report(up.counts, down.counts, "client gone")

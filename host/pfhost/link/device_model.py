@@ -210,12 +210,10 @@ class DeviceModel:
                 return self._nack(seq, code, typ)
             _, z, pose, hd = pr.unpack_step(p, self.p.dims)
             init = self.bank.init_pending
-            o = self.bank.step(Measurement(z, pose[0], pose[1], hd & fx.ANGLE_MASK, *pose[2:]))
+            est, max_sector, counts = self.bank.answer(Measurement(z, pose[0], pose[1], hd & fx.ANGLE_MASK, *pose[2:]))
             self.steps_run = (self.steps_run + 1) & 0xFFFFFFFF
-            payload = pr.StepResponse(number, o.est_x, o.est_y, o.max_sector, o.counts.tolist(),
-                                      self.latency, self.period,
-                                      pr.STATUS_INIT if init else 0,
-                                      o.est_z if self.p.dims == 3 else None).pack()
+            payload = pr.StepResponse(number, est[0], est[1], max_sector, counts, self.latency, self.period,
+                                      pr.STATUS_INIT if init else 0, est[2] if self.p.dims == 3 else None).pack()
             self.period = self.period_after
             self.cache[number] = (req, payload)
             self.cache.pop((number - self.p.window) % pr.STEP_NUMBER_MOD, None)

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any, Sequence
 import numpy as np
 
 from ..model import fixed as fx
-from ..model.bank import BankBatch, Measurement
+from ..model.bank import BankBatch, Measurement, warm_up
 from ..model.cycles import latency_cycles, period_cycles
 from ..model.reference import FloatBatch
 from ..world.scenario import Scenario
@@ -46,6 +46,7 @@ class ModelBackend:
     def __init__(self, sc: Scenario, seed: int) -> None:
         self.sc = sc
         self.bank = BankBatch(sc.n, sc.k, sc.settings(seed), dims=sc.dims)
+        warm_up()                                  # compiled before the run's clock starts
 
     def start(self, pose_q: Sequence[int]) -> None:
         self.bank.start(np.array([pose_q], dtype=np.int64))

@@ -28,7 +28,7 @@ from ..model.bank import Measurement
 from ..model.cycles import paper_cycles
 from ..model.kernel import jit
 from ..world.scenario import Scenario
-from ..world.world import WorldBatch
+from ..world.world import WorldBatch, warm_up
 
 
 @dataclass
@@ -68,8 +68,8 @@ class Report:
     @classmethod
     def from_q(cls, est_q: Sequence[int], max_sector: int, counts: Sequence[int],
                latency: int | None = None, period: int | None = None) -> "Report":
-        q = tuple(int(v) for v in est_q)
-        return cls(tuple(v / fx.POS_ONE for v in q), int(max_sector), [int(c) for c in counts], q,   # fx.q_to_pos
+        q = tuple(map(int, est_q))
+        return cls(tuple(v / fx.POS_ONE for v in q), int(max_sector), list(map(int, counts)), q,   # fx.q_to_pos
                    latency, period)
 
 
@@ -90,9 +90,11 @@ class Backend(Protocol):
 
 
 @jit
-def _score(error: np.ndarray, first: np.ndarray, t: int, below: float) -> None:
-    """The first (1-based) step at which each run's error fell below the scenario's threshold, in place."""
+def _score(error: np.ndarray, total: np.ndarray, first: np.ndarray, t: int, below: float) -> None:
+    """Each run's errors summed, and the first (1-based) step at which its error fell below the scenario's
+    threshold; in place."""
     for r in range(error.size):
+        total[r] += error[r]
         if first[r] == 0 and error[r] < below:
             first[r] = t
 
@@ -107,6 +109,8 @@ class ClosedLoop:
     def __init__(self, sc: Scenario, seeds: Sequence[int] | np.ndarray) -> None:
         self.sc = sc
         self.world = WorldBatch(sc, seeds)
+        warm_up()                                   # the compiled loops before any clock starts
+        _score(np.zeros(1), np.zeros(1), np.zeros(1, dtype=np.int64), 1, 0.0)
         self.seeds = np.asarray(self.world.seeds, dtype=np.int64)
         self.start = self.world.q.copy()            # [R, D] Q8.7: where every filter starts
         self.t = 0                                  # steps steered so far
@@ -134,9 +138,8 @@ class ClosedLoop:
             raise RuntimeError("steer() without a measurement: call measure() first")
         self._open = None
         self.error = self.world.steer(max_sector, est)
-        self.total += self.error
         self.t += 1
-        _score(self.error, self.first, self.t, self.sc.localized_below)
+        _score(self.error, self.total, self.first, self.t, self.sc.localized_below)
         return self.error
 
     @property

@@ -65,6 +65,7 @@ class Lockstep(DeviceBackend):
         super().__init__(sc, seed, link)
         ident = link.identity or link.expect(sc.n, sc.k, sc.dims)   # the twin is built as the device is
         self.twin = DeviceModel(DeviceParams(n=sc.n, k=sc.k, merge=ident.merge, dims=ident.dims))
+        self.twin.warm_up()                        # its first answer as fast as the rest
         self.deep_every = deep_every
         self.t = 0
         self.deep_checks = 0

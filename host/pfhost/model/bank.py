@@ -108,6 +108,8 @@ class BankBatch:
         self.started = False
         self.iteration = 0
         self.compiled = kernel.available()         # False: the numpy reference path (tests compare the two)
+        self._pp: tuple[BatchStep, BatchStep] | None = None   # advance's two sets of arrays
+        self._tables = _word_tables((self.m + 1) * k if dims == 2 else (2 * self.m + 1) * k)   # a step's LFSR words
 
     def start(self, pose: np.ndarray) -> None:
         """Arm the runs: reload each LFSR from its seed; the next step initialises around pose [R, D]."""
@@ -122,17 +124,32 @@ class BankBatch:
         if not self.started:
             raise RuntimeError("step before start")
         if self.compiled:
-            return self._step_compiled(z, pose, heading)
+            return self._step_compiled(z, pose, heading, self._fresh())
         return self._step_numpy(z, pose, heading)
 
-    def _step_compiled(self, z: np.ndarray, pose: np.ndarray, heading: np.ndarray) -> BatchStep:
-        """The step as pfhost.model.kernel's one compiled loop: the arrays `_step_numpy` makes, bit for bit."""
+    def advance(self, z: np.ndarray, pose: np.ndarray, heading: np.ndarray) -> BatchStep:
+        """`step` into arrays the batch keeps: two sets, as the hardware's ping-pong memory, so that a step reads
+        the last one's particles while it writes its own.  What it returns is overwritten two calls later: for a
+        caller that takes what it needs at once (the device model); `step` returns arrays of their own."""
+        if not self.compiled or not self.started:
+            return self.step(z, pose, heading)
+        if self._pp is None:
+            self._pp = (self._fresh(), self._fresh())
+        out = self._pp[0] if self._pp[0].particles is not self.mem else self._pp[1]
+        return self._step_compiled(z, pose, heading, out)
+
+    def _fresh(self) -> BatchStep:
         r, k, m, d, s = self.r, self.k, self.m, self.dims, self.n_sectors
+        return BatchStep(np.empty((r, d), np.int64), np.empty(r, np.int64), np.empty((r, s), np.int64),
+                         np.empty((r, k, s), np.int64), np.empty((r, k, m, d), np.int64),
+                         np.empty((r, k, m), np.int64), np.empty((r, k, m), np.int64), np.empty((r, k, m), np.int64))
+
+    def _step_compiled(self, z: np.ndarray, pose: np.ndarray, heading: np.ndarray, out: BatchStep) -> BatchStep:
+        """The step as pfhost.model.kernel's one compiled loop into `out`: the arrays `_step_numpy` makes, bit for
+        bit."""
+        r, d, s = self.r, self.dims, self.n_sectors
         st = self.settings
-        out = BatchStep(np.empty((r, d), np.int64), np.empty(r, np.int64), np.empty((r, s), np.int64),
-                        np.empty((r, k, s), np.int64), np.empty((r, k, m, d), np.int64),
-                        np.empty((r, k, m), np.int64), np.empty((r, k, m), np.int64), np.empty((r, k, m), np.int64))
-        kernel.step_kernel(_word_tables((m + 1) * k if d == 2 else (2 * m + 1) * k), self.lfsr.states,
+        kernel.step_kernel(self._tables, self.lfsr.states,
                            self.mem, self.ind_r, self.init_pending, self.init_pose, int(st.init_spread),
                            int(st.noise), int(st.w0), int(st.w1), np.ascontiguousarray(z, dtype=np.int64).reshape(r),
                            np.ascontiguousarray(pose, dtype=np.int64).reshape(r, d),
@@ -194,6 +211,15 @@ class BankBatch:
         return BatchStep(est, max_sec, counts, sub_counts, mem, wmem, smem, self.ind_r)
 
 
+def warm_up() -> None:
+    """A step of a scratch bank: numba compiles the step, or loads it from its cache, at its first call in a
+    process (a few tenths of a second), which a timed run should not count.  Any shape: the compiled code is the
+    same for all."""
+    b = BankBatch(8, 1, Settings(1, 1, 0, 0, 1))
+    b.start(np.zeros((1, 2), dtype=np.int64))
+    b.step(np.zeros(1, dtype=np.int64), np.zeros((1, 2), dtype=np.int64), np.zeros(1, dtype=np.int64))
+
+
 class FilterBank:
     """The whole bank, iteration by iteration, bit for bit as docs/spec.md section 13 orders it
     (dims = 3: the 3D bank of section 17).
@@ -240,16 +266,26 @@ class FilterBank:
         self.batch.start(np.array([[ugv_x, ugv_y, ugv_z][:self.dims]], dtype=np.int64))
         self.started = True
 
-    def step(self, meas: Measurement) -> StepOutput:
+    def _inputs(self, meas: Measurement) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The batch's inputs, filled in place (it keeps none of them)."""
         if not self.started:
             raise RuntimeError("step before start")
         self.batch.settings = self.settings
-        z, pose, hd = self._z, self._pose, self._heading   # the batch's inputs, filled in place (not kept by it)
+        z, pose, hd = self._z, self._pose, self._heading
         z[0], hd[0] = meas.z, meas.heading
         pose[0, 0], pose[0, 1] = meas.ugv_x, meas.ugv_y
         if self.dims == 3:
             pose[0, 2] = meas.ugv_z
-        o = self.batch.step(z, pose, hd)
+        return z, pose, hd
+
+    def answer(self, meas: Measurement) -> tuple[list[int], int, list[int]]:
+        """A step's estimate (Q8.7 per axis), max sector and sector counts, and nothing else: the device model's
+        step (BankBatch.advance, no arrays of its own)."""
+        o = self.batch.advance(*self._inputs(meas))
+        return o.est[0].tolist(), int(o.max_sector[0]), o.counts[0].tolist()
+
+    def step(self, meas: Measurement) -> StepOutput:
+        o = self.batch.step(*self._inputs(meas))
         est = o.est[0].tolist()
         return StepOutput(est[0], est[1], int(o.max_sector[0]), o.counts[0], o.sub_counts[0],
                           o.particles[0].copy(), o.weights[0], o.ind_r[0], o.sectors[0],

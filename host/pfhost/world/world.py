@@ -82,6 +82,14 @@ def _steer(q: np.ndarray, heading: np.ndarray, moving: np.ndarray, max_sector: n
             q[r, 2] = _pos_to_q(z + min(max(est[r, 2] - z, -step), step))
 
 
+def warm_up() -> None:
+    """The world's compiled loops run once on a scratch run (numba compiles them, or loads them from its cache, at
+    their first call in a process: a few tenths of a second a timed run should not count)."""
+    q, h, u = np.zeros((1, 2), dtype=np.int64), np.zeros(1, dtype=np.int64), np.ones((1, fx.N_SECTORS))
+    _measure(np.zeros(2), q, h, u, 0.5, 0.5, np.zeros(1, dtype=np.int64))
+    _steer(q, h, np.zeros(1, dtype=np.bool_), h, np.zeros((1, 2)), np.zeros(2), 1.0, 1.0, np.zeros(1))
+
+
 class WorldBatch:
     """R closed-loop worlds advanced together: source, vehicle pose and sensor noise of each run.
 
