@@ -34,7 +34,7 @@ help:
 	@echo "make bench-cycles the RTL bank's cycles per iteration (pfhost bench cycles, SIM=)"
 	@echo "make synth        yosys estimates: the bank per K and the whole board tops, docs/resources.md"
 	@echo "make synth-ecp5   only docs/resources.md's ECP5 sections, from docs/results/ (no synthesis)"
-	@echo "make bitstream BOARD=arty-a7-100t|nexys-video [N= K= MERGE= DIMS= MHZ= BAUD=]   Vivado batch flow (MHZ: an MMCM's clock, 100 by default; BAUD 4000000 by default)"
+	@echo "make bitstream BOARD=arty-a7-100t|nexys-video [N= K= MERGE= DIMS= MHZ= BAUD=]   Vivado batch flow (MHZ: an MMCM's clock, 100 by default; BAUD 4000000 at 100 MHz, else 3000000)"
 	@echo "make bitstream BOARD=ulx3s [N= K= MERGE= DIMS= MHZ= BAUD=]   open flow: yosys, nextpnr-ecp5, ecppack (runs here; the board's default clock: pfhost bitstream --help; no .bit if the clock is missed)"
 	@echo "make program BOARD=...   program the board with openFPGALoader (the ULX3S: only a build that met its clock)"
 	@echo "make timing       the README's ULX3S builds against their clocks: Fmax, met, critical path (exit 1 if one misses)"
@@ -251,7 +251,7 @@ else
 	  exit 1; }
 	@mkdir -p $(BOARD_DIR)
 	vivado -mode batch -nojournal -log $(BOARD_DIR)/vivado.log -source scripts/vivado_build.tcl \
-	  -tclargs $(BOARD) $(BN) $(BK) $(BOARD_DIR) $(or $(MERGE),1) $(or $(DIMS),2) $(or $(MHZ),100) $(or $(BAUD),4000000)
+	  -tclargs $(BOARD) $(BN) $(BK) $(BOARD_DIR) $(or $(MERGE),1) $(or $(DIMS),2) $(or $(MHZ),100) $(BAUD)
 	@echo "bitstream and reports in $(BOARD_DIR)/"
 endif
 

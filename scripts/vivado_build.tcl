@@ -2,8 +2,8 @@
 #   vivado -mode batch -source scripts/vivado_build.tcl -tclargs <board> <N> <K> <outdir> [<MERGE> [<DIMS> [<MHZ> [<BAUD>]]]]
 # board: arty-a7-100t | nexys-video; MERGE 1 (default) or 2, the bank's merge steps a cycle; DIMS 2 (default)
 # or 3, the 3D bank of docs/spec.md section 17; MHZ the design's clock, 100 (default: the oscillator) or what
-# an MMCM makes of it (rtl/boards/xc7_clock.v), for a build that misses timing at 100; BAUD the UART's rate,
-# 4000000 by default (the FT2232H's 12 MHz / 3 and 100 MHz / 25, both exact; rtl/boards/pf_board.v stops
+# an MMCM makes of it (rtl/boards/xc7_clock.v), for a build that misses timing at 100; BAUD the UART's rate
+# (default: the top's, 4000000 at 100 MHz and 3000000 at an MMCM's clock; rtl/boards/pf_board.v stops
 # elaboration on a rate the clock makes more than 2 % off or with fewer than 16 clocks a bit).
 # Writes <outdir>/<top>.bit and the reports.
 #
@@ -20,7 +20,7 @@ lassign $argv board n k outdir merge dims mhz baud
 if {$merge eq ""} { set merge 1 }
 if {$dims eq ""} { set dims 2 }
 if {$mhz eq ""} { set mhz 100 }
-if {$baud eq ""} { set baud 4000000 }
+set baud_generic [expr {$baud eq "" ? "" : "-generic BAUD=$baud"}]
 switch -- $board {
     arty-a7-100t { set part xc7a100tcsg324-1; set top arty_a7_100t_top; set xdc constraints/arty_a7_100t.xdc }
     nexys-video  { set part xc7a200tsbg484-1; set top nexys_video_top;  set xdc constraints/nexys_video.xdc }
@@ -50,7 +50,7 @@ read_verilog rtl/boards/pf_board.v
 read_verilog rtl/boards/pf_reset_sync.v
 read_verilog rtl/boards/xc7_clock.v
 read_xdc $xdc
-synth_design -top $top -part $part -include_dirs rtl -generic N=$n -generic K=$k -generic MERGE=$merge -generic DIMS=$dims -generic MHZ=$mhz -generic BAUD=$baud
+synth_design -top $top -part $part -include_dirs rtl -generic N=$n -generic K=$k -generic MERGE=$merge -generic DIMS=$dims -generic MHZ=$mhz {*}$baud_generic
 report_utilization -file $outdir/utilization_synth.rpt
 stop_on_critical synth_design
 opt_design

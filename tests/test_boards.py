@@ -173,9 +173,24 @@ def test_a_rate_the_clock_cannot_make_stops_elaboration_with_a_sentence(clock_hz
         assert abs(clock_hz / cpb - baud) / baud <= 0.02
 
 
-def test_each_top_defaults_to_its_boards_rate() -> None:
-    """The board tops' BAUD parameter is the rate pfhost.flows.boards gives the board (the host's, the flows')."""
+def test_each_top_defaults_to_its_boards_rate(tmp_path: Path) -> None:
+    """A board top built with its defaults runs its UART at the rate pfhost.flows.boards gives the board (the
+    host's, the flows'); an Artix-7 top at an MMCM's clock at 3 Mbaud, which every clock from 50 MHz makes."""
     from pfhost.flows.boards import BOARDS
-    for b in BOARDS.values():
-        text = (ROOT / "rtl" / "boards" / f"{b.top}.v").read_text()
-        assert re.search(rf"parameter BAUD\s*=\s*{b.baud},", text), b.top
+    for b, params, want in [(BOARDS["ulx3s"], {}, BOARDS["ulx3s"].baud),
+                            (BOARDS["arty-a7-100t"], {}, BOARDS["arty-a7-100t"].baud),
+                            (BOARDS["nexys-video"], {}, BOARDS["nexys-video"].baud),
+                            (BOARDS["arty-a7-100t"], {"MHZ": 90}, 3_000_000),
+                            (BOARDS["nexys-video"], {"MHZ": 50}, 3_000_000)]:
+        tb = tmp_path / "tb.v"
+        ps = ", ".join(f".{k}({v})" for k, v in params.items())
+        tb.write_text(f"module tb; {b.top} #({ps}) u ();\n  initial $display(\"BAUD %0d\", u.u_board.BAUD);\nendmodule\n"
+                      if ps else f"module tb; {b.top} u ();\n  initial $display(\"BAUD %0d\", u.u_board.BAUD);\nendmodule\n")
+        src = [*sorted((ROOT / "rtl").glob("*.v")), *sorted((ROOT / "rtl" / "boards").glob("*.v")),
+               *sorted((ROOT / "tb" / "lint").glob("*.v"))]
+        out = tmp_path / "tb.vvp"
+        r = subprocess.run(["iverilog", "-g2005", "-o", str(out), "-s", "tb", "-I", str(ROOT / "rtl"), str(tb),
+                            *map(str, src)], capture_output=True, text=True)
+        assert r.returncode == 0, r.stdout + r.stderr
+        got = subprocess.run(["vvp", "-n", str(out)], capture_output=True, text=True, timeout=60).stdout
+        assert f"BAUD {want}" in got, (b.top, params, got)

@@ -105,13 +105,14 @@ def test_the_flow_reads_only_its_boards_wrapper() -> None:
     assert "read_verilog rtl/boards/$top.v" in text
 
 
-@pytest.mark.parametrize("extra,generics", [("", ["MERGE=1", "DIMS=2", "BAUD=4000000"]),
+@pytest.mark.parametrize("extra,generics", [("", ["MERGE=1", "DIMS=2"]),
                                             ("2", ["MERGE=2", "DIMS=2"]), ("1 3", ["MERGE=1", "DIMS=3"]),
                                             ("1 2 100 3000000", ["MHZ=100", "BAUD=3000000"])])
 def test_merge_and_dims_reach_synthesis(extra: str, generics: list[str]) -> None:
     """make bitstream's MERGE, DIMS (the 3D bank), MHZ and BAUD become the top's generics; the defaults are the 2D
-    bank's at 4 Mbaud."""
+    bank's, and the top's own rate (no BAUD generic)."""
     got: list[str] = []
     code, _, out = run_script(extra=extra, synth=got)
     assert code == 0, out
     assert all(g in got for g in generics), got
+    assert any(g.startswith("BAUD=") for g in got) == ("3000000" in extra), got

@@ -11,9 +11,12 @@ module arty_a7_100t_top #(
     parameter K            = 8,
     parameter MERGE        = 1,            // the resampler's merge steps a cycle: 1 or 2 (pf_bank)
     parameter DIMS         = 2,            // 2, or 3: the 3D bank of docs/spec.md section 17
-    parameter BAUD         = 4000000,         // the USB-UART's rate (pf_board: at least 16 clocks a bit)
     parameter RESET_HOLD_W = 16,           // the reset lasts 2^RESET_HOLD_W cycles after the button
-    parameter MHZ          = 100           // the design's clock: the oscillator, or an MMCM's (xc7_clock)
+    parameter MHZ          = 100,          // the design's clock: the oscillator, or an MMCM's (xc7_clock)
+    // The USB-UART's rate: 4 Mbaud at 100 MHz (the FT2232H's 12 MHz / 3 and 25 clocks a bit, both exact), 3 Mbaud
+    // at an MMCM's clock (12 MHz / 4, within pf_board's 2 % at every clock from 50 to 100 MHz; 4 Mbaud is 2.2 %
+    // off at 90)
+    parameter BAUD         = MHZ == 100 ? 4000000 : 3000000
 ) (
     input  wire       CLK100MHZ,
     input  wire       ck_rst,          // active low

@@ -70,7 +70,8 @@ LARGE = 96.875
 # The USB bridges' rates: the FT231X (ULX3S) makes 3 MHz / n, so 3 Mbaud is its top rate, and the design's clocks
 # make it exactly or nearly (25 clocks a bit at 75 MHz, 30 at 90, 32 at 96.875: +0.9 %, 33 at 100: +1.0 %).  The
 # FT2232H (Arty, Nexys Video) makes 12 MHz / n for n = 1, 2, 3 ... (and eighths above 2): 4 Mbaud is 12 MHz / 3
-# and 100 MHz / 25, both exact; 6 Mbaud would be 17 clocks a bit (-2.0 %), at the edge of the 2 % allowed.
+# and 100 MHz / 25, both exact (6 Mbaud would be 17 clocks a bit, -2.0 %, at the edge of the 2 % allowed); at an
+# MMCM's clock (MHZ=) the Artix-7 tops take 3 Mbaud, 12 MHz / 4, which every clock from 50 to 100 MHz makes within 2 %.
 FT231X_BAUD = 3_000_000
 FT2232H_BAUD = 4_000_000
 
