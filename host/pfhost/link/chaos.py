@@ -129,6 +129,7 @@ class Faults:
 
 
 EARLY_S = 100e-6               # how long before a chunk is due its pump wakes (see _Pump.run)
+USB_PACKET = 62                # the bytes a paced line hands over at a time (see _Pump._take)
 
 
 def _tight_timers() -> None:
@@ -160,12 +161,19 @@ class _Pump(threading.Thread):
         out = self.faults.apply(data) if data else self.faults.flush()
         if not out:
             return
-        sent = time.monotonic()
-        if s.baud:                             # a chunk is through the line when its last stop bit is
-            sent = self.line_free = max(sent, self.line_free) + 10.0 * len(out) / s.baud
-        due = sent + (s.delay_ms + s.jitter_ms * float(self.rng.random())) / 1000.0
-        # chunks leave in order: a later chunk never overtakes an earlier one
-        self.queue.append((max(due, self.queue[-1][0]) if self.queue else due, out))
+        now = time.monotonic()
+        # On a paced line the bytes leave a USB bridge's packet at a time (USB_PACKET: an FTDI bridge's 64-byte
+        # packet less its 2 status bytes), each when its last stop bit is through the line, then held for the
+        # latency: a long burst streams as a board's would, its first answers out before its last is sent.
+        step = USB_PACKET if s.baud else len(out)
+        for i in range(0, len(out), step):
+            seg = out[i:i + step]
+            sent = now
+            if s.baud:
+                sent = self.line_free = max(now, self.line_free) + 10.0 * len(seg) / s.baud
+            due = sent + (s.delay_ms + s.jitter_ms * float(self.rng.random())) / 1000.0
+            # packets leave in order: a later one never overtakes an earlier one
+            self.queue.append((max(due, self.queue[-1][0]) if self.queue else due, seg))
 
     def run(self) -> None:
         try:

@@ -9,8 +9,9 @@ routing, the noise, the CORDIC, the weights, the population, the mean and the sy
 runs both over shapes, settings and poses that reach every branch (saturation, the left half-plane,
 the origin) and asks for equal arrays.
 
-Without numba (`pip install pfhost` without the `fast` extra) or with PFHOST_NUMBA=0 in the
-environment, `BankBatch` takes the numpy path; `available()` says which.
+Without numba, or with PFHOST_NUMBA=0 in the environment (the simulators' testbenches, pfhost.sim.runner:
+they check a few hundred steps, fewer than numba's start-up would pay for), `BankBatch` takes the numpy path
+and the world's loops run as the Python they are; `available()` says which.
 """
 from __future__ import annotations
 
@@ -24,12 +25,12 @@ from .cordic import ATAN_TABLE, CORDIC_GUARD, CORDIC_ITER, HALF_TURN16, NORM_W, 
 
 ATAN = np.array(ATAN_TABLE, dtype=np.int64)
 
-try:                                             # numba is the `fast` extra, not a requirement
+try:                                             # numba: a base dependency; PFHOST_NUMBA=0 goes without
     if os.environ.get("PFHOST_NUMBA", "1") == "0":
         raise ImportError("PFHOST_NUMBA=0")
     from numba import njit
     WHY_NOT = ""
-except ImportError as e:                         # pragma: no cover - the suite runs with numba
+except ImportError as e:                         # the same code then runs as Python (the testbenches')
     njit = None
     WHY_NOT = str(e) or "numba is not installed"
 

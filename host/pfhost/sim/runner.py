@@ -26,6 +26,10 @@ from .simulators import SIMULATORS
 from .simulators import get as get_simulator
 
 PARAMS_ENV = "PFHOST_HDL_PARAMS"      # the HDL parameters, as JSON, for the testbench
+# A testbench's golden model checks some hundreds of steps: as numpy blocks (PFHOST_NUMBA=0, pfhost.model.kernel)
+# that costs a tenth of a second, where numba's start-up alone costs about one a process.  PFHOST_NUMBA=1 in the
+# environment keeps the compiled step there too.
+TESTBENCH_ENV = {"PFHOST_NUMBA": os.environ.get("PFHOST_NUMBA", "0")}
 SIM_ENV = "PFHOST_SIM"                # the simulator of the pytest RTL tests and of `make ... SIM=`
 CLOCK_NS = 10                         # the clock period of every testbench (tb/cocotb/tbutil.py)
 # rtl/top.v with the host's UART in HDL on its pins (tb/cocotb/hdl/tb_top.v and the models it uses)
@@ -122,7 +126,7 @@ def run_cocotb(toplevel: str, test_module: str, parameters: Mapping[str, object]
         xml = tdir / "results.xml"
         if xml.exists():
             xml.unlink()
-        env = {**dict(extra_env or {}), PARAMS_ENV: json.dumps(params)}
+        env = {**TESTBENCH_ENV, **dict(extra_env or {}), PARAMS_ENV: json.dumps(params)}
         test_args, plusargs = simulator.run_args(waves_file)
         try:
             runner.test(test_module=test_module, hdl_toplevel=toplevel, hdl_toplevel_lang="verilog",
@@ -159,7 +163,8 @@ class SimProcess:
         self.out = tdir / "runner.out"        # the child's own output: its result line, or its traceback
         with open(self.out, "w") as fh:
             self.proc = subprocess.Popen([sys.executable, "-m", "pfhost.sim.runner", json.dumps(job)],
-                                         stdout=fh, stderr=subprocess.STDOUT, start_new_session=True)
+                                         stdout=fh, stderr=subprocess.STDOUT, start_new_session=True,
+                                         env={**os.environ, **TESTBENCH_ENV})
 
     def alive(self) -> bool:
         return self.proc.poll() is None
