@@ -194,3 +194,13 @@ def test_each_top_defaults_to_its_boards_rate(tmp_path: Path) -> None:
         assert r.returncode == 0, r.stdout + r.stderr
         got = subprocess.run(["vvp", "-n", str(out)], capture_output=True, text=True, timeout=60).stdout
         assert f"BAUD {want}" in got, (b.top, params, got)
+
+
+def test_a_simulation_may_ask_for_fewer_clocks_a_bit_down_to_uart_rx_s_floor(tmp_path: Path) -> None:
+    """pf_board's MIN_CLKS: make gatesim's netlist runs its UART at 4 clocks a bit (its far end, the testbench,
+    keeps time exactly); below uart_rx's floor of 4 the build stops."""
+    assert _elaborates("pf_board", {"CLOCK_HZ": 100_000_000, "BAUD": 25_000_000, "MIN_CLKS": 4}, tmp_path).returncode == 0
+    r = _elaborates("pf_board", {"CLOCK_HZ": 100_000_000, "BAUD": 25_000_000}, tmp_path)
+    assert r.returncode != 0 and "fewer_than_MIN_CLKS" in r.stdout + r.stderr
+    r = _elaborates("pf_board", {"CLOCK_HZ": 100_000_000, "BAUD": 33_333_333, "MIN_CLKS": 3}, tmp_path)
+    assert r.returncode != 0 and "fewer_than_MIN_CLKS" in r.stdout + r.stderr

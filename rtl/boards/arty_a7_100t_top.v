@@ -16,7 +16,8 @@ module arty_a7_100t_top #(
     // The USB-UART's rate: 4 Mbaud at 100 MHz (the FT2232H's 12 MHz / 3 and 25 clocks a bit, both exact), 3 Mbaud
     // at an MMCM's clock (12 MHz / 4, within pf_board's 2 % at every clock from 50 to 100 MHz; 4 Mbaud is 2.2 %
     // off at 90)
-    parameter BAUD         = MHZ == 100 ? 4000000 : 3000000
+    parameter BAUD         = MHZ == 100 ? 4000000 : 3000000,
+    parameter MIN_CLKS     = 16            // pf_board's fewest clocks a bit (make gatesim's netlist takes 4)
 ) (
     input  wire       CLK100MHZ,
     input  wire       ck_rst,          // active low
@@ -34,7 +35,7 @@ module arty_a7_100t_top #(
     xc7_clock #(.MHZ(MHZ)) u_clk (.clk_100mhz(CLK100MHZ), .clk(clk), .locked(locked));
 
     pf_board #(.N(N), .K(K), .MERGE(MERGE), .DIMS(DIMS), .BAUD(BAUD), .RESET_HOLD_W(RESET_HOLD_W),
-               .CLOCK_HZ(MHZ * 1000000), .IDLE_BLINK(1)) u_board (
+               .CLOCK_HZ(MHZ * 1000000), .IDLE_BLINK(1), .MIN_CLKS(MIN_CLKS)) u_board (
         .clk(clk), .locked(locked), .btn_n(ck_rst), .uart_rxd(uart_txd_in), .uart_txd(uart_rxd_out),
         .started(started), .max_sector(max_sector), .heartbeat(heartbeat));
 

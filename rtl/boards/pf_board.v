@@ -13,8 +13,10 @@ module pf_board #(
     parameter BAUD         = 115200,       // the UART's rate: CLKS_PER_BIT below, at least 16 and within 2 %
     parameter RESET_HOLD_W = 16,           // the reset lasts 2^RESET_HOLD_W cycles after the button
     parameter CLOCK_HZ     = 100000000,    // clk's frequency: the UART's divider, what IDENTIFY reports
-    parameter IDLE_BLINK   = 0             // 1: the heartbeat blinks twice a period while no run is started
+    parameter IDLE_BLINK   = 0,            // 1: the heartbeat blinks twice a period while no run is started
                                            // (a board with no LED to spare for `started`)
+    parameter MIN_CLKS     = 16            // the fewest clocks a bit the build takes: 16 on a board (below);
+                                           // a simulation whose far end keeps time exactly may take 4
 ) (
     input  wire       clk,
     input  wire       locked,              // clk is stable (a PLL's or MMCM's lock; 1 for an oscillator)
@@ -34,8 +36,8 @@ module pf_board #(
     localparam [63:0]  CLOCK_HZ64   = 64'd1 * CLOCK_HZ;
     localparam [63:0]  RATE_OFF     = CLOCK_HZ64 > LINE_HZ ? CLOCK_HZ64 - LINE_HZ : LINE_HZ - CLOCK_HZ64;
     generate
-        if (CLKS_PER_BIT < 16) begin : g_bad_baud_fast
-            pf_board_parameter_error_BAUD_leaves_fewer_than_16_clocks_a_bit u_err ();
+        if (CLKS_PER_BIT < MIN_CLKS || MIN_CLKS < 4) begin : g_bad_baud_fast
+            pf_board_parameter_error_BAUD_leaves_fewer_than_MIN_CLKS_clocks_a_bit u_err ();
         end
         if (RATE_OFF * 64'd50 > LINE_HZ) begin : g_bad_baud_off
             pf_board_parameter_error_CLOCK_HZ_makes_BAUD_only_more_than_2_percent_off u_err ();

@@ -15,6 +15,8 @@ and the world's loops run as the Python they are; `available()` says which.
 """
 from __future__ import annotations
 
+import functools
+import importlib.util
 import os
 from typing import Any, Callable
 
@@ -25,25 +27,65 @@ from .cordic import ATAN_TABLE, CORDIC_GUARD, CORDIC_ITER, HALF_TURN16, NORM_W, 
 
 ATAN = np.array(ATAN_TABLE, dtype=np.int64)
 
-try:                                             # numba: a base dependency; PFHOST_NUMBA=0 goes without
+def _why_not() -> str:
+    """Why the compiled step is not in use, or "" (numba is not imported to find out)."""
     if os.environ.get("PFHOST_NUMBA", "1") == "0":
-        raise ImportError("PFHOST_NUMBA=0")
-    from numba import njit
-    WHY_NOT = ""
-except ImportError as e:                         # the same code then runs as Python (the testbenches')
-    njit = None
-    WHY_NOT = str(e) or "numba is not installed"
+        return "PFHOST_NUMBA=0"
+    if importlib.util.find_spec("numba") is None:
+        return "numba is not installed"
+    return ""
+
+
+WHY_NOT = _why_not()
 
 
 def available() -> bool:
     """True when the compiled step is in use."""
-    return njit is not None
+    return not WHY_NOT
+
+
+class _Lazy:
+    """A function numba compiles (and keeps on disk) at its first call; numba itself is imported at the first call
+    of any of them, so a process that runs none (pfhost info, a sim-server, chaos-proxy) does not pay the 0.4 s."""
+
+    def __init__(self, f: Callable[..., Any]) -> None:
+        self.f = f
+        self.run: Callable[..., Any] | None = None
+        functools.update_wrapper(self, f)
+        _LAZY.append(self)
+
+    def __call__(self, *args: Any) -> Any:
+        if self.run is None:
+            _bind()
+        return self.run(*args)  # type: ignore[misc]
+
+
+_LAZY: list[_Lazy] = []
+
+
+def _bind() -> None:
+    """Every lazy function not bound yet to its numba dispatcher (or, without numba, to itself); then, in the
+    modules that define them, their names rebound to what they run, so that compiled code calling another finds
+    a dispatcher there."""
+    todo = [f for f in _LAZY if f.run is None]
+    if available():
+        from numba import njit
+        for f in todo:
+            f.run = njit(cache=True, nogil=True)(f.f)
+    else:
+        for f in todo:
+            f.run = f.f
+    for f in _LAZY:
+        g = f.f.__globals__
+        for name, v in list(g.items()):
+            if isinstance(v, _Lazy) and v.run is not None:
+                g[name] = v.run
 
 
 def jit(f: Callable[..., Any]) -> Callable[..., Any]:
-    """numba's njit, compiled at the first call and cached on disk; without numba the function runs as the
-    Python it is (the same results, slowly)."""
-    return njit(cache=True, nogil=True)(f) if njit is not None else f
+    """numba's njit, compiled at the first call and cached on disk, numba imported then; without numba the function
+    runs as the Python it is (the same results, slowly)."""
+    return _Lazy(f)
 
 
 @jit

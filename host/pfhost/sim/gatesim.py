@@ -25,7 +25,8 @@ from .runner import run_cocotb
 
 CELLS_SIM = Path("/usr/share/yosys/xilinx/cells_sim.v")
 NO_BEHAVIOUR = ("RAMB18E1", "RAMB36E1")     # declared in cells_sim.v with timing only
-GATE_CPB = 16             # the UART at 100 MHz / 16 = 6.25 Mbaud in the netlist: the fewest clocks a bit pf_board takes
+GATE_CPB = 4              # the UART at 100 MHz / 4 = 25 Mbaud in the netlist (pf_board's MIN_CLKS = 4: the testbench's
+                          # far end keeps time exactly)
 GATE_HOLD_W = 4           # the reset hold: 16 cycles, not 65,536
 
 
@@ -56,7 +57,7 @@ def gatesim(n: int = 16, k: int = 2, steps: int = 4, quiet: bool = False, source
         raise ToolError(f"yosys's Xilinx cell models are not at {CELLS_SIM}: sudo apt-get install -y yosys")
     out = repo_root() / "build" / "gatesim"
     netlist = out / f"arty_a7_100t_top-N{n}-K{k}.v"
-    params = {"BAUD": 100_000_000 // GATE_CPB, "RESET_HOLD_W": GATE_HOLD_W}
+    params = {"BAUD": 100_000_000 // GATE_CPB, "MIN_CLKS": GATE_CPB, "RESET_HOLD_W": GATE_HOLD_W}
     rep = synth_chip(get_board("arty-a7-100t"), n, k, out, params, netlist=netlist)
     if rep.problems:
         raise ToolError(f"the netlist has problems: {'; '.join(rep.problems)}")

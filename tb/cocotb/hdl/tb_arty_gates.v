@@ -38,7 +38,7 @@ module tb_arty_gates #(
 `ifdef GATES
     arty_a7_100t_top u_board (              // the netlist: its parameters are constants now
 `else
-    arty_a7_100t_top #(.N(N), .K(K), .BAUD(100000000 / CLKS_PER_BIT), .RESET_HOLD_W(RESET_HOLD_W)) u_board (
+    arty_a7_100t_top #(.N(N), .K(K), .BAUD(100000000 / CLKS_PER_BIT), .MIN_CLKS(4), .RESET_HOLD_W(RESET_HOLD_W)) u_board (
 `endif
         .CLK100MHZ(clk), .ck_rst(!rst), .uart_txd_in(uart_rxd), .uart_rxd_out(uart_txd), .led(led));
 
