@@ -296,7 +296,7 @@ def test_replay_of_a_tampered_trace_names_the_step(tmp_path: Path) -> None:
     finally:
         th.join(30)
         srv.close()
-    assert p.returncode == 1 and "diverged at step 17: counts expected" in p.stderr, p.stderr
+    assert p.returncode == 1 and "diverged: first divergence at step 17: counts: expected" in p.stderr, p.stderr
     assert "Traceback" not in p.stderr
 
 

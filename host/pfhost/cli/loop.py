@@ -126,7 +126,7 @@ def cmd_replay(a: argparse.Namespace) -> int:
         link.close()
     rate = f"{res.steps / res.wall_s:.1f} steps/s, {(res.bytes_out + res.bytes_in) / res.wall_s:.0f} bytes/s"
     if res.divergence is not None:
-        print(f"pfhost replay: {a.trace} at {a.port} diverged at {res.divergence.sentence()}", file=sys.stderr)
+        print(f"pfhost replay: {a.trace} at {a.port} diverged: {res.divergence}", file=sys.stderr)
     else:
         print(f"pfhost replay: {res.steps} steps of {a.trace} at {a.port}, every answer equal to the trace "
               f"(window {link.window}; {res.wall_s:.2f} s, {rate})")

@@ -107,7 +107,7 @@ def bench_paced(baud: int, latency_ms: float, trace: Path, steps: int = 250, win
             link.expect(n, k, dims)
             r = replay(t, link)
             if r.divergence is not None:
-                raise PfhostError(f"bench paced: the fake device diverged from {trace}: {r.divergence.sentence()}")
+                raise PfhostError(f"bench paced: the fake device diverged from {trace}: {r.divergence}")
     finally:
         stand.close()
     line_bps = baud / 10

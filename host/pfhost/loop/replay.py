@@ -13,20 +13,10 @@ from typing import Callable
 
 from ..errors import UsageError
 from ..link import protocol as pr
+from .lockstep import Divergence
 from .trace import Trace, TraceStep
 
 PROGRESS_EVERY = 64           # steps between the progress bar's updates
-
-
-@dataclass
-class Divergence:
-    t: int
-    field: str
-    expected: object
-    got: object
-
-    def sentence(self) -> str:
-        return f"step {self.t}: {self.field} expected {self.expected}, got {self.got}"
 
 
 @dataclass
