@@ -90,8 +90,9 @@ if _TIMES:
 
     @pytest.hookimpl(hookwrapper=True)
     def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None) -> Any:
-        t0, c0 = time.perf_counter(), _cpu()
+        t0, c0, start = time.perf_counter(), _cpu(), time.time()
         yield
         with open(_TIMES, "a") as f:              # lines of under 4 kB: appends from several processes keep whole
             f.write(json.dumps({"test": item.nodeid, "wall_s": round(time.perf_counter() - t0, 2),
-                                "cpu_s": round(_cpu() - c0, 2)}) + "\n")
+                                "cpu_s": round(_cpu() - c0, 2), "start": round(start, 2),
+                                "worker": os.environ.get("PYTEST_XDIST_WORKER", "master")}) + "\n")

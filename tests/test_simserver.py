@@ -24,63 +24,9 @@ import pytest
 
 from conftest import as_foreground_job, pfhost_cmd
 from rtl import LONG_SIM
+from simserver import K, N, SimServer
 from pfhost.link.protocol import PROTOCOL_VERSION
 from pfhost.model.cycles import latency_cycles, paper_cycles, period_cycles
-
-N, K = 64, 2
-
-
-def port_is_listening(port: int) -> bool:
-    with socket.socket() as s:
-        return s.connect_ex(("127.0.0.1", port)) == 0
-
-
-class SimServer:
-    def __init__(self, tmp: Path, until: str = "ready on socket://127.0.0.1:", dims: int = 2,
-                 sim: str | None = None) -> None:
-        """Start `pfhost sim-server` (a 3D build with dims = 3; the suite's simulator unless `sim` says) and
-        read its output up to the line holding `until`."""
-        self.status = str(tmp / "status.json")
-        self.proc = subprocess.Popen(pfhost_cmd() + ["sim-server", "--n", str(N), "--k", str(K),
-                                                     "--status", self.status, "--accept-timeout", "120",
-                                                     "--dims", str(dims)] + (["--sim", sim] if sim else []),
-                                     stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                                     start_new_session=True, preexec_fn=as_foreground_job)
-        self.lines: list[str] = []
-        self.port = 0
-        assert self.proc.stdout is not None
-        while True:                               # the server announces each phase on a line of its own
-            line = self.proc.stdout.readline()
-            if not line:
-                break
-            self.lines.append(line)
-            if "ready on socket://127.0.0.1:" in line:
-                self.port = int(line.split("127.0.0.1:")[1].split()[0])
-            if until in line:
-                break
-        assert any(until in ln for ln in self.lines), f"the sim-server never said '{until}': " + "".join(self.lines)
-
-    @property
-    def url(self) -> str:
-        return f"socket://127.0.0.1:{self.port}"
-
-    def stop(self) -> None:
-        try:
-            self.proc.wait(timeout=60)           # it ends by itself once its client has gone
-        except subprocess.TimeoutExpired:
-            os.killpg(self.proc.pid, signal.SIGKILL)
-            self.proc.wait()
-            raise AssertionError("the sim-server did not end after its client went away")
-        finally:
-            try:
-                os.killpg(self.proc.pid, 0)
-                alive = True
-            except ProcessLookupError:
-                alive = False
-            if alive:
-                os.killpg(self.proc.pid, signal.SIGKILL)
-        assert not alive, "a simulator process was left behind"
-        assert not self.port or not port_is_listening(self.port), "a listening socket was left behind"
 
 
 @pytest.fixture
