@@ -541,3 +541,22 @@ def test_the_stream_takes_requests_as_the_window_opens() -> None:
     for j, got in enumerate(link.stream(reqs(), 4)):
         assert got.type == pr.T.STEP | pr.RESPONSE and pr.step_number(got) == j
         assert len(made) == min(20, j + 4), (j, len(made))
+
+
+def test_a_replays_stream_rate_counts_the_step_answers_after_the_first() -> None:
+    """pfhost replay's stream figure (bench paced's): the bytes of the STEP answers after the first, over the
+    time from the first answer to the last; the set-up's CONFIGURE and START answers are not in it."""
+    from pathlib import Path
+    from pfhost.loop.replay import replay
+    from pfhost.loop.trace import read_trace
+    trace = read_trace(Path(__file__).parent / "golden" / "paper-2d_seed1.jsonl")
+    answers: list[pr.Frame] = []
+    with Link("fake://?n=256&k=8&window=8", window=8) as link:
+        link.expect(256, 8)
+        link.tap = lambda req, resp: answers.append(resp)
+        r = replay(trace, link)
+    steps = [a for a in answers if a.type == pr.T.STEP | pr.RESPONSE]
+    assert r.divergence is None and len(steps) == r.steps == 250 and len(answers) == 252
+    assert r.stream_bytes_in == sum(len(a.encode()) for a in steps[1:])
+    assert r.bytes_in == sum(len(a.encode()) for a in answers)
+    assert 0 < r.stream_s < r.wall_s and r.stream_bytes_per_s == r.stream_bytes_in / r.stream_s

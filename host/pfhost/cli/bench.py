@@ -52,7 +52,9 @@ def cmd_bench_paced(a: argparse.Namespace) -> int:
           f"({100 * lp['share']:.1f} %)")
     print(f"  replay       {rp['bytes_per_s_from_device']} bytes/s from the device, {100 * rp['line_share']:.1f} % of "
           f"the line's {rp['line_bytes_per_s']} (bound: the {rp['bound']}, {100 * rp['bound_share']:.1f} % of it; "
-          f"{rp['steps']} steps, window {rp['window']})")
+          f"{rp['steps']} steps, window {rp['window']}, set-up included)")
+    print(f"  its stream   {rp['stream_bytes_per_s']} bytes/s from the first answer to the last, "
+          f"{100 * rp['stream_line_share']:.1f} % of the line, {100 * rp['stream_bound_share']:.1f} % of the bound")
     emit_json(a, r)
     return 0
 

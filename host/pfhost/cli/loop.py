@@ -124,7 +124,8 @@ def cmd_replay(a: argparse.Namespace) -> int:
     finally:
         bar.close()
         link.close()
-    rate = f"{res.steps / res.wall_s:.1f} steps/s, {(res.bytes_out + res.bytes_in) / res.wall_s:.0f} bytes/s"
+    rate = (f"{res.steps / res.wall_s:.1f} steps/s, {(res.bytes_out + res.bytes_in) / res.wall_s:.0f} bytes/s; "
+            f"from the device {res.stream_bytes_per_s:.0f} bytes/s once the stream was full")
     if res.divergence is not None:
         print(f"pfhost replay: {a.trace} at {a.port} diverged: {res.divergence}", file=sys.stderr)
     else:
@@ -134,6 +135,7 @@ def cmd_replay(a: argparse.Namespace) -> int:
         d = res.divergence
         print(json.dumps({"trace": a.trace, "steps": res.steps, "window": link.window, "wall_s": round(res.wall_s, 3),
                           "bytes_out": res.bytes_out, "bytes_in": res.bytes_in,
+                          "stream_bytes_per_s": round(res.stream_bytes_per_s),
                           "divergence": None if d is None else d.__dict__}))
     return 0 if res.divergence is None else 1
 

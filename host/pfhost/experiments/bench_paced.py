@@ -116,6 +116,7 @@ def bench_paced(baud: int, latency_ms: float, trace: Path, steps: int = 250, win
     window_bps = window * resp_b / rtt
     bound = min(line_bps, window_bps)
     got_bps = r.bytes_in / r.wall_s
+    stream_bps = r.stream_bytes_per_s
     return {"bench": "paced", "baud": baud, "latency_ms": latency_ms, "n": n, "k": k, "dims": dims,
             "request_bytes": req_b, "response_bytes": resp_b,
             "loop": {"steps": len(res.records), "steps_per_s": round(loop_sps, 1),
@@ -124,4 +125,6 @@ def bench_paced(baud: int, latency_ms: float, trace: Path, steps: int = 250, win
                        "bytes_per_s_from_device": round(got_bps), "line_bytes_per_s": round(line_bps),
                        "line_share": round(got_bps / line_bps, 3),
                        "bound": "line" if line_bps <= window_bps else f"window ({window} answers a round trip)",
-                       "bound_bytes_per_s": round(bound), "bound_share": round(got_bps / bound, 3)}}
+                       "bound_bytes_per_s": round(bound), "bound_share": round(got_bps / bound, 3),
+                       "stream_bytes_per_s": round(stream_bps), "stream_line_share": round(stream_bps / line_bps, 3),
+                       "stream_bound_share": round(stream_bps / bound, 3)}}

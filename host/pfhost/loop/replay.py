@@ -26,6 +26,14 @@ class ReplayResult:
     bytes_out: int
     bytes_in: int
     divergence: Divergence | None = None
+    # the stream once full: from the first STEP answer to the last, the bytes that came in between (what the
+    # link carries with the window in flight, without the set-up's round trips and the first answer's wait)
+    stream_s: float = 0.0
+    stream_bytes_in: int = 0
+
+    @property
+    def stream_bytes_per_s(self) -> float:
+        return self.stream_bytes_in / self.stream_s if self.stream_s > 0 else 0.0
 
 
 def expected_fields(step: TraceStep, dims: int) -> dict[str, object]:
@@ -67,15 +75,27 @@ def replay(trace: Trace, link, on_steps: Callable[[int], None] | None = None) ->
     link.configure(s.w0, s.w1, s.noise, s.init_spread, s.seed)
     link.start(start[0], start[1], ugv_z=start[2] if dims == 3 else None)
     done = 0
+    # when the first STEP answer was in hand, and the bytes before the stream's other answers: the set-up's and
+    # the first answer's (bytes read with it in one chunk are the stream's)
+    first = (0.0, 0)
+    before = link.counters.bytes_in
     reqs = (pr.step(link.next_seq(), st.t, st.meas.z, st.meas.ugv_x, st.meas.ugv_y, st.meas.heading,
                     st.meas.ugv_z if dims == 3 else None) for st in trace.steps)
     for st, resp in zip(trace.steps, link.stream(reqs, link.window)):   # the window never drains mid-trace
         d = first_difference(st, pr.StepResponse.unpack(link.check(resp, f"STEP {st.t}").payload), dims)
         done += 1
+        if done == 1:
+            first = (time.perf_counter(), before + len(resp.encode()))
         if d is not None:
-            return ReplayResult(done, time.perf_counter() - t0, link.counters.bytes_out - c0[0],
-                                link.counters.bytes_in - c0[1], d)
+            return _result(done, t0, first, c0, link, d)
         if on_steps is not None and (done % PROGRESS_EVERY == 0 or done == len(trace.steps)):
             on_steps(done)
-    return ReplayResult(done, time.perf_counter() - t0, link.counters.bytes_out - c0[0],
-                        link.counters.bytes_in - c0[1])
+    return _result(done, t0, first, c0, link)
+
+
+def _result(done: int, t0: float, first: tuple[float, int], c0: tuple[int, int], link,  # type: ignore[no-untyped-def]
+            d: Divergence | None = None) -> ReplayResult:
+    now = time.perf_counter()
+    return ReplayResult(done, now - t0, link.counters.bytes_out - c0[0], link.counters.bytes_in - c0[1], d,
+                        stream_s=now - first[0] if done > 1 else 0.0,
+                        stream_bytes_in=link.counters.bytes_in - first[1] if done > 1 else 0)
