@@ -64,7 +64,7 @@ def device() -> Iterator[ModelServer]:
 def pip(venv: Path, *what: str) -> None:
     """This environment's pip installing into `venv` (made without a pip of its own)."""
     p = subprocess.run([sys.executable, "-m", "pip", "--python", str(venv / "bin" / "python"), "install", "-q",
-                        "--disable-pip-version-check", "--no-compile",     # as make venv: bytecode at first import
+                        "--disable-pip-version-check",
                         "-c", str(ROOT / "host" / "requirements.lock"), *what],
                        capture_output=True, text=True, timeout=900)
     assert p.returncode == 0, p.stdout + p.stderr
