@@ -126,18 +126,26 @@ formal: $(STAMP) tools-formal
 # making it twice.  The ten slowest tests are listed at the end, so that the next slow test is seen when it
 # arrives.
 TEST_JOBS ?= 2
+# The repository's own Python as bytecode before the suite's some hundred processes import it: where
+# PYTHONDONTWRITEBYTECODE is set (these machines), none of them would write it, and each would compile from source
+# what it imports (0.1 s a process of pfhost's alone).
+PYC := @PYTHONDONTWRITEBYTECODE= $(PY) -m compileall -q -j 0 host/pfhost tests tb/cocotb > /dev/null
+
 test: $(STAMP) tools tools-formal $(LINT_OK)
+	$(PYC)
 	$(VENV)/bin/pytest -q -n $(TEST_JOBS) --dist worksteal --durations=10 tests --ignore=tests/regress $(PYTEST_ARGS)
 
 # Every RTL test of make test, under Verilator (make test runs them under Icarus, and a few under both).
 RTL_TESTS := tests/test_rtl_bank.py tests/test_rtl_blocks.py tests/test_rtl_link.py tests/test_regress_smoke.py \
              tests/test_simserver.py
 test-verilator: $(STAMP) tools
+	$(PYC)
 	$(VENV)/bin/pytest -q $(RTL_TESTS) --sim verilator $(PYTEST_ARGS)
 
 # Every golden trace of tests/golden/ replayed through the RTL (SIM=icarus|verilator).
 SIM ?= icarus
 regress: $(STAMP) tools
+	$(PYC)
 	$(VENV)/bin/pytest -q tests/regress --sim $(SIM) $(PYTEST_ARGS)
 
 # The paper's experiment closed-loop on rtl/top.v in Icarus, over its UART pins.
