@@ -87,3 +87,13 @@ def dask_address(text: str) -> str:
     if not text.startswith(("tcp://", "tls://", "inproc://", "ws://", "wss://")):
         raise argparse.ArgumentTypeError(f"takes a Dask scheduler's address such as tcp://HOST:8786, not {text!r}")
     return text
+
+
+def fault(text: str):  # type: ignore[no-untyped-def]
+    """argparse's type for --fault: one of pfhost.world.faults' forms."""
+    from .errors import UsageError
+    from .world.faults import parse_fault
+    try:
+        return parse_fault(text)
+    except UsageError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None

@@ -4,7 +4,7 @@ from __future__ import annotations
 import argparse
 from typing import NoReturn
 
-from .argtypes import (dask_address, non_negative, open_fraction, png_file, positive_int, positive_number, probability,
+from .argtypes import (dask_address, fault, non_negative, open_fraction, png_file, positive_int, positive_number, probability,
                        seed)
 from .loop.batch import FILTERS
 from .flows.boards import PROBE_RATES, get_board
@@ -55,7 +55,8 @@ def add_dims_arg(p: argparse.ArgumentParser) -> None:
 
 
 def add_scenario_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--scenario", help=f"one of: {', '.join(sorted(SCENARIOS))} (default paper-2d; with --port "
+    p.add_argument("--scenario", help=f"one of: {', '.join(sorted(SCENARIOS))}, or a scenario file NAME.json "
+                   "(docs/faults.md) (default paper-2d; with --port "
                    "the device's dimensions decide: paper-3d on a 3D bank)")
     p.add_argument("--seed", type=seed, default=1, help="the run's seed, 0 to 2^32 - 1 (default 1)")
     p.add_argument("--steps", type=positive_int, help="time-steps (default: the scenario's)")
@@ -65,6 +66,10 @@ def add_scenario_args(p: argparse.ArgumentParser) -> None:
                    "--port the device's)")
     p.add_argument("--alpha", type=open_fraction)
     p.add_argument("--beta", type=open_fraction)
+    p.add_argument("--fault", type=fault, action="append", metavar="SPEC",
+                   help="a fault in the world, repeatable: reflection:X,Y[,Z]:P (a light whose sector reads 1 with "
+                        "probability P), stuck-on:J[@T] or stuck-off:J[@T] (photodiode J from step T on), dropout:P "
+                        "(a step's word lost with probability P, the previous one sent instead)")
 
 
 def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -95,6 +100,8 @@ def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     sw.add_argument("--scenario", choices=sorted(SCENARIOS), help="world of the Monte Carlo sweeps (paper-2d)")
     sw.add_argument("--alpha", type=open_fraction, help="error-vs-n: alpha (default the scenario's)")
     sw.add_argument("--beta", type=open_fraction, help="error-vs-n: beta (default the scenario's)")
+    sw.add_argument("--fault", type=fault, action="append", metavar="SPEC",
+                    help="a fault in the sweep's world, repeatable (the forms of pfhost run --fault)")
     sw.add_argument("--seed0", type=seed, default=1, help="seed of the first run; run i has seed0 + i")
     sw.add_argument("--runs-per-unit", type=positive_int, help="runs per unit of work, the grain of resuming "
                     "(default: about 2^17 particles' worth, 16..250)")

@@ -30,7 +30,8 @@ def scenario_from_args(a: argparse.Namespace, ident: Any = None) -> Scenario:
     if ident is not None:
         n, k = n or ident.n, k or ident.k
         name = name or ("paper-3d" if ident.dims == 3 else "paper-2d")
-    sc = get_scenario(name or "paper-2d").replace(n=n, k=k, steps=a.steps, alpha=a.alpha, beta=a.beta)
+    sc = get_scenario(name or "paper-2d").replace(n=n, k=k, steps=a.steps, alpha=a.alpha, beta=a.beta,
+                                                  faults=tuple(a.fault) if getattr(a, "fault", None) else None)
     require_shape(sc.n, sc.k)                    # --alpha, --beta, --steps: the parser's types check them
     return sc
 
@@ -90,7 +91,7 @@ def print_summary(s: dict[str, Any]) -> None:
     loc = s["localized_step"]
     print(f"{s['scenario']} on {s['backend']}: N={s['n']} K={s['k']} seed={s['seed']} steps={s['steps']}")
     print(f"  final error      {s['final_error']:.3f}  ({'localized' if s['localized'] else 'NOT localized'}, "
-          f"threshold {get_scenario(s['scenario']).localized_below:g})")
+          f"threshold {s['localized_below']:g})")
     print(f"  first localized  {'step ' + str(loc) if loc else 'never'}")
     print(f"  speed            {s['steps_per_s']} steps/s")
     if s["cycles_per_iteration"] is not None:

@@ -20,6 +20,7 @@ from ..loop.closed_loop import run_closed_loop
 from ..loop.lockstep import Diverged, Lockstep
 from ..model.blocks import ParamError, check_shape
 from ..sim.backend import SimDevice
+from ..world.faults import fault_header, unit_faults
 from ..world.scenario import get_scenario
 from .plots import pyplot, save
 from .runner import Row, SweepError, Unit
@@ -29,7 +30,7 @@ SEEDS_PER_UNIT = 10
 
 def equivalence_work(u: Unit) -> dict[str, Any]:
     """One unit: seeds u["seed"] .. + u["runs"] - 1 on one simulation of top, each beside the model."""
-    sc = get_scenario(u["scenario"]).replace(n=u["n"], k=u["k"], steps=u["steps"])
+    sc = get_scenario(u["scenario"]).replace(n=u["n"], k=u["k"], steps=u["steps"], faults=unit_faults(u))
     t0 = time.perf_counter()
     runs = []
     with SimDevice(sc.n, sc.k, sim=u["sim"], dims=sc.dims) as dev:
@@ -61,10 +62,11 @@ class RtlVsModel:
 
     def config(self, a: Any) -> dict[str, Any]:
         q = a.quick
-        sc = get_scenario(a.scenario or "paper-2d")
+        sc = get_scenario(a.scenario or "paper-2d").replace(faults=tuple(a.fault) if getattr(a, "fault", None) else None)
         c = {"sweep": self.name, "scenario": sc.name, "n": a.n or sc.n, "k": a.k or sc.k,
              "runs": a.runs or (4 if q else 100), "steps": a.steps or (40 if q else sc.steps), "seed0": a.seed0,
-             "sim": a.sim or "verilator", "per_unit": a.runs_per_unit or (2 if q else SEEDS_PER_UNIT)}
+             "sim": a.sim or "verilator", "per_unit": a.runs_per_unit or (2 if q else SEEDS_PER_UNIT),
+             **fault_header(sc.faults)}
         try:
             check_shape(c["n"], c["k"])
         except ParamError as e:
@@ -74,7 +76,7 @@ class RtlVsModel:
     def units(self, c: dict[str, Any], out: Path) -> list[Unit]:
         per = c["per_unit"]
         return [{"key": f"s{s0}", "scenario": c["scenario"], "n": c["n"], "k": c["k"], "steps": c["steps"],
-                 "sim": c["sim"], "seed": s0, "runs": min(per, c["runs"] - (s0 - c["seed0"])),
+                 "sim": c["sim"], **{k: v for k, v in c.items() if k == "faults"}, "seed": s0, "runs": min(per, c["runs"] - (s0 - c["seed0"])),
                  "cost": min(per, c["runs"] - (s0 - c["seed0"])) * c["steps"]}
                 for s0 in range(c["seed0"], c["seed0"] + c["runs"], per)]
 

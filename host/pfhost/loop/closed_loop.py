@@ -27,6 +27,7 @@ from ..model import fixed as fx
 from ..model.bank import Measurement
 from ..model.cycles import paper_cycles
 from ..model.kernel import jit
+from ..world.faults import fault_header
 from ..world.scenario import Scenario
 from ..world.world import WorldBatch, warm_up
 
@@ -213,8 +214,9 @@ class RunResult:
         (pfhost.loop.backends.FIGURE_KEYS, None where it has no such figure)."""
         sc = self.scenario
         return {"backend": self.backend, "scenario": sc.name, "n": sc.n, "k": sc.k, "steps": len(self.records),
-                "seed": self.seed, "alpha": sc.alpha, "beta": sc.beta, "final_error": round(self.final_error, 4),
-                "localized": self.final_error < sc.localized_below, "localized_step": self.localized_step,
+                "seed": self.seed, "alpha": sc.alpha, "beta": sc.beta, **fault_header(sc.faults),
+                "final_error": round(self.final_error, 4),
+                "localized": self.final_error < sc.localized_below, "localized_below": sc.localized_below, "localized_step": self.localized_step,
                 "steps_per_s": round(self.steps_per_s, 1), "paper_cycles": paper_cycles(sc.m), **figures}
 
 

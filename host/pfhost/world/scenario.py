@@ -6,6 +6,7 @@ from dataclasses import dataclass
 from ..errors import UsageError
 from ..model import fixed as fx
 from ..model.bank import Settings
+from .faults import Fault, check_faults
 
 
 @dataclass(frozen=True)
@@ -27,6 +28,10 @@ class Scenario:
     init_units: float = 48.0    # half-width of the initial spread around the vehicle
     localized_below: float = 2.5
     dims: int = 2
+    faults: tuple[Fault, ...] = ()     # pfhost.world.faults: reflections, stuck photodiodes, dropouts
+
+    def __post_init__(self) -> None:
+        check_faults(self.faults, self.dims, self.n_sensors)
 
     @property
     def n_sensors(self) -> int:
@@ -65,8 +70,49 @@ SCENARIOS: dict[str, Scenario] = {
 }
 
 
+# What a scenario file may set besides "base" and "faults" (docs/faults.md shows one).
+FILE_FIELDS = ("name", "source", "start", "start_heading_deg", "steps", "n", "k", "alpha", "beta", "step_size",
+               "stop_radius", "noise_units", "init_units", "localized_below")
+
+
 def get_scenario(name: str) -> Scenario:
+    """A named scenario, or a scenario file (NAME.json): {"base": "paper-2d", "faults": ["stuck-on:3", ...], and
+    any of FILE_FIELDS}; a file that is none is one sentence."""
+    if name.endswith(".json"):
+        return scenario_file(name)
     try:
         return SCENARIOS[name]
     except KeyError:
-        raise UsageError(f"unknown scenario '{name}' (known: {', '.join(sorted(SCENARIOS))})") from None
+        raise UsageError(f"unknown scenario '{name}' (known: {', '.join(sorted(SCENARIOS))}, or a scenario "
+                         f"file NAME.json)") from None
+
+
+def scenario_file(path: str) -> Scenario:
+    import json
+    from pathlib import Path
+    from .faults import parse_fault
+    try:
+        d = json.loads(Path(path).read_text())
+    except OSError as e:
+        raise UsageError(f"cannot read the scenario file {path}: {e.strerror}") from None
+    except (ValueError, UnicodeDecodeError) as e:
+        raise UsageError(f"the scenario file {path} is not JSON ({e})") from None
+    if not isinstance(d, dict):
+        raise UsageError(f"the scenario file {path} must hold one JSON object")
+    extra = sorted(set(d) - set(FILE_FIELDS) - {"base", "faults"})
+    if extra:
+        raise UsageError(f"the scenario file {path} has no field {', '.join(map(repr, extra))} (it takes base, "
+                         f"faults, {', '.join(FILE_FIELDS)})")
+    base = get_scenario(str(d.pop("base", "paper-2d")))
+    faults = d.pop("faults", [])
+    if not isinstance(faults, list) or not all(isinstance(f, str) for f in faults):
+        raise UsageError(f"the scenario file {path}: faults must be a list of forms such as \"stuck-on:3\"")
+    for key in ("source", "start"):
+        if key in d:
+            d[key] = tuple(float(v) for v in d[key])
+            if len(d[key]) != base.dims:
+                raise UsageError(f"the scenario file {path}: {key} needs {base.dims} coordinates")
+    try:
+        return base.replace(name=d.pop("name", Path(path).stem), faults=tuple(parse_fault(f) for f in faults), **d)
+    except UsageError as e:
+        raise UsageError(f"the scenario file {path}: {e}") from None

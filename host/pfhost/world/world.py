@@ -13,6 +13,7 @@ import numpy as np
 from ..model import fixed as fx
 from ..model.geometry import float_sector, float_sectors
 from ..model.kernel import jit
+from .faults import DROPOUT_STREAM, Dropout, Reflection, Stuck
 from .scenario import Scenario
 
 BAU_RAD = 2.0 * math.pi / fx.ANGLE_TURN      # fx.bau_to_rad's factor
@@ -38,17 +39,23 @@ def _heading_rad(bau: int) -> float:
 
 
 @jit
-def _measure(source: np.ndarray, q: np.ndarray, heading: np.ndarray, u: np.ndarray, alpha: float,
-             beta: float, out: np.ndarray) -> None:
-    """Each run's sensor word: bit j reads 1 with alpha in the source's sector, alpha * beta elsewhere."""
+def _measure(lights: np.ndarray, bright: np.ndarray, q: np.ndarray, heading: np.ndarray, u: np.ndarray,
+             stray: float, p: np.ndarray, out: np.ndarray) -> None:
+    """Each run's sensor word: bit j reads 1 with the probability of the brightest light in its sector (lights
+    [L, D] in units, the source first, with bright [L]: alpha for the source, a reflection's own), stray
+    (alpha * beta) where none is; p: a work array of one probability per sensor."""
     d = q.shape[1]
     for r in range(q.shape[0]):
-        dz = source[2] - q[r, 2] / fx.POS_ONE if d == 3 else 0.0
-        sec = float_sector(source[0] - q[r, 0] / fx.POS_ONE, source[1] - q[r, 1] / fx.POS_ONE,
-                           _heading_rad(heading[r]), dz, d == 3)
+        for j in range(u.shape[1]):
+            p[j] = stray
+        for i in range(lights.shape[0]):
+            dz = lights[i, 2] - q[r, 2] / fx.POS_ONE if d == 3 else 0.0
+            sec = float_sector(lights[i, 0] - q[r, 0] / fx.POS_ONE, lights[i, 1] - q[r, 1] / fx.POS_ONE,
+                               _heading_rad(heading[r]), dz, d == 3)
+            p[sec] = max(p[sec], bright[i])
         word = 0
         for j in range(u.shape[1]):
-            if u[r, j] < (alpha if j == sec else alpha * beta):
+            if u[r, j] < p[j]:
                 word |= 1 << j
         out[r] = word
 
@@ -86,7 +93,7 @@ def warm_up() -> None:
     """The world's compiled loops run once on a scratch run (numba compiles them, or loads them from its cache, at
     their first call in a process: a few tenths of a second a timed run should not count)."""
     q, h, u = np.zeros((1, 2), dtype=np.int64), np.zeros(1, dtype=np.int64), np.ones((1, fx.N_SECTORS))
-    _measure(np.zeros(2), q, h, u, 0.5, 0.5, np.zeros(1, dtype=np.int64))
+    _measure(np.zeros((1, 2)), np.ones(1), q, h, u, 0.25, np.empty(fx.N_SECTORS), np.zeros(1, dtype=np.int64))
     _steer(q, h, np.zeros(1, dtype=np.bool_), h, np.zeros((1, 2)), np.zeros(2), 1.0, 1.0, np.zeros(1))
 
 
@@ -105,6 +112,16 @@ class WorldBatch:
         self.seeds = [int(v) for v in np.asarray(seeds).reshape(-1)]
         self.r = len(self.seeds)
         self.rngs = [np.random.default_rng(v) for v in self.seeds]
+        # the source and the reflections (pfhost.world.faults), with how often each one's sector reads 1
+        refl = [f for f in sc.faults if isinstance(f, Reflection)]
+        self.lights = np.array([sc.source] + [f.position for f in refl], dtype=np.float64)
+        self.bright = np.array([sc.alpha] + [f.p for f in refl], dtype=np.float64)
+        self.stuck = [f for f in sc.faults if isinstance(f, Stuck)]
+        drop = [f.p for f in sc.faults if isinstance(f, Dropout)]
+        self.dropout = drop[0] if drop else 0.0
+        self.drop_rngs = [np.random.default_rng([v, DROPOUT_STREAM]) for v in self.seeds] if self.dropout else []
+        self.sent = np.zeros(self.r, dtype=np.int64)        # the last word each run's filter was given
+        self.step = 0                                       # measurements taken
         self.q = np.tile(np.array(sc.start_q, dtype=np.int64), (self.r, 1))
         self.heading = np.full(self.r, fx.rad_to_bau(math.radians(sc.start_heading_deg)), dtype=np.int64)
         self.moving = np.ones(self.r, dtype=np.bool_)
@@ -126,10 +143,18 @@ class WorldBatch:
         return u
 
     def measure(self) -> np.ndarray:
-        """Each run's sensor word [R] at its present pose."""
+        """Each run's sensor word [R] at its present pose, as its filter gets it (the faults applied)."""
         out = np.empty(self.r, dtype=np.int64)
-        _measure(self.source, self.q, self.heading, np.ascontiguousarray(self._uniforms()), self.sc.alpha,
-                 self.sc.beta, out)
+        _measure(self.lights, self.bright, self.q, self.heading, np.ascontiguousarray(self._uniforms()),
+                 self.sc.alpha * self.sc.beta, np.empty(self.sc.n_sensors), out)
+        for f in self.stuck:
+            if self.step >= f.from_step:
+                out = out | (1 << f.sensor) if f.value else out & ~(1 << f.sensor)
+        if self.dropout:
+            lost = np.array([g.random() < self.dropout for g in self.drop_rngs])
+            out = np.where(lost, self.sent, out)
+        self.sent = out
+        self.step += 1
         return out
 
     def steer(self, max_sector: np.ndarray, est: np.ndarray) -> np.ndarray:
