@@ -10,10 +10,12 @@ from rtl import LONG_SIM, ROOT, run_cocotb
 
 
 @pytest.mark.parametrize("n,k,merge,seed", [(64, 1, 1, 1), (64, 1, 2, 1), (256, 2, 1, 1), (256, 8, 1, 1),
-                                            (1024, 8, 1, 2), (1024, 8, 2, 2)])
+                                            (1024, 8, 2, 2)])
 def test_bank_closed_loop_250_iterations(n: int, k: int, merge: int, seed: int) -> None:
     """The paper's whole run (250 iterations) under Verilator (LONG_SIM): K = 1 with both merges, K = 2, the
-    paper's shape (256, 8) and its headline shape (1024, 8) with both merges."""
+    paper's shape (256, 8) and its headline shape (1024, 8) with the two-step merge (the one-step merge at
+    (1024, 8) is make regress's: its golden trace of 250 steps through pf_link with both merges; a Verilator
+    build of its own here was 22 s of make test's CPU)."""
     run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k, "MERGE": merge},
                extra_env={"PF_STEPS": "250", "PF_SEED": str(seed)}, sim=LONG_SIM)
 
