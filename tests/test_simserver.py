@@ -222,11 +222,11 @@ def test_rtl_backend_runs_top_over_its_uart_pins(sim: str) -> None:
     assert s["checked_responses"] == 2 + 6 and s["sim_cycles"] > 0          # CONFIGURE, START, 6 STEPs
 
 
-@pytest.mark.both_simulators
 def test_rtl_backend_writes_an_fst_waveform_file(sim: str) -> None:
-    """`make sim WAVES=1`: an FST file under both simulators (under Icarus the dump module must build with the
-    Verilog-2005 RTL: cocotb's own is SystemVerilog).  A waves build is a build of its own: at the smallest
-    shape (N = 8, K = 1)."""
+    """`make sim WAVES=1`: an FST file, under the suite's simulator (under Icarus the dump module must build with
+    the Verilog-2005 RTL: cocotb's own is SystemVerilog; `make test-verilator` runs it under Verilator, whose FST
+    writer needs lz4: a Verilator build of its own, 35 to 53 s of make test's CPU, so not in make test).  At the
+    smallest shape (N = 8, K = 1)."""
     s = cli("run", "--backend", "rtl", "--sim", sim, "--n", "8", "--k", "1", "--steps", "2", "--waves",
             "--json", "--quiet")
     fst = Path(s["waves"])
