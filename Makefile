@@ -175,7 +175,7 @@ sim-model: $(STAMP)
 
 # The paper's figures (docs/results.md): every sweep at its full default size, then the runs.
 # Results stay in build/sweep/NAME (an interrupted sweep resumes); figures and numbers are copied to docs/results/.
-SWEEPS  := error-vs-n steps-vs-noise time-vs-k luts-vs-k rtl-vs-model fmax-vs-k
+SWEEPS  := error-vs-n steps-vs-noise time-vs-k luts-vs-k rtl-vs-model fmax-vs-k robustness
 figures: $(STAMP) tools tools-yosys fpga-tools
 	@mkdir -p docs/results
 	@set -e; for s in $(SWEEPS); do \
