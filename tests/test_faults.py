@@ -213,3 +213,10 @@ def test_the_robustness_sweep_takes_its_cases_from_fault(tmp_path: Path) -> None
                        "--fault", "dropout:0.2", "--out", str(tmp_path / "rb"), "--quiet",
                        "--json").stdout.strip().splitlines()[-1])
     assert [(r["case"], r["faults"]) for r in s["rows"]] == [("none", "none"), ("dropout:0.2", "dropout:0.2")]
+
+
+def test_the_robustness_sweep_puts_its_reflection_in_a_3d_world_at_three_coordinates(tmp_path: Path) -> None:
+    s = json.loads(run("sweep", "robustness", "--scenario", "paper-3d", "--quick", "--runs", "4", "--steps", "5",
+                       "--filters", "fixed", "--out", str(tmp_path / "rb"), "--quiet",
+                       "--json").stdout.strip().splitlines()[-1])
+    assert s["config"]["cases"]["reflection"] == ["reflection:30,30,0:0.56"] and len(s["rows"]) == 4

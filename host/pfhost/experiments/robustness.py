@@ -11,17 +11,21 @@ from typing import Any
 import numpy as np
 
 from ..loop.batch import FILTER_LABELS
-from ..world.faults import fault_spec
-from ..world.scenario import get_scenario
+from ..world.faults import fault_spec, parse_fault
+from ..world.scenario import Scenario, get_scenario
 from .accuracy import _check_filters, _chunks, _gather, _q, _runs_per_unit, _scenario, mc_work
 from .plots import pyplot, save
 from .runner import Row, Unit
 from .stats import mann_whitney_p
 
-# The faults the issue that asked for this sweep measured (a reflection whose sector reads 1 halfway between the
-# stray light's alpha x beta = 0.48 and the source's alpha = 0.8, photodiode 3 stuck on, stuck off), and none.
-DEFAULT_CASES = {"none": [], "reflection": ["reflection:30,30:0.64"], "stuck-on-3": ["stuck-on:3"],
-                 "stuck-off-3": ["stuck-off:3"]}
+def default_cases(sc: Scenario) -> dict[str, list[str]]:
+    """The faults the issue that asked for this sweep measured, and none: a reflection whose sector reads 1 halfway
+    between the stray light's alpha x beta and the source's alpha (0.64 in paper-2d, at (30, 30); in 3D at
+    (30, 30, 0)), photodiode 3 stuck on, stuck off."""
+    where = "30,30" if sc.dims == 2 else "30,30,0"
+    p = (sc.alpha * sc.beta + sc.alpha) / 2
+    return {"none": [], "reflection": [f"reflection:{where}:{p:g}"], "stuck-on-3": ["stuck-on:3"],
+            "stuck-off-3": ["stuck-off:3"]}
 
 
 class Robustness:
@@ -33,7 +37,9 @@ class Robustness:
         """Without --fault the default cases; with it, none and each --fault alone."""
         q, sc = a.quick, _scenario(a)           # _scenario checks every --fault against the world
         cases = ({"none": [], **{fault_spec(f): [fault_spec(f)] for f in sc.faults}} if sc.faults
-                 else DEFAULT_CASES)
+                 else default_cases(sc))
+        for faults in cases.values():            # each case a world this scenario can have, before any unit runs
+            sc.replace(faults=tuple(parse_fault(f) for f in faults))
         c = {"sweep": self.name, "scenario": sc.name, "n": a.n or sc.n, "k": a.k or sc.k,
              "filters": a.filters or ["fixed", "modified"], "cases": cases,
              "runs": a.runs or (40 if q else 2000), "steps": a.steps or sc.steps, "seed0": a.seed0,
