@@ -171,6 +171,11 @@ def test_a_scenario_file_carries_faults_and_overrides(tmp_path: Path) -> None:
     ('{"faults": ["melt:3"]}', "is none of reflection"),
     ('{"faults": "stuck-on:3"}', "faults must be a list"),
     ('{"source": [1, 2, 3]}', "source needs 2 coordinates"),
+    ('{"source": 5}', "source needs 2 coordinates, a list of numbers"),
+    ('{"steps": "many"}', "steps must be a whole number of at least 1, not 'many'"),
+    ('{"steps": 0}', "steps must be a whole number of at least 1, not 0"),
+    ('{"beta": null}', "beta must be a number, not None"),
+    ('{"name": 7}', "name must be a string"),
 ])
 def test_a_bad_scenario_file_is_one_sentence(tmp_path: Path, text: str, words: str) -> None:
     f = tmp_path / "bad.json"

@@ -4,8 +4,8 @@ from __future__ import annotations
 import argparse
 from typing import NoReturn
 
-from .argtypes import (dask_address, fault, non_negative, open_fraction, png_file, positive_int, positive_number, probability,
-                       seed)
+from .argtypes import (dask_address, fault, non_negative, open_fraction, png_file, positive_int, positive_number,
+                       probability, seed)
 from .loop.batch import FILTERS
 from .flows.boards import PROBE_RATES, get_board
 from .flows.formal import JOBS as FORMAL_JOBS

@@ -43,7 +43,7 @@ def mc_work(u: Unit) -> dict[str, Any]:
     return {**res.as_dict(), "wall_s": round(time.perf_counter() - t0, 3)}
 
 
-def _scenario(a: Any) -> Scenario:
+def sweep_scenario(a: Any) -> Scenario:
     """The sweep's world: --scenario with --fault's faults (checked here, before any unit runs)."""
     return get_scenario(a.scenario or "paper-2d").replace(faults=tuple(a.fault) if getattr(a, "fault", None) else None)
 
@@ -67,7 +67,7 @@ def _mc_units(c: dict[str, Any], points: list[tuple[str, str, int, float, float]
         for s0, r in _chunks(c["runs"], c["seed0"], c["per_unit"] or _runs_per_unit(n)):
             out.append({"key": f"{key}_s{s0}", "filter": f, "n": n, "k": c["k"], "seed": s0,
                         "runs": r, "steps": c["steps"], "scenario": c["scenario"], "alpha": al, "beta": be,
-                        **{k: v for k, v in c.items() if k == "faults"},
+                        **({"faults": c["faults"]} if "faults" in c else {}),
                         "cost": r * n * c["steps"] * (3 if f == "fixed" else 1)})
     return out
 
@@ -89,7 +89,7 @@ class ErrorVsN:
     work = staticmethod(mc_work)
 
     def config(self, a: Any) -> dict[str, Any]:
-        q, sc = a.quick, _scenario(a)
+        q, sc = a.quick, sweep_scenario(a)
         c = {"sweep": self.name, "scenario": sc.name,
              "ns": a.ns or ([16, 32, 64, 128, 256] if q else ERROR_NS),
              "filters": a.filters or ["standard", "modified", "fixed"],
@@ -161,7 +161,7 @@ class StepsVsNoise:
     work = staticmethod(mc_work)
 
     def config(self, a: Any) -> dict[str, Any]:
-        q, sc = a.quick, _scenario(a)
+        q, sc = a.quick, sweep_scenario(a)
         c = {"sweep": self.name, "scenario": sc.name,
              "alphas": a.alphas or ([0.8] if q else [0.6, 0.7, 0.8, 0.9]),
              "betas": a.betas or ([0.1, 0.6, 0.8] if q else [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8]),
@@ -262,7 +262,7 @@ class StageSwap:
 
     def config(self, a: Any) -> dict[str, Any]:
         from ..model.hybrid import floats_name, parse_floats
-        q, sc = a.quick, _scenario(a)
+        q, sc = a.quick, sweep_scenario(a)
         if sc.dims != 2:
             raise SweepError("stage-swap runs the 2D bank only")
         try:

@@ -22,6 +22,7 @@ from ..model.blocks import ParamError, check_shape
 from ..sim.backend import SimDevice
 from ..world.faults import fault_header, unit_faults
 from ..world.scenario import get_scenario
+from .accuracy import sweep_scenario
 from .plots import pyplot, save
 from .runner import Row, SweepError, Unit
 
@@ -62,7 +63,7 @@ class RtlVsModel:
 
     def config(self, a: Any) -> dict[str, Any]:
         q = a.quick
-        sc = get_scenario(a.scenario or "paper-2d").replace(faults=tuple(a.fault) if getattr(a, "fault", None) else None)
+        sc = sweep_scenario(a)
         c = {"sweep": self.name, "scenario": sc.name, "n": a.n or sc.n, "k": a.k or sc.k,
              "runs": a.runs or (4 if q else 100), "steps": a.steps or (40 if q else sc.steps), "seed0": a.seed0,
              "sim": a.sim or "verilator", "per_unit": a.runs_per_unit or (2 if q else SEEDS_PER_UNIT),
@@ -76,7 +77,8 @@ class RtlVsModel:
     def units(self, c: dict[str, Any], out: Path) -> list[Unit]:
         per = c["per_unit"]
         return [{"key": f"s{s0}", "scenario": c["scenario"], "n": c["n"], "k": c["k"], "steps": c["steps"],
-                 "sim": c["sim"], **{k: v for k, v in c.items() if k == "faults"}, "seed": s0, "runs": min(per, c["runs"] - (s0 - c["seed0"])),
+                 "sim": c["sim"], **({"faults": c["faults"]} if "faults" in c else {}), "seed": s0,
+                 "runs": min(per, c["runs"] - (s0 - c["seed0"])),
                  "cost": min(per, c["runs"] - (s0 - c["seed0"])) * c["steps"]}
                 for s0 in range(c["seed0"], c["seed0"] + c["runs"], per)]
 

@@ -13,7 +13,7 @@ import numpy as np
 from ..loop.batch import FILTER_LABELS
 from ..world.faults import fault_spec, parse_fault
 from ..world.scenario import Scenario, get_scenario
-from .accuracy import _check_filters, _chunks, _gather, _q, _runs_per_unit, _scenario, mc_work
+from .accuracy import _check_filters, _chunks, _gather, _q, _runs_per_unit, mc_work, sweep_scenario
 from .plots import pyplot, save
 from .runner import Row, Unit
 from .stats import mann_whitney_p
@@ -35,7 +35,7 @@ class Robustness:
 
     def config(self, a: Any) -> dict[str, Any]:
         """Without --fault the default cases; with it, none and each --fault alone."""
-        q, sc = a.quick, _scenario(a)           # _scenario checks every --fault against the world
+        q, sc = a.quick, sweep_scenario(a)      # which checks every --fault against the world
         cases = ({"none": [], **{fault_spec(f): [fault_spec(f)] for f in sc.faults}} if sc.faults
                  else default_cases(sc))
         for faults in cases.values():            # each case a world this scenario can have, before any unit runs

@@ -216,7 +216,8 @@ class RunResult:
         return {"backend": self.backend, "scenario": sc.name, "n": sc.n, "k": sc.k, "steps": len(self.records),
                 "seed": self.seed, "alpha": sc.alpha, "beta": sc.beta, **fault_header(sc.faults),
                 "final_error": round(self.final_error, 4),
-                "localized": self.final_error < sc.localized_below, "localized_below": sc.localized_below, "localized_step": self.localized_step,
+                "localized": self.final_error < sc.localized_below, "localized_below": sc.localized_below,
+                "localized_step": self.localized_step,
                 "steps_per_s": round(self.steps_per_s, 1), "paper_cycles": paper_cycles(sc.m), **figures}
 
 

@@ -87,6 +87,10 @@ def get_scenario(name: str) -> Scenario:
                          f"file NAME.json)") from None
 
 
+def _number(v: object) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
 def scenario_file(path: str) -> Scenario:
     import json
     from pathlib import Path
@@ -107,11 +111,19 @@ def scenario_file(path: str) -> Scenario:
     faults = d.pop("faults", [])
     if not isinstance(faults, list) or not all(isinstance(f, str) for f in faults):
         raise UsageError(f"the scenario file {path}: faults must be a list of forms such as \"stuck-on:3\"")
-    for key in ("source", "start"):
-        if key in d:
-            d[key] = tuple(float(v) for v in d[key])
-            if len(d[key]) != base.dims:
-                raise UsageError(f"the scenario file {path}: {key} needs {base.dims} coordinates")
+    for key, v in d.items():
+        if key in ("source", "start"):
+            if not isinstance(v, list) or len(v) != base.dims or not all(_number(c) for c in v):
+                raise UsageError(f"the scenario file {path}: {key} needs {base.dims} coordinates, a list of numbers")
+            d[key] = tuple(float(c) for c in v)
+        elif key == "name":
+            if not isinstance(v, str) or not v:
+                raise UsageError(f"the scenario file {path}: name must be a string")
+        elif key in ("steps", "n", "k"):
+            if not _number(v) or not isinstance(v, int) or v < 1:
+                raise UsageError(f"the scenario file {path}: {key} must be a whole number of at least 1, not {v!r}")
+        elif not _number(v):
+            raise UsageError(f"the scenario file {path}: {key} must be a number, not {v!r}")
     try:
         return base.replace(name=d.pop("name", Path(path).stem), faults=tuple(parse_fault(f) for f in faults), **d)
     except UsageError as e:
