@@ -33,6 +33,9 @@ module pf_bank #(
     input  wire [15:0]     cfg_noise,
     input  wire [15:0]     cfg_init,
     input  wire [31:0]     cfg_seed,
+    input  wire [7:0]      cfg_trust_on,  // sensor trust (docs/spec.md section 18): 0, 0 is the paper's filter
+    input  wire [7:0]      cfg_trust_off,
+    input  wire [15:0]     cfg_wn,
     // start a run
     input  wire            start,
     input  wire [15:0]     start_x,
@@ -158,6 +161,16 @@ module pf_bank #(
         .draw(draw), .draw_tag(slot == M_SLOTS), .words(words), .words_hi(words_hi),
         .words_valid(words_valid), .words_tag(words_u0));
 
+    // ------------------------------------------------------------ sensor trust
+    // The step's word enters as its first slot issues (z_q holds it from the step's edge), so the word of the
+    // distrusted sensors is set two edges after the step is taken, long before the first particle's weight
+    // (the CORDIC alone takes 16), and holds for the iteration.
+    wire [NS-1:0] distrust;
+    pf_trust #(.NS(NS)) u_trust (
+        .clk(clk), .rst(rst), .start(start && state == S_IDLE),
+        .take(state == S_ISSUE && slot == {(AW+1){1'b0}}), .z(z_q),
+        .cfg_on(cfg_trust_on), .cfg_off(cfg_trust_off), .distrust(distrust));
+
     // ------------------------------------------------------------ sub-filters
     wire [K*16-1:0]     route_x, route_y, route_h;
     wire [K*(AW+16)-1:0] sum_x, sum_y, sum_h;
@@ -178,7 +191,7 @@ module pf_bank #(
                 .word(words[16*k +: 16]), .word_hi(words_hi[16*k +: 16]), .word_valid(words_valid),
                 .word_u0(words_u0), .rs_start(rs_start),
                 .ugv_x(ugv_x_q), .ugv_y(ugv_y_q), .ugv_h(ugv_h_q), .heading(heading_q), .z(z_q),
-                .w0(cfg_w0), .w1(cfg_w1),
+                .w0(cfg_w0), .w1(cfg_w1), .distrust(distrust), .wn(cfg_wn),
                 .route_out_x(route_x[16*k +: 16]), .route_out_y(route_y[16*k +: 16]),
                 .route_out_h(route_h[16*k +: 16]),
                 .route_in_x(route_x[16*PREV +: 16]), .route_in_y(route_y[16*PREV +: 16]),

@@ -31,6 +31,9 @@ module pf_bank_port #(
     output reg  [15:0]       cfg_noise,
     output reg  [15:0]       cfg_init,
     output reg  [31:0]       cfg_seed,
+    output reg  [7:0]        cfg_trust_on,   // sensor trust (docs/spec.md section 18)
+    output reg  [7:0]        cfg_trust_off,
+    output reg  [15:0]       cfg_wn,
     output wire              b_start,        // valid/ready with b_start_ready
     input  wire              b_start_ready,
     output wire [15:0]       b_start_x,
@@ -160,6 +163,9 @@ module pf_bank_port #(
             cfg_noise       <= 16'd0;
             cfg_init        <= 16'd0;
             cfg_seed        <= 32'd0;
+            cfg_trust_on    <= 8'd0;
+            cfg_trust_off   <= 8'd0;
+            cfg_wn          <= 16'd0;
             first_step      <= 1'b0;
             last_max_sector <= 3'd0;
         end else begin
@@ -174,6 +180,9 @@ module pf_bank_port #(
                             cfg_init  <= {pbyte(s_payload, 6), pbyte(s_payload, 7)};
                             cfg_seed  <= {pbyte(s_payload, 8), pbyte(s_payload, 9), pbyte(s_payload, 10),
                                           pbyte(s_payload, 11)};
+                            cfg_trust_on  <= pbyte(s_payload, 12);
+                            cfg_trust_off <= pbyte(s_payload, 13);
+                            cfg_wn        <= {pbyte(s_payload, 14), pbyte(s_payload, 15)};
                             st        <= S_DONE;
                         end else if (s_type == T_START) begin
                             st <= S_START;

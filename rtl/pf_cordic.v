@@ -12,14 +12,16 @@
 // Beside the angle, out_bit is in_tab's bit at the result's octant (out_theta[11:9]), looked up in
 // the output stage so that a caller choosing by the octant (the importance unit's photodiode)
 // starts its cycle from a flip-flop.  TAB_W = 16: the table's upper half for a sample whose tag's
-// top bit is 1.  in_tab, like in_ref, must hold while samples are in flight.
+// top bit is 1.  TABS tables side by side (in_tab's table t in bits [t*TAB_W +: TAB_W]) give TABS
+// bits, out_bit[t] from table t.  in_tab, like in_ref, must hold while samples are in flight.
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
 
 module pf_cordic #(
     parameter TAG_W = 1,
-    parameter TAB_W = 8                   // 8, or 16: the tag's top bit picks a half
+    parameter TAB_W = 8,                  // 8, or 16: the tag's top bit picks a half
+    parameter TABS  = 1                   // tables looked up: 1 or 2
 ) (
     input  wire             clk,
     input  wire             rst,
@@ -28,16 +30,19 @@ module pf_cordic #(
     input  wire [16:0]      in_dy,
     input  wire [TAG_W-1:0] in_tag,
     input  wire [11:0]      in_ref,       // subtracted from every result, modulo 4096
-    input  wire [TAB_W-1:0] in_tab,       // out_bit's table
+    input  wire [TABS*TAB_W-1:0] in_tab,  // out_bit's tables
     output reg              out_valid,
     output reg  [11:0]      out_theta,
-    output reg              out_bit,      // in_tab at the result's octant
+    output reg  [TABS-1:0]  out_bit,      // each table's bit at the result's octant
     output reg  [TAG_W-1:0] out_tag
 );
 
     generate
         if (TAB_W != 8 && TAB_W != 16) begin : g_bad_tab
             pf_cordic_parameter_error_TAB_W_must_be_8_or_16 u_err ();
+        end
+        if (TABS != 1 && TABS != 2) begin : g_bad_tabs
+            pf_cordic_parameter_error_TABS_must_be_1_or_2 u_err ();
         end
     endgenerate
 
@@ -121,7 +126,7 @@ module pf_cordic #(
     // -in_ref and the table in flip-flops of each CORDIC's own: they hold while samples are in flight,
     // so their registers follow the inputs a cycle behind (timing).
     reg  [11:0]      neg_ref;
-    reg  [TAB_W-1:0] tab_q;
+    reg  [TABS*TAB_W-1:0] tab_q;
     always @(posedge clk) begin
         neg_ref <= 12'd0 - in_ref;
         tab_q   <= in_tab;
@@ -240,12 +245,17 @@ module pf_cordic #(
     /* verilator lint_on UNUSEDSIGNAL */
 
     wire [11:0] theta = zero_w[NIT] ? neg_ref : z_round[15:4];
-    wire [7:0] tab_half;                   // the 8 entries this sample chooses from
+    wire [TABS-1:0] tab_bit;               // each table's bit at the octant
+    genvar t;
     generate
-        if (TAB_W == 16) begin : g_tab16
-            assign tab_half = tag_w[NIT][TAG_W-1] ? tab_q[TAB_W-1 -: 8] : tab_q[7:0];
-        end else begin : g_tab8
-            assign tab_half = tab_q;
+        for (t = 0; t < TABS; t = t + 1) begin : g_tab
+            wire [7:0] half;                // the 8 entries this sample chooses from
+            if (TAB_W == 16) begin : g_tab16
+                assign half = tag_w[NIT][TAG_W-1] ? tab_q[TAB_W*t + 8 +: 8] : tab_q[TAB_W*t +: 8];
+            end else begin : g_tab8
+                assign half = tab_q[TAB_W*t +: 8];
+            end
+            assign tab_bit[t] = half[theta[11:9]];
         end
     endgenerate
 
@@ -257,7 +267,7 @@ module pf_cordic #(
         end
         if (v_w[NIT]) begin
             out_theta <= theta;
-            out_bit   <= tab_half[theta[11:9]];
+            out_bit   <= tab_bit;
             out_tag   <= tag_w[NIT];
         end
     end

@@ -2,7 +2,8 @@
 //
 // Index generator: the particle's bearing from the UGV by the CORDIC, its
 // angle relative to the heading and its sector.  Weight computation: W1 if
-// the sector's photodiode reads 1, else W0 (0 becomes 1).  The weight is
+// the sector's photodiode reads 1, else W0, and WN whatever it reads if the photodiode is distrusted
+// (section 18; 0 becomes 1 in each case).  The weight is
 // written to the weight memory at the particle's address; an accumulator
 // sums the weights and the population block counts the particles per sector.
 //
@@ -39,6 +40,8 @@ module pf_importance #(
     input  wire [8*(DIMS-1)-1:0] z,         // bit j = sensor j (8 or 16 sensors)
     input  wire [15:0]        w0,
     input  wire [15:0]        w1,
+    input  wire [8*(DIMS-1)-1:0] distrust,  // bit j: sensor j is distrusted (pf_trust)
+    input  wire [15:0]        wn,
     // weight memory write port
     output reg                w_we,
     output reg  [$clog2(M)-1:0] w_waddr,
@@ -83,8 +86,8 @@ module pf_importance #(
             assign in_tag = {in_last, in_waddr};
         end
     endgenerate
-    wire c_hit;                             // z at the particle's sector, from the CORDIC's table
-    pf_cordic #(.TAG_W(TW), .TAB_W(NS)) u_cordic (
+    wire [1:0] c_bits;                      // z and distrust at the particle's sector, from the CORDIC's tables
+    pf_cordic #(.TAG_W(TW), .TAB_W(NS), .TABS(2)) u_cordic (
         .clk       (clk),
         .rst       (rst),
         .in_valid  (in_valid),
@@ -92,10 +95,10 @@ module pf_importance #(
         .in_dy     (dy),
         .in_tag    (in_tag),
         .in_ref    (heading),               // the result is relative to the heading
-        .in_tab    (z),                     // 3D: the tag's top bit picks the upper sensors
+        .in_tab    ({distrust, z}),         // 3D: the tag's top bit picks the upper sensors
         .out_valid (c_valid),
         .out_theta (c_theta),
-        .out_bit   (c_hit),
+        .out_bit   (c_bits),
         .out_tag   (c_tag)
     );
 
@@ -110,21 +113,24 @@ module pf_importance #(
         end
     endgenerate
 
-    // W0 and W1 with 0 made 1, registered: they hold for the whole iteration (set before the first
+    // W0, W1 and WN with 0 made 1, registered: they hold for the whole iteration (set before the first
     // particle enters the CORDIC, 16 cycles ahead of its first use), so the particle's path from the
-    // CORDIC is a 2-way select by the photodiode's bit, which the CORDIC looked up (timing).
+    // CORDIC is a 3-way select by the photodiode's bits, which the CORDIC looked up (timing).
     // One copy in every sub-filter (`keep`: yosys would merge the K copies into one far from most).
-    reg  [15:0] w0_nz, w1_nz;
+    reg  [15:0] w0_nz, w1_nz, wn_nz;
     (* keep *) always @(posedge clk) begin
         w0_nz <= (w0 == 16'd0) ? 16'd1 : w0;
         w1_nz <= (w1 == 16'd0) ? 16'd1 : w1;
+        wn_nz <= (wn == 16'd0) ? 16'd1 : wn;
     end
-    wire        hit = c_hit;
-    wire [15:0] w   = hit ? w1_nz : w0_nz;
-    // The weight sum's two candidates, from registers only: the particle's bit of z then chooses one, so
+    wire        hit = c_bits[0];
+    wire        dis = c_bits[1];
+    wire [15:0] w   = dis ? wn_nz : (hit ? w1_nz : w0_nz);
+    // The weight sum's three candidates, from registers only: the particle's bits then choose one, so
     // no carry chain follows the CORDIC's result in its cycle (timing).
     wire [AW+15:0] sum_w0 = sum_w + {{AW{1'b0}}, w0_nz};
     wire [AW+15:0] sum_w1 = sum_w + {{AW{1'b0}}, w1_nz};
+    wire [AW+15:0] sum_wn = sum_w + {{AW{1'b0}}, wn_nz};
 
     integer j;
     always @(posedge clk) begin
@@ -143,7 +149,7 @@ module pf_importance #(
             sum_w  <= {(AW+16){1'b0}};
             counts <= {(NS*CW){1'b0}};
         end else if (c_valid) begin
-            sum_w <= hit ? sum_w1 : sum_w0;
+            sum_w <= dis ? sum_wn : (hit ? sum_w1 : sum_w0);
             for (j = 0; j < NS; j = j + 1) begin
                 if (sector == j[SB-1:0]) begin
                     counts[j*CW +: CW] <= counts[j*CW +: CW] + 1'b1;

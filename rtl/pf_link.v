@@ -87,6 +87,8 @@ module pf_link #(
     end
     wire [15:0] cfg_w0, cfg_w1, cfg_noise, cfg_init;
     wire [31:0] cfg_seed;
+    wire [7:0]  cfg_trust_on, cfg_trust_off;
+    wire [15:0] cfg_wn;
     wire        b_start, b_s_valid, b_s_ready, b_m_valid, b_m_ready, b_start_ready, b_started;
     wire [15:0] b_start_x, b_start_y, b_start_h, b_s_x, b_s_y, b_s_h, b_m_est_x, b_m_est_y, b_m_est_h;
     wire [15:0] b_m_latency, b_m_period;
@@ -119,7 +121,8 @@ module pf_link #(
         .s_valid(op_valid), .s_ready(op_ready), .s_type(op_type), .s_payload(op_payload),
         .m_valid(res_valid), .m_ready(res_ready), .m_step(res_step), .m_particles(res_particles),
         .cfg_w0(cfg_w0), .cfg_w1(cfg_w1), .cfg_noise(cfg_noise), .cfg_init(cfg_init),
-        .cfg_seed(cfg_seed), .b_start(b_start), .b_start_ready(b_start_ready),
+        .cfg_seed(cfg_seed), .cfg_trust_on(cfg_trust_on), .cfg_trust_off(cfg_trust_off), .cfg_wn(cfg_wn),
+        .b_start(b_start), .b_start_ready(b_start_ready),
         .b_start_x(b_start_x), .b_start_y(b_start_y), .b_start_h(b_start_h),
         .b_s_valid(b_s_valid), .b_s_ready(b_s_ready), .b_s_z(b_s_z), .b_s_x(b_s_x), .b_s_y(b_s_y), .b_s_h(b_s_h),
         .b_s_heading(b_s_heading), .b_m_valid(b_m_valid), .b_m_ready(b_m_ready), .b_m_est_x(b_m_est_x),
@@ -132,6 +135,7 @@ module pf_link #(
     pf_bank #(.N(N), .K(K), .MERGE(MERGE), .DIMS(DIMS)) u_bank (
         .clk(clk), .rst(bank_rst_q),
         .cfg_w0(cfg_w0), .cfg_w1(cfg_w1), .cfg_noise(cfg_noise), .cfg_init(cfg_init), .cfg_seed(cfg_seed),
+        .cfg_trust_on(cfg_trust_on), .cfg_trust_off(cfg_trust_off), .cfg_wn(cfg_wn),
         .start(b_start), .start_x(b_start_x), .start_y(b_start_y), .start_h(b_start_h), .start_ready(b_start_ready),
         .started(b_started),
         .s_valid(b_s_valid), .s_ready(b_s_ready), .s_z(b_s_z), .s_x(b_s_x), .s_y(b_s_y), .s_h(b_s_h),

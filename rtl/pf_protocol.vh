@@ -1,11 +1,11 @@
-// pf_protocol.vh: docs/protocol.md version 5's constants for the RTL, included in a
+// pf_protocol.vh: docs/protocol.md version 6's constants for the RTL, included in a
 // module's body. Generated from host/pfhost/link/protocol.py by `make protocol-include`
 // (python -m pfhost.link.rtl_include): do not edit; tests/test_protocol_include.py fails on a stale copy.
 // The receive FIFO's rule (pf_link): WINDOW * MAX_STUFFED_REQUEST bytes, to a power of two.
 /* verilator lint_off UNUSEDPARAM */
 // versions: IDENTIFY's first two bytes
-localparam [7:0]  PROTOCOL_VERSION    = 8'd5;
-localparam [7:0]  SPEC_VERSION        = 8'd4;
+localparam [7:0]  PROTOCOL_VERSION    = 8'd6;
+localparam [7:0]  SPEC_VERSION        = 8'd5;
 // framing: byte stuffing between FLAGs, CRC-16/CCITT-FALSE over TYPE, SEQ, LEN, PAYLOAD
 localparam [7:0]  FLAG                = 8'h7E;
 localparam [7:0]  ESC                 = 8'h7D;
@@ -39,7 +39,7 @@ localparam [7:0]  E_STEP_MISMATCH     = 8'h08;
 localparam [7:0]  E_OUT_OF_ORDER      = 8'h09;
 // request payload lengths (2D, and 3D where they differ)
 localparam [7:0]  L_IDENTIFY          = 8'd0;
-localparam [7:0]  L_CONFIGURE         = 8'd12;
+localparam [7:0]  L_CONFIGURE         = 8'd16;
 localparam [7:0]  L_START_2D          = 8'd8;
 localparam [7:0]  L_START_3D          = 8'd10;
 localparam [7:0]  L_STEP_2D           = 8'd11;

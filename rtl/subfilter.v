@@ -36,6 +36,8 @@ module subfilter #(
     input  wire [8*(DIMS-1)-1:0] z,         // 8 sensors, 16 in 3D
     input  wire [15:0]         w0,
     input  wire [15:0]         w1,
+    input  wire [8*(DIMS-1)-1:0] distrust,  // sensor trust (pf_trust): held for the step, as z
+    input  wire [15:0]         wn,
     // ring
     output wire [15:0]         route_out_x,
     output wire [15:0]         route_out_y,
@@ -89,13 +91,14 @@ module subfilter #(
     // particle reaches the importance unit five cycles after the step is taken, so it always sees them.
     reg  [15:0]   ugv_x_q, ugv_y_q, ugv_h_q;
     reg  [11:0]   heading_q;
-    reg  [8*(DIMS-1)-1:0] z_q;
+    reg  [8*(DIMS-1)-1:0] z_q, distrust_q;   // the trust's word: set two edges after the step is taken
     (* keep *) always @(posedge clk) begin
-        ugv_x_q   <= ugv_x;
-        ugv_y_q   <= ugv_y;
-        ugv_h_q   <= ugv_h;
-        heading_q <= heading;
-        z_q       <= z;
+        ugv_x_q    <= ugv_x;
+        ugv_y_q    <= ugv_y;
+        ugv_h_q    <= ugv_h;
+        heading_q  <= heading;
+        z_q        <= z;
+        distrust_q <= distrust;
     end
 
     wire          w_we;
@@ -108,6 +111,7 @@ module subfilter #(
         .clear(a_first),
         .in_valid(s_valid), .in_last(s_last), .in_x(i_x), .in_y(i_y), .in_h(s_h), .in_waddr(s_waddr),
         .ugv_x(ugv_x_q), .ugv_y(ugv_y_q), .ugv_h(ugv_h_q), .heading(heading_q), .z(z_q), .w0(w0), .w1(w1),
+        .distrust(distrust_q), .wn(wn),
         .w_we(w_we), .w_waddr(w_waddr), .w_wdata(w_wdata),
         .sum_w(sum_w), .counts(counts), .done(imp_done)
     );

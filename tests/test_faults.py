@@ -200,15 +200,17 @@ def test_the_robustness_sweep_measures_each_fault_and_none(tmp_path: Path) -> No
     s = json.loads(run("sweep", "robustness", "--quick", "--runs", "16", "--steps", "60", "--out", str(out),
                        "--quiet", "--json").stdout.strip().splitlines()[-1])
     rows = s["rows"]
-    assert [(r["case"], r["filter"]) for r in rows] == [(c, f) for c in ("none", "reflection", "stuck-on-3",
-                                                                          "stuck-off-3") for f in ("fixed", "modified")]
+    assert [(r["case"], r["sensor_trust"], r["filter"]) for r in rows] == [
+        (c, t, f) for c in ("none", "reflection", "stuck-on-3", "stuck-off-3") for t in (False, True)
+        for f in ("fixed", "modified")]
+    assert all("p_vs_paper" in r for r in rows if r["sensor_trust"])
     assert all(r["runs"] == 16 and 0 <= r["localized_share"] <= 1 for r in rows)
     assert all("p_vs_no_fault" in r for r in rows if r["case"] != "none")
     assert all("p_vs_modified" in r for r in rows if r["filter"] == "fixed")
     # the no-fault cell is the batched Monte Carlo of the paper's world; the stuck-on cell is that world's fault
     for case, faults in (("none", ()), ("stuck-on-3", (Stuck(3, 1),))):
         b = run_batch("fixed", SC2.replace(steps=60, faults=faults), np.arange(1, 17))
-        row = next(r for r in rows if r["case"] == case and r["filter"] == "fixed")
+        row = next(r for r in rows if r["case"] == case and r["filter"] == "fixed" and not r["sensor_trust"])
         assert row["median"] == round(float(np.percentile(b.final_error, 50)), 4)
     assert (out / "robustness.png").stat().st_size > 0 and (out / "robustness.csv").exists()
 
@@ -217,11 +219,13 @@ def test_the_robustness_sweep_takes_its_cases_from_fault(tmp_path: Path) -> None
     s = json.loads(run("sweep", "robustness", "--quick", "--runs", "8", "--steps", "20", "--filters", "fixed",
                        "--fault", "dropout:0.2", "--out", str(tmp_path / "rb"), "--quiet",
                        "--json").stdout.strip().splitlines()[-1])
-    assert [(r["case"], r["faults"]) for r in s["rows"]] == [("none", "none"), ("dropout:0.2", "dropout:0.2")]
+    assert [(r["case"], r["faults"], r["sensor_trust"]) for r in s["rows"]] == [
+        ("none", "none", False), ("none", "none", True), ("dropout:0.2", "dropout:0.2", False),
+        ("dropout:0.2", "dropout:0.2", True)]
 
 
 def test_the_robustness_sweep_puts_its_reflection_in_a_3d_world_at_three_coordinates(tmp_path: Path) -> None:
     s = json.loads(run("sweep", "robustness", "--scenario", "paper-3d", "--quick", "--runs", "4", "--steps", "5",
                        "--filters", "fixed", "--out", str(tmp_path / "rb"), "--quiet",
                        "--json").stdout.strip().splitlines()[-1])
-    assert s["config"]["cases"]["reflection"] == ["reflection:30,30,0:0.56"] and len(s["rows"]) == 4
+    assert s["config"]["cases"]["reflection"] == ["reflection:30,30,0:0.56"] and len(s["rows"]) == 8

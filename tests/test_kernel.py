@@ -41,7 +41,9 @@ def _steps(n: int, k: int, dims: int, st: Settings, compiled: bool, seeds: list[
 SETTINGS = [Settings(1000, 65535, 600, 20000, 7),            # the paper's kind of weights
             Settings(65535, 65535, 65535, 65535, 3),         # the widest noise: saturation at both ends
             Settings(0, 0, 0, 0, 0xFFFFFFFF),                # weights of 0 become 1, no noise
-            Settings(1, 65535, 1, 1, 12345)]                 # one weight dominates the resampling
+            Settings(1, 65535, 1, 1, 12345),                 # one weight dominates the resampling
+            Settings(15123, 65535, 128, 12288, 5, 3, 2, 30000),   # the sensor trust (spec 18) with short runs
+            Settings(15123, 65535, 128, 12288, 9, 1, 0, 0)]       # every 1 distrusted, WN 0 becomes 1
 
 
 @pytest.mark.parametrize("n,k,dims", [(256, 8, 2), (64, 1, 2), (1024, 8, 2), (2048, 64, 2), (8, 1, 2),

@@ -11,6 +11,7 @@ from pfhost.link import protocol as pr
 from pfhost.link.device_model import DeviceModel, DeviceParams
 from pfhost.link.fake_device import FakeDevicePort
 from pfhost.link.host import Link, LinkError, open_port
+from pfhost.model.bank import Settings
 
 
 def fake(n: int = 64, k: int = 2, timeout: float = 0.05, deadline: float = 2.0,
@@ -21,7 +22,7 @@ def fake(n: int = 64, k: int = 2, timeout: float = 0.05, deadline: float = 2.0,
 
 
 def started(link: Link) -> None:
-    link.configure(15123, 65535, 128, 12288, 1)
+    link.configure(Settings(15123, 65535, 128, 12288, 1))
     link.start(0, 0)
 
 
@@ -83,7 +84,7 @@ def test_a_design_of_another_shape_or_version_is_refused() -> None:
     ident = port.model.p.identity()
     ident.spec_version = 3                             # a bitstream of the in-place memory (spec 3)
     port.model.p.identity = lambda: ident              # type: ignore[method-assign]
-    with pytest.raises(LinkError, match="docs/spec.md version 3, this pfhost's golden model version 4"):
+    with pytest.raises(LinkError, match="docs/spec.md version 3, this pfhost's golden model version 5"):
         link.expect(ident.n, ident.k)
 
 
@@ -111,7 +112,7 @@ def test_the_3d_frames_round_trip_and_a_3d_device_answers_them() -> None:
     assert pr.Particles.unpack(p3.pack()) == p3
     link, port = fake(dims=3)
     assert link.expect(64, 2, 3).dims == 3
-    link.configure(15123, 65535, 128, 12288, 1)
+    link.configure(Settings(15123, 65535, 128, 12288, 1))
     link.start(0, 0, ugv_z=-2560)
     a = link.step(0x8001, 0, 0, 0, ugv_z=-2560)
     assert len(a.counts) == 16 and sum(a.counts) == 64 and a.est_z is not None and a.max_sector in range(16)
@@ -268,8 +269,8 @@ def test_configure_outside_the_spec_is_refused() -> None:
     link, _ = fake()
     for w0, w1 in [(0, 65535), (40000, 30000)]:
         with pytest.raises(LinkError, match="refused CONFIGURE: BAD_ARGUMENT"):
-            link.configure(w0, w1, 128, 12288, 1)
-    link.configure(1, 1, 0, 0, 0)
+            link.configure(Settings(w0, w1, 128, 12288, 1))
+    link.configure(Settings(1, 1, 0, 0, 0))
 
 
 def test_damaged_answers_are_not_called_a_wrong_port() -> None:
@@ -290,7 +291,7 @@ def test_a_window_larger_than_the_device_keeps_is_refused() -> None:
 
 def test_step_numbers_wrap_and_old_duplicates_never_run() -> None:
     link, port = fake()
-    link.configure(15123, 65535, 128, 12288, 1)
+    link.configure(Settings(15123, 65535, 128, 12288, 1))
     link.start(0, 0, first=pr.STEP_NUMBER_MOD - 2)
     for _ in range(6):
         link.step(1, 2, 3, 4)

@@ -75,3 +75,16 @@ def test_impossible_parameters_stop_elaboration(n: int, k: int, dims: int, words
                        capture_output=True, text=True)
     assert p.returncode != 0, "elaboration accepted impossible parameters"
     assert words in p.stdout + p.stderr, p.stdout + p.stderr
+
+
+@pytest.mark.parametrize("n,k,merge,dims,steps,faults", [
+    (64, 2, 1, 2, 80, "stuck-on:3 stuck-off:5@20"),
+    (64, 1, 2, 3, 60, "stuck-on:9 stuck-off:2@10"),
+])
+def test_bank_closed_loop_with_sensor_trust(n: int, k: int, merge: int, dims: int, steps: int, faults: str) -> None:
+    """The sensor trust on (docs/spec.md section 18) under stuck photodiodes, 2D and 3D: the distrusted sensors'
+    particles weigh WN in the RTL as in the model, every particle and weight of every iteration (the test fails
+    if no sensor was ever distrusted)."""
+    run_cocotb("pf_bank", "test_pf_bank", {"N": n, "K": k, "MERGE": merge, "DIMS": dims},
+               tag=f"bank_trust_{n}_{k}_{merge}_{dims}",
+               extra_env={"PF_STEPS": str(steps), "PF_SEED": "4", "PF_FAULTS": faults, "PF_TRUST": "1"})

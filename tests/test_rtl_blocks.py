@@ -90,3 +90,9 @@ def test_pf_sampling_with_the_ecp5_multipliers(dims: int) -> None:
     """The sampling unit as the ECP5 flow builds it (pf_mul as the MULT18X18D model), the same particles."""
     run_cocotb("tb_pf_sampling", "test_pf_sampling", {"M": 32, "DIMS": dims}, tag=f"sampling_ecp5_{dims}",
                wrapper=["tb_pf_sampling", "MULT18X18D"], build_args=ECP5)
+
+
+@pytest.mark.parametrize("ns", [8, 16])
+def test_pf_trust(ns: int) -> None:
+    """The sensor trust (spec 18): run lengths, saturation and the distrusted word, 8 sensors and the 3D bank's 16."""
+    run_cocotb("pf_trust", "test_pf_trust", {"NS": ns})

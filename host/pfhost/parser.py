@@ -70,6 +70,9 @@ def add_scenario_args(p: argparse.ArgumentParser) -> None:
                    help="a fault in the world, repeatable: reflection:X,Y[,Z]:P (a light whose sector reads 1 with "
                         "probability P), stuck-on:J[@T] or stuck-off:J[@T] (photodiode J from step T on), dropout:P "
                         "(a step's word lost with probability P, the previous one sent instead)")
+    p.add_argument("--sensor-trust", action="store_true", default=None,
+                   help="the filter's sensor trust (docs/spec.md section 18): a photodiode whose run of 1s or 0s no "
+                        "healthy one makes is distrusted until it changes (default off: the paper's filter)")
 
 
 def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -102,6 +105,9 @@ def _sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     sw.add_argument("--beta", type=open_fraction, help="error-vs-n: beta (default the scenario's)")
     sw.add_argument("--fault", type=fault, action="append", metavar="SPEC",
                     help="a fault in the sweep's world, repeatable (the forms of pfhost run --fault)")
+    sw.add_argument("--sensor-trust", action="store_true", default=None,
+                    help="the filters' sensor trust (docs/spec.md section 18; robustness runs without and with it "
+                         "unless told)")
     sw.add_argument("--seed0", type=seed, default=1, help="seed of the first run; run i has seed0 + i")
     sw.add_argument("--runs-per-unit", type=positive_int, help="runs per unit of work, the grain of resuming "
                     "(default: about 2^17 particles' worth, 16..250)")

@@ -12,7 +12,8 @@ from pfhost.model.bank import Measurement, Settings
 from pfhost.sim.runner import CLOCK_NS
 from tbutil import start_clock_and_reset, to_signed, until_taken
 
-IDLE_INPUTS = {"cfg_w0": 0, "cfg_w1": 0, "cfg_noise": 0, "cfg_init": 0, "cfg_seed": 0, "start": 0,
+IDLE_INPUTS = {"cfg_w0": 0, "cfg_w1": 0, "cfg_noise": 0, "cfg_init": 0, "cfg_seed": 0, "cfg_trust_on": 0,
+               "cfg_trust_off": 0, "cfg_wn": 0, "start": 0,
                "start_x": 0, "start_y": 0, "start_h": 0, "s_valid": 0, "s_z": 0, "s_x": 0, "s_y": 0, "s_h": 0,
                "s_heading": 0,
                "m_ready": 1, "dbg_valid": 0, "dbg_k": 0, "dbg_addr": 0}
@@ -69,6 +70,9 @@ class BankDriver:
         d.cfg_noise.value = st.noise
         d.cfg_init.value = st.init_spread
         d.cfg_seed.value = st.seed & 0xFFFFFFFF
+        d.cfg_trust_on.value = st.trust_on
+        d.cfg_trust_off.value = st.trust_off
+        d.cfg_wn.value = st.wn
         d.start_x.value = x0 & 0xFFFF
         d.start_y.value = y0 & 0xFFFF
         d.start_h.value = h0 & 0xFFFF

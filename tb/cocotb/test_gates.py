@@ -35,7 +35,7 @@ async def closed_loop_on_the_netlist(dut) -> None:
     sc = get_scenario("paper-2d").replace(n=n, k=k, steps=int(os.environ.get("PF_STEPS", "4")))
     st = sc.settings(1)
     run = Run(sc, 1)
-    await ck.exchange(pr.configure(2, st.w0, st.w1, st.noise, st.init_spread, st.seed).encode(), "configure")
+    await ck.exchange(pr.configure_from(2, st).encode(), "configure")
     await ck.exchange(pr.start(3, *run.start).encode(), "start")
     for t, m in enumerate(run):
         f = await ck.exchange(pr.step(10 + t, t, m.z, m.ugv_x, m.ugv_y, m.heading).encode(), f"step {t}")

@@ -10,8 +10,9 @@ PF_PORT=1 through the bank's debug read port instead, which costs N
 handshakes per iteration).  The testbench counts clock edges itself as well:
 the result rises `latency` edges after the step was taken, and a step that
 had to wait is taken `period` edges after the one before.
-Environment: PF_STEPS, PF_SEED, PF_PORT; PF_RESULT names a JSON file for the figures.  N, K, MERGE and
-DIMS: the build's.
+Environment: PF_STEPS, PF_SEED, PF_PORT; PF_FAULTS (faults of the world, comma-free forms joined by
+spaces: "stuck-on:3 stuck-off:5@20"), PF_TRUST=1 (the sensor trust of spec 18 on); PF_RESULT names a JSON
+file for the figures.  N, K, MERGE and DIMS: the build's.
 """
 from __future__ import annotations
 
@@ -25,6 +26,7 @@ from bankdrv import BankDriver
 from pfhost.loop.closed_loop import Report, Run
 from pfhost.model.bank import FilterBank
 from pfhost.model.cycles import latency_cycles, period_cycles
+from pfhost.world.faults import parse_fault
 from pfhost.world.scenario import get_scenario
 from tbutil import param
 
@@ -47,8 +49,11 @@ async def closed_loop_paper(dut) -> None:
     steps = int(os.environ.get("PF_STEPS", "250"))
     seed = int(os.environ.get("PF_SEED", "1"))
     via_port = os.environ.get("PF_PORT", "0") == "1"
-    sc = get_scenario("paper-3d" if dims == 3 else "paper-2d").replace(n=n, k=k, steps=steps)
+    faults = tuple(parse_fault(f) for f in os.environ.get("PF_FAULTS", "").split())
+    sc = get_scenario("paper-3d" if dims == 3 else "paper-2d").replace(
+        n=n, k=k, steps=steps, faults=faults or None, sensor_trust=os.environ.get("PF_TRUST", "0") == "1")
     st = sc.settings(seed)
+    distrusted_steps = 0
     run = Run(sc, seed)
     model = FilterBank(n, k, st, dims=dims)
 
@@ -62,6 +67,7 @@ async def closed_loop_paper(dut) -> None:
     prev_taken: int | None = None
     for it, meas in enumerate(run):
         want = model.step(meas)
+        distrusted_steps += int(model.batch.distrust[0] != 0)
         got = await drv.step(meas)
         for field, w, g in (("est_x", want.est_x, got.est_x), ("est_y", want.est_y, got.est_y),
                             ("est_z", want.est_z, got.est_h), ("max_sector", want.max_sector, got.max_sector),
@@ -85,6 +91,8 @@ async def closed_loop_paper(dut) -> None:
         assert msg is None, msg
         est = (got.est_x, got.est_y) + ((got.est_h,) if dims == 3 else ())
         run.steer(Report.from_q(est, got.max_sector, got.counts, got.period))
+    if st.trusting:
+        assert distrusted_steps, "the sensor trust distrusted no sensor in the run: the test would not see it"
     if not via_port:
         assert len(periods) == steps - 1, f"only {len(periods)} of {steps - 1} steps were offered back to back"
     if os.environ.get("PF_RESULT"):

@@ -48,7 +48,8 @@ class BankStub:
                 continue
             if int(d.b_start.value) and int(d.b_start_ready.value):
                 s = Settings(int(d.cfg_w0.value), int(d.cfg_w1.value), int(d.cfg_noise.value),
-                             int(d.cfg_init.value), int(d.cfg_seed.value))
+                             int(d.cfg_init.value), int(d.cfg_seed.value), int(d.cfg_trust_on.value),
+                             int(d.cfg_trust_off.value), int(d.cfg_wn.value))
                 self.bank.configure(s)
                 self.bank.start(_s16(int(d.b_start_x.value)), _s16(int(d.b_start_y.value)))
                 self.period = 0

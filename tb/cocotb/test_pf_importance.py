@@ -1,4 +1,5 @@
-"""pf_importance against the model's index generator, weight computation and population block; with
+"""pf_importance against the model's index generator, weight computation (with the sensor trust's distrusted
+sensors, spec 18) and population block; with
 DIMS = 3 the 3D ones (the sign of dz on top of the azimuth sector, 16 sensors, 16 counts)."""
 from __future__ import annotations
 
@@ -11,11 +12,13 @@ from pfhost.model import blocks as md
 from tbutil import param, start_clock_and_reset
 
 IDLE = {"clear": 0, "in_valid": 0, "in_last": 0, "in_x": 0, "in_y": 0, "in_h": 0, "in_waddr": 0, "ugv_x": 0,
-        "ugv_y": 0, "ugv_h": 0, "heading": 0, "z": 0, "w0": 0, "w1": 0}
+        "ugv_y": 0, "ugv_h": 0, "heading": 0, "z": 0, "w0": 0, "w1": 0,
+        "distrust": 0, "wn": 0}
 
 
 async def batch(dut, px: np.ndarray, py: np.ndarray, ugv: tuple[int, int], heading: int, z: int,
-                w0: int, w1: int, what: str, ph: np.ndarray | None = None, ugv_h: int = 0) -> None:
+                w0: int, w1: int, what: str, ph: np.ndarray | None = None, ugv_h: int = 0, distrust: int = 0,
+                wn: int = 0) -> None:
     m = 1 << len(dut.in_waddr)
     n = len(px)
     assert n == m
@@ -27,10 +30,12 @@ async def batch(dut, px: np.ndarray, py: np.ndarray, ugv: tuple[int, int], headi
     if d3:
         sec = md.sector_index_3d(px, py, ph, ugv[0], ugv[1], ugv_h, heading)
         z &= 0xFFFF
+        distrust &= 0xFFFF
     else:
         sec = md.sector_index(px, py, ugv[0], ugv[1], heading)
         z &= 0xFF
-    w = md.weight(sec, z, w0, w1)
+        distrust &= 0xFF
+    w = md.weight(sec, z, w0, w1, distrust, wn)
     counts = md.population(sec[None, :], ns)[0]
     got: list[tuple[int, int]] = []
     done_seen = []
@@ -47,6 +52,7 @@ async def batch(dut, px: np.ndarray, py: np.ndarray, ugv: tuple[int, int], headi
     await RisingEdge(dut.clk)
     dut.ugv_x.value, dut.ugv_y.value, dut.ugv_h.value = ugv[0] & 0xFFFF, ugv[1] & 0xFFFF, ugv_h & 0xFFFF
     dut.heading.value, dut.z.value, dut.w0.value, dut.w1.value = heading, z, w0, w1
+    dut.distrust.value, dut.wn.value = distrust, wn
     dut.clear.value = 1
     await RisingEdge(dut.clk)
     dut.clear.value = 0
@@ -89,6 +95,13 @@ async def random_and_boundaries(dut) -> None:
         py = ugv[1] + rng.integers(-3, 4, size=m)
         px[0], py[0] = ugv
         await batch(dut, px, py, ugv, int(rng.integers(0, 4096)), 0xA5, 7710, 65535, f"near the UGV {t}")
+    for t in range(6):                        # distrusted sensors (spec 18): WN whatever the bit; WN 0 becomes 1
+        ugv = (int(rng.integers(-32768, 32768)), int(rng.integers(-32768, 32768)))
+        px = rng.integers(-32768, 32768, size=m)
+        py = rng.integers(-32768, 32768, size=m)
+        await batch(dut, px, py, ugv, int(rng.integers(0, 4096)), int(rng.integers(0, 256)), 15123, 65535,
+                    f"distrusted sensors {t}", distrust=[0xFF, 0x08, 0x5A, 0x81, 0x3C, 0xC3][t],
+                    wn=[39321, 0, 1, 65535, 20000, 39321][t])
     # Sector boundaries: points exactly on each of the 8 boundaries and 1 LSB to either side.
     ugv = (1000, -2000)
     for heading in (0, 512, 1024, 100, 3000):
@@ -119,4 +132,4 @@ async def elevation_halves(dut) -> None:
         py = rng.integers(-32768, 32768, size=m)
         ph = np.clip(ugv_h + rng.integers(-2, 3, size=m), -32768, 32767) if t % 2 else rng.integers(-32768, 32768, size=m)
         await batch(dut, px, py, ugv, int(rng.integers(0, 4096)), int(rng.integers(0, 1 << 16)), 7710, 65535,
-                    f"3D batch {t}", ph, ugv_h)
+                    f"3D batch {t}", ph, ugv_h, distrust=int(rng.integers(0, 1 << 16)) if t >= 4 else 0, wn=26214)

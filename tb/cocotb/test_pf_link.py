@@ -53,7 +53,7 @@ async def configure_and_start(ck: Checker, seed: int = 1, steps: int | None = No
     sc = get_scenario("paper-3d" if d3 else "paper-2d").replace(n=ck.model.p.n, k=ck.model.p.k, steps=steps)
     st = sc.settings(seed)
     run = Run(sc, seed)
-    await ck.exchange(pr.configure(1, st.w0, st.w1, st.noise, st.init_spread, st.seed).encode(), "configure")
+    await ck.exchange(pr.configure_from(1, st).encode(), "configure")
     await ck.exchange(pr.start(2, run.start[0], run.start[1], first, run.start[2] if d3 else None).encode(), "start")
     return run
 

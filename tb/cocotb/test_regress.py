@@ -47,7 +47,7 @@ async def replay_traces(dut) -> None:
         st = tr.settings
         dec = pr.Decoder()
         await exchange(port, dec, pr.reset(250), f"{name}: reset")
-        await exchange(port, dec, pr.configure(251, st.w0, st.w1, st.noise, st.init_spread, st.seed),
+        await exchange(port, dec, pr.configure_from(251, st),
                        f"{name}: configure")
         d3 = tr.dims == 3
         await exchange(port, dec, pr.start(252, tr.start[0], tr.start[1], 0, tr.start[2] if d3 else None),

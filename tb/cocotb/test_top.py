@@ -37,7 +37,7 @@ async def requests_over_the_pins(dut) -> None:
     sc = get_scenario("paper-2d").replace(n=ck.model.p.n, k=ck.model.p.k, steps=3)
     st = sc.settings(2)
     run = Run(sc, 2)
-    await ck.exchange(pr.configure(2, st.w0, st.w1, st.noise, st.init_spread, st.seed).encode(), "configure")
+    await ck.exchange(pr.configure_from(2, st).encode(), "configure")
     await ck.exchange(pr.start(3, *run.start).encode(), "start")
     rng = np.random.default_rng(8)
     for t, m in enumerate(run):

@@ -8,6 +8,8 @@ module formal_pf_bank (
     input wire        rst,
     input wire [15:0] cfg_w0, cfg_w1, cfg_noise, cfg_init,
     input wire [31:0] cfg_seed,
+    input wire [7:0]  cfg_trust_on, cfg_trust_off,
+    input wire [15:0] cfg_wn,
     input wire        start,
     input wire [15:0] start_x, start_y, start_h,
     input wire        s_valid,
@@ -24,7 +26,8 @@ module formal_pf_bank (
     wire [127:0] m_counts;
     pf_bank #(.N(8), .K(1), .MERGE(1), .DIMS(2)) dut (
         .clk(clk), .rst(rst), .cfg_w0(cfg_w0), .cfg_w1(cfg_w1), .cfg_noise(cfg_noise), .cfg_init(cfg_init),
-        .cfg_seed(cfg_seed), .start(start), .start_x(start_x), .start_y(start_y), .start_h(start_h),
+        .cfg_seed(cfg_seed), .cfg_trust_on(cfg_trust_on), .cfg_trust_off(cfg_trust_off), .cfg_wn(cfg_wn),
+        .start(start), .start_x(start_x), .start_y(start_y), .start_h(start_h),
         .start_ready(start_ready), .started(started), .s_valid(s_valid), .s_ready(s_ready), .s_z(s_z),
         .s_x(s_x), .s_y(s_y), .s_h(s_h), .s_heading(s_heading), .m_valid(m_valid), .m_ready(m_ready),
         .m_est_x(m_est_x), .m_est_y(m_est_y), .m_est_h(m_est_h), .m_max_sector(m_max_sector),

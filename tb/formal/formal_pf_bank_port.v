@@ -32,6 +32,8 @@ module formal_pf_bank_port (
     wire [383:0] m_particles;
     wire [15:0]  cfg_w0, cfg_w1, cfg_noise, cfg_init, b_start_x, b_start_y, b_start_h, b_s_x, b_s_y, b_s_h;
     wire [31:0]  cfg_seed;
+    wire [7:0]   cfg_trust_on, cfg_trust_off;
+    wire [15:0]  cfg_wn;
     wire [7:0]   b_s_z;
     wire [11:0]  b_s_heading;
     wire [0:0]   dbg_k;
@@ -40,7 +42,7 @@ module formal_pf_bank_port (
         .clk(clk), .rst(rst), .s_valid(s_valid), .s_ready(s_ready), .s_type(s_type), .s_payload(s_payload),
         .m_valid(m_valid), .m_ready(m_ready), .m_step(m_step), .m_particles(m_particles),
         .cfg_w0(cfg_w0), .cfg_w1(cfg_w1), .cfg_noise(cfg_noise), .cfg_init(cfg_init), .cfg_seed(cfg_seed),
-        .b_start(b_start), .b_start_ready(b_start_ready), .b_start_x(b_start_x), .b_start_y(b_start_y),
+        .cfg_trust_on(cfg_trust_on), .cfg_trust_off(cfg_trust_off), .cfg_wn(cfg_wn), .b_start(b_start), .b_start_ready(b_start_ready), .b_start_x(b_start_x), .b_start_y(b_start_y),
         .b_start_h(b_start_h), .b_s_valid(b_s_valid), .b_s_ready(b_s_ready), .b_s_z(b_s_z), .b_s_x(b_s_x),
         .b_s_y(b_s_y), .b_s_h(b_s_h), .b_s_heading(b_s_heading), .b_m_valid(b_m_valid), .b_m_ready(b_m_ready),
         .b_m_est_x(b_m_est_x), .b_m_est_y(b_m_est_y), .b_m_est_h(16'd0), .b_m_max_sector(b_m_max_sector),

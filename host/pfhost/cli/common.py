@@ -31,7 +31,8 @@ def scenario_from_args(a: argparse.Namespace, ident: Any = None) -> Scenario:
         n, k = n or ident.n, k or ident.k
         name = name or ("paper-3d" if ident.dims == 3 else "paper-2d")
     sc = get_scenario(name or "paper-2d").replace(n=n, k=k, steps=a.steps, alpha=a.alpha, beta=a.beta,
-                                                  faults=tuple(a.fault) if getattr(a, "fault", None) else None)
+                                                  faults=tuple(a.fault) if getattr(a, "fault", None) else None,
+                                                  sensor_trust=getattr(a, "sensor_trust", None))
     require_shape(sc.n, sc.k)                    # --alpha, --beta, --steps: the parser's types check them
     return sc
 

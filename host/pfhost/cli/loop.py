@@ -17,14 +17,14 @@ from .common import (UserError, backend_for, check_port_options, open_device, op
 def cmd_run(a: argparse.Namespace) -> int:
     from ..loop.lockstep import Diverged
     from ..loop.trace import TraceWriter, header, report_fields
-    from ..world.faults import fault_header
+    from ..world.scenario import world_header
     check_port_options(a)
     link, sc = open_device(a) if a.port else (None, scenario_from_args(a))
     writer = None
     if a.trace:
         try:
             writer = TraceWriter(a.trace, header(sc.name, a.backend, sc.n, sc.k, a.seed, sc.settings(a.seed),
-                                                 sc.start_q, fault_header(sc.faults)))
+                                                 sc.start_q, world_header(sc)))
         except OSError as e:
             if link is not None:
                 link.close()
@@ -73,7 +73,7 @@ def cmd_run(a: argparse.Namespace) -> int:
 def cmd_compare(a: argparse.Namespace) -> int:
     from ..link.host import LinkError
     from ..loop.lockstep import compare
-    from ..world.faults import fault_header
+    from ..world.scenario import world_header
     link, sc = open_device(a)
     bar = Progress(sc.steps, f"compare {sc.name} at {a.port}", enabled=not a.quiet)
     try:
@@ -83,7 +83,7 @@ def cmd_compare(a: argparse.Namespace) -> int:
         raise
     finally:
         bar.close()
-    out: dict[str, Any] = {"port": a.port, "scenario": sc.name, **fault_header(sc.faults), "n": sc.n, "k": sc.k,
+    out: dict[str, Any] = {"port": a.port, "scenario": sc.name, **world_header(sc), "n": sc.n, "k": sc.k,
                            "seed": a.seed, "steps": be.t,
                            "deep_checks": be.deep_checks, "divergences": 0 if div is None else 1,
                            **link.counters.summary()}

@@ -15,8 +15,8 @@ import numpy as np
 
 from ..loop.batch import FILTER_LABELS, fixed_k, run_batch
 from ..model.blocks import ParamError
-from ..world.faults import fault_header, unit_faults
-from ..world.scenario import Scenario, get_scenario
+from ..world.faults import unit_faults
+from ..world.scenario import Scenario, get_scenario, world_header
 from .plots import pyplot, save
 from .runner import Row, SweepError, Unit
 from .stats import mann_whitney_p
@@ -36,7 +36,7 @@ def _chunks(runs: int, seed0: int, per: int) -> list[tuple[int, int]]:
 def mc_work(u: Unit) -> dict[str, Any]:
     """One unit: a chunk of closed-loop runs of one filter at one setting, advanced together."""
     sc = get_scenario(u["scenario"]).replace(n=u["n"], k=u["k"], steps=u["steps"], alpha=u["alpha"], beta=u["beta"],
-                                             faults=unit_faults(u))
+                                             faults=unit_faults(u), sensor_trust=u.get("sensor_trust", False))
     seeds = np.arange(u["seed"], u["seed"] + u["runs"])
     t0 = time.perf_counter()
     res = run_batch(u["filter"], sc, seeds)
@@ -45,7 +45,8 @@ def mc_work(u: Unit) -> dict[str, Any]:
 
 def sweep_scenario(a: Any) -> Scenario:
     """The sweep's world: --scenario with --fault's faults (checked here, before any unit runs)."""
-    return get_scenario(a.scenario or "paper-2d").replace(faults=tuple(a.fault) if getattr(a, "fault", None) else None)
+    return get_scenario(a.scenario or "paper-2d").replace(faults=tuple(a.fault) if getattr(a, "fault", None) else None,
+                                                          sensor_trust=getattr(a, "sensor_trust", None))
 
 
 def _check_filters(filters: list[str], ns: list[int], k: int) -> None:
@@ -68,6 +69,7 @@ def _mc_units(c: dict[str, Any], points: list[tuple[str, str, int, float, float]
             out.append({"key": f"{key}_s{s0}", "filter": f, "n": n, "k": c["k"], "seed": s0,
                         "runs": r, "steps": c["steps"], "scenario": c["scenario"], "alpha": al, "beta": be,
                         **({"faults": c["faults"]} if "faults" in c else {}),
+                        **({"sensor_trust": True} if c.get("sensor_trust") else {}),
                         "cost": r * n * c["steps"] * (3 if f == "fixed" else 1)})
     return out
 
@@ -95,7 +97,7 @@ class ErrorVsN:
              "filters": a.filters or ["standard", "modified", "fixed"],
              "k": a.k or sc.k, "runs": a.runs or (120 if q else 1000), "steps": a.steps or sc.steps,
              "seed0": a.seed0, "alpha": a.alpha, "beta": a.beta, "per_unit": a.runs_per_unit,
-             **fault_header(sc.faults)}
+             **world_header(sc)}
         _check_filters(c["filters"], c["ns"], c["k"])
         return c
 
@@ -167,7 +169,7 @@ class StepsVsNoise:
              "betas": a.betas or ([0.1, 0.6, 0.8] if q else [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8]),
              "filter": (a.filters or ["fixed"])[0], "n": a.n or sc.n, "k": a.k or sc.k,
              "runs": a.runs or (150 if q else 500), "steps": a.steps or sc.steps, "seed0": a.seed0,
-             "per_unit": a.runs_per_unit, **fault_header(sc.faults)}
+             "per_unit": a.runs_per_unit, **world_header(sc)}
         _check_filters([c["filter"]], [c["n"]], c["k"])
         return c
 
@@ -271,7 +273,7 @@ class StageSwap:
             raise SweepError(str(e)) from None
         c = {"sweep": self.name, "scenario": sc.name, "ns": a.ns or ([64] if q else [64, 256]),
              "variants": variants, "k": a.k or sc.k, "runs": a.runs or (60 if q else 10000),
-             "steps": a.steps or sc.steps, "seed0": a.seed0, "per_unit": a.runs_per_unit, **fault_header(sc.faults)}
+             "steps": a.steps or sc.steps, "seed0": a.seed0, "per_unit": a.runs_per_unit, **world_header(sc)}
         for n in c["ns"]:
             if n % c["k"] or not 8 <= n // c["k"] <= 256:
                 raise SweepError(f"stage-swap needs 8 <= N/K <= 256, got N={n}, K={c['k']}")

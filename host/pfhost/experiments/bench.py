@@ -150,7 +150,7 @@ def bench_link(link: Link, sc: Scenario, seed: int, steps: int, window: int,
     limit = baud / 10.0 / frame
     rows = []
     for w in (1, window):
-        link.configure(st.w0, st.w1, st.noise, st.init_spread, st.seed)
+        link.configure(st)
         link.start(stream[0].ugv_x, stream[0].ugv_y)
         reqs = [pr.step(link.next_seq(), i, m.z, m.ugv_x, m.ugv_y, m.heading) for i, m in enumerate(stream)]
         b0 = link.counters.bytes_in

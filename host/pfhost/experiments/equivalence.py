@@ -20,8 +20,8 @@ from ..loop.closed_loop import run_closed_loop
 from ..loop.lockstep import Diverged, Lockstep
 from ..model.blocks import ParamError, check_shape
 from ..sim.backend import SimDevice
-from ..world.faults import fault_header, unit_faults
-from ..world.scenario import get_scenario
+from ..world.faults import unit_faults
+from ..world.scenario import get_scenario, world_header
 from .accuracy import sweep_scenario
 from .plots import pyplot, save
 from .runner import Row, SweepError, Unit
@@ -31,7 +31,8 @@ SEEDS_PER_UNIT = 10
 
 def equivalence_work(u: Unit) -> dict[str, Any]:
     """One unit: seeds u["seed"] .. + u["runs"] - 1 on one simulation of top, each beside the model."""
-    sc = get_scenario(u["scenario"]).replace(n=u["n"], k=u["k"], steps=u["steps"], faults=unit_faults(u))
+    sc = get_scenario(u["scenario"]).replace(n=u["n"], k=u["k"], steps=u["steps"], faults=unit_faults(u),
+                                             sensor_trust=u.get("sensor_trust", False))
     t0 = time.perf_counter()
     runs = []
     with SimDevice(sc.n, sc.k, sim=u["sim"], dims=sc.dims) as dev:
@@ -67,7 +68,7 @@ class RtlVsModel:
         c = {"sweep": self.name, "scenario": sc.name, "n": a.n or sc.n, "k": a.k or sc.k,
              "runs": a.runs or (4 if q else 100), "steps": a.steps or (40 if q else sc.steps), "seed0": a.seed0,
              "sim": a.sim or "verilator", "per_unit": a.runs_per_unit or (2 if q else SEEDS_PER_UNIT),
-             **fault_header(sc.faults)}
+             **world_header(sc)}
         try:
             check_shape(c["n"], c["k"])
         except ParamError as e:
@@ -77,7 +78,8 @@ class RtlVsModel:
     def units(self, c: dict[str, Any], out: Path) -> list[Unit]:
         per = c["per_unit"]
         return [{"key": f"s{s0}", "scenario": c["scenario"], "n": c["n"], "k": c["k"], "steps": c["steps"],
-                 "sim": c["sim"], **({"faults": c["faults"]} if "faults" in c else {}), "seed": s0,
+                 "sim": c["sim"], **({"faults": c["faults"]} if "faults" in c else {}),
+                 **({"sensor_trust": True} if c.get("sensor_trust") else {}), "seed": s0,
                  "runs": min(per, c["runs"] - (s0 - c["seed0"])),
                  "cost": min(per, c["runs"] - (s0 - c["seed0"])) * c["steps"]}
                 for s0 in range(c["seed0"], c["seed0"] + c["runs"], per)]

@@ -34,7 +34,8 @@ class Robustness:
     work = staticmethod(mc_work)
 
     def config(self, a: Any) -> dict[str, Any]:
-        """Without --fault the default cases; with it, none and each --fault alone."""
+        """Without --fault the default cases; with it, none and each --fault alone.  Each filter without and with
+        its sensor trust (docs/spec.md section 18), or with it only (--sensor-trust)."""
         q, sc = a.quick, sweep_scenario(a)      # which checks every --fault against the world
         cases = ({"none": [], **{fault_spec(f): [fault_spec(f)] for f in sc.faults}} if sc.faults
                  else default_cases(sc))
@@ -42,6 +43,7 @@ class Robustness:
             sc.replace(faults=tuple(parse_fault(f) for f in faults))
         c = {"sweep": self.name, "scenario": sc.name, "n": a.n or sc.n, "k": a.k or sc.k,
              "filters": a.filters or ["fixed", "modified"], "cases": cases,
+             "trust": [True] if sc.sensor_trust else [False, True],
              "runs": a.runs or (40 if q else 2000), "steps": a.steps or sc.steps, "seed0": a.seed0,
              "per_unit": a.runs_per_unit}
         _check_filters(c["filters"], [c["n"]], c["k"])
@@ -51,56 +53,65 @@ class Robustness:
         sc = get_scenario(c["scenario"])
         units = []
         for case, faults in c["cases"].items():
-            for f in c["filters"]:
-                for s0, r in _chunks(c["runs"], c["seed0"], c["per_unit"] or _runs_per_unit(c["n"])):
-                    units.append({"key": f"{case}_{f}_s{s0}", "case": case, "filter": f, "n": c["n"], "k": c["k"],
-                                  "seed": s0, "runs": r, "steps": c["steps"], "scenario": c["scenario"],
-                                  "alpha": sc.alpha, "beta": sc.beta, **({"faults": faults} if faults else {}),
-                                  "cost": r * c["n"] * c["steps"] * (3 if f == "fixed" else 1)})
+            for t in c.get("trust", [False]):
+                for f in c["filters"]:
+                    for s0, r in _chunks(c["runs"], c["seed0"], c["per_unit"] or _runs_per_unit(c["n"])):
+                        units.append({"key": f"{case}_{f}{'_trust' if t else ''}_s{s0}", "case": case, "filter": f,
+                                      "n": c["n"], "k": c["k"], "seed": s0, "runs": r, "steps": c["steps"],
+                                      "scenario": c["scenario"], "alpha": sc.alpha, "beta": sc.beta,
+                                      **({"faults": faults} if faults else {}), **({"sensor_trust": True} if t else {}),
+                                      "cost": r * c["n"] * c["steps"] * (3 if f == "fixed" else 1)})
         return units
 
     def summarize(self, c: dict[str, Any], units: list[Unit], res: dict[str, Any]) -> list[Row]:
         thr = get_scenario(c["scenario"]).localized_below
-        errs: dict[tuple[str, str], np.ndarray] = {}
+        errs: dict[tuple[str, str, bool], np.ndarray] = {}
         rows = []
         for case in c["cases"]:
-            for f in c["filters"]:
-                us = [u for u in units if u["case"] == case and u["filter"] == f]
-                e = errs[case, f] = _gather(res, us, "final_error")
-                p = float((e < thr).mean())
-                rows.append({"case": case, "faults": " + ".join(c["cases"][case]) or "none", "filter": f,
-                             "k": res[us[0]["key"]]["k"], "runs": int(e.size), "localized_share": round(p, 4),
-                             "localized_se": round(math.sqrt(p * (1 - p) / e.size), 4),
-                             "median": _q(e, 50), "p25": _q(e, 25), "p75": _q(e, 75),
-                             "mean": round(float(e.mean()), 4)})
+            for t in c.get("trust", [False]):
+                for f in c["filters"]:
+                    us = [u for u in units if u["case"] == case and u["filter"] == f
+                          and u.get("sensor_trust", False) == t]
+                    e = errs[case, f, t] = _gather(res, us, "final_error")
+                    p = float((e < thr).mean())
+                    rows.append({"case": case, "faults": " + ".join(c["cases"][case]) or "none", "filter": f,
+                                 "sensor_trust": t, "k": res[us[0]["key"]]["k"], "runs": int(e.size),
+                                 "localized_share": round(p, 4), "localized_se": round(math.sqrt(p * (1 - p) / e.size), 4),
+                                 "median": _q(e, 50), "p25": _q(e, 25), "p75": _q(e, 75),
+                                 "mean": round(float(e.mean()), 4)})
         for r in rows:
-            if r["case"] != "none" and ("none", r["filter"]) in errs:
-                r["p_vs_no_fault"] = round(mann_whitney_p(errs[r["case"], r["filter"]], errs["none", r["filter"]]), 4)
-            if r["filter"] == "fixed" and (r["case"], "modified") in errs:
-                r["p_vs_modified"] = round(mann_whitney_p(errs[r["case"], "fixed"], errs[r["case"], "modified"]), 4)
+            key = (r["case"], r["filter"], r["sensor_trust"])
+            if r["case"] != "none" and ("none", *key[1:]) in errs:
+                r["p_vs_no_fault"] = round(mann_whitney_p(errs[key], errs[("none", *key[1:])]), 4)
+            if r["filter"] == "fixed" and (r["case"], "modified", r["sensor_trust"]) in errs:
+                r["p_vs_modified"] = round(mann_whitney_p(errs[key], errs[r["case"], "modified", r["sensor_trust"]]), 4)
+            if r["sensor_trust"] and (r["case"], r["filter"], False) in errs:
+                r["p_vs_paper"] = round(mann_whitney_p(errs[key], errs[r["case"], r["filter"], False]), 4)
         return rows
 
     def plot(self, c: dict[str, Any], rows: list[Row], path: Path) -> None:
         plt = pyplot()
         fig, ax = plt.subplots(figsize=(8, 4.5))
         cases, filters = list(c["cases"]), c["filters"]
-        width = 0.8 / len(filters)
+        bars = [(f, t) for t in c.get("trust", [False]) for f in filters]
+        width = 0.8 / len(bars)
         colors = {"standard": "tab:blue", "modified": "tab:orange", "fixed": "tab:green"}
-        for i, f in enumerate(filters):
-            rs = {r["case"]: r for r in rows if r["filter"] == f}
-            x = np.arange(len(cases)) + (i - (len(filters) - 1) / 2) * width
+        for i, (f, t) in enumerate(bars):
+            rs = {r["case"]: r for r in rows if r["filter"] == f and r.get("sensor_trust", False) == t}
+            x = np.arange(len(cases)) + (i - (len(bars) - 1) / 2) * width
             share = np.array([100 * rs[cs]["localized_share"] for cs in cases])
             se = np.array([100 * rs[cs]["localized_se"] for cs in cases])
-            ax.bar(x, share, width, yerr=1.96 * se, capsize=3, color=colors.get(f),
-                   label=FILTER_LABELS[f].replace("K sub-filters", f"K = {c['k']}"))
+            label = FILTER_LABELS[f].replace("K sub-filters", f"K = {c['k']}")
+            ax.bar(x, share, width, yerr=1.96 * se, capsize=3, color=colors.get(f), hatch="//" if t else None,
+                   edgecolor="k" if t else None, linewidth=0.4, label=f"{label}, sensor trust" if t else label)
             for xi, cs in zip(x, cases):
                 ax.annotate(f"{rs[cs]['median']:.2f}", (xi, 2), ha="center", fontsize=7, rotation=90, color="w")
         ax.set_xticks(np.arange(len(cases)), [" + ".join(c["cases"][cs]) or "no fault" for cs in cases], fontsize=8)
         ax.set_ylabel("runs localized at the end (%)")
-        ax.set_ylim(0, 100)
+        ax.set_ylim(0, 105)
         ax.axhline(90, color="k", ls=":", lw=0.8)
         ax.grid(alpha=0.3, axis="y")
         ax.legend(fontsize=8, title="95 % interval; in the bars: the final error's median", title_fontsize=8,
-                  loc="upper right")
+                  loc="lower right")
         ax.set_title(f"{self.title}\n{c['runs']} runs per bar, {c['scenario']}, N = {c['n']}", fontsize=10)
         save(fig, path)

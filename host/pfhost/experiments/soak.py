@@ -58,7 +58,7 @@ def bench_soak(steps: int, n: int = 256, k: int = 8, window: int = 4, loss: floa
             link.tap = compare
             link.expect(n, k)
             st = sc.settings(seed)
-            link.configure(st.w0, st.w1, st.noise, st.init_spread, st.seed)
+            link.configure(st)
             link.start(base[0].ugv_x, base[0].ugv_y)
             t0 = time.perf_counter()
             done = 0

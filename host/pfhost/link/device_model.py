@@ -183,10 +183,10 @@ class DeviceModel:
         if typ == pr.T.IDENTIFY:
             return self._ok(typ, seq, self.p.identity().pack())
         if typ == pr.T.CONFIGURE:
-            w0, w1, noise, init, seed = struct.unpack(">HHHHI", p)
+            w0, w1, noise, init, seed, on, off, wn = pr.unpack_configure(p)
             if not pr.configure_allowed(w0, w1):
                 return self._nack(seq, pr.E.BAD_ARGUMENT, typ)
-            self.settings = Settings(w0, w1, noise, init, seed)
+            self.settings = Settings(w0, w1, noise, init, seed, on, off, wn)
             self.bank.configure(self.settings)
             return self._ok(typ, seq)
         if typ == pr.T.START:

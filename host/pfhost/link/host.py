@@ -9,6 +9,7 @@ import sys
 from typing import Any, Sequence
 
 from ..model import fixed as fx
+from ..model.bank import Settings
 from . import protocol as pr
 from .retry import RetryPolicy, Requests
 from .transport import LinkCounters, LinkError, NoAnswer, Transport, open_port
@@ -85,8 +86,9 @@ class Link(Requests):
                             f"a request sent again could miss its cache; pass --window {ident.window} or less")
         return ident
 
-    def configure(self, w0: int, w1: int, noise: int, init_spread: int, seed: int) -> None:
-        self.call(pr.configure(self.next_seq(), w0, w1, noise, init_spread, seed), "CONFIGURE")
+    def configure(self, s: Settings) -> None:
+        """CONFIGURE with a run's settings (docs/spec.md sections 3 and 18)."""
+        self.call(pr.configure_from(self.next_seq(), s), "CONFIGURE")
 
     def start(self, x: int, y: int, first: int = 0, ugv_z: int | None = None) -> None:
         """START at (x, y), or (x, y, ugv_z) on a 3D device."""

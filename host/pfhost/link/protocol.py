@@ -1,4 +1,4 @@
-"""The framed serial protocol of docs/protocol.md (version 5): one codec for the host and the testbenches.
+"""The framed serial protocol of docs/protocol.md (version 6): one codec for the host and the testbenches.
 
 Frames are byte-stuffed between FLAG bytes (HDLC style), and carry
 TYPE, SEQ, LEN, PAYLOAD and a CRC-16/CCITT-FALSE.  This module knows nothing
@@ -12,20 +12,24 @@ from __future__ import annotations
 import struct
 from dataclasses import dataclass, field
 from enum import IntEnum
+from typing import TYPE_CHECKING
 
 from . import framing
 from .framing import FRAME_OVERHEAD, Frame
+
+if TYPE_CHECKING:
+    from ..model.bank import Settings
 
 # The framing layer's names as the codec's users know them (pr.FLAG, pr.Decoder, ...; rtl_include's constants).
 FLAG, ESC, ESC_XOR, CRC_INIT, CRC_POLY, HEAD_BYTES = (framing.FLAG, framing.ESC, framing.ESC_XOR, framing.CRC_INIT,
                                                       framing.CRC_POLY, framing.HEAD_BYTES)
 Decoder, crc16, stuff = framing.Decoder, framing.crc16, framing.stuff
 
-PROTOCOL_VERSION = 5
+PROTOCOL_VERSION = 6
 # The versions whose STEP request and response are this one's, by the device's dimensions (version 4 added
-# IDENTIFY's dims byte and the 3D frames, version 5 STATS's stop-bit errors): a trace recorded with one of
-# them replays unchanged.
-STEP_COMPATIBLE_VERSIONS = {2: frozenset({3, 4, 5}), 3: frozenset({4, 5})}
+# IDENTIFY's dims byte and the 3D frames, version 5 STATS's stop-bit errors, version 6 CONFIGURE's sensor
+# trust): a trace recorded with one of them replays unchanged.
+STEP_COMPATIBLE_VERSIONS = {2: frozenset({3, 4, 5, 6}), 3: frozenset({4, 5, 6})}
 
 
 MAX_REQUEST_PAYLOAD = 16      # the device refuses longer requests (BAD_LENGTH)
@@ -85,7 +89,7 @@ def error_name(code: int) -> str:
 DID_NOT_RUN = frozenset({E.BAD_CRC, E.RX_OVERFLOW, E.OUT_OF_ORDER})
 
 
-REQUEST_LEN = {T.IDENTIFY: 0, T.CONFIGURE: 12, T.START: 8, T.STEP: 11, T.READ: 3, T.STATS: 0, T.RESET: 0}
+REQUEST_LEN = {T.IDENTIFY: 0, T.CONFIGURE: 16, T.START: 8, T.STEP: 11, T.READ: 3, T.STATS: 0, T.RESET: 0}
 REQUEST_LEN_3D = REQUEST_LEN | {T.START: 10, T.STEP: 14}
 
 
@@ -115,8 +119,24 @@ def configure_allowed(w0: int, w1: int) -> bool:
     return 1 <= w0 <= w1
 
 
-def configure(seq: int, w0: int, w1: int, noise: int, init_spread: int, seed: int) -> Frame:
-    return Frame(T.CONFIGURE, seq, struct.pack(">HHHHI", w0, w1, noise, init_spread, seed & 0xFFFFFFFF))
+CONFIGURE_FMT = ">HHHHIBBH"   # W0, W1, NOISE, INIT, SEED, TRUST_ON, TRUST_OFF, WN (docs/spec.md sections 3, 18)
+
+
+def configure(seq: int, w0: int, w1: int, noise: int, init_spread: int, seed: int, trust_on: int = 0,
+              trust_off: int = 0, wn: int = 0) -> Frame:
+    """CONFIGURE; without the sensor trust's three values, the paper's filter (trust off)."""
+    return Frame(T.CONFIGURE, seq, struct.pack(CONFIGURE_FMT, w0, w1, noise, init_spread, seed & 0xFFFFFFFF,
+                                               trust_on, trust_off, wn))
+
+
+def configure_from(seq: int, s: "Settings") -> Frame:
+    """CONFIGURE with a run's settings (pfhost.model.bank.Settings), the sensor trust's among them."""
+    return configure(seq, s.w0, s.w1, s.noise, s.init_spread, s.seed, s.trust_on, s.trust_off, s.wn)
+
+
+def unpack_configure(p: bytes) -> tuple[int, ...]:
+    """CONFIGURE's payload: W0, W1, NOISE, INIT, SEED, TRUST_ON, TRUST_OFF, WN."""
+    return struct.unpack(CONFIGURE_FMT, p)
 
 
 def start(seq: int, x: int, y: int, first: int = 0, ugv_z: int | None = None) -> Frame:

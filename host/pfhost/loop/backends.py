@@ -15,8 +15,8 @@ import numpy as np
 from ..model import fixed as fx
 from ..model.bank import BankBatch, Measurement, warm_up
 from ..model.cycles import latency_cycles, period_cycles
-from ..model.reference import FloatBatch
 from ..world.scenario import Scenario
+from .batch import float_filter
 from .closed_loop import Measurements, Report
 
 if TYPE_CHECKING:
@@ -72,8 +72,7 @@ class ReferenceBackend:
 
     def __init__(self, sc: Scenario, seed: int, k: int | None = None) -> None:
         self.sc = sc
-        self.f = FloatBatch(sc.n, sc.k if k is None else k, sc.alpha, sc.beta, sc.noise_units, sc.init_units,
-                            [seed], dims=sc.dims)
+        self.f = float_filter(sc, sc.k if k is None else k, [seed])
 
     def start(self, pose_q: Sequence[int]) -> None:
         self.f.start(fx.q_to_pos(np.array([pose_q])))
@@ -106,7 +105,7 @@ class DeviceBackend:
 
     def start(self, pose_q: Sequence[int]) -> None:
         s = self.settings
-        self.link.configure(s.w0, s.w1, s.noise, s.init_spread, s.seed)
+        self.link.configure(s)
         self.link.start(pose_q[0], pose_q[1], ugv_z=pose_q[2] if self.sc.dims == 3 else None)
 
     def step(self, meas: Measurement) -> Report:

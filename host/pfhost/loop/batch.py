@@ -52,6 +52,13 @@ def fixed_k(n: int, k: int) -> int:
     return k
 
 
+def float_filter(sc: Scenario, k: int, seeds: np.ndarray | list[int]) -> FloatBatch:
+    """The float filter of a scenario with K sub-filters (1: the standard SIR), its sensor trust as the scenario
+    says."""
+    return FloatBatch(sc.n, k, sc.alpha, sc.beta, sc.noise_units, sc.init_units, seeds, dims=sc.dims,
+                      trust=sc.sensor_trust)
+
+
 def run_batch(kind: str, sc: Scenario, seeds: np.ndarray | list[int],
               record: list[np.ndarray] | None = None) -> BatchResult:
     """R closed-loop runs of `sc` with filter `kind`, the vehicle of each steered by its own filter.
@@ -67,13 +74,15 @@ def run_batch(kind: str, sc: Scenario, seeds: np.ndarray | list[int],
         bank = BankBatch(sc.n, k, sc.settings(int(loop.seeds[0])), loop.seeds, dims=sc.dims)
         bank.start(loop.start)
     elif kind.startswith("hybrid:"):
+        if sc.sensor_trust:
+            raise ValueError("the hybrid banks have no sensor trust (docs/spec.md section 18)")
         k = sc.k
         hyb = HybridBatch(sc.n, k, sc.alpha, sc.beta, sc.noise_units, sc.init_units, loop.seeds,
                           parse_floats(kind.split(":", 1)[1]))
         hyb.start(loop.start)
     elif kind in ("standard", "modified"):
         k = 1 if kind == "standard" else sc.k
-        flt = FloatBatch(sc.n, k, sc.alpha, sc.beta, sc.noise_units, sc.init_units, loop.seeds, dims=sc.dims)
+        flt = float_filter(sc, k, loop.seeds)
         flt.start(fx.q_to_pos(loop.start))
     else:
         raise ValueError(f"unknown filter '{kind}' (known: {', '.join(FILTERS)})")

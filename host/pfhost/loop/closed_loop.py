@@ -27,8 +27,7 @@ from ..model import fixed as fx
 from ..model.bank import Measurement
 from ..model.cycles import paper_cycles
 from ..model.kernel import jit
-from ..world.faults import fault_header
-from ..world.scenario import Scenario
+from ..world.scenario import Scenario, world_header
 from ..world.world import WorldBatch, warm_up
 
 
@@ -214,7 +213,7 @@ class RunResult:
         (pfhost.loop.backends.FIGURE_KEYS, None where it has no such figure)."""
         sc = self.scenario
         return {"backend": self.backend, "scenario": sc.name, "n": sc.n, "k": sc.k, "steps": len(self.records),
-                "seed": self.seed, "alpha": sc.alpha, "beta": sc.beta, **fault_header(sc.faults),
+                "seed": self.seed, "alpha": sc.alpha, "beta": sc.beta, **world_header(sc),
                 "final_error": round(self.final_error, 4),
                 "localized": self.final_error < sc.localized_below, "localized_below": sc.localized_below,
                 "localized_step": self.localized_step,

@@ -72,7 +72,7 @@ def replay(trace: Trace, link, on_steps: Callable[[int], None] | None = None) ->
         expected_fields(st, dims)                    # a float trace is refused before the device is touched
     c0 = (link.counters.bytes_out, link.counters.bytes_in)
     t0 = time.perf_counter()
-    link.configure(s.w0, s.w1, s.noise, s.init_spread, s.seed)
+    link.configure(s)
     link.start(start[0], start[1], ugv_z=start[2] if dims == 3 else None)
     done = 0
     # when the first STEP answer was in hand, and the bytes before the stream's other answers: the set-up's and

@@ -15,7 +15,7 @@ from ..errors import UsageError
 from ..link.protocol import PROTOCOL_VERSION, STEP_COMPATIBLE_VERSIONS
 from ..model.bank import Measurement, Settings
 from ..model.blocks import ParamError, check_shape
-from ..model.fixed import SPEC_VERSION
+from ..model.fixed import SPEC_REPLAYS, SPEC_VERSION
 from .closed_loop import Report
 
 TRACE_FORMAT = "pfhost-trace"
@@ -60,7 +60,9 @@ def header(scenario: str, backend: str, n: int, k: int, seed: int, settings: Set
         "protocol_version": PROTOCOL_VERSION,
         "scenario": scenario, "backend": backend, "n": n, "k": k, "seed": seed,
         "settings": {"w0": settings.w0, "w1": settings.w1, "noise": settings.noise,
-                     "init_spread": settings.init_spread, "seed": settings.seed},
+                     "init_spread": settings.init_spread, "seed": settings.seed,
+                     **({"trust_on": settings.trust_on, "trust_off": settings.trust_off, "wn": settings.wn}
+                        if settings.trusting else {})},
         "start": [int(v) for v in start],
     }
     if len(start) == 3:
@@ -135,7 +137,7 @@ def read_trace(path: str | Path) -> Trace:
         raise TraceError(f"{p}: not a pfhost trace (no '\"format\": \"{TRACE_FORMAT}\"' header)")
     if head.get("version") != TRACE_VERSION:
         raise TraceError(f"{p}: trace format version {head.get('version')}, this pfhost reads version {TRACE_VERSION}")
-    if head.get("spec_version") != SPEC_VERSION:
+    if head.get("spec_version") not in SPEC_REPLAYS:
         raise TraceError(f"{p}: recorded against spec version {head.get('spec_version')}, "
                          f"the model implements version {SPEC_VERSION}; record it again")
     dims = head.get("dims", 2)

@@ -15,24 +15,38 @@ import numpy as np
 
 from . import fixed as fx
 from . import kernel
-from .blocks import (ParamError, check_shape, mean_many, population, prn_pair, prn_z, process_noise, route_many,
-                     sector_index, sector_index_3d, sector_totals, systematic_resample, weight)
+from .blocks import (ParamError, check_shape, distrusted, mean_many, population, prn_pair, prn_z, process_noise,
+                     route_many, sector_index, sector_index_3d, sector_totals, systematic_resample, trust_start,
+                     trust_update, weight)
 from .lfsr import LFSRBatch, _word_tables
 
 @dataclass
 class Settings:
-    """Run-time settings (spec 3): all of them registers in the RTL, none synthesis constants."""
+    """Run-time settings (spec 3): all of them registers in the RTL, none synthesis constants.
+
+    trust_on, trust_off and wn are the sensor trust of spec 18; 0, 0 (the default) is the paper's filter."""
 
     w0: int
     w1: int
     noise: int        # noise scale, iterations after the first
     init_spread: int  # noise scale of the initialisation iteration
     seed: int
+    trust_on: int = 0     # a sensor's run of 1s this long or longer distrusts it (0: never)
+    trust_off: int = 0    # the same for its run of 0s
+    wn: int = 0           # a distrusted sensor's particles' weight
 
     @classmethod
-    def from_physical(cls, alpha: float, beta: float, noise_units: float, init_units: float, seed: int) -> "Settings":
+    def from_physical(cls, alpha: float, beta: float, noise_units: float, init_units: float, seed: int,
+                      trust: bool = False) -> "Settings":
         w0, w1 = fx.weight_values(alpha, beta)
-        return cls(w0, w1, fx.noise_scale(noise_units), fx.noise_scale(init_units), int(seed) & 0xFFFFFFFF)
+        on, off, wn = fx.trust_values(alpha, beta) if trust else (0, 0, 0)
+        return cls(w0, w1, fx.noise_scale(noise_units), fx.noise_scale(init_units), int(seed) & 0xFFFFFFFF,
+                   on, off, wn)
+
+    @property
+    def trusting(self) -> bool:
+        """The sensor trust is on (either of its tests)."""
+        return bool(self.trust_on or self.trust_off)
 
 
 @dataclass
@@ -105,6 +119,8 @@ class BankBatch:
         self.base = (np.arange(self.r * k, dtype=np.int64) * self.m).reshape(self.r, k, 1)  # flat row offsets
         self.init_pending = False
         self.init_pose = np.zeros((self.r, dims), dtype=np.int64)
+        self.ones, self.zeros = trust_start((self.r, self.n_sectors))   # spec 18's run lengths per sensor
+        self.distrust = np.zeros(self.r, dtype=np.int64)                # the last step's distrusted sensors
         self.started = False
         self.iteration = 0
         self.compiled = kernel.available()         # False: the numpy reference path (tests compare the two)
@@ -115,6 +131,7 @@ class BankBatch:
         """Arm the runs: reload each LFSR from its seed; the next step initialises around pose [R, D]."""
         self.lfsr = LFSRBatch(self.k, self.seeds)
         self.init_pose = np.broadcast_to(np.asarray(pose, dtype=np.int64), (self.r, self.dims)).copy()
+        self.ones, self.zeros = trust_start((self.r, self.n_sectors))
         self.init_pending = True
         self.started = True
         self.iteration = 0
@@ -154,6 +171,7 @@ class BankBatch:
                            int(st.noise), int(st.w0), int(st.w1), np.ascontiguousarray(z, dtype=np.int64).reshape(r),
                            np.ascontiguousarray(pose, dtype=np.int64).reshape(r, d),
                            np.ascontiguousarray(heading, dtype=np.int64).reshape(r), s, kernel.ATAN,
+                           self.ones, self.zeros, int(st.trust_on), int(st.trust_off), int(st.wn), self.distrust,
                            out.est, out.max_sector, out.counts, out.sub_counts, out.particles, out.weights,
                            out.sectors, out.ind_r)
         self.ind_r, self.mem, self.last_weights = out.ind_r, out.particles, out.weights
@@ -194,7 +212,10 @@ class BankBatch:
         else:
             sec = sector_index(cols[0], cols[1], pose[:, 0, None, None], pose[:, 1, None, None], hd)
         x = np.stack(cols, axis=-1)                  # [R, K, M, D]
-        w = weight(sec, zz, st.w0, st.w1)
+        # Sensor trust (spec 18): the counters take this step's word before any weight
+        self.ones, self.zeros = trust_update(self.ones, self.zeros, np.asarray(z, dtype=np.int64))
+        self.distrust = distrusted(self.ones, self.zeros, st.trust_on, st.trust_off)
+        w = weight(sec, zz, st.w0, st.w1, self.distrust[:, None, None], st.wn)
         # Slot i's particle and weight are kept at slot i (spec 9: the other half of the ping-pong memory)
         mem = np.ascontiguousarray(x)
         wmem = np.ascontiguousarray(w)

@@ -107,11 +107,38 @@ def sector_index_3d(px: np.ndarray, py: np.ndarray, pz: np.ndarray, ugv_x: np.nd
     return sector_index(px, py, ugv_x, ugv_y, heading) + np.where(up, fx.N_SECTORS, 0)
 
 
-def weight(sector: np.ndarray, z: np.ndarray | int, w0: int, w1: int) -> np.ndarray:
-    """Weight computation (spec 7): W1 if the particle's own photodiode reads 1, else W0; 0 becomes 1."""
-    bit = (np.asarray(z, dtype=np.int64) >> np.asarray(sector, dtype=np.int64)) & 1
-    w = np.where(bit == 1, int(w1), int(w0))
+def weight(sector: np.ndarray, z: np.ndarray | int, w0: int, w1: int, distrust: np.ndarray | int = 0,
+           wn: int = 0) -> np.ndarray:
+    """Weight computation (spec 7, 18): WN if the particle's own photodiode is distrusted (bit `sector` of the
+    word `distrust`), else W1 if it reads 1, else W0; 0 becomes 1."""
+    sec = np.asarray(sector, dtype=np.int64)
+    bit = (np.asarray(z, dtype=np.int64) >> sec) & 1
+    dis = (np.asarray(distrust, dtype=np.int64) >> sec) & 1
+    w = np.where(dis == 1, int(wn), np.where(bit == 1, int(w1), int(w0)))
     return np.maximum(w, 1)
+
+
+def trust_start(shape: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """The run-length counters at a start (spec 18): no 1s yet, and as many 0s as they count, so that a photodiode
+    is distrusted until it has read a 1.  shape: [..., S]."""
+    return np.zeros(shape, dtype=np.int64), np.full(shape, fx.TRUST_MAX, dtype=np.int64)
+
+
+def trust_update(ones: np.ndarray, zeros: np.ndarray, z: np.ndarray | int) -> tuple[np.ndarray, np.ndarray]:
+    """One step's sensor word into the counters [..., S] (spec 18): a 1 lengthens sensor j's run of 1s (to at most
+    TRUST_MAX) and ends its run of 0s, a 0 the other way round."""
+    s = ones.shape[-1]
+    bit = (np.asarray(z, dtype=np.int64)[..., None] >> np.arange(s, dtype=np.int64)) & 1
+    return (np.where(bit == 1, np.minimum(ones + 1, fx.TRUST_MAX), 0),
+            np.where(bit == 1, 0, np.minimum(zeros + 1, fx.TRUST_MAX)))
+
+
+def distrusted(ones: np.ndarray, zeros: np.ndarray, on: int, off: int) -> np.ndarray:
+    """The word of distrusted sensors (bit j = sensor j, as z) from the counters [..., S] (spec 18): sensor j is
+    distrusted while its run of 1s is TRUST_ON or longer, or its run of 0s TRUST_OFF or longer; 0 turns a test off."""
+    bad = ((ones >= on) if on else np.zeros(ones.shape, dtype=bool)) | \
+          ((zeros >= off) if off else np.zeros(zeros.shape, dtype=bool))
+    return (bad.astype(np.int64) << np.arange(ones.shape[-1], dtype=np.int64)).sum(axis=-1)
 
 
 def population(sector: np.ndarray, n_sectors: int = fx.N_SECTORS) -> np.ndarray:

@@ -10,7 +10,10 @@ import math
 
 import numpy as np
 
-SPEC_VERSION = 4
+SPEC_VERSION = 5
+# Spec versions whose bank is this one's bit for bit with sensor trust off (version 5 added it, section 18): a
+# golden trace recorded with one of them replays as it is.
+SPEC_REPLAYS = frozenset({4, 5})
 
 # Positions: signed 16-bit two's complement, Q8.7 (7 fraction bits).
 POS_W = 16
@@ -93,6 +96,36 @@ def weight_values(alpha: float, beta: float) -> tuple[int, int]:
     w1 = max(1, min(WEIGHT_MAX, math.floor(WEIGHT_MAX * r1 / top + 0.5)))
     w0 = max(1, min(WEIGHT_MAX, math.floor(WEIGHT_MAX * r0 / top + 0.5)))
     return w0, w1
+
+
+# Sensor trust (spec 18): run lengths in 8 bits, saturating; a healthy photodiode makes a run that long with
+# probability at most TRUST_EPS (pfhost.model.fixed.trust_values).
+TRUST_W = 8
+TRUST_MAX = (1 << TRUST_W) - 1
+TRUST_EPS = 0.01
+
+
+def neutral_weight(alpha: float, beta: float) -> int:
+    """WN (spec 18): the weight of a particle whose photodiode is not trusted, the likelihood ratio 1 on W0 and W1's
+    scale (r(1) = 1/beta is their 65535, section 7), so that such a particle's bit says nothing."""
+    w0, w1 = weight_values(alpha, beta)          # checks alpha and beta
+    top = max(1.0 / beta, (1.0 - alpha) / (1.0 - alpha * beta))
+    return max(w0, min(w1, math.floor(WEIGHT_MAX / top + 0.5)))
+
+
+def trust_values(alpha: float, beta: float, eps: float = TRUST_EPS) -> tuple[int, int, int]:
+    """(TRUST_ON, TRUST_OFF, WN) of spec section 18 from alpha and beta.
+
+    TRUST_ON: the shortest run of 1s that a healthy photodiode makes with probability at most eps at any step,
+    alpha^L <= eps (alpha, the source's rate, is the most often any sensor reads 1); TRUST_OFF the same for 0s,
+    (1 - alpha beta)^L <= eps (every sensor reads at least the stray light's alpha beta).  alpha = 0.8,
+    beta = 0.6: 21 and 8.  Each at most TRUST_MAX."""
+    if not 0.0 < eps < 1.0:
+        raise ValueError(f"the trust's false-alarm rate must lie in (0, 1), got {eps}")
+    wn = neutral_weight(alpha, beta)
+    on = math.ceil(math.log(eps) / math.log(alpha) - 1e-9)
+    off = math.ceil(math.log(eps) / math.log(1.0 - alpha * beta) - 1e-9)
+    return min(max(on, 1), TRUST_MAX), min(max(off, 1), TRUST_MAX), wn
 
 
 def noise_scale(half_width_units: float) -> int:

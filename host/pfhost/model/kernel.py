@@ -145,10 +145,12 @@ def _sat(v: int) -> int:
 def step_kernel(tables: np.ndarray, states: np.ndarray, mem: np.ndarray, ind_r: np.ndarray,
                 init: bool, init_pose: np.ndarray, init_spread: int, noise: int, w0: int, w1: int,
                 z: np.ndarray, pose: np.ndarray, heading: np.ndarray, n_sectors: int,
-                atan: np.ndarray, est: np.ndarray, max_sec: np.ndarray, counts: np.ndarray,
+                atan: np.ndarray, ones: np.ndarray, zeros: np.ndarray, trust_on: int, trust_off: int, wn: int,
+                distrust: np.ndarray, est: np.ndarray, max_sec: np.ndarray, counts: np.ndarray,
                 sub_counts: np.ndarray, new_mem: np.ndarray, wmem: np.ndarray, smem: np.ndarray,
                 new_ind: np.ndarray) -> None:
-    """One iteration of R runs (BankBatch.step): states [R] updated in place, the outputs written into
+    """One iteration of R runs (BankBatch.step): states [R], the trust's run lengths ones and zeros [R, S] and the
+    distrusted sensors' words distrust [R] updated in place (spec 18), the outputs written into
     the arrays given (est [R, D], max_sec [R], counts [R, S], sub_counts [R, K, S], new_mem [R, K, M, D],
     wmem, smem, new_ind [R, K, M]).  tables: lfsr._word_tables of one step's words."""
     r_n, k_n, m, d = mem.shape
@@ -176,6 +178,17 @@ def step_kernel(tables: np.ndarray, states: np.ndarray, mem: np.ndarray, ind_r: 
             words[j] = np.int64(tables[0, b0, j] ^ tables[1, b1, j] ^ tables[2, b2, j] ^ tables[3, b3, j])
         states[r] = np.uint64(words[nwords - 2] | (words[nwords - 1] << 16))
         ux, uy, uz, hd, zr = pose[r, 0], pose[r, 1], pose[r, d - 1], heading[r], z[r]
+        dis = 0                                  # sensor trust (spec 18): this step's word, then the test
+        for s in range(n_sectors):
+            if (zr >> s) & 1:
+                ones[r, s] = min(ones[r, s] + 1, fx.TRUST_MAX)
+                zeros[r, s] = 0
+            else:
+                zeros[r, s] = min(zeros[r, s] + 1, fx.TRUST_MAX)
+                ones[r, s] = 0
+            if (trust_on != 0 and ones[r, s] >= trust_on) or (trust_off != 0 and zeros[r, s] >= trust_off):
+                dis |= 1 << s
+        distrust[r] = dis
         sums = np.zeros(d, dtype=np.int64)
         for s in range(n_sectors):
             counts[r, s] = 0
@@ -205,7 +218,7 @@ def step_kernel(tables: np.ndarray, states: np.ndarray, mem: np.ndarray, ind_r: 
                 sec = ((theta[i] - hd) & fx.ANGLE_MASK) >> fx.SECTOR_SHIFT
                 if d == 3 and new_mem[r, k, i, 2] - uz >= 0:
                     sec += fx.N_SECTORS
-                w = w1 if (zr >> sec) & 1 else w0
+                w = wn if (dis >> sec) & 1 else (w1 if (zr >> sec) & 1 else w0)
                 w = max(w, 1)
                 wmem[r, k, i] = w
                 smem[r, k, i] = sec

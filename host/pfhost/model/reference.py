@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import fixed as fx
+from .blocks import distrusted, trust_start, trust_update
 from .geometry import float_sectors
 
 RNG_TAG = 0x5F
@@ -23,10 +24,13 @@ class FloatBatch:
     from one generator seeded with (seeds..., 0x5F): a batch of one run with
     seed s is exactly `FloatSIR(seed=s)`; in a larger batch each run is an
     equally valid but different sample.
+
+    trust = True: the sensor trust of spec 18, the bank's own run lengths (TRUST_ON, TRUST_OFF of
+    fixed.trust_values) on the same integers; a distrusted sensor's particles weigh 1, its likelihood ratio.
     """
 
     def __init__(self, n: int, k: int, alpha: float, beta: float, noise_units: float,
-                 init_units: float, seeds: np.ndarray | list[int], dims: int = 2) -> None:
+                 init_units: float, seeds: np.ndarray | list[int], dims: int = 2, trust: bool = False) -> None:
         if n % k:
             raise ValueError(f"N must be a multiple of K, got N={n}, K={k}")
         if dims not in (2, 3):
@@ -42,10 +46,13 @@ class FloatBatch:
         self.r1 = 1.0 / beta
         self.r0 = (1.0 - alpha) / (1.0 - alpha * beta)
         self.n_sectors = fx.N_SECTORS * (2 if dims == 3 else 1)
+        self.trust_on, self.trust_off, _ = fx.trust_values(alpha, beta) if trust else (0, 0, 0)
+        self.ones, self.zeros = trust_start((self.r, self.n_sectors))
 
     def start(self, pose: np.ndarray) -> None:
         """The next step spreads every run's particles around its pose [R, D] (units)."""
         self.init_pose = np.broadcast_to(np.asarray(pose, dtype=np.float64), (self.r, self.dims)).copy()
+        self.ones, self.zeros = trust_start((self.r, self.n_sectors))
 
     def step(self, z: np.ndarray, pose: np.ndarray, heading_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """One iteration: sensor words z [R], pose [R, D] (units), heading [R] (radians).
@@ -68,8 +75,13 @@ class FloatBatch:
         hd = np.asarray(heading_rad, dtype=np.float64)[:, None, None]
         sec = float_sectors(x[..., 0] - pose[..., 0], x[..., 1] - pose[..., 1], hd,
                             x[..., 2] - pose[..., 2] if d == 3 else None)
-        bit = (np.asarray(z, dtype=np.int64)[:, None, None] >> sec) & 1
+        zz = np.asarray(z, dtype=np.int64)
+        bit = (zz[:, None, None] >> sec) & 1
         w = np.where(bit == 1, self.r1, self.r0)
+        if self.trust_on or self.trust_off:
+            self.ones, self.zeros = trust_update(self.ones, self.zeros, zz)
+            dis = distrusted(self.ones, self.zeros, self.trust_on, self.trust_off)
+            w = np.where((dis[:, None, None] >> sec) & 1, 1.0, w)
         rows = r * k
         idx = sec.reshape(rows // k, -1) + (np.arange(r, dtype=np.int64) * self.n_sectors)[:, None]
         counts = np.bincount(idx.ravel(), minlength=r * self.n_sectors).reshape(r, self.n_sectors)

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from ..errors import UsageError
 from ..model import fixed as fx
 from ..model.bank import Settings
-from .faults import Fault, check_faults
+from .faults import Fault, check_faults, fault_header
 
 
 @dataclass(frozen=True)
@@ -29,6 +29,7 @@ class Scenario:
     localized_below: float = 2.5
     dims: int = 2
     faults: tuple[Fault, ...] = ()     # pfhost.world.faults: reflections, stuck photodiodes, dropouts
+    sensor_trust: bool = False         # the filter's sensor trust (docs/spec.md section 18); False: the paper's
 
     def __post_init__(self) -> None:
         check_faults(self.faults, self.dims, self.n_sensors)
@@ -53,8 +54,17 @@ class Scenario:
         return Scenario(**d)  # type: ignore[arg-type]
 
     def settings(self, seed: int) -> Settings:
-        """The run-time settings this scenario and a seed give the design (the host computes W0, W1)."""
-        return Settings.from_physical(self.alpha, self.beta, self.noise_units, self.init_units, seed)
+        """The run-time settings this scenario and a seed give the design (the host computes W0, W1, and the
+        sensor trust's values when it is on)."""
+        return Settings.from_physical(self.alpha, self.beta, self.noise_units, self.init_units, seed,
+                                      self.sensor_trust)
+
+
+def world_header(sc: Scenario) -> dict[str, object]:
+    """What a trace's header, a run's summary and a sweep's configuration keep of a scenario beyond its name: its
+    faults and the filter's sensor trust, each only when there is one (so that a record without either reads as
+    before)."""
+    return {**fault_header(sc.faults), **({"sensor_trust": True} if sc.sensor_trust else {})}
 
 
 SCENARIOS: dict[str, Scenario] = {
@@ -72,7 +82,7 @@ SCENARIOS: dict[str, Scenario] = {
 
 # What a scenario file may set besides "base" and "faults" (docs/faults.md shows one).
 FILE_FIELDS = ("name", "source", "start", "start_heading_deg", "steps", "n", "k", "alpha", "beta", "step_size",
-               "stop_radius", "noise_units", "init_units", "localized_below")
+               "stop_radius", "noise_units", "init_units", "localized_below", "sensor_trust")
 
 
 def get_scenario(name: str) -> Scenario:
@@ -119,6 +129,9 @@ def scenario_file(path: str) -> Scenario:
         elif key == "name":
             if not isinstance(v, str) or not v:
                 raise UsageError(f"the scenario file {path}: name must be a string")
+        elif key == "sensor_trust":
+            if not isinstance(v, bool):
+                raise UsageError(f"the scenario file {path}: sensor_trust must be true or false, not {v!r}")
         elif key in ("steps", "n", "k"):
             if not _number(v) or not isinstance(v, int) or v < 1:
                 raise UsageError(f"the scenario file {path}: {key} must be a whole number of at least 1, not {v!r}")
