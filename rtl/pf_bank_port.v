@@ -98,7 +98,7 @@ module pf_bank_port #(
     endfunction
 
     localparam [2:0] S_IDLE = 3'd0, S_START = 3'd1, S_RUN = 3'd2, S_WAIT = 3'd3, S_READ = 3'd4,
-                     S_READ_WAIT = 3'd5, S_DONE = 3'd6;
+                     S_READ_WAIT = 3'd5, S_DONE = 3'd6, S_CONFIG = 3'd7;
     reg [2:0]        st;
     reg [8*MAXP-1:0] pl;                    // the request's payload
     reg              first_step;            // a START since the last step: the next answer's status bit
@@ -174,16 +174,7 @@ module pf_bank_port #(
                     if (s_valid) begin
                         pl <= s_payload;
                         if (s_type == T_CONFIGURE) begin
-                            cfg_w0    <= {pbyte(s_payload, 0), pbyte(s_payload, 1)};
-                            cfg_w1    <= {pbyte(s_payload, 2), pbyte(s_payload, 3)};
-                            cfg_noise <= {pbyte(s_payload, 4), pbyte(s_payload, 5)};
-                            cfg_init  <= {pbyte(s_payload, 6), pbyte(s_payload, 7)};
-                            cfg_seed  <= {pbyte(s_payload, 8), pbyte(s_payload, 9), pbyte(s_payload, 10),
-                                          pbyte(s_payload, 11)};
-                            cfg_trust_on  <= pbyte(s_payload, 12);
-                            cfg_trust_off <= pbyte(s_payload, 13);
-                            cfg_wn        <= {pbyte(s_payload, 14), pbyte(s_payload, 15)};
-                            st        <= S_DONE;
+                            st <= S_CONFIG;
                         end else if (s_type == T_START) begin
                             st <= S_START;
                         end else if (s_type == T_STEP) begin
@@ -192,6 +183,19 @@ module pf_bank_port #(
                             st <= S_READ;
                         end
                     end
+                end
+                S_CONFIG: begin
+                    // the settings from the held payload: their 128 enables from the state register, not
+                    // from the request's type (timing: that decode reached every one of them)
+                    cfg_w0        <= {pbyte(pl, 0), pbyte(pl, 1)};
+                    cfg_w1        <= {pbyte(pl, 2), pbyte(pl, 3)};
+                    cfg_noise     <= {pbyte(pl, 4), pbyte(pl, 5)};
+                    cfg_init      <= {pbyte(pl, 6), pbyte(pl, 7)};
+                    cfg_seed      <= {pbyte(pl, 8), pbyte(pl, 9), pbyte(pl, 10), pbyte(pl, 11)};
+                    cfg_trust_on  <= pbyte(pl, 12);
+                    cfg_trust_off <= pbyte(pl, 13);
+                    cfg_wn        <= {pbyte(pl, 14), pbyte(pl, 15)};
+                    st            <= S_DONE;
                 end
                 S_START: begin
                     if (b_start_ready) begin         // the bank takes the start in this cycle
@@ -278,8 +282,9 @@ module pf_bank_port #(
             if (fv_start_held) assert(b_start);
             if (fv_step_held) assert(b_s_valid);
             // the induction invariants
-            assert(st <= S_DONE && (st == S_IDLE) == !fv_open);
+            assert((st == S_IDLE) == !fv_open);
             if (st == S_START) assert(fv_type == T_START);
+            if (st == S_CONFIG) assert(fv_type == T_CONFIGURE);
             if (st == S_RUN || st == S_WAIT) assert(fv_step && fv_results == 2'd0);
             if (st == S_RUN) assert(fv_steps == 2'd0);
             if (st == S_WAIT) assert(fv_steps == 2'd1);

@@ -91,7 +91,7 @@ class Robustness:
 
     def plot(self, c: dict[str, Any], rows: list[Row], path: Path) -> None:
         plt = pyplot()
-        fig, ax = plt.subplots(figsize=(8, 4.5))
+        fig, ax = plt.subplots(figsize=(8, 5.5))
         cases, filters = list(c["cases"]), c["filters"]
         bars = [(f, t) for t in c.get("trust", [False]) for f in filters]
         width = 0.8 / len(bars)
@@ -112,6 +112,6 @@ class Robustness:
         ax.axhline(90, color="k", ls=":", lw=0.8)
         ax.grid(alpha=0.3, axis="y")
         ax.legend(fontsize=8, title="95 % interval; in the bars: the final error's median", title_fontsize=8,
-                  loc="lower right")
+                  loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2)
         ax.set_title(f"{self.title}\n{c['runs']} runs per bar, {c['scenario']}, N = {c['n']}", fontsize=10)
         save(fig, path)
