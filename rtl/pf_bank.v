@@ -162,9 +162,8 @@ module pf_bank #(
         .words_valid(words_valid), .words_tag(words_u0));
 
     // ------------------------------------------------------------ sensor trust
-    // The step's word enters as its first slot issues (z_q holds it from the step's edge), so the word of the
-    // distrusted sensors is set two edges after the step is taken, long before the first particle's weight
-    // (the CORDIC alone takes 16), and holds for the iteration.
+    // The step's word enters as its first slot issues (z_q holds it): the distrusted sensors' word is set two edges
+    // after the step is taken, long before the first particle's weight (the CORDIC alone takes 16).
     wire [NS-1:0] distrust;
     pf_trust #(.NS(NS)) u_trust (
         .clk(clk), .rst(rst), .start(start && state == S_IDLE),
@@ -247,12 +246,8 @@ module pf_bank #(
                 cycles <= cycles + 1'b1;
             end
             // the result: raised as the later of the two trees answers for this step, whatever the phase
-            if (mean_valid) begin
-                have_mean <= 1'b1;
-            end
-            if (sect_valid) begin
-                have_sect <= 1'b1;
-            end
+            if (mean_valid) have_mean <= 1'b1;
+            if (sect_valid) have_sect <= 1'b1;
             if (res_due && (have_mean || mean_valid) && (have_sect || sect_valid)) begin
                 m_valid   <= 1'b1;
                 m_latency <= cycles;
@@ -337,9 +332,7 @@ module pf_bank #(
         .clk(clk), .rst(rst), .take(dbg_valid && dbg_ready), .k(dbg_k), .addr(dbg_addr), .addr_q(dbg_addr_q),
         .dx(dx), .dy(dy), .dh(dh), .dw(dw), .pend(dbg_pipe), .rvalid(dbg_rvalid), .x(dbg_x), .y(dbg_y),
         .h(dbg_h), .w(dbg_w));
-    always @(posedge clk) begin
-        ready_q <= !rst && ready_next;
-    end
+    always @(posedge clk) ready_q <= !rst && ready_next;
 
 `ifdef FORMAL
     // ------------------------------------------------------------------ formal property
@@ -347,16 +340,9 @@ module pf_bank #(
     // ready_q is the expression it stands for, so s_ready is cycle for cycle the same as without the
     // register.  (It is its own induction invariant: it holds after any run.)
     reg fv_init = 1'b1;
-    always @(posedge clk) begin
-        fv_init <= 1'b0;
-    end
-    always @* begin
-        if (!fv_init) begin
-            assert(ready_q == (idle && started && !m_valid && !res_due && (dbg_pipe == 4'b0000)));
-        end
-    end
+    always @(posedge clk) fv_init <= 1'b0;
+    always @* if (!fv_init) assert(ready_q == (idle && started && !m_valid && !res_due && (dbg_pipe == 4'b0000)));
 `endif
-
 
 endmodule
 

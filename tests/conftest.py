@@ -25,6 +25,14 @@ def pfhost_cmd() -> list[str]:
     return [sys.executable, "-m", "pfhost"]
 
 
+def pfhost_run(*args: str, check: bool = True) -> subprocess.CompletedProcess[str]:
+    """`pfhost ARGS...` as a user runs it, its output captured; with check, exit status 0 or its output shown."""
+    p = subprocess.run(pfhost_cmd() + list(args), capture_output=True, text=True, timeout=300)
+    if check:
+        assert p.returncode == 0, p.stdout + p.stderr
+    return p
+
+
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 

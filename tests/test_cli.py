@@ -7,19 +7,12 @@ from pathlib import Path
 
 import pytest
 
-from conftest import pfhost_cmd
+from conftest import pfhost_cmd, pfhost_run as run
 from pfhost.loop.backends import ModelBackend
 from pfhost.loop.trace import TraceError, read_trace
 from pfhost.model.bank import FilterBank, Measurement
 from pfhost.model.fixed import SPEC_VERSION
 from pfhost.world.scenario import get_scenario
-
-
-def run(*args: str, check: bool = True) -> subprocess.CompletedProcess[str]:
-    p = subprocess.run(pfhost_cmd() + list(args), capture_output=True, text=True, timeout=300)
-    if check:
-        assert p.returncode == 0, p.stderr
-    return p
 
 
 def test_paper_2d_seed1_localizes_with_json_plot_and_trace(tmp_path: Path) -> None:

@@ -4,13 +4,12 @@ its trace keeps them."""
 from __future__ import annotations
 
 import json
-import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from conftest import pfhost_cmd
+from conftest import pfhost_run as run
 from pfhost.errors import UsageError
 from pfhost.loop.backends import ModelBackend
 from pfhost.loop.batch import run_batch
@@ -125,13 +124,6 @@ def test_a_batch_with_faults_is_each_run_alone() -> None:
         one = run_batch("fixed", sc, [s])
         assert b.final_error[i] == one.final_error[0] and b.localized_step[i] == one.localized_step[0]
         assert b.final_error[i] == run_closed_loop(ModelBackend(sc, s), sc, s).final_error
-
-
-def run(*args: str, check: bool = True) -> subprocess.CompletedProcess[str]:
-    p = subprocess.run(pfhost_cmd() + list(args), capture_output=True, text=True, timeout=300)
-    if check:
-        assert p.returncode == 0, p.stdout + p.stderr
-    return p
 
 
 def test_run_and_trace_record_take_faults_and_the_trace_keeps_them(tmp_path: Path) -> None:

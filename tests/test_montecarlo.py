@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import pfhost_cmd
+from conftest import pfhost_run
 from pfhost.loop.backends import ModelBackend, ReferenceBackend
 from pfhost.loop.batch import fixed_k, run_batch
 from pfhost.loop.closed_loop import Report, Run, run_closed_loop
@@ -96,7 +96,7 @@ def test_paper_3d_fifty_seeds_localize() -> None:
 
 
 def run(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([*pfhost_cmd(), *args], capture_output=True, text=True, timeout=300)
+    return pfhost_run(*args, check=False)
 
 
 def test_cli_paper_3d_seed1_localizes_with_a_3d_plot(tmp_path: Path) -> None:

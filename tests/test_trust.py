@@ -6,13 +6,12 @@ from __future__ import annotations
 
 import json
 import math
-import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from conftest import pfhost_cmd
+from conftest import pfhost_run as run
 from pfhost.errors import UsageError
 from pfhost.link import protocol as pr
 from pfhost.link.device_model import DeviceModel, DeviceParams
@@ -142,13 +141,6 @@ def test_every_backend_takes_the_trust_from_the_scenario() -> None:
         one = run_closed_loop(backend, sc, 2).final_error
         assert one == run_batch(kind, sc, [2]).final_error[0]
         assert one != run_batch(kind, sc.replace(sensor_trust=False), [2]).final_error[0]
-
-
-def run(*args: str, check: bool = True) -> subprocess.CompletedProcess[str]:
-    p = subprocess.run(pfhost_cmd() + list(args), capture_output=True, text=True, timeout=300)
-    if check:
-        assert p.returncode == 0, p.stdout + p.stderr
-    return p
 
 
 def test_run_and_a_trace_keep_the_trust_and_the_trace_replays(tmp_path: Path) -> None:

@@ -78,6 +78,16 @@ def to_signed(v: np.ndarray | int, width: int) -> np.ndarray | int:
     return np.where(a >> (width - 1), a - (1 << width), a)
 
 
+def likelihood_ratios(alpha: float, beta: float) -> tuple[float, float]:
+    """(r(0), r(1)) of spec section 7: a particle's likelihood ratio when its own photodiode reads 0 and 1,
+    r(1) = 1 / beta, r(0) = (1 - alpha) / (1 - alpha beta); alpha and beta must lie in (0, 1)."""
+    if not (0.0 < alpha < 1.0):
+        raise ValueError(f"alpha must lie in (0, 1), got {alpha}")
+    if not (0.0 < beta < 1.0):
+        raise ValueError(f"beta must lie in (0, 1), got {beta}")
+    return (1.0 - alpha) / (1.0 - alpha * beta), 1.0 / beta
+
+
 def weight_values(alpha: float, beta: float) -> tuple[int, int]:
     """The two 16-bit weight values (W0, W1) of spec section 7 from alpha and beta.
 
@@ -86,12 +96,7 @@ def weight_values(alpha: float, beta: float) -> tuple[int, int]:
     matters: W1 / W0 = r1 / r0 with r1 = 1 / beta and
     r0 = (1 - alpha) / (1 - alpha * beta).  The larger is set to 65535.
     """
-    if not (0.0 < alpha < 1.0):
-        raise ValueError(f"alpha must lie in (0, 1), got {alpha}")
-    if not (0.0 < beta < 1.0):
-        raise ValueError(f"beta must lie in (0, 1), got {beta}")
-    r1 = 1.0 / beta
-    r0 = (1.0 - alpha) / (1.0 - alpha * beta)
+    r0, r1 = likelihood_ratios(alpha, beta)
     top = max(r1, r0)
     w1 = max(1, min(WEIGHT_MAX, math.floor(WEIGHT_MAX * r1 / top + 0.5)))
     w0 = max(1, min(WEIGHT_MAX, math.floor(WEIGHT_MAX * r0 / top + 0.5)))
@@ -108,9 +113,8 @@ TRUST_EPS = 0.01
 def neutral_weight(alpha: float, beta: float) -> int:
     """WN (spec 18): the weight of a particle whose photodiode is not trusted, the likelihood ratio 1 on W0 and W1's
     scale (r(1) = 1/beta is their 65535, section 7), so that such a particle's bit says nothing."""
-    w0, w1 = weight_values(alpha, beta)          # checks alpha and beta
-    top = max(1.0 / beta, (1.0 - alpha) / (1.0 - alpha * beta))
-    return max(w0, min(w1, math.floor(WEIGHT_MAX / top + 0.5)))
+    w0, w1 = weight_values(alpha, beta)
+    return max(w0, min(w1, math.floor(WEIGHT_MAX / max(likelihood_ratios(alpha, beta)) + 0.5)))
 
 
 def trust_values(alpha: float, beta: float, eps: float = TRUST_EPS) -> tuple[int, int, int]:

@@ -94,8 +94,7 @@ class HybridBatch:
         self.seeds = np.asarray(seeds, dtype=np.int64).reshape(-1)
         self.r = len(self.seeds)
         self.st = Settings.from_physical(alpha, beta, noise_units, init_units, int(self.seeds[0]))
-        self.r1 = 1.0 / beta
-        self.r0 = (1.0 - alpha) / (1.0 - alpha * beta)
+        self.r0, self.r1 = fx.likelihood_ratios(alpha, beta)
         self.noise_units, self.init_units = noise_units, init_units
         self.lfsr = LFSRBatch(k, self.seeds)
         self.rng = np.random.default_rng([*(int(s) for s in self.seeds), RNG_TAG])

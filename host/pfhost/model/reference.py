@@ -43,8 +43,7 @@ class FloatBatch:
         self.p = np.zeros((self.r, k, self.m, dims))
         self.init_pose: np.ndarray | None = None
         # Likelihood ratio of the particle's own photodiode (spec 7): 1 / beta for z = 1.
-        self.r1 = 1.0 / beta
-        self.r0 = (1.0 - alpha) / (1.0 - alpha * beta)
+        self.r0, self.r1 = fx.likelihood_ratios(alpha, beta)
         self.n_sectors = fx.N_SECTORS * (2 if dims == 3 else 1)
         self.trust_on, self.trust_off, _ = fx.trust_values(alpha, beta) if trust else (0, 0, 0)
         self.ones, self.zeros = trust_start((self.r, self.n_sectors))
