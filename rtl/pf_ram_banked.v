@@ -1,8 +1,11 @@
 // A memory of D words in NB banks (word a in bank a % NB at a / NB) that takes up to NB writes a cycle
 // to neighbouring addresses (request a, then b), so never two to one bank; one registered read port
 // over all of it.  The two-step merge's IndR (pf_resample, NB = 2); NB = 1 is one pf_ram_dp
-// and request b is never made.  Writes land one cycle after the request (registered, as pf_resample's
-// IndR writes always did).
+// and request b is never made.  A write lands NB cycles after its request (the memory's write port is
+// registered): with NB = 2 the requests are registered as they come, then steered to their banks, so that
+// the requester's logic and the banks' write ports are a register apart (timing: at N = 1024, K = 8 the
+// steering of request b, whose enable comes from the merge's second decision, crossed the chip from the
+// merge's adders to the block RAM's column, 9.6 ns of routing).
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -33,6 +36,28 @@ module pf_ram_banked #(
         end
     endgenerate
 
+    // The requests as the steering sees them: as they come (NB = 1), registered (NB = 2).
+    wire          qa_we, qb_we;
+    wire [AW-1:0] qa_addr, qb_addr;
+    wire [W-1:0]  qa_wdata, qb_wdata;
+    generate
+        if (NB == 1) begin : g_req1
+            assign qa_we = a_we; assign qa_addr = a_addr; assign qa_wdata = a_wdata;
+            assign qb_we = 1'b0; assign qb_addr = b_addr; assign qb_wdata = b_wdata;
+            wire unused_b = &{1'b0, b_we, b_addr, b_wdata};
+        end else begin : g_req2
+            reg          ra_we, rb_we;
+            reg [AW-1:0] ra_addr, rb_addr;
+            reg [W-1:0]  ra_wdata, rb_wdata;
+            always @(posedge clk) begin
+                ra_we <= a_we; ra_addr <= a_addr; ra_wdata <= a_wdata;
+                rb_we <= b_we; rb_addr <= b_addr; rb_wdata <= b_wdata;
+            end
+            assign qa_we = ra_we; assign qa_addr = ra_addr; assign qa_wdata = ra_wdata;
+            assign qb_we = rb_we; assign qb_addr = rb_addr; assign qb_wdata = rb_wdata;
+        end
+    endgenerate
+
     reg  [NB-1:0]    we;
     reg  [NB*BW-1:0] waddr;
     reg  [NB*W-1:0]  wdata;
@@ -41,14 +66,14 @@ module pf_ram_banked #(
     always @(posedge clk) begin
         for (b = 0; b < NB; b = b + 1) begin
             we[b] <= 1'b0;
-            if (a_we && (NB == 1 || a_addr[0] == b[0])) begin
+            if (qa_we && (NB == 1 || qa_addr[0] == b[0])) begin
                 we[b]             <= 1'b1;
-                waddr[BW*b +: BW] <= a_addr[AW-1:LB];
-                wdata[W*b +: W]   <= a_wdata;
-            end else if (b_we && (NB == 1 || b_addr[0] == b[0])) begin
+                waddr[BW*b +: BW] <= qa_addr[AW-1:LB];
+                wdata[W*b +: W]   <= qa_wdata;
+            end else if (qb_we && (NB == 1 || qb_addr[0] == b[0])) begin
                 we[b]             <= 1'b1;
-                waddr[BW*b +: BW] <= b_addr[AW-1:LB];
-                wdata[W*b +: W]   <= b_wdata;
+                waddr[BW*b +: BW] <= qb_addr[AW-1:LB];
+                wdata[W*b +: W]   <= qb_wdata;
             end
         end
     end

@@ -225,7 +225,10 @@ module pf_resample #(
     endgenerate
 
     // ------------------------------------------------------------ IndR in NB banks
-    // Up to NB writes a cycle (a, then b), to neighbouring entries, so never two to one bank.
+    // Up to NB writes a cycle (a, then b), to neighbouring entries, so never two to one bank.  An entry
+    // lands NB cycles after it is emitted (pf_ram_banked), the last one at most two edges after done rises;
+    // entry j is first read at slot j of the next iteration, which the bank starts two edges after done at
+    // the earliest (docs/spec.md section 14), so every entry is in place before it is read.
     reg           ra_v, rb_v;
     reg  [AW-1:0] ra_a, rb_a, ra_d, rb_d;
     always @* begin
