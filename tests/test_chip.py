@@ -1,10 +1,12 @@
 """The whole chip: every board top synthesized whole by yosys, and the defects a synthesis finds.
 
 Each board top (the Arty A7 and the Nexys Video with synth_xilinx, the ULX3S
-with synth_ecp5) at N = 16, K = 2, as far as its memories are mapped, must
-come out with no multiple driver, no undriven net, no loop, no latch, no
-array turned into registers and its 2K particle and weight memories in block
-RAM.  Deliberately broken copies of the sources show that each check fails
+with synth_ecp5) must come out with no multiple driver, no undriven net, no
+loop, no latch, no array turned into registers and its 2K particle and weight
+memories in block RAM: the Nexys Video and the ULX3S at N = 16, K = 2 (the
+ring, two sub-filters) as far as their memories are mapped, the Arty as the
+gate-level test simulates it (N = 8, K = 1, mapped all the way: one synthesis
+for both tests; its bank is the Nexys Video's, mapped to the same primitives).  Deliberately broken copies of the sources show that each check fails
 when it should: uart_rx's synchroniser driven from two always blocks (the
 defect the board tops had), a latch, a particle memory in LUTs.  (`make synth`
 maps the board tops all the way, for the figures of docs/resources.md.)
@@ -21,6 +23,7 @@ from rtl import ROOT
 
 from pfhost.flows.boards import BOARDS, get_board
 from pfhost.flows.chip import ChipReport, sources, synth_chip
+from pfhost.sim.gatesim import gate_netlist
 
 OUT = ROOT / "build" / "chip-test"
 
@@ -40,12 +43,15 @@ MERGE_OF = {"ulx3s": 2}
 def test_every_board_top_synthesizes_whole_without_a_defect() -> None:
     """The three board tops, two yosys processes at a time (each takes most of a minute)."""
     def chip(b: str) -> ChipReport:
+        if b == "arty-a7-100t":
+            return gate_netlist(8, 1)[0]
         return synth_chip(get_board(b), 16, 2, OUT, {"MERGE": MERGE_OF.get(b, 1)}, level="memory")
     with ThreadPoolExecutor(max_workers=2) as ex:
         reports = list(ex.map(chip, sorted(BOARDS)))
+    assert [r.board for r in reports] == sorted(BOARDS)
     for r in reports:
         assert r.problems == [], f"{r.board}: " + "; ".join(r.problems)
-        assert r.block_rams == 4 and r.lut_rams > 0, r
+        assert r.block_rams == 2 * r.k and r.lut_rams > 0, r
 
 
 def broken(tmp_path: Path, name: str, old: str, new: str) -> list[Path]:

@@ -19,7 +19,7 @@ from pathlib import Path
 
 from ..errors import ToolError
 from ..flows.boards import get_board
-from ..flows.chip import sources, synth_chip
+from ..flows.chip import ChipReport, sources, synth_chip
 from ..repo import repo_root
 from .runner import run_cocotb
 
@@ -55,14 +55,21 @@ def gatesim(n: int = 16, k: int = 2, steps: int = 4, quiet: bool = False, source
                           design=sources(), **common)
     if not CELLS_SIM.exists():
         raise ToolError(f"yosys's Xilinx cell models are not at {CELLS_SIM}: sudo apt-get install -y yosys")
-    out = repo_root() / "build" / "gatesim"
-    netlist = out / f"arty_a7_100t_top-N{n}-K{k}.v"
-    params = {"BAUD": 100_000_000 // GATE_CPB, "MIN_CLKS": GATE_CPB, "RESET_HOLD_W": GATE_HOLD_W}
-    rep = synth_chip(get_board("arty-a7-100t"), n, k, out, params, netlist=netlist)
+    rep, netlist = gate_netlist(n, k)
     if rep.problems:
         raise ToolError(f"the netlist has problems: {'; '.join(rep.problems)}")
     if rep.cells.get("RAMB36E1"):
         raise ToolError(f"the netlist at N={n}, K={k} has {rep.cells['RAMB36E1']} RAMB36E1, which the gate-level "
                        f"simulation has no model of (tb/cocotb/hdl/xilinx_ramb18e1.v models RAMB18E1): a smaller N")
     return run_cocotb("tb_arty_gates", "test_gates", hdl, tag=f"gates_N{n}_K{k}",
-                      design=[netlist, *cell_models(out)], build_args=["-g2012", "-DGATES"], **common)
+                      design=[netlist, *cell_models(netlist.parent)], build_args=["-g2012", "-DGATES"], **common)
+
+
+def gate_netlist(n: int, k: int) -> tuple[ChipReport, Path]:
+    """The Arty top at N, K synthesized whole (synth_xilinx, cached by its sources) with the gate-level
+    simulation's UART and reset hold, and its netlist: the whole-chip check's report of it (tests/test_chip.py
+    takes the Arty's from here, one synthesis for both)."""
+    out = repo_root() / "build" / "gatesim"
+    netlist = out / f"arty_a7_100t_top-N{n}-K{k}.v"
+    params = {"BAUD": 100_000_000 // GATE_CPB, "MIN_CLKS": GATE_CPB, "RESET_HOLD_W": GATE_HOLD_W}
+    return synth_chip(get_board("arty-a7-100t"), n, k, out, params, netlist=netlist), netlist
