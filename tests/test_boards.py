@@ -102,11 +102,8 @@ def test_fusesoc_core_lists_every_source_and_constraint() -> None:
         assert t in core
 
 
-def test_yosys_maps_k_particle_memories_to_block_ram() -> None:
-    """pf_bank alone at M = 32, K = 2: two block RAMs and one LUT-RAM IndR per sub-filter.  K = 1 is not run
-    here: the whole-chip check asserts the 2K block RAMs of every top it maps (pfhost.flows.chip), at K = 1 in
-    the gate-level test's netlist and at K = 2 in test_chip (a K = 1 run here was 30 s of make test's CPU)."""
-    k = 2
+@pytest.mark.parametrize("k", [1, 2])
+def test_yosys_maps_k_particle_memories_to_block_ram(k: int) -> None:
     if shutil.which("yosys") is None:
         pytest.fail("yosys is not installed: run 'make synth' once as root, or 'sudo apt-get install -y yosys'")
     from pfhost.flows.synth import synth
