@@ -123,9 +123,10 @@ formal: $(STAMP) tools-formal
 
 # The suite on TEST_JOBS processes (pytest-xdist), test by test, an idle process taking tests queued for a busy
 # one (worksteal): builds and syntheses are locked and cached, so tests that share one wait for it instead of
-# making it twice.  The ten slowest tests are listed at the end, so that the next slow test is seen when it
-# arrives.
-TEST_JOBS ?= 2
+# making it twice.  Three processes on two cores: a test that waits (for a build another test makes, a
+# sim-server, a socket, a subprocess) leaves its core to the third.  The ten slowest tests are listed at the
+# end, so that the next slow test is seen when it arrives.
+TEST_JOBS ?= 3
 # The repository's own Python as bytecode before the suite's some hundred processes import it: where
 # PYTHONDONTWRITEBYTECODE is set (these machines), none of them would write it, and each would compile from source
 # what it imports (0.1 s a process of pfhost's alone).

@@ -62,9 +62,10 @@ class Board:
         return min(mhz)
 
 
-# The two-step merge from N = 1024 on the ULX3S: 96.40 MHz asked for 100 on the RTL of 2026-12-22 (the
-# resampler's merge decisions into its done flag, 8 ns of routing), 103.16 asked for 96.875 (the PLL's nearest
-# below 100 from 25 MHz), so it asks for that (docs/results.md section 8).
+# The two-step merge beyond N = 1024 on the ULX3S: 96.875 MHz, the PLL's nearest below 100 from 25 MHz.  N = 1024
+# itself asked for it from 2026-12-22 (96.40 MHz asked for 100 then, the resampler's merge decisions, 8 ns of
+# routing) and meets 100 since 2026-12-24 (104.99 MHz: the IndR requests registered, the placer's timing weight
+# 30, docs/results.md section 8); larger banks were never built, so they keep the lower clock.
 LARGE = 96.875
 
 # The USB bridges' rates: the FT231X (ULX3S) makes 3 MHz / n, so 3 Mbaud is its top rate, and the design's clocks
@@ -83,7 +84,7 @@ BOARDS: dict[str, Board] = {b.name: b for b in (
           "RAMB18E1", ("RAM32M", "RAM64M", "RAM32X1D", "RAM64X1D", "RAM128X1D", "RAM256X1D"), "nexysVideo",
           baud=FT2232H_BAUD),
     Board("ulx3s", "ulx3s_top", "ecp5", "LFE5U-85F-6BG381C", "ulx3s.lpf", 25.0, 100.0,
-          "DP16KD", ("TRELLIS_DPR16X4", "DPR16X4C"), "ulx3s", dims3_mhz=90.0, large_mhz=((1024, 2, LARGE),),
+          "DP16KD", ("TRELLIS_DPR16X4", "DPR16X4C"), "ulx3s", dims3_mhz=90.0, large_mhz=((2048, 2, LARGE),),
           baud=FT231X_BAUD),
 )}
 
