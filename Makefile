@@ -132,7 +132,10 @@ TEST_JOBS ?= 3
 # what it imports (0.1 s a process of pfhost's alone).
 PYC := @PYTHONDONTWRITEBYTECODE= $(PY) -m compileall -q -j 0 host/pfhost tests tb/cocotb > /dev/null
 
-test: $(STAMP) tools tools-formal $(LINT_OK)
+# The system tools first (apt-get, one at a time), then .venv/'s bootstrap (pip, one core) beside the lint (the
+# other): 40 s and 22 s on these machines, about 20 s less than one after the other.
+test: tools tools-formal tools-lint
+	@$(MAKE) -s -j 2 $(STAMP) $(LINT_OK)
 	$(PYC)
 	$(VENV)/bin/pytest -q -n $(TEST_JOBS) --dist worksteal --durations=10 tests --ignore=tests/regress $(PYTEST_ARGS)
 

@@ -113,11 +113,21 @@ def test_yosys_maps_k_particle_memories_to_block_ram(k: int) -> None:
 
 
 def test_make_test_lints_first() -> None:
-    """make test's prerequisites include the lint stamp (a variable the Makefile defined after the rule that
-    used it once left make test without lint)."""
+    """make test makes the lint stamp before pytest (a variable the Makefile defined after the rule that used it
+    once left make test without lint): its recipe makes $(LINT_OK), build/lint.ok, beside .venv/, then runs pytest."""
     p = subprocess.run(["make", "-n", "-p", "test"], cwd=ROOT, capture_output=True, text=True)
-    rule = next((ln for ln in p.stdout.splitlines() if ln.startswith("test:")), "")
-    assert "build/lint.ok" in rule.split(), rule
+    lines = p.stdout.splitlines()
+    at = next(i for i, ln in enumerate(lines) if ln.startswith("test:"))
+    recipe = []
+    for ln in lines[at + 1:]:
+        if not ln.strip():
+            break
+        if ln.startswith("\t"):                   # make's notes on the rule are lines of "#"
+            recipe.append(ln)
+    lint = next((i for i, ln in enumerate(recipe) if "$(LINT_OK)" in ln.split()), None)
+    tests = next((i for i, ln in enumerate(recipe) if "pytest" in ln), None)
+    assert lint is not None and tests is not None and lint < tests, recipe
+    assert "LINT_OK := build/lint.ok" in lines, "LINT_OK is not the lint stamp"
 
 
 @pytest.mark.parametrize("mhz", [50, 75, 80, 85, 90, 95, 100, 73])

@@ -4,9 +4,9 @@ Each board top (the Arty A7 and the Nexys Video with synth_xilinx, the ULX3S
 with synth_ecp5) must come out with no multiple driver, no undriven net, no
 loop, no latch, no array turned into registers and its 2K particle and weight
 memories in block RAM: the Nexys Video and the ULX3S at N = 16, K = 2 (the
-ring, two sub-filters) as far as their memories are mapped, the Arty as the
-gate-level test simulates it (N = 8, K = 1, mapped all the way: one synthesis
-for both tests; its bank is the Nexys Video's, mapped to the same primitives).  Deliberately broken copies of the sources show that each check fails
+ring, two sub-filters), the Nexys Video as far as the checks and the ULX3S as
+far as its memories are mapped, the Arty as the gate-level test simulates it
+(N = 8, K = 1, mapped all the way: one synthesis for both tests).  Deliberately broken copies of the sources show that each check fails
 when it should: uart_rx's synchroniser driven from two always blocks (the
 defect the board tops had), a latch, a particle memory in LUTs.  (`make synth`
 maps the board tops all the way, for the figures of docs/resources.md.)
@@ -38,6 +38,10 @@ def _yosys() -> None:
 # ports stay one DP16KD (yosys's ECP5 mapper made a copy per read port, 24 cells instead of 16 at K = 8,
 # until pf_ram_tdp said that no read meets a write: no_rw_check); the Artix-7 tops with the one-step merge.
 MERGE_OF = {"ulx3s": 2}
+# How far each top is mapped: the Nexys Video as far as the checks (drivers, latches, loops, undriven nets: its
+# top, the ring of two sub-filters), its memories' mapping being the Arty's (the same bank on the same
+# primitives: K = 1 here, K = 1 and 2 in test_boards and sweep luts-vs-k --quick); the ULX3S as far as its memories.
+LEVEL_OF = {"nexys-video": "check", "ulx3s": "memory"}
 
 
 def test_every_board_top_synthesizes_whole_without_a_defect() -> None:
@@ -45,13 +49,14 @@ def test_every_board_top_synthesizes_whole_without_a_defect() -> None:
     def chip(b: str) -> ChipReport:
         if b == "arty-a7-100t":
             return gate_netlist(8, 1)[0]
-        return synth_chip(get_board(b), 16, 2, OUT, {"MERGE": MERGE_OF.get(b, 1)}, level="memory")
+        return synth_chip(get_board(b), 16, 2, OUT, {"MERGE": MERGE_OF.get(b, 1)}, level=LEVEL_OF[b])
     with ThreadPoolExecutor(max_workers=2) as ex:
         reports = list(ex.map(chip, sorted(BOARDS)))
     assert [r.board for r in reports] == sorted(BOARDS)
-    for r in reports:
+    for b, r in zip(sorted(BOARDS), reports):
         assert r.problems == [], f"{r.board}: " + "; ".join(r.problems)
-        assert r.block_rams == 2 * r.k and r.lut_rams > 0, r
+        if LEVEL_OF.get(b) != "check":
+            assert r.block_rams == 2 * r.k and r.lut_rams > 0, r
 
 
 def broken(tmp_path: Path, name: str, old: str, new: str) -> list[Path]:
