@@ -2,13 +2,14 @@
 
 Each board top (the Arty A7 and the Nexys Video with synth_xilinx, the ULX3S
 with synth_ecp5) must come out with no multiple driver, no undriven net, no
-loop, no latch, no array turned into registers and its 2K particle and weight
-memories in block RAM: the Nexys Video and the ULX3S at N = 16, K = 2 (the
-ring, two sub-filters), the Nexys Video as far as the checks and the ULX3S as
-far as its memories are mapped, the Arty as the gate-level test simulates it
-(N = 8, K = 1, mapped all the way: one synthesis for both tests).  Deliberately broken copies of the sources show that each check fails
-when it should: uart_rx's synchroniser driven from two always blocks (the
-defect the board tops had), a latch, a particle memory in LUTs.  (`make synth`
+loop, no latch and no array turned into registers, and, where its memories are
+mapped, with its 2K particle and weight memories in block RAM: the Nexys Video
+(as far as the checks) and the ULX3S (as far as its memories) at N = 16, K = 2,
+the ring of two sub-filters; the Arty as the gate-level test simulates it
+(N = 8, K = 1, mapped all the way: one synthesis for both tests).
+Deliberately broken copies of the sources show that each check fails when it
+should: uart_rx's synchroniser driven from two always blocks (the defect the
+board tops had), a latch, a particle memory in LUTs.  (`make synth`
 maps the board tops all the way, for the figures of docs/resources.md.)
 """
 from __future__ import annotations
@@ -52,10 +53,10 @@ def test_every_board_top_synthesizes_whole_without_a_defect() -> None:
         return synth_chip(get_board(b), 16, 2, OUT, {"MERGE": MERGE_OF.get(b, 1)}, level=LEVEL_OF[b])
     with ThreadPoolExecutor(max_workers=2) as ex:
         reports = list(ex.map(chip, sorted(BOARDS)))
-    assert [r.board for r in reports] == sorted(BOARDS)
-    for b, r in zip(sorted(BOARDS), reports):
+    assert sorted(r.board for r in reports) == sorted(BOARDS)
+    for r in reports:
         assert r.problems == [], f"{r.board}: " + "; ".join(r.problems)
-        if LEVEL_OF.get(b) != "check":
+        if LEVEL_OF.get(r.board) != "check":
             assert r.block_rams == 2 * r.k and r.lut_rams > 0, r
 
 

@@ -10,8 +10,9 @@ A build that misses its clock leaves no .bit (nextpnr's figures are still
 written), and `programmable` refuses such a folder: `make program` loads only
 a build that met the clock it was built for.  A folder whose netlist was
 placed and routed for the same synthesis, constraints, clock, seed, placer
-options and nextpnr already is not placed again (fmax.json keeps the key): `make timing`
-after a change that left a build's sources alone takes minutes, not an hour.
+options and nextpnr already is not placed again (fmax.json keeps the key):
+`make timing` after a change that left a build's sources alone takes minutes,
+not an hour.
 
 yosys, nextpnr, ecppack and ecppll are the YoWASP builds from PyPI
 (host/requirements-fpga.lock; `make fpga-tools` installs them into .venv/):
@@ -219,8 +220,7 @@ def bitstream(n: int, k: int, mhz: float = 100.0, out: Path | None = None, board
 def _pnr_key(netlist: Path, lpf: Path, mhz: float, seed: int) -> str | None:
     """What a place and route in this folder depends on: the netlist's synthesis (its stamp names the cache
     entry of sources, script and yosys), the constraints, the clock, the seed, the placer's options and the
-    nextpnr release; None
-    when the netlist carries no stamp (nothing to compare, so it is placed again)."""
+    nextpnr release; None when the netlist carries no stamp (nothing to compare, so it is placed again)."""
     from importlib import metadata
     stamp = netlist.with_name(netlist.name + ".synth")
     if not stamp.exists():
