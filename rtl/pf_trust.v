@@ -5,6 +5,7 @@
 // has read a 1.  Each step's word (`take`, once per step) lengthens sensor j's run of its bit (saturating at
 // 255) and ends the other; sensor j is then distrusted while its run of 1s is cfg_on or longer, or its run
 // of 0s cfg_off or longer, 0 turning a test off (both 0: the paper's filter, never a distrusted sensor).
+// The two runs are held as one run length and the bit it counts (below).
 // `distrust` is registered at the edge after `take` and holds until the next; the bank takes the word as
 // its first slot issues, 20 edges before the first particle's weight reads `distrust` (the CORDIC's
 // latency; pf_bank).
@@ -31,36 +32,88 @@ module pf_trust #(
         end
     endgenerate
 
-    reg  [8*NS-1:0] ones, zeros;          // sensor j's runs in bits [8j +: 8]
-    reg  [8*NS-1:0] ones_n, zeros_n;      // after this step's word
+    // Sensor j's runs as one run length and the bit it is of: of the spec's two runs one is always 0 (a bit ends
+    // the other's run), so run[8j +: 8] is the run of 1s when v[j] is 1 and the run of 0s when v[j] is 0.  A
+    // start (0 1s, 255 0s) is v = 0, run = 255.
+    reg  [8*NS-1:0] run, run_n;
+    reg  [NS-1:0]   v;
     reg  [NS-1:0]   bad_n;
+    reg  [7:0]      r, lim;
+    /* verilator lint_off UNUSEDSIGNAL */
+    reg  [8:0]      diff;                 // run_n - lim: only diff[8], the borrow (run_n < lim), is read
+    /* verilator lint_on UNUSEDSIGNAL */
 
     integer j;
     always @* begin
         for (j = 0; j < NS; j = j + 1) begin
-            if (z[j]) begin
-                ones_n[8*j +: 8]  = (ones[8*j +: 8] == 8'hFF) ? 8'hFF : ones[8*j +: 8] + 8'd1;
-                zeros_n[8*j +: 8] = 8'd0;
-            end else begin
-                ones_n[8*j +: 8]  = 8'd0;
-                zeros_n[8*j +: 8] = (zeros[8*j +: 8] == 8'hFF) ? 8'hFF : zeros[8*j +: 8] + 8'd1;
-            end
-            bad_n[j] = ((cfg_on != 8'd0) && (ones_n[8*j +: 8] >= cfg_on)) ||
-                       ((cfg_off != 8'd0) && (zeros_n[8*j +: 8] >= cfg_off));
+            r = run[8*j +: 8];
+            if (z[j] != v[j])
+                run_n[8*j +: 8] = 8'd1;
+            else
+                run_n[8*j +: 8] = (r == 8'hFF) ? 8'hFF : r + 8'd1;
+            lim = z[j] ? cfg_on : cfg_off;
+            diff = {1'b0, run_n[8*j +: 8]} - {1'b0, lim};
+            bad_n[j] = (lim != 8'd0) && !diff[8];
         end
     end
 
     always @(posedge clk) begin
         if (rst || start) begin
-            ones     <= {(8*NS){1'b0}};
-            zeros    <= {(8*NS){1'b1}};
+            run      <= {(8*NS){1'b1}};
+            v        <= {NS{1'b0}};
             distrust <= {NS{1'b0}};
         end else if (take) begin
-            ones     <= ones_n;
-            zeros    <= zeros_n;
+            run      <= run_n;
+            v        <= z;
             distrust <= bad_n;
         end
     end
+
+`ifdef FORMAL_PF_TRUST
+    // ------------------------------------------------------------------ formal properties
+    // Checked by tb/formal/formal_pf_trust.v (make formal, which defines FORMAL_PF_TRUST): the spec's two runs
+    // per sensor (section 18, as pfhost.model.blocks.trust_update keeps them) beside the one run above, and
+    // the distrusted word as the spec computes it from them.  distrust is the spec's in every cycle after a
+    // reset, for any words, starts and steps, and thresholds that change at any time, and the one run is the
+    // spec's two.  Bounded (the job's depth from reset): an induction step over these runs took the solvers
+    // minutes; runs past 255 are tb/cocotb/test_pf_trust.py's.
+    reg [8*NS-1:0] fv_ones, fv_zeros;
+    reg [NS-1:0]   fv_distrust, fv_bad;
+    reg [8*NS-1:0] fv_ones_n, fv_zeros_n;
+    reg            fv_reset = 1'b0;          // a reset has been seen
+    integer        fv_j, fv_k;
+    always @* begin
+        for (fv_j = 0; fv_j < NS; fv_j = fv_j + 1) begin
+            fv_ones_n[8*fv_j +: 8]  = !z[fv_j] ? 8'd0 :
+                                      (fv_ones[8*fv_j +: 8] == 8'hFF) ? 8'hFF : fv_ones[8*fv_j +: 8] + 8'd1;
+            fv_zeros_n[8*fv_j +: 8] = z[fv_j] ? 8'd0 :
+                                      (fv_zeros[8*fv_j +: 8] == 8'hFF) ? 8'hFF : fv_zeros[8*fv_j +: 8] + 8'd1;
+            fv_bad[fv_j] = (cfg_on != 8'd0 && fv_ones_n[8*fv_j +: 8] >= cfg_on) ||
+                           (cfg_off != 8'd0 && fv_zeros_n[8*fv_j +: 8] >= cfg_off);
+        end
+    end
+    always @(posedge clk) begin
+        if (rst) fv_reset <= 1'b1;
+        if (rst || start) begin
+            fv_ones     <= {(8*NS){1'b0}};
+            fv_zeros    <= {(8*NS){1'b1}};
+            fv_distrust <= {NS{1'b0}};
+        end else if (take) begin
+            fv_ones     <= fv_ones_n;
+            fv_zeros    <= fv_zeros_n;
+            fv_distrust <= fv_bad;
+        end
+    end
+    always @* begin
+        if (fv_reset) begin
+            assert (distrust == fv_distrust);
+            for (fv_k = 0; fv_k < NS; fv_k = fv_k + 1) begin
+                assert (fv_ones[8*fv_k +: 8]  == (v[fv_k] ? run[8*fv_k +: 8] : 8'd0));
+                assert (fv_zeros[8*fv_k +: 8] == (v[fv_k] ? 8'd0 : run[8*fv_k +: 8]));
+            end
+        end
+    end
+`endif
 
 endmodule
 

@@ -38,6 +38,8 @@ BREAKAGES = {
     # the step stays offered after the bank took it: the bank would run it twice
     "pf_bank_port": ("pf_bank_port", "pf_bank_port", "assign b_s_valid = (st == S_RUN) && !rst;",
                      "assign b_s_valid = (st == S_RUN || st == S_WAIT) && !rst;", 16),
+    # a changed bit starts its run at 0, not 1: a photodiode would be distrusted a step late
+    "pf_trust": ("pf_trust", "pf_trust", "run_n[8*j +: 8] = 8'd1;", "run_n[8*j +: 8] = 8'd0;", 4),
     # s_ready's register ignores a result taken in this cycle: the next step would wait a cycle more
     "pf_bank": ("pf_bank", "pf_bank", "!(m_valid && !m_ready)", "!m_valid", 12),
 }

@@ -16,9 +16,11 @@ invariants on the block's inner state beside the properties; pf_fifo,
 pf_cmd (with pf_req_check and pf_link_stats, proved inside it) and pf_bank keep
 both in an `ifdef FORMAL section of their own, pf_resp_tx and pf_step_cache in
 an `ifdef FORMAL_<MODULE> section that their own job defines and a proof of
-pf_cmd, which holds them, leaves out; uart_rx keeps its model of a far end off its rate and the
-properties against it in its FORMAL_UART_RATE section (job uart_rate); uart and pf_frame_rx are bounded only.  `rtl` can point at another copy
-of rtl/ (the tests give it deliberately broken blocks and expect a failure).
+pf_cmd, which holds them, leaves out; pf_trust keeps the spec's two runs and the
+properties against them in its FORMAL_PF_TRUST section; uart_rx keeps its model
+of a far end off its rate and the properties against it in its FORMAL_UART_RATE
+section (job uart_rate); uart, pf_frame_rx and pf_trust are bounded only.  `rtl`
+can point at another copy of rtl/ (the tests give it deliberately broken blocks and expect a failure).
 """
 from __future__ import annotations
 
@@ -75,6 +77,9 @@ JOBS = (
               "answer per frame taken (but a STEP a RESET aborts), none unasked; a request for the bank stays "
               "offered until taken; "
               "for any run length", induction=4, props=("pf_cmd_props",)),
+    FormalJob("pf_trust", "formal_pf_trust", ("pf_trust",), 12,
+              "the distrusted sensors' word is spec 18's from its two runs per sensor (the block keeps one run "
+              "and its bit), for any words, starts, steps and thresholds changing at any time"),
     FormalJob("pf_bank", "formal_pf_bank", ("pf_bank",), 12,
               "the bank's registered s_ready is its expression (idle, started, no result pending or held, no "
               "debug read in flight) in every cycle: the step's handshake as without the register (N = 8, K = 1)",
