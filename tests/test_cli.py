@@ -325,3 +325,16 @@ def test_with_port_the_window_is_the_devices_unless_told(window: int | None, wan
     link, sc = open_device(a)
     with link:
         assert (link.window, sc.n, sc.k, sc.dims) == (want, 64, 2, 2)
+
+
+def test_every_command_prints_its_help() -> None:
+    """`pfhost CMD --help` for every command and sub-command: argparse formats each help string with %, so a bare
+    "2 %" in one (bitstream's --baud once) made that command's --help a traceback."""
+    import argparse
+    from pfhost.parser import build_parser
+
+    def walk(p: argparse.ArgumentParser, path: str) -> int:
+        assert p.format_help(), path
+        subs = [a for a in p._actions if isinstance(a, argparse._SubParsersAction)]
+        return 1 + sum(walk(sp, f"{path} {name}") for a in subs for name, sp in a.choices.items())
+    assert walk(build_parser(), "pfhost") > 20

@@ -352,7 +352,7 @@ def build_parser() -> argparse.ArgumentParser:
                          f"make timing)")
     bs.add_argument("--baud", type=positive_int, default=None,
                     help=f"the UART's rate (default: the board's, {u.baud} on the ULX3S: its FT231X's top rate); one "
-                         f"the clock cannot make within 2 % with 16 clocks a bit or more is refused")
+                         f"the clock cannot make within 2 %% with 16 clocks a bit or more is refused")
     bs.add_argument("--seed", type=int, default=1, help="nextpnr's placement seed")
     add_merge_arg(bs)
     add_dims_arg(bs)
