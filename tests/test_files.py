@@ -88,3 +88,18 @@ def test_the_board_tops_table_and_summary() -> None:
     assert rows[2] == "| arty-a7-100t | `arty_a7_100t_top` DIMS = 3 | 9000 | 12000 | 16 | 8 | 16 | none | 41.0 s |"
     assert "| a latch; a loop |" in rows[3]
     assert top_summary(t, "DIMS=3 ").startswith("arty-a7-100t  DIMS=3 LUTs   9000  FFs  12000")
+
+
+def test_the_bank_table_against_the_paper() -> None:
+    """make synth's comparison with the paper's table (K = 1: 1,437 LUTs, 1,735 flip-flops; K = 2: 2,847, 3,259)
+    comes from the rows' own figures: at most the paper's is yes up to its figures and no one above them."""
+    from pfhost.flows.reports import inv_sentence, over_sentence, within_paper
+    at = {"k": 1, "luts": 1437, "inv": 287, "ffs": 1735}
+    assert within_paper(at) and not within_paper({**at, "luts": 1438}) and not within_paper({**at, "ffs": 1736})
+    assert not within_paper({**at, "k": 3})
+    two = {"k": 2, "luts": 2847, "inv": 854, "ffs": 3000}
+    assert over_sentence([at, two]) == "Every K is at most the paper's LUTs and flip-flops."
+    assert over_sentence([{**at, "ffs": 1736}, two]).startswith("At K = 1 the bank exceeds")
+    # INV 287 of 1437 is 20 %, 854 of 2847 30 %; with them the LUTs are 120 and 130 % of the paper's
+    assert inv_sentence([at, two]) == ("Counted as LUTs of their own they would add 20 to 30 % (column 3), and then "
+                                       "the LUT figures would be 120 to 130 % of the paper's: only Vivado can settle it.")

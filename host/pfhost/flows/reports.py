@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import textwrap
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -119,6 +120,45 @@ def top_summary(t: dict[str, object], tag: str = "") -> str:
             f"DSP {t['dsps']:>3}  problems: {_problems(t)}  ({t['wall_s']} s)")
 
 
+def _wrap(text: str, indent: str = "", hang: str = "  ") -> list[str]:
+    """A paragraph of docs/resources.md wrapped at 100 columns, its first line after `indent`, the others after
+    `hang` (a list item's continuation by default)."""
+    return textwrap.wrap(text, width=100, initial_indent=indent, subsequent_indent=hang, break_long_words=False,
+                         break_on_hyphens=False)
+
+
+def _pct_range(vals: list[float]) -> str:
+    lo, hi = round(min(vals)), round(max(vals))
+    return f"{lo} %" if lo == hi else f"{lo} to {hi} %"
+
+
+def _with_paper(rows: list[dict[str, object]]) -> list[tuple[dict[str, object], tuple[int, int, int, int]]]:
+    """The rows whose K the paper's table has, each with the paper's (LUTs, LUTRAM, flip-flops, BRAM18)."""
+    return [(r, PAPER[int(r["k"])]) for r in rows if int(r["k"]) in PAPER]  # type: ignore[call-overload]
+
+
+def inv_sentence(rows: list[dict[str, object]]) -> str:
+    """What the INV cells would do to the comparison with the paper, from the rows' own figures."""
+    share = [100 * int(r["inv"]) / int(r["luts"]) for r in rows]  # type: ignore[call-overload]
+    of = [100 * (int(r["luts"]) + int(r["inv"])) / p[0] for r, p in _with_paper(rows)]  # type: ignore[call-overload]
+    tail = f", and then the LUT figures would be {_pct_range(of)} of the paper's" if of else ""
+    return f"Counted as LUTs of their own they would add {_pct_range(share)} (column 3){tail}: only Vivado can settle it."
+
+
+def within_paper(r: dict[str, object]) -> bool:
+    """A row at most the paper's LUTs and flip-flops at its K (False where the paper has no such K)."""
+    p = PAPER.get(int(r["k"]))  # type: ignore[call-overload]
+    return p is not None and int(r["luts"]) <= p[0] and int(r["ffs"]) <= p[2]  # type: ignore[call-overload]
+
+
+def over_sentence(rows: list[dict[str, object]]) -> str:
+    """Which K exceed the paper's LUTs or flip-flops, from the rows' own figures."""
+    ks = [str(r["k"]) for r, _ in _with_paper(rows) if not within_paper(r)]
+    if not ks:
+        return "Every K is at most the paper's LUTs and flip-flops."
+    return f"At K = {', '.join(ks)} the bank exceeds the paper's LUTs or flip-flops (the column \"at most\")."
+
+
 def write_md(rows: list[dict[str, object]], out: Path, cmd: str, tops: list[dict[str, object]] | None = None,
              ecp5: list[dict[str, str]] | None = None, merge2: list[dict[str, object]] | None = None,
              dims3: list[tuple[dict[str, object], dict[str, object]]] | None = None,
@@ -144,7 +184,7 @@ def write_md(rows: list[dict[str, object]], out: Path, cmd: str, tops: list[dict
         k = int(r["k"])  # type: ignore[arg-type]
         pl, pram, pff, pb = PAPER.get(k, (None,) * 4)
         bram = int(r["ramb18"]) + 2 * int(r["ramb36"])  # type: ignore[arg-type]
-        ok = pl is not None and int(r["luts"]) <= pl and int(r["ffs"]) <= pff  # type: ignore[arg-type, operator]
+        ok = within_paper(r)
         lines.append(f"| {k} | {r['luts']} | {r['inv']} | {pl} | {r['ffs']} | {pff} | {bram} | {pb} | "
                      f"{r['lutram_cells']} | {pram} | {r['dsp']} | {r['ltp']} | {'yes' if ok else 'no'} | {r['wall_s']} s |")
     lines += [
@@ -153,9 +193,11 @@ def write_md(rows: list[dict[str, object]], out: Path, cmd: str, tops: list[dict
         "",
         "- LUTs: yosys's LUT1..LUT6 cells. yosys also emits INV cells (mostly the inverted operand of a",
         "  subtraction in front of a carry chain), which Vivado folds into the LUT beside the carry chain;",
-        "  they are listed apart. Counted as LUTs of their own they would add 21 to 22 % (column 3), and",
-        "  then the LUT figures would exceed the paper's by 6 to 12 %: the comparison holds for the",
-        "  LUT1-6 count, and only Vivado can settle it.",
+        *_wrap("they are listed apart. " + inv_sentence(rows), "  "),
+        *_wrap("- The bank carries the sensor trust (docs/spec.md section 18: pf_trust's run lengths, one per "
+                 "bank, and the neutral weight's candidate in each sub-filter's importance unit), which the paper's "
+                 "design has not; it is built whether a run turns it on or not, and its cost, most of it the same "
+                 "at every K, shows most at small K. " + over_sentence(rows)),
         "- Flip-flops: FDRE/FDSE cells. The CORDIC is most of a sub-filter (16 stages); its y register",
         "  keeps only the bits each stage can need (spec 6, proven over every input).",
         "- BRAM18: each sub-filter's particle memory (2M x 32 bits: two halves, docs/spec.md section 9)",
@@ -240,8 +282,11 @@ def write_md(rows: list[dict[str, object]], out: Path, cmd: str, tops: list[dict
             "",
             "BRAM18 counts a RAMB36 as two: the 48-bit particle word (2M x 48 = 128 x 48) no longer fits a",
             "RAMB18's 36-bit mode, so each sub-filter's particle memory is one RAMB36 (the weights stay one",
-            "RAMB18). The third noise multiplier is the extra DSP48 per sub-filter. The longer path is the",
-            "max over 16 sectors, one compare level more than over 8 in the same cycle.",
+            "RAMB18). The third noise multiplier is the extra DSP48 per sub-filter.",
+            *_wrap("The max over 16 sectors is one compare level more than over 8 in the same cycle; " + (
+                "it is the 3D bank's longer path." if all(int(b["ltp"]) > int(a["ltp"]) for a, b in dims3)  # type: ignore[call-overload]
+                else "ABC's mapping moves the longest path by a level either way between builds, so it does not "
+                     "always show."), hang=""),
             "",
         ]
     if tops3:
