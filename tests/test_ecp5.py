@@ -223,10 +223,12 @@ def test_make_synth_ecp5_writes_only_the_ecp5_sections_again() -> None:
 
 def test_the_ulx3s_default_clock_follows_the_shape() -> None:
     """make bitstream's default clock is the one each of the README's builds meets (make timing): 100 MHz (N = 1024
-    with the two-step merge too, since 2026-12-24), 96.875 for the two-step merge beyond N = 1024 (never built), 90
-    for the 3D bank; an explicit --mhz is the user's."""
+    with the two-step merge too, and the 3D bank at N = 512, since 2026-12-24), 96.875 for the two-step merge beyond
+    N = 1024 and 90 for the 3D bank beyond N = 512 or with the two-step merge (never built); an explicit --mhz is
+    the user's."""
     from pfhost.flows.boards import get_board
     u = get_board("ulx3s")
     assert u.mhz_for(1) == u.mhz_for(2) == u.mhz_for(1, 2, 1024) == u.mhz_for(2, 2, 1024) == 100.0
     assert u.mhz_for(2, 2, 2048) == u.mhz_for(2, 2, 4096) == 96.875
-    assert u.mhz_for(1, 3, 512) == 90.0 and u.mhz_for(2, 3, 1024) == 90.0
+    assert u.mhz_for(1, 3, 512) == u.mhz_for(1, 3, 64) == 100.0
+    assert u.mhz_for(1, 3, 1024) == u.mhz_for(2, 3, 512) == u.mhz_for(2, 3, 1024) == 90.0

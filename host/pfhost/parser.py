@@ -347,9 +347,10 @@ def build_parser() -> argparse.ArgumentParser:
     u = get_board("ulx3s")
     bs.add_argument("--mhz", type=positive_number, default=None,
                     help=f"the design's clock, which the PLL makes from 25 MHz (default: the board's, "
-                         f"{u.mhz_for(1):g} MHz on the ULX3S, {u.mhz_for(2):g} with --merge 2 ({u.mhz_for(2, 2, 1024):g} "
-                         f"from --n 1024), {u.mhz_for(1, 3):g} for the 3D bank: what the README's builds meet, "
-                         f"make timing)")
+                         f"{u.mhz_for(1):g} MHz on the ULX3S, {u.mhz_for(2, 2, 1024):g} for --n 1024 --merge 2, "
+                         f"{u.mhz_for(1, 3, 512):g} for the 3D bank at --n 512: what the README's builds meet, make "
+                         f"timing; {u.mhz_for(2, 2, 2048):g} for two-step banks beyond N = 1024, "
+                         f"{u.mhz_for(1, 3, 1024):g} for larger or two-step 3D banks, never built)")
     bs.add_argument("--baud", type=positive_int, default=None,
                     help=f"the UART's rate (default: the board's, {u.baud} on the ULX3S: its FT231X's top rate); one "
                          f"the clock cannot make within 2 %% with 16 clocks a bit or more is refused")

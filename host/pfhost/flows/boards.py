@@ -47,8 +47,8 @@ class Board:
     lut_ram: tuple[str, ...]   # the primitives of the small memories (IndR, the receive FIFO)
     openfpgaloader: str   # openFPGALoader -b NAME
     merge2_mhz: float | None = None   # the default clock with the two-step merge (MERGE = 2), if lower
-    dims3_mhz: float | None = None    # ... and of the 3D bank (DIMS = 3), if lower
     large_mhz: tuple[tuple[int, int, float], ...] = ()   # (N at least, MERGE, MHz): larger banks, if lower
+    dims3_mhz: tuple[tuple[int, int, float], ...] = ()   # the same for the 3D bank (DIMS = 3)
     baud: int = 115200    # the UART's rate by default: the fastest the USB bridge and the clock both make exactly
 
     def mhz_for(self, merge: int, dims: int = 2, n: int = 256) -> float:
@@ -56,9 +56,8 @@ class Board:
         mhz = [self.design_mhz]
         if merge == 2 and self.merge2_mhz is not None:
             mhz.append(self.merge2_mhz)
-        if dims == 3 and self.dims3_mhz is not None:
-            mhz.append(self.dims3_mhz)
-        mhz += [f for n_min, m, f in self.large_mhz if n >= n_min and m == merge]
+        mhz += [f for n_min, m, f in self.large_mhz + (self.dims3_mhz if dims == 3 else ())
+                if n >= n_min and m == merge]
         return min(mhz)
 
 
@@ -67,6 +66,10 @@ class Board:
 # routing) and meets 100 since 2026-12-24 (104.99 MHz: the IndR requests registered, the placer's timing weight
 # 30, docs/results.md section 8); larger banks were never built, so they keep the lower clock.
 LARGE = 96.875
+# The 3D bank at the paper's 3D shape (N = 512, K = 8, one-step merge) met 90 MHz from 2026-12-22 and meets 100
+# since 2026-12-24 (105.09 MHz on the RTL with pf_trust's one run a photodiode; 95.27 asked for 100 on the RTL
+# before it); the 3D banks that were never built (N = 1024, or the two-step merge) keep the 90 MHz it met before.
+LARGE_3D = 90.0
 
 # The USB bridges' rates: the FT231X (ULX3S) makes 3 MHz / n, so 3 Mbaud is its top rate, and the design's clocks
 # make it exactly or nearly (25 clocks a bit at 75 MHz, 30 at 90, 32 at 96.875: +0.9 %, 33 at 100: +1.0 %).  The
@@ -84,7 +87,8 @@ BOARDS: dict[str, Board] = {b.name: b for b in (
           "RAMB18E1", ("RAM32M", "RAM64M", "RAM32X1D", "RAM64X1D", "RAM128X1D", "RAM256X1D"), "nexysVideo",
           baud=FT2232H_BAUD),
     Board("ulx3s", "ulx3s_top", "ecp5", "LFE5U-85F-6BG381C", "ulx3s.lpf", 25.0, 100.0,
-          "DP16KD", ("TRELLIS_DPR16X4", "DPR16X4C"), "ulx3s", dims3_mhz=90.0, large_mhz=((2048, 2, LARGE),),
+          "DP16KD", ("TRELLIS_DPR16X4", "DPR16X4C"), "ulx3s", large_mhz=((2048, 2, LARGE),),
+          dims3_mhz=((1024, 1, LARGE_3D), (1024, 2, LARGE_3D), (512, 2, LARGE_3D)),
           baud=FT231X_BAUD),
 )}
 
