@@ -92,7 +92,7 @@ def test_the_board_tops_table_and_summary() -> None:
 
 def test_the_bank_table_against_the_paper() -> None:
     """make synth's comparison with the paper's table (K = 1: 1,437 LUTs, 1,735 flip-flops; K = 2: 2,847, 3,259)
-    comes from the rows' own figures: at most the paper's is yes up to its figures and no one above them."""
+    comes from the rows' own figures: "at most the paper's" is yes at its figures and no one LUT or flip-flop above."""
     from pfhost.flows.reports import inv_sentence, over_sentence, within_paper
     at = {"k": 1, "luts": 1437, "inv": 287, "ffs": 1735}
     assert within_paper(at) and not within_paper({**at, "luts": 1438}) and not within_paper({**at, "ffs": 1736})

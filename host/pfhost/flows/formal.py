@@ -20,7 +20,8 @@ pf_cmd, which holds them, leaves out; pf_trust keeps the spec's two runs and the
 properties against them in its FORMAL_PF_TRUST section; uart_rx keeps its model
 of a far end off its rate and the properties against it in its FORMAL_UART_RATE
 section (job uart_rate); uart, pf_frame_rx and pf_trust are bounded only.  `rtl`
-can point at another copy of rtl/ (the tests give it deliberately broken blocks and expect a failure).
+can point at another copy of rtl/ (the tests give it deliberately broken blocks
+and expect a failure).
 """
 from __future__ import annotations
 
