@@ -88,7 +88,7 @@ BOARDS: dict[str, Board] = {b.name: b for b in (
           baud=FT2232H_BAUD),
     Board("ulx3s", "ulx3s_top", "ecp5", "LFE5U-85F-6BG381C", "ulx3s.lpf", 25.0, 100.0,
           "DP16KD", ("TRELLIS_DPR16X4", "DPR16X4C"), "ulx3s", large_mhz=((2048, 2, LARGE),),
-          dims3_mhz=((1024, 1, LARGE_3D), (1024, 2, LARGE_3D), (512, 2, LARGE_3D)),
+          dims3_mhz=((1024, 1, LARGE_3D), (512, 2, LARGE_3D)),
           baud=FT231X_BAUD),
 )}
 
